@@ -1,0 +1,7 @@
+# Benchmarks: never run by CI; each prints ours vs the peer and the ratio.
+file(GLOB RFM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${RFM_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE rfmcore rfm_warnings)
+endforeach()

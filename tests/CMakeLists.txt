@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest binary; every tests/*_test.cpp is part of it.
+file(GLOB RFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(rfm_tests ${RFM_TEST_SOURCES})
+target_include_directories(rfm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rfm_tests PRIVATE rfmcore GTest::gtest GTest::gtest_main PROJ::proj
+                      Eigen3::Eigen nlohmann_json::nlohmann_json rfm_warnings)
+# The real data lives beside the clone (../shared/data), as in CI.
+get_filename_component(RFM_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+target_compile_definitions(rfm_tests PRIVATE
+  RFM_SHARED_DATA_DIR="${RFM_SHARED_DATA_DIR}"
+  RFM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RFM_CLI="$<TARGET_FILE:rfm>"
+  RFM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/gdalplugins")
+add_dependencies(rfm_tests rfm)
+gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")

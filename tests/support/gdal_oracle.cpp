@@ -1,0 +1,107 @@
+#include "support/gdal_oracle.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_string.h>
+#include <gdal.h>
+#include <gdal_alg.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+namespace rfm::test {
+
+namespace {
+struct GdalInit {
+  GdalInit() { GDALAllRegister(); }
+};
+const GdalInit gdal_init;
+}  // namespace
+
+GdalRpcOracle::GdalRpcOracle(const KeyValues& rpc_domain, std::vector<std::string> options) {
+  char** md = nullptr;
+  for (const auto& [k, v] : rpc_domain) md = CSLSetNameValue(md, k.c_str(), v.c_str());
+  GDALRPCInfoV2 info;
+  const int ok = GDALExtractRPCInfoV2(md, &info);
+  CSLDestroy(md);
+  if (!ok) throw std::runtime_error("GDALExtractRPCInfoV2 refused the RPC domain");
+  char** opts = nullptr;
+  for (const std::string& o : options) opts = CSLAddString(opts, o.c_str());
+  transformer_ = GDALCreateRPCTransformerV2(&info, FALSE, 0.0, opts);
+  CSLDestroy(opts);
+  if (!transformer_) throw std::runtime_error("GDALCreateRPCTransformerV2 failed");
+}
+
+GdalRpcOracle::~GdalRpcOracle() {
+  if (transformer_) GDALDestroyRPCTransformer(transformer_);
+}
+
+bool GdalRpcOracle::ground_to_image(const GroundPoint& g, ImagePoint& out) const {
+  double x = g.lon, y = g.lat, z = g.height;
+  int ok = 0;
+  GDALRPCTransform(transformer_, TRUE, 1, &x, &y, &z, &ok);
+  out = {x, y};
+  return ok != 0;
+}
+
+bool GdalRpcOracle::image_to_ground(const ImagePoint& p, double height, GroundPoint& out) const {
+  double x = p.col, y = p.row, z = height;
+  int ok = 0;
+  GDALRPCTransform(transformer_, FALSE, 1, &x, &y, &z, &ok);
+  out = {x, y, height};
+  return ok != 0;
+}
+
+KeyValues gdal_rpc_domain(const std::string& dataset_path) {
+  GDALDatasetH ds = GDALOpen(dataset_path.c_str(), GA_ReadOnly);
+  if (!ds) throw std::runtime_error("GDAL cannot open " + dataset_path);
+  KeyValues kv;
+  char** md = GDALGetMetadata(ds, "RPC");
+  for (char** it = md; it && *it; ++it) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(*it, &key);
+    if (key && value) kv.emplace_back(key, value);
+    CPLFree(key);
+  }
+  GDALClose(ds);
+  return kv;
+}
+
+TempDir::TempDir() {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "rfm_test_XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  path_ = tmpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+void write_blank_geotiff(const std::string& path, int width, int height) {
+  GDALDriverH drv = GDALGetDriverByName("GTiff");
+  GDALDatasetH ds = GDALCreate(drv, path.c_str(), width, height, 1, GDT_Byte, nullptr);
+  if (!ds) throw std::runtime_error("cannot create " + path);
+  GDALClose(ds);
+}
+
+int run_command(const std::string& command, std::string* output) {
+  const std::string full = command + " 2>&1";
+  FILE* p = popen(full.c_str(), "r");
+  if (!p) return -1;
+  std::array<char, 4096> buf{};
+  std::string out;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string shared_data(const std::string& relative) {
+  return std::string(RFM_SHARED_DATA_DIR) + "/" + relative;
+}
+
+}  // namespace rfm::test
