@@ -1,0 +1,106 @@
+// rfm eval MODEL [--inverse] [--height H | --dem DEM]: like gdaltransform.
+// Reads points on standard input, one per line, and prints one line per point.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "arguments.hpp"
+#include "rfm/error.hpp"
+#include "rfm/ground_to_image.hpp"
+#include "rfm/image_to_ground.hpp"
+#include "rfm/model_io.hpp"
+#include "rfm/number_text.hpp"
+
+namespace {
+
+void print_help() {
+  std::printf(
+      "Usage: rfm eval MODEL [--inverse] [--height H | --dem DEM]\n\n"
+      "Evaluates MODEL on points read from standard input, one point per line.\n\n"
+      "Forward (default): reads 'lon lat [h]' (degrees, metres above the WGS84 ellipsoid)\n"
+      "and prints 'col row' in GDAL's pixel convention ((0,0) = top-left corner of the image),\n"
+      "the same numbers as 'gdaltransform -rpc -i'. A missing h comes from --height or --dem.\n\n"
+      "Inverse (--inverse): reads 'col row [h]' and prints 'lon lat h'; the height comes from the\n"
+      "line, from --height, or from the intersection of the line of sight with --dem.\n\n"
+      "A point that cannot be computed prints 'failed: REASON' on its line, so output lines\n"
+      "always match input lines. A line that is not numbers is an error (exit code 1).\n\n"
+      "  --inverse     image -> ground\n"
+      "  --height H    height for points given without one\n"
+      "  --dem DEM     any GDAL raster of ellipsoidal heights (see docs/conventions.md)\n");
+}
+
+/// Splits a line into numbers; throws naming the line when it is not numbers.
+std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) {
+  std::istringstream in(line);
+  std::string token;
+  std::vector<double> v;
+  while (in >> token) {
+    const std::optional<double> d = rfm::parse_double(token);
+    if (!d)
+      throw rfm::Error("standard input, line " + std::to_string(line_no),
+                       "expected numbers, found '" + token + "'");
+    v.push_back(*d);
+  }
+  return v;
+}
+
+int run_eval(const std::vector<std::string>& argv) {
+  rfm::cli::Arguments args(argv);
+  if (args.flag({"--help", "-h"})) {
+    print_help();
+    return 0;
+  }
+  const bool inverse = args.flag({"--inverse", "-i"});
+  const std::optional<double> height = args.number({"--height"});
+  const std::optional<std::string> dem_path = args.value({"--dem"});
+  const std::vector<std::string> pos = args.positionals();
+  if (pos.size() != 1) throw rfm::cli::UsageError("expected exactly one MODEL");
+  if (height && dem_path) throw rfm::cli::UsageError("give --height or --dem, not both");
+  const rfm::RfmModel model = rfm::read_model(pos[0]);
+  std::unique_ptr<rfm::ImageToGround> solver;
+  if (inverse) solver = std::make_unique<rfm::ImageToGround>(model);
+
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    const std::vector<double> v = parse_numbers(line, line_no);
+    if (v.empty()) {
+      std::printf("\n");
+      continue;
+    }
+    if (v.size() < 2 || v.size() > 3)
+      throw rfm::Error("standard input, line " + std::to_string(line_no),
+                       std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
+                           ", found " + std::to_string(v.size()) + " numbers");
+    std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
+    if (!h) {
+      std::printf("failed: no height (give it on the line, or --height)\n");
+      continue;
+    }
+    if (!inverse) {
+      const rfm::ImagePoint p = rfm::ground_to_image(model, {v[0], v[1], *h});
+      if (!std::isfinite(p.col) || !std::isfinite(p.row))
+        std::printf("failed: a denominator is zero at this point\n");
+      else
+        std::printf("%s %s\n", rfm::format_double(p.col).c_str(),
+                    rfm::format_double(p.row).c_str());
+    } else {
+      const rfm::InverseResult r = solver->solve({v[0], v[1]}, *h);
+      if (!r.ok())
+        std::printf("failed: %s\n", rfm::to_string(r.status));
+      else
+        std::printf("%s %s %s\n", rfm::format_double(r.ground.lon).c_str(),
+                    rfm::format_double(r.ground.lat).c_str(),
+                    rfm::format_double(r.ground.height).c_str());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+RFM_REGISTER_COMMAND(eval, "eval", "evaluate a model on points (like gdaltransform)", &run_eval);
