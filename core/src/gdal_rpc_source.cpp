@@ -1,0 +1,81 @@
+#include "rfm/gdal_rpc_source.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal.h>
+
+#include <mutex>
+
+#include "rfm/error.hpp"
+
+namespace rfm {
+
+void ensure_gdal_registered() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+namespace {
+
+// Owns an open dataset; GDAL's own messages are captured, not printed.
+class ReadOnlyDataset {
+ public:
+  explicit ReadOnlyDataset(const std::string& path) {
+    ensure_gdal_registered();
+    CPLErrorReset();
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    ds_ = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
+    CPLPopErrorHandler();
+    if (!ds_) {
+      std::string msg = CPLGetLastErrorMsg();
+      throw Error(path, "GDAL cannot open this file as a raster dataset" +
+                            (msg.empty() ? std::string() : " (" + msg + ")"));
+    }
+  }
+  ~ReadOnlyDataset() { GDALClose(ds_); }
+  ReadOnlyDataset(const ReadOnlyDataset&) = delete;
+  ReadOnlyDataset& operator=(const ReadOnlyDataset&) = delete;
+  GDALDatasetH get() const { return ds_; }
+
+ private:
+  GDALDatasetH ds_ = nullptr;
+};
+
+KeyValues rpc_domain_of(GDALDatasetH ds) {
+  KeyValues kv;
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  char** md = GDALGetMetadata(ds, "RPC");
+  CPLPopErrorHandler();
+  for (char** it = md; it && *it; ++it) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(*it, &key);
+    if (key && value) kv.emplace_back(key, value);
+    CPLFree(key);
+  }
+  return kv;
+}
+
+}  // namespace
+
+KeyValues read_gdal_rpc_domain(const std::string& path) {
+  const ReadOnlyDataset ds(path);
+  return rpc_domain_of(ds.get());
+}
+
+RfmModel read_gdal_rpc_model(const std::string& path) {
+  const ReadOnlyDataset ds(path);
+  const KeyValues kv = rpc_domain_of(ds.get());
+  const char* driver = GDALGetDriverShortName(GDALGetDatasetDriver(ds.get()));
+  if (kv.empty())
+    throw Error(path, std::string("GDAL opens this file (driver ") + driver +
+                          ") but finds no RPC in it: no RPC metadata domain (looked at what GDAL "
+                          "reads: GeoTIFF RPC tag, NITF RPC00B, .RPB, _RPC.TXT, RPC_*.XML, "
+                          ".aux.xml, VRT metadata)");
+  RfmModel m = model_from_rpc_metadata(kv, path + " (GDAL RPC metadata domain)");
+  m.source_path = path;
+  m.source_format = std::string("GDAL ") + driver;
+  return m;
+}
+
+}  // namespace rfm
