@@ -1,0 +1,305 @@
+// The project's own JSON model format, version 1 (docs/model-json.md).
+#include "rfm/json_model_format.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "rfm/atomic_file.hpp"
+#include "rfm/error.hpp"
+
+namespace rfm {
+
+namespace {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+constexpr const char* kFormatTag = "rfm-model";
+constexpr int kFormatVersion = 1;
+constexpr const char* kGroundCrs = "EPSG:4979";
+/// The only image convention of version 1: (0,0) is the centre of the first
+/// (top-left) pixel, as in NITF RPC00B. It applies to every image coordinate
+/// in the file (line_off, samp_off and image_validity).
+constexpr const char* kPixelConvention = "rpc00b-center";
+
+const char* type_name(const json& v) {
+  return v.type_name();
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::string& where) : where_(where) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw Error(key.empty() ? where_ : where_ + ", key " + key, what);
+  }
+
+  /// Rejects keys of `obj` that are not in `allowed` (catches typos).
+  void only_keys(const json& obj, const std::string& path,
+                 std::initializer_list<const char*> allowed) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(join(path, it.key()), "unknown key; expected one of: " + list);
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  const json& member(const json& obj, const std::string& path, const char* key,
+                     const char* expected) const {
+    const auto it = obj.find(key);
+    if (it == obj.end())
+      fail(path, std::string("missing key ") + join(path, key) + " (" + expected + ")");
+    return *it;
+  }
+
+  const json& object(const json& obj, const std::string& path, const char* key) const {
+    const json& v = member(obj, path, key, "an object is required");
+    if (!v.is_object())
+      fail(join(path, key), std::string("expected an object, found ") + type_name(v));
+    return v;
+  }
+
+  double number(const json& v, const std::string& key) const {
+    if (!v.is_number())
+      fail(key, std::string("expected a finite number, found ") + type_name(v) + " " +
+                    excerpt(v.dump()));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(key, "expected a finite number, found " + excerpt(v.dump()));
+    return d;
+  }
+
+  double number(const json& obj, const std::string& path, const char* key) const {
+    return number(member(obj, path, key, "a number is required"), join(path, key));
+  }
+
+  std::string string(const json& obj, const std::string& path, const char* key,
+                     const char* expected) const {
+    const json& v = member(obj, path, key, expected);
+    if (!v.is_string())
+      fail(join(path, key), std::string("expected a string (") + expected + "), found " +
+                                type_name(v) + " " + excerpt(v.dump()));
+    return v.get<std::string>();
+  }
+
+  Coefficients coefficients(const json& obj, const char* key) const {
+    const json& v = member(obj, "", key, "an array of 20 numbers is required");
+    if (!v.is_array())
+      fail(key, std::string("expected an array of 20 numbers, found ") + type_name(v));
+    if (v.size() != static_cast<std::size_t>(kTermCount))
+      fail(key, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
+    Coefficients c{};
+    for (int i = 0; i < kTermCount; ++i)
+      c[i] =
+          number(v[static_cast<std::size_t>(i)], std::string(key) + "[" + std::to_string(i) + "]");
+    return c;
+  }
+
+  static std::string excerpt(const std::string& s) {
+    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+  }
+
+ private:
+  const std::string& where_;
+};
+
+}  // namespace
+
+RfmModel parse_json_model(const std::string& text, const std::string& where) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    // nlohmann's message says where (line, column) and what it expected.
+    std::string what = e.what();
+    const std::size_t p = what.find("] ");
+    if (p != std::string::npos) what = what.substr(p + 2);
+    throw Error(where, "not valid JSON (expected an rfm-model JSON document): " + what);
+  }
+  const Reader r(where);
+  if (!doc.is_object())
+    r.fail("",
+           std::string("expected a JSON object (an rfm-model document), found ") + type_name(doc));
+  r.only_keys(doc, "",
+              {"format", "version", "comment", "ground_crs", "pixel_convention", "normalization",
+               "variant", "line_num_coeff", "line_den_coeff", "samp_num_coeff", "samp_den_coeff",
+               "err_bias", "err_rand", "ground_validity", "image_validity", "affine_correction",
+               "inverse", "fit_report"});
+
+  const std::string format = r.string(doc, "", "format", "\"rfm-model\"");
+  if (format != kFormatTag)
+    r.fail("format", "expected \"rfm-model\", found \"" + Reader::excerpt(format) + "\"");
+  const json& version = r.member(doc, "", "version", "the integer 1");
+  if (!version.is_number_integer() && !version.is_number_unsigned())
+    r.fail("version", "expected the integer 1, found " + Reader::excerpt(version.dump()));
+  if (version.get<long long>() != kFormatVersion)
+    r.fail("version", "this reader knows version 1 only, found " + version.dump());
+
+  if (doc.contains("comment") && !doc["comment"].is_string())
+    r.fail("comment", std::string("expected a string, found ") + type_name(doc["comment"]));
+
+  if (doc.contains("ground_crs")) {
+    const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
+    if (crs != kGroundCrs)
+      r.fail("ground_crs",
+             "only \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) is supported, "
+             "found \"" +
+                 Reader::excerpt(crs) + "\"");
+  }
+  const std::string pixels =
+      r.string(doc, "", "pixel_convention", "\"rpc00b-center\": (0,0) is the first pixel's centre");
+  if (pixels != kPixelConvention)
+    r.fail("pixel_convention",
+           "expected \"rpc00b-center\" ((0,0) is the centre of the first pixel, as in NITF "
+           "RPC00B), found \"" +
+               Reader::excerpt(pixels) + "\"");
+
+  RfmModel m;
+  const json& n = r.object(doc, "", "normalization");
+  r.only_keys(n, "normalization",
+              {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
+               "samp_scale", "lat_scale", "lon_scale", "height_scale"});
+  m.norm.line_off = r.number(n, "normalization", "line_off");
+  m.norm.samp_off = r.number(n, "normalization", "samp_off");
+  m.norm.lat_off = r.number(n, "normalization", "lat_off");
+  m.norm.lon_off = r.number(n, "normalization", "lon_off");
+  m.norm.height_off = r.number(n, "normalization", "height_off");
+  m.norm.line_scale = r.number(n, "normalization", "line_scale");
+  m.norm.samp_scale = r.number(n, "normalization", "samp_scale");
+  m.norm.lat_scale = r.number(n, "normalization", "lat_scale");
+  m.norm.lon_scale = r.number(n, "normalization", "lon_scale");
+  m.norm.height_scale = r.number(n, "normalization", "height_scale");
+  for (const auto& [key, value] :
+       {std::pair{"line_scale", m.norm.line_scale}, std::pair{"samp_scale", m.norm.samp_scale},
+        std::pair{"lat_scale", m.norm.lat_scale}, std::pair{"lon_scale", m.norm.lon_scale},
+        std::pair{"height_scale", m.norm.height_scale}})
+    if (value == 0.0) r.fail(std::string("normalization.") + key, "a scale must not be zero");
+
+  m.line_num = r.coefficients(doc, "line_num_coeff");
+  m.line_den = r.coefficients(doc, "line_den_coeff");
+  m.samp_num = r.coefficients(doc, "samp_num_coeff");
+  m.samp_den = r.coefficients(doc, "samp_den_coeff");
+
+  if (doc.contains("err_bias")) m.err_bias = r.number(doc, "", "err_bias");
+  if (doc.contains("err_rand")) m.err_rand = r.number(doc, "", "err_rand");
+
+  if (doc.contains("ground_validity")) {
+    const json& g = r.object(doc, "", "ground_validity");
+    const char* p = "ground_validity";
+    r.only_keys(g, p, {"min_lon", "max_lon", "min_lat", "max_lat", "min_height", "max_height"});
+    GroundBox b;
+    b.min_lon = r.number(g, p, "min_lon");
+    b.max_lon = r.number(g, p, "max_lon");
+    b.min_lat = r.number(g, p, "min_lat");
+    b.max_lat = r.number(g, p, "max_lat");
+    b.min_height = r.number(g, p, "min_height");
+    b.max_height = r.number(g, p, "max_height");
+    m.ground_validity = b;
+  }
+  if (doc.contains("image_validity")) {
+    const json& g = r.object(doc, "", "image_validity");
+    const char* p = "image_validity";
+    r.only_keys(g, p, {"min_col", "max_col", "min_row", "max_row"});
+    // The file is centre based; RfmModel's box uses GDAL's corner convention.
+    ImageBox b;
+    b.min_col = r.number(g, p, "min_col") + kRpcToGdalPixelShift;
+    b.max_col = r.number(g, p, "max_col") + kRpcToGdalPixelShift;
+    b.min_row = r.number(g, p, "min_row") + kRpcToGdalPixelShift;
+    b.max_row = r.number(g, p, "max_row") + kRpcToGdalPixelShift;
+    m.image_validity = b;
+  }
+
+  // The variant is informational, but it must agree with the coefficients.
+  if (doc.contains("variant")) {
+    const json& v = r.object(doc, "", "variant");
+    r.only_keys(v, "variant", {"order", "denominator"});
+    if (v.contains("order")) {
+      const json& o = v["order"];
+      if (!o.is_number_integer() && !o.is_number_unsigned())
+        r.fail("variant.order",
+               "expected an integer 1, 2 or 3, found " + Reader::excerpt(o.dump()));
+      if (o.get<long long>() != m.order())
+        r.fail("variant.order", "says " + o.dump() + " but the coefficients are of order " +
+                                    std::to_string(m.order()));
+    }
+    if (v.contains("denominator")) {
+      const std::string d =
+          r.string(v, "variant", "denominator", "\"separate\", \"common\" or \"none\"");
+      if (d != "separate" && d != "common" && d != "none")
+        r.fail("variant.denominator", "expected \"separate\", \"common\" or \"none\", found \"" +
+                                          Reader::excerpt(d) + "\"");
+      if (d != to_string(m.denominator()))
+        r.fail("variant.denominator", "says \"" + d + "\" but the coefficients give \"" +
+                                          to_string(m.denominator()) + "\"");
+    }
+  }
+  // "affine_correction", "inverse" and "fit_report" are reserved for later
+  // versions of this reader and ignored here.
+
+  m.validate(where);
+  m.source_path = where;
+  m.source_format = "JSON";
+  return m;
+}
+
+RfmModel read_json_model(const std::string& path) {
+  RfmModel model = parse_json_model(read_text_file(path), path);
+  model.source_path = path;
+  return model;
+}
+
+std::string format_json_model(const RfmModel& m) {
+  m.validate("JSON output");
+  ordered_json doc;
+  doc["format"] = kFormatTag;
+  doc["version"] = kFormatVersion;
+  doc["ground_crs"] = kGroundCrs;
+  doc["pixel_convention"] = kPixelConvention;
+  ordered_json n;
+  n["line_off"] = m.norm.line_off;
+  n["samp_off"] = m.norm.samp_off;
+  n["lat_off"] = m.norm.lat_off;
+  n["lon_off"] = m.norm.lon_off;
+  n["height_off"] = m.norm.height_off;
+  n["line_scale"] = m.norm.line_scale;
+  n["samp_scale"] = m.norm.samp_scale;
+  n["lat_scale"] = m.norm.lat_scale;
+  n["lon_scale"] = m.norm.lon_scale;
+  n["height_scale"] = m.norm.height_scale;
+  doc["normalization"] = n;
+  doc["variant"] = {{"order", m.order()}, {"denominator", to_string(m.denominator())}};
+  auto array = [](const Coefficients& c) {
+    ordered_json a = ordered_json::array();
+    for (double v : c) a.push_back(v);
+    return a;
+  };
+  doc["line_num_coeff"] = array(m.line_num);
+  doc["line_den_coeff"] = array(m.line_den);
+  doc["samp_num_coeff"] = array(m.samp_num);
+  doc["samp_den_coeff"] = array(m.samp_den);
+  if (m.err_bias >= 0.0) doc["err_bias"] = m.err_bias;
+  if (m.err_rand >= 0.0) doc["err_rand"] = m.err_rand;
+  if (m.ground_validity) {
+    const GroundBox& b = *m.ground_validity;
+    doc["ground_validity"] = {{"min_lon", b.min_lon},       {"max_lon", b.max_lon},
+                              {"min_lat", b.min_lat},       {"max_lat", b.max_lat},
+                              {"min_height", b.min_height}, {"max_height", b.max_height}};
+  }
+  if (m.image_validity) {
+    const ImageBox& b = *m.image_validity;
+    doc["image_validity"] = {{"min_col", b.min_col - kRpcToGdalPixelShift},
+                             {"max_col", b.max_col - kRpcToGdalPixelShift},
+                             {"min_row", b.min_row - kRpcToGdalPixelShift},
+                             {"max_row", b.max_row - kRpcToGdalPixelShift}};
+  }
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace rfm
