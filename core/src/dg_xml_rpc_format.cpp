@@ -98,7 +98,7 @@ RfmModel parse_dg_xml_rpc(const std::string& text, const std::string& where) {
   }
   RfmModel m = model_from_rpc_metadata(items, where + ", RPB.IMAGE");
   m.source_path = where;
-  m.source_format = "DigitalGlobe XML";
+  m.source_format = "DG_XML";
   return m;
 }
 

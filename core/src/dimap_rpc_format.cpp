@@ -316,7 +316,9 @@ DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where) {
                            "<PHR_Dimap_Document> (CNES PHR DIMAP v1)");
   out.model.validate(where);
   out.model.source_path = where;
-  out.model.source_format = to_string(out.flavour);
+  out.model.source_format = out.flavour == DimapFlavour::PhrDimapV1 ? "DIMAP_V1"
+                            : out.flavour == DimapFlavour::DimapV3  ? "DIMAP_V3"
+                                                                    : "DIMAP_V2";
   return out;
 }
 

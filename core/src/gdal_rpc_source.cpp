@@ -74,7 +74,7 @@ RfmModel read_gdal_rpc_model(const std::string& path) {
                           ".aux.xml, VRT metadata)");
   RfmModel m = model_from_rpc_metadata(kv, path + " (GDAL RPC metadata domain)");
   m.source_path = path;
-  m.source_format = std::string("GDAL ") + driver;
+  m.source_format = std::string("GDAL_") + driver;
   return m;
 }
 

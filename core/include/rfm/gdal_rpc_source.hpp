@@ -20,7 +20,7 @@ void ensure_gdal_registered();
 /// GDAL cannot open it.
 KeyValues read_gdal_rpc_domain(const std::string& path);
 
-/// The model from the dataset's RPC domain (source_format "GDAL <driver>").
+/// The model from the dataset's RPC domain (source_format "GDAL_<driver>", e.g. "GDAL_GTiff").
 /// Throws rfm::Error naming PATH when GDAL cannot open it or when the dataset
 /// carries no RPC.
 RfmModel read_gdal_rpc_model(const std::string& path);
