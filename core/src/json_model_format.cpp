@@ -1,11 +1,14 @@
 // The project's own JSON model format, version 1 (docs/model-json.md).
 #include "rfm/json_model_format.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "rfm/atomic_file.hpp"
 #include "rfm/error.hpp"
+#include "rpc_text_support.hpp"
 
 namespace rfm {
 
@@ -110,18 +113,50 @@ class Reader {
   const std::string& where_;
 };
 
+/// The last object key that starts before byte `pos` of `text` ("" if
+/// none): names the key a syntax error is in, e.g. "lat_scale": NaN.
+std::string last_key_before(const std::string& text, std::size_t pos) {
+  pos = std::min(pos, text.size());
+  std::size_t colon = text.rfind(':', pos);
+  while (colon != std::string::npos) {
+    std::size_t q = colon;
+    while (q > 0 && std::isspace(static_cast<unsigned char>(text[q - 1]))) --q;
+    if (q >= 2 && text[q - 1] == '"') {
+      const std::size_t open = text.rfind('"', q - 2);
+      if (open != std::string::npos) return text.substr(open + 1, q - 2 - open);
+    }
+    if (colon == 0) break;
+    colon = text.rfind(':', colon - 1);
+  }
+  return "";
+}
+
 }  // namespace
 
 RfmModel parse_json_model(const std::string& text, const std::string& where) {
+  detail::require_text(text, where, "an rfm-model JSON document");
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    // nlohmann's message says where (line, column) and what it expected.
+    // nlohmann's message says where (line, column) and what it expected; a
+    // number overflow (1e999) says neither, so find the literal.
     std::string what = e.what();
     const std::size_t p = what.find("] ");
     if (p != std::string::npos) what = what.substr(p + 2);
-    throw Error(where, "not valid JSON (expected an rfm-model JSON document): " + what);
+    std::size_t byte = std::string::npos;
+    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e)) byte = pe->byte;
+    const std::size_t quote = what.find("parsing '");
+    if (byte == std::string::npos && quote != std::string::npos) {
+      const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
+      byte = text.find(literal);
+    }
+    std::string at = where;
+    if (byte != std::string::npos) {
+      const std::string key = last_key_before(text, byte);
+      if (!key.empty()) at += ", key " + Reader::excerpt(key);
+    }
+    throw Error(at, "not valid JSON (expected an rfm-model JSON document): " + what);
   }
   const Reader r(where);
   if (!doc.is_object())

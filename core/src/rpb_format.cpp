@@ -66,7 +66,7 @@ class KeywordReader {
       skip_white();
       Keyword kw;
       kw.line = name_line;
-      read_value(kw);
+      read_value(kw, name);
       if (detail::iequals(name, "BEGIN_GROUP") || detail::iequals(name, "BEGIN_OBJECT")) {
         if (kw.is_list || kw.value.empty()) fail(name_line, "expected a group name after '='");
         groups.push_back(kw.value);
@@ -87,6 +87,10 @@ class KeywordReader {
  private:
   [[noreturn]] void fail(int line, const std::string& what) const {
     throw Error(where_ + ", line " + std::to_string(line), what);
+  }
+
+  [[noreturn]] void fail_key(int line, const std::string& name, const std::string& what) const {
+    throw Error(where_ + ", line " + std::to_string(line) + ", key " + detail::excerpt(name), what);
   }
 
   bool at_end() const { return pos_ >= s_.size(); }
@@ -150,7 +154,7 @@ class KeywordReader {
     return w;
   }
 
-  void read_value(Keyword& kw) {
+  void read_value(Keyword& kw, const std::string& name) {
     if (!at_end() && s_[pos_] == '(') {
       // A list, possibly of lists: elements are joined by single spaces, the
       // way GDALLoadRPBFile turns "(a, b, c)" into "a b c".
@@ -159,7 +163,8 @@ class KeywordReader {
       for (;;) {
         skip_white();
         if (at_end())
-          fail(kw.line, "the list that starts here is not closed; expected ')' (truncated?)");
+          fail_key(kw.line, name,
+                   "the list that starts here is not closed; expected ')' (truncated?)");
         const char c = s_[pos_];
         if (c == '(') {
           ++depth;
@@ -170,8 +175,9 @@ class KeywordReader {
         } else if (c == ',') {
           ++pos_;
         } else if (c == '=' || c == ';') {
-          fail(line_, std::string("unexpected '") + c +
-                          "' inside a list; expected numbers separated by ',' and a closing ')'");
+          fail_key(line_, name,
+                   std::string("unexpected '") + c +
+                       "' inside a list; expected numbers separated by ',' and a closing ')'");
         } else {
           const std::string w = read_word();
           if (!kw.value.empty()) kw.value += ' ';
@@ -181,8 +187,8 @@ class KeywordReader {
     } else {
       kw.value = read_word();
       if (kw.value.empty())
-        fail(kw.line,
-             "expected a value after '=', found '" + detail::excerpt(rest_of_line()) + "'");
+        fail_key(kw.line, name,
+                 "expected a value after '=', found '" + detail::excerpt(rest_of_line()) + "'");
     }
     skip_white();
     if (!at_end() && s_[pos_] == '<') {
