@@ -220,14 +220,19 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
     const std::string dctx = ctx + "." + direct->pszValue;
     const char* lon = v3 ? "LON" : "SAMP";
     const char* lat = v3 ? "LAT" : "LINE";
-    if (has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF")) {
-      DimapDirectModel d;
-      d.norm = n;
-      d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
-      d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
-      d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
-      d.lat_den = numbered_coefficients(direct, where, dctx, std::string(lat) + "_DEN_COEFF");
-      out.direct = d;
+    out.direct_present = has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF");
+    if (out.direct_present) {
+      try {
+        DimapDirectModel d;
+        d.norm = n;
+        d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
+        d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
+        d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
+        d.lat_den = numbered_coefficients(direct, where, dctx, std::string(lat) + "_DEN_COEFF");
+        out.direct = d;
+      } catch (const Error& e) {
+        out.direct_problem = e.what();
+      }
     }
   }
   return out;
@@ -275,12 +280,17 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
   m.image_validity = image_validity(xml_child(validity, "Direct_Model_Validity_Domain"), where,
                                     vctx + ".Direct_Model_Validity_Domain", out.offset_shift);
   const CPLXMLNode* direct = xml_child(rfm, "Direct_Model");
-  if (direct && xml_text(direct, "F_LON") && xml_text(direct, "F_LAT")) {
-    DimapDirectModel d;
-    d.norm = n;
-    forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
-    forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
-    out.direct = d;
+  out.direct_present = direct && (xml_text(direct, "F_LON") || xml_text(direct, "F_LAT"));
+  if (out.direct_present) {
+    try {
+      DimapDirectModel d;
+      d.norm = n;
+      forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
+      forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
+      out.direct = d;
+    } catch (const Error& e) {
+      out.direct_problem = e.what();
+    }
   }
   return out;
 }

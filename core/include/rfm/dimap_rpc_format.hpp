@@ -47,10 +47,19 @@ struct DimapRpc {
   /// What was subtracted from the file's LINE_OFF and SAMP_OFF to get RPC00B
   /// values (1 for the 1-based DIMAP v1/v2, FIRST_COL for v3, as GDAL 3.6.2).
   double offset_shift = 1.0;
-  /// The image->ground model when the file has a complete one.
+  /// The image->ground model when the file has a complete, well-formed one.
   std::optional<DimapDirectModel> direct;
+  /// Whether the file has a direct model at all, and why it was not kept
+  /// when it is present but unusable (GDAL ignores it; so does reading).
+  bool direct_present = false;
+  std::string direct_problem;
 };
 
+/// The model describes the whole product (its first tile's origin). For a
+/// tiled product (IMG_*_R2C1...), GDAL shifts the offsets by the tile position
+/// found in DIM_*.XML when it opens the tile image: read the tile image
+/// itself (a GDAL source) to get that.
+///
 /// Parses DIMAP XML text. `where` (usually the path) prefixes every error.
 DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where);
 /// Reads a DIMAP RPC file, with everything it holds.
