@@ -39,6 +39,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(converter)
+add_subdirectory(samples)
 if(RFM_BUILD_PLUGIN)
   add_subdirectory(plugin)
 endif()
