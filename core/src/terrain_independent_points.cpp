@@ -190,14 +190,20 @@ HeightRange footprint_range(const SensorModel& model, const Dem& dem) {
   const HeightRange all = dem.range();
   double c0 = std::numeric_limits<double>::infinity(), c1 = -c0, r0 = c0, r1 = -c0;
   const int n = 20;
-  for (double h : {all.min, all.max})
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        const ImagePoint ip{model.width() * double(i) / n, model.height() * double(j) / n};
-        const auto px = dem.pixel_of(model.image_to_ground(ip, h));
-        c0 = std::min(c0, px[0]), c1 = std::max(c1, px[0]);
-        r0 = std::min(r0, px[1]), r1 = std::max(r1, px[1]);
-      }
+  try {
+    for (double h : {all.min, all.max})
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+          const ImagePoint ip{model.width() * double(i) / n, model.height() * double(j) / n};
+          const auto px = dem.pixel_of(model.image_to_ground(ip, h));
+          c0 = std::min(c0, px[0]), c1 = std::max(c1, px[0]);
+          r0 = std::min(r0, px[1]), r1 = std::max(r1, px[1]);
+        }
+  } catch (const Error& e) {
+    throw Error(dem.path(), "cannot intersect the image with the DEM's height range [" +
+                                std::to_string(all.min) + ", " + std::to_string(all.max) +
+                                "] m: " + e.what());
+  }
   return dem.range_in(c0, c1, r0, r1);
 }
 
