@@ -149,6 +149,12 @@ TEST(AttachModel, GdaltransformUsesTheAttachedModelForEveryKind) {
     const double tool = max_tool_difference(image, m), api = max_api_difference(image, m);
     EXPECT_LE(tool, 1e-6);
     EXPECT_LE(api, 1e-9);
+    // What was written reads back as the same model, straight from the file.
+    const rfm::RfmModel back = rfm::read_model(r.written_path);
+    for (const auto& g : probe_points(m)) {
+      EXPECT_EQ(rfm::ground_to_image(back, g).col, rfm::ground_to_image(m, g).col);
+      EXPECT_EQ(rfm::ground_to_image(back, g).row, rfm::ground_to_image(m, g).row);
+    }
     std::cout << "[ info ] attach " << rfm::to_string(as) << ": gdaltransform " << tool
               << " px, GDAL API " << api << " px\n";
   }

@@ -214,6 +214,15 @@ TEST(GdalRpcSource, ErrorsNameTheFile) {
   EXPECT_NE(msg.find("GDAL cannot open"), std::string::npos) << msg;
 }
 
+TEST(GdalRpcSource, PamFileWithoutRpcDomain) {
+  TempDir dir;
+  write(dir.file("scene.tif.aux.xml"),
+        "<PAMDataset><Metadata><MDI key=\"A\">1</MDI></Metadata></PAMDataset>\n");
+  const std::string msg = message_of([&] { rfm::read_model(dir.file("scene.tif.aux.xml")); });
+  EXPECT_NE(msg.find("scene.tif.aux.xml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("domain=\"RPC\""), std::string::npos) << msg;
+}
+
 TEST(ModelIo, ContentDecidesBeforeTheName) {
   TempDir dir;
   // DIMAP content under a misleading name, RPB content named .json.

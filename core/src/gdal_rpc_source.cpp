@@ -7,6 +7,8 @@
 
 #include <mutex>
 
+#include "cpl_xml_document.hpp"
+#include "rfm/atomic_file.hpp"
 #include "rfm/error.hpp"
 
 namespace rfm {
@@ -75,6 +77,31 @@ RfmModel read_gdal_rpc_model(const std::string& path) {
   RfmModel m = model_from_rpc_metadata(kv, path + " (GDAL RPC metadata domain)");
   m.source_path = path;
   m.source_format = std::string("GDAL_") + driver;
+  return m;
+}
+
+RfmModel read_pam_rpc_model(const std::string& path) {
+  const detail::XmlDocument doc(read_text_file(path), path);
+  const CPLXMLNode* root = doc.root();
+  if (!root || !EQUAL(root->pszValue, "PAMDataset"))
+    throw Error(path, std::string("root element is <") + (root ? root->pszValue : "") +
+                          ">, expected <PAMDataset> (a GDAL .aux.xml)");
+  const CPLXMLNode* rpc = nullptr;
+  for (const CPLXMLNode* c = root->psChild; c && !rpc; c = c->psNext)
+    if (c->eType == CXT_Element && EQUAL(c->pszValue, "Metadata") &&
+        EQUAL(CPLGetXMLValue(const_cast<CPLXMLNode*>(c), "domain", ""), "RPC"))
+      rpc = c;
+  if (!rpc) throw Error(path, "this PAM file has no <Metadata domain=\"RPC\"> element");
+  KeyValues kv;
+  for (const CPLXMLNode* c = rpc->psChild; c; c = c->psNext)
+    if (c->eType == CXT_Element && EQUAL(c->pszValue, "MDI")) {
+      const char* key = CPLGetXMLValue(const_cast<CPLXMLNode*>(c), "key", nullptr);
+      const char* value = CPLGetXMLValue(const_cast<CPLXMLNode*>(c), nullptr, "");
+      if (key) kv.emplace_back(key, value ? value : "");
+    }
+  RfmModel m = model_from_rpc_metadata(kv, path + ", Metadata domain RPC");
+  m.source_path = path;
+  m.source_format = "PAM_AUX_XML";
   return m;
 }
 

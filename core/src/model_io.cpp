@@ -48,7 +48,7 @@ constexpr const char* kSupportedSources =
     "supported sources: DigitalGlobe .RPB; _RPC.TXT/_rpc.txt, KOMPSAT/EROS .rpc (KEY: value "
     "text); ALOS RPC-*.txt; Pleiades/SPOT/Pleiades Neo DIMAP RPC_*.XML and CNES PHRDIMAP_*.XML; "
     "DigitalGlobe .XML with an RPB block; rfm JSON; any GDAL raster with RPC metadata (GeoTIFF "
-    "RPC tag, NITF RPC00B, VRT, .aux.xml, sidecars)";
+    "RPC tag, NITF RPC00B, VRT, .aux.xml, sidecars); a GDAL .aux.xml with an RPC domain";
 
 constexpr const char* kSupportedDestinations =
     "supported destinations: NAME.RPB (DigitalGlobe RPB), NAME_RPC.TXT or NAME_rpc.txt (GDAL's "
@@ -182,7 +182,10 @@ RfmModel read_model(const std::string& source, ModelFormat format) {
       throw Error(source, "no such file");
     return read_gdal_rpc_model(source);
   }
-  ModelFormat f = sniff_content(file_head(source, 64 * 1024));
+  const std::string head = file_head(source, 64 * 1024);
+  // A GDAL .aux.xml on its own: GDAL cannot open it, its RPC domain is read.
+  if (detail::xml_root_element(head) == "PAMDataset") return read_pam_rpc_model(source);
+  ModelFormat f = sniff_content(head);
   if (f == ModelFormat::Auto) f = guess_from_name(source);
   if (f != ModelFormat::Auto && f != ModelFormat::GdalDataset) return read_as(source, f);
   try {

@@ -25,4 +25,10 @@ KeyValues read_gdal_rpc_domain(const std::string& path);
 /// carries no RPC.
 RfmModel read_gdal_rpc_model(const std::string& path);
 
+/// The RPC domain of a GDAL PAM file (IMAGE.aux.xml, <PAMDataset> root),
+/// read without the image: what attach_model(..., AttachAs::Aux) writes.
+/// source_format "PAM_AUX_XML". Throws rfm::Error naming PATH when the file
+/// is not a PAM document or holds no RPC domain.
+RfmModel read_pam_rpc_model(const std::string& path);
+
 }  // namespace rfm
