@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include "rfm/error.hpp"
 
@@ -137,17 +136,22 @@ std::string read_text_file(const std::string& path) {
     throw Error(path, "cannot read the file: " + system_error_text(errno));
   if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file");
   // Model files are small; refusing huge inputs keeps a mistaken argument
-  // (an image instead of its RPC file) from exhausting memory.
-  constexpr off_t kMaxBytes = off_t{256} * 1024 * 1024;
-  if (S_ISREG(st.st_mode) && st.st_size > kMaxBytes)
-    throw Error(path, "is " + std::to_string(st.st_size) +
-                          " bytes; a model file of at most 256 MiB was expected");
+  // (an image instead of its RPC file, /dev/zero) from exhausting memory.
+  constexpr std::size_t kMaxBytes = std::size_t{256} * 1024 * 1024;
+  const std::string too_large = "is larger than 256 MiB; expected a model file";
+  if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
+    throw Error(path, too_large);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "cannot open the file for reading: " + system_error_text(errno));
-  std::ostringstream out;
-  out << in.rdbuf();
+  std::string content;
+  char buffer[65536];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    content.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > kMaxBytes) throw Error(path, too_large);
+  }
   if (in.bad()) throw Error(path, "error while reading the file");
-  return out.str();
+  return content;
 }
 
 }  // namespace rfm

@@ -1,0 +1,9 @@
+#include "fuzz_support.hpp"
+#include "rfm/json_model_format.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  rfm::fuzz::check(
+      data, size, [](const std::string& t) { return rfm::parse_json_model(t, "fuzz.json"); },
+      rfm::format_json_model);
+  return 0;
+}

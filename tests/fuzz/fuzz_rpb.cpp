@@ -1,0 +1,9 @@
+#include "fuzz_support.hpp"
+#include "rfm/rpb_format.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  rfm::fuzz::check(
+      data, size, [](const std::string& t) { return rfm::parse_rpb(t, "fuzz.RPB"); },
+      rfm::format_rpb);
+  return 0;
+}
