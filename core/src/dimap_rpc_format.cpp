@@ -177,7 +177,9 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   // DOUBT: Airbus documents PNEO as 0-based pixel centre, which matches GDAL,
   // but CNES shareloc treats DIMAP v3 as corner-based (subtracts 0.5); and
   // using FIRST_COL for the line offset is GDAL's simplification. We replicate
-  // GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses.
+  // GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses. (GDAL also
+  // prints the shifted offsets with %.15g; we keep the exact difference, so
+  // e.g. Ventoux's 21110.49999999999 - 1 differs from GDAL's 21109.5 by 1e-11.)
   const CPLXMLNode* i2g_domain = doc.find("ImagetoGround_Validity_Domain");
   out.offset_shift = 1.0;
   if (i2g_domain) {
