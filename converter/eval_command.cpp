@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "arguments.hpp"
+#include "rfm/dem.hpp"
+#include "rfm/dem_intersection.hpp"
 #include "rfm/error.hpp"
 #include "rfm/ground_to_image.hpp"
 #include "rfm/image_to_ground.hpp"
@@ -62,6 +64,12 @@ int run_eval(const std::vector<std::string>& argv) {
   const rfm::RfmModel model = rfm::read_model(pos[0]);
   std::unique_ptr<rfm::ImageToGround> solver;
   if (inverse) solver = std::make_unique<rfm::ImageToGround>(model);
+  std::unique_ptr<rfm::Dem> dem;
+  std::unique_ptr<rfm::DemIntersector> intersector;
+  if (dem_path) {
+    dem = std::make_unique<rfm::Dem>(*dem_path);
+    if (inverse) intersector = std::make_unique<rfm::DemIntersector>(*solver, *dem);
+  }
 
   std::string line;
   std::size_t line_no = 0;
@@ -77,8 +85,26 @@ int run_eval(const std::vector<std::string>& argv) {
                        std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
                            ", found " + std::to_string(v.size()) + " numbers");
     std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
+    if (!h && dem && !inverse) {
+      const rfm::DemSample s = dem->sample(v[0], v[1]);
+      if (!s.ok()) {
+        std::printf("failed: DEM %s\n", rfm::to_string(s.status));
+        continue;
+      }
+      h = s.height;
+    }
+    if (!h && intersector) {
+      const rfm::IntersectionResult r = intersector->intersect({v[0], v[1]});
+      if (!r.ok())
+        std::printf("failed: %s\n", rfm::to_string(r.status));
+      else
+        std::printf("%s %s %s\n", rfm::format_double(r.ground.lon).c_str(),
+                    rfm::format_double(r.ground.lat).c_str(),
+                    rfm::format_double(r.ground.height).c_str());
+      continue;
+    }
     if (!h) {
-      std::printf("failed: no height (give it on the line, or --height)\n");
+      std::printf("failed: no height (give it on the line, --height or --dem)\n");
       continue;
     }
     if (!inverse) {
