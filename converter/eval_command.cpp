@@ -49,6 +49,15 @@ std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) 
   return v;
 }
 
+/// One output line of the inverse: "lon lat h", or the failure marker.
+void print_ground(bool ok, const char* why, const rfm::GroundPoint& g) {
+  if (!ok)
+    std::printf("failed: %s\n", why);
+  else
+    std::printf("%s %s %s\n", rfm::format_double(g.lon).c_str(), rfm::format_double(g.lat).c_str(),
+                rfm::format_double(g.height).c_str());
+}
+
 int run_eval(const std::vector<std::string>& argv) {
   rfm::cli::Arguments args(argv);
   if (args.flag({"--help", "-h"})) {
@@ -95,12 +104,7 @@ int run_eval(const std::vector<std::string>& argv) {
     }
     if (!h && intersector) {
       const rfm::IntersectionResult r = intersector->intersect({v[0], v[1]});
-      if (!r.ok())
-        std::printf("failed: %s\n", rfm::to_string(r.status));
-      else
-        std::printf("%s %s %s\n", rfm::format_double(r.ground.lon).c_str(),
-                    rfm::format_double(r.ground.lat).c_str(),
-                    rfm::format_double(r.ground.height).c_str());
+      print_ground(r.ok(), rfm::to_string(r.status), r.ground);
       continue;
     }
     if (!h) {
@@ -116,12 +120,7 @@ int run_eval(const std::vector<std::string>& argv) {
                     rfm::format_double(p.row).c_str());
     } else {
       const rfm::InverseResult r = solver->solve({v[0], v[1]}, *h);
-      if (!r.ok())
-        std::printf("failed: %s\n", rfm::to_string(r.status));
-      else
-        std::printf("%s %s %s\n", rfm::format_double(r.ground.lon).c_str(),
-                    rfm::format_double(r.ground.lat).c_str(),
-                    rfm::format_double(r.ground.height).c_str());
+      print_ground(r.ok(), rfm::to_string(r.status), r.ground);
     }
   }
   return 0;
