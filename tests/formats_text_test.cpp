@@ -181,6 +181,13 @@ std::string slurp(const std::string& path) {
   return read_text_file(path);
 }
 
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
 // ---------------------------------------------------------------------------
 // Real files: our reader agrees with GDAL's reader and transformer.
 
@@ -243,6 +250,30 @@ TEST(FormatsText, KnownValuesOfRealFiles) {
   EXPECT_EQ(alos.samp_num[19], -8.016227E-9);
   EXPECT_EQ(alos.err_bias, -1.0);  // ALOS files carry no error estimates
   EXPECT_EQ(alos.source_format, "ALOS_RPC");
+}
+
+TEST(FormatsText, ReadersAcceptWhatGdalAccepts) {
+  // CR LF line ends, C and # comments, <unit> words and any letter case in
+  // an RPB (CPLKeywordParser accepts all of them).
+  const std::string rpb_path = test::shared_data("rpc/gdal_autotest/md_dg.RPB");
+  const RfmModel rpb = read_rpb(rpb_path);
+  std::string variant;
+  for (char c : slurp(rpb_path)) variant += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  variant = "/* a comment\r\n over two lines */\r\n# and another\r\n" + variant;
+  variant = replace_once(variant, "lineOffset = 812;", "LINEOFFSET = 812 <pixels>;");
+  variant = replace_once(variant, "BEGIN_GROUP = IMAGE", "begin_group = IMAGE");
+  variant = replace_once(variant, "-6.181087E-03,\r\n", "-6.181087E-03 /* c */ ,\r\n");
+  expect_same_numbers(rpb, parse_rpb(variant, "variant.RPB"), "RPB variant");
+
+  // '=' as the separator, lower-case keys and CR CR LF line ends in a
+  // `KEY: value` file (GDAL's CSLFetchNameValue accepts them).
+  const std::string txt_path = test::shared_data("rpc/gdal_autotest/test_rpc.txt");
+  const RfmModel txt = read_rpc_txt(txt_path);
+  std::string t;
+  for (char c : slurp(txt_path)) t += c == '\n' ? std::string("\r\r\n") : std::string(1, c);
+  t = replace_once(t, "LINE_OFF: ", "line_off=");
+  t = replace_once(t, "SAMP_NUM_COEFF_7: ", "Samp_Num_Coeff_7 =\t");
+  expect_same_numbers(txt, parse_rpc_txt(t, "variant_RPC.TXT"), "RPC text variant");
 }
 
 TEST(FormatsText, DigitalGlobeXmlRpbBlockMatchesRpbFile) {
@@ -432,13 +463,6 @@ void expect_error(const std::function<void()>& f, std::vector<std::string> needl
   const std::string message = error_of(f);
   for (const std::string& n : needles)
     EXPECT_NE(message.find(n), std::string::npos) << "'" << n << "' not in: " << message;
-}
-
-std::string replace_once(std::string s, const std::string& from, const std::string& to) {
-  const std::size_t p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
 }
 
 const std::string kJunk(

@@ -30,6 +30,7 @@ struct Keyword {
   std::string value;
   int line = 0;
   bool is_list = false;
+  std::string unit;  // "<...>" when given
 };
 
 class KeywordReader {
@@ -192,13 +193,14 @@ class KeywordReader {
     }
     skip_white();
     if (!at_end() && s_[pos_] == '<') {
-      // A unit keyword such as <PIXEL/DEGREE>, appended as GDAL does.
+      // A unit keyword such as <PIXEL/DEGREE>. GDAL appends it to the value
+      // and CPLAtof then ignores it; the number alone is kept here.
       const std::size_t close = s_.find('>', pos_);
       if (close == std::string::npos) fail(line_, "unterminated unit '<...'; expected '>'");
       const std::string unit = s_.substr(pos_, close + 1 - pos_);
       for (char ch : unit)
         if (ch == '\n') ++line_;
-      kw.value += " " + unit;
+      kw.unit = unit;
       pos_ = close + 1;
       skip_white();
     }
