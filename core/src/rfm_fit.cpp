@@ -1,0 +1,350 @@
+#include "rfm/rfm_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "rational_fit.hpp"
+#include "rfm/error.hpp"
+#include "rfm/number_text.hpp"
+
+namespace rfm {
+
+Regularization regularization_from_string(const std::string& text) {
+  if (text == "none") return Regularization::none();
+  if (text == "auto") return Regularization::automatic();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || !end || *end != '\0' || !std::isfinite(v) || v < 0.0)
+    throw Error("regularization", "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
+  return Regularization::fixed(v);
+}
+
+std::string to_string(const Regularization& r) {
+  switch (r.mode) {
+    case Regularization::Mode::None:
+      return "none";
+    case Regularization::Mode::Auto:
+      return "auto";
+    case Regularization::Mode::Fixed: {
+      std::ostringstream os;
+      os.precision(17);
+      os << r.lambda;
+      return os.str();
+    }
+  }
+  return "none";
+}
+
+FitRequirements fit_requirements(int order, Denominator denominator) {
+  const int k = term_count_for_order(order);
+  switch (denominator) {
+    case Denominator::Separate:
+      return {2 * (2 * k - 1), 2 * k - 1};
+    case Denominator::Common:
+      return {3 * k - 1, (3 * k - 1 + 1) / 2};
+    case Denominator::None:
+      return {2 * k, k};
+  }
+  return {};
+}
+
+std::string term_name(int term) {
+  static const char* const kNames[kTermCount] = {
+      "1",   "L",   "P",    "H",    "LP",   "LH",  "PH",   "L^2",  "P^2",  "H^2",
+      "PLH", "L^3", "LP^2", "LH^2", "L^2P", "P^3", "PH^2", "L^2H", "P^2H", "H^3"};
+  return term >= 0 && term < kTermCount ? kNames[term] : "?";
+}
+
+double FitDiagnostics::max_condition_number() const {
+  double c = 0.0;
+  for (const FitSystem& s : systems) c = std::max(c, s.condition_number);
+  return c;
+}
+double FitDiagnostics::max_lambda() const {
+  double l = 0.0;
+  for (const FitSystem& s : systems) l = std::max(l, s.lambda);
+  return l;
+}
+int FitDiagnostics::max_iterations() const {
+  int it = 0;
+  for (const FitSystem& s : systems) it = std::max(it, s.iterations);
+  return it;
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kWgs84A = 6378137.0;
+constexpr double kWgs84E2 = 6.69437999014e-3;
+
+double wrap180(double d) {
+  while (d > 180.0) d -= 360.0;
+  while (d <= -180.0) d += 360.0;
+  return d;
+}
+
+// RPC00B's fixed-width fields: offsets to a resolution, scales rounded up so
+// that the normalized points stay within [-1, 1].
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+};
+
+void offset_and_scale(const Range& r, double resolution, bool round, double& off, double& scale) {
+  off = 0.5 * (r.lo + r.hi);
+  scale = 0.5 * (r.hi - r.lo);
+  if (!round) return;
+  off = std::round(off / resolution) * resolution;
+  const double reach = std::max(r.hi - off, off - r.lo);
+  // The 1e-9 keeps an exact multiple from being rounded one step up.
+  scale = std::max(1.0, std::ceil(reach / resolution - 1e-9)) * resolution;
+}
+
+[[noreturn]] void no_range(const char* what, double v) {
+  throw Error("control points", std::string("the points span no ") + what + " range (all at " +
+                                    format_double(v) +
+                                    "); a fit needs points spread over the scene");
+}
+
+// Normalized variables and targets of the forward model.
+detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
+  detail::RationalFitInput in;
+  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
+  in.terms.resize(m, kTermCount);
+  for (int q = 0; q < 2; ++q) {
+    in.target[q].resize(m);
+    in.weight[q].resize(m);
+  }
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const FitPoint& p = pts[i];
+    const Terms t =
+        rpc00b_terms(wrapped_longitude_difference(p.lon, n.lon_off) / n.lon_scale,
+                     (p.lat - n.lat_off) / n.lat_scale, (p.height - n.height_off) / n.height_scale);
+    for (int j = 0; j < kTermCount; ++j) in.terms(i, j) = t[j];
+    const double sigma = p.sigma_px > 0.0 ? p.sigma_px : 1.0;
+    in.target[0][i] = (p.row - kRpcToGdalPixelShift - n.line_off) / n.line_scale;
+    in.target[1][i] = (p.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale;
+    in.weight[0][i] = std::fabs(n.line_scale) / sigma;
+    in.weight[1][i] = std::fabs(n.samp_scale) / sigma;
+  }
+  in.unit = {std::fabs(n.line_scale), std::fabs(n.samp_scale)};
+  in.axis_name = {"line", "sample"};
+  return in;
+}
+
+// The inverse model's normalized variables (sample, line, height) and
+// targets (longitude, latitude), weighed in metres.
+detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization& n) {
+  detail::RationalFitInput in;
+  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
+  in.terms.resize(m, kTermCount);
+  for (int q = 0; q < 2; ++q) {
+    in.target[q].resize(m);
+    in.weight[q].resize(m);
+  }
+  const double phi = n.lat_off * kPi / 180.0;
+  const double w = 1.0 - kWgs84E2 * std::sin(phi) * std::sin(phi);
+  const double prime = kWgs84A / std::sqrt(w);                              // N
+  const double meridian = kWgs84A * (1.0 - kWgs84E2) / (w * std::sqrt(w));  // M
+  const double m_per_lon = std::fabs(n.lon_scale) * kPi / 180.0 * prime * std::cos(phi);
+  const double m_per_lat = std::fabs(n.lat_scale) * kPi / 180.0 * meridian;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const FitPoint& p = pts[i];
+    const Terms t = rpc00b_terms((p.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
+                                 (p.row - kRpcToGdalPixelShift - n.line_off) / n.line_scale,
+                                 (p.height - n.height_off) / n.height_scale);
+    for (int j = 0; j < kTermCount; ++j) in.terms(i, j) = t[j];
+    const double sigma = p.sigma_px > 0.0 ? p.sigma_px : 1.0;
+    in.target[0][i] = wrapped_longitude_difference(p.lon, n.lon_off) / n.lon_scale;
+    in.target[1][i] = (p.lat - n.lat_off) / n.lat_scale;
+    in.weight[0][i] = m_per_lon / sigma;
+    in.weight[1][i] = m_per_lat / sigma;
+  }
+  in.unit = {m_per_lon, m_per_lat};
+  in.axis_name = {"lon", "lat"};
+  return in;
+}
+
+// Unknowns of the systems and points needed once some terms are dropped.
+FitRequirements requirements_for(int active_terms, Denominator d) {
+  const int k = active_terms;
+  switch (d) {
+    case Denominator::Separate:
+      return {2 * (2 * k - 1), 2 * k - 1};
+    case Denominator::Common:
+      return {3 * k - 1, (3 * k - 1 + 1) / 2};
+    case Denominator::None:
+      return {2 * k, k};
+  }
+  return {};
+}
+
+std::string variant_name(int order, Denominator d) {
+  return "order " + std::to_string(order) + " " + to_string(d);
+}
+
+// Sets the active terms, checks the count of points and fills the
+// diagnostics that do not depend on the solution.
+void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions& opt,
+             const char* height_name, FitDiagnostics& diag) {
+  if (opt.order < 1 || opt.order > 3)
+    throw Error("order", "expected 1, 2 or 3, found " + std::to_string(opt.order));
+  if (opt.regularization.mode == Regularization::Mode::Fixed &&
+      !(opt.regularization.lambda >= 0.0 && std::isfinite(opt.regularization.lambda)))
+    throw Error("regularization", "lambda must be a finite number >= 0");
+  diag.order = opt.order;
+  diag.denominator = opt.denominator;
+  diag.regularization = opt.regularization;
+  diag.requirements = fit_requirements(opt.order, opt.denominator);
+  diag.points = points;
+
+  auto active_for = [&](int order, std::array<int, 3>& distinct) {
+    return detail::determinable_terms(in.terms, order, distinct);
+  };
+  std::array<int, 3> distinct{};
+  in.active = active_for(opt.order, distinct);
+  diag.height_layers = distinct[2];
+  int active = 0;
+  for (int j = 0; j < kTermCount; ++j) {
+    if (in.active[j]) {
+      ++active;
+    } else if (kTermDegree[j] <= opt.order) {
+      diag.dropped_terms.push_back(term_name(j));
+    }
+  }
+  const FitRequirements need = requirements_for(active, opt.denominator);
+  if (static_cast<long long>(points) < need.minimum_points) {
+    std::vector<std::string> alternatives;
+    for (int order = opt.order; order >= 1 && alternatives.size() < 2; --order) {
+      for (Denominator d : {Denominator::Separate, Denominator::Common, Denominator::None}) {
+        if (order == opt.order && d == opt.denominator) continue;
+        if (order == opt.order && requirements_for(active, d).minimum_points >= need.minimum_points)
+          continue;
+        std::array<int, 3> dd{};
+        const std::array<bool, kTermCount> act = active_for(order, dd);
+        const int k = static_cast<int>(std::count(act.begin(), act.end(), true));
+        if (static_cast<long long>(points) >= requirements_for(k, d).minimum_points &&
+            alternatives.size() < 2) {
+          std::string alt = order != opt.order ? "--order " + std::to_string(order) : "";
+          if (d != opt.denominator)
+            alt += std::string(alt.empty() ? "" : " ") + "--denominator " + to_string(d);
+          if (std::find(alternatives.begin(), alternatives.end(), alt) == alternatives.end())
+            alternatives.push_back(alt);
+        }
+      }
+    }
+    std::string msg = variant_name(opt.order, opt.denominator) +
+                      " needs >= " + std::to_string(need.minimum_points) + " control points (" +
+                      std::to_string(need.unknowns) + " unknowns";
+    msg += diag.dropped_terms.empty() ? ", Table 1" : ", after dropping undeterminable terms";
+    msg += "), got " + std::to_string(points) + "; use ";
+    for (std::size_t i = 0; i < alternatives.size(); ++i)
+      msg += (i ? " or " : "") + alternatives[i];
+    msg += alternatives.empty() ? "more points" : " or add points";
+    throw Error("control points", msg);
+  }
+  if (!diag.dropped_terms.empty()) {
+    std::string list;
+    for (const std::string& t : diag.dropped_terms) list += (list.empty() ? "" : ", ") + t;
+    std::string why;
+    if (distinct[2] < 4)
+      why = "the points lie on " + std::to_string(distinct[2]) + " " + height_name + " layer" +
+            (distinct[2] == 1 ? "" : "s");
+    else
+      why = "a variable takes too few distinct values";
+    diag.warnings.push_back("terms " + list + " cannot be determined (" + why +
+                            ") and were dropped (set to 0)");
+  }
+}
+
+}  // namespace
+
+Normalization normalization_from_points(const FitPoints& points, bool round) {
+  if (points.empty()) throw Error("control points", "no points given");
+  const double ref = points.front().lon;
+  Range lon, lat, h, col, row;
+  for (const FitPoint& p : points) {
+    if (!std::isfinite(p.lon) || !std::isfinite(p.lat) || !std::isfinite(p.height) ||
+        !std::isfinite(p.col) || !std::isfinite(p.row))
+      throw Error("control point " + (p.id.empty() ? std::string("?") : p.id),
+                  "expected finite coordinates");
+    lon.add(ref + wrap180(p.lon - ref));  // unwrapped across the antimeridian
+    lat.add(p.lat);
+    h.add(p.height);
+    col.add(p.col - kRpcToGdalPixelShift);
+    row.add(p.row - kRpcToGdalPixelShift);
+  }
+  if (!(lon.hi > lon.lo)) no_range("longitude", points.front().lon);
+  if (!(lat.hi > lat.lo)) no_range("latitude", lat.lo);
+  if (!(col.hi > col.lo)) no_range("column", col.lo + kRpcToGdalPixelShift);
+  if (!(row.hi > row.lo)) no_range("row", row.lo + kRpcToGdalPixelShift);
+  Normalization n;
+  offset_and_scale(lon, 1e-4, round, n.lon_off, n.lon_scale);
+  n.lon_off = wrap180(n.lon_off);
+  offset_and_scale(lat, 1e-4, round, n.lat_off, n.lat_scale);
+  offset_and_scale(h, 1.0, round, n.height_off, n.height_scale);
+  // One height layer: any positive scale (the height terms are dropped).
+  if (!(n.height_scale > 0.0)) n.height_scale = 1.0;
+  offset_and_scale(col, 1.0, round, n.samp_off, n.samp_scale);
+  offset_and_scale(row, 1.0, round, n.line_off, n.line_scale);
+  return n;
+}
+
+FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
+  FitResult result;
+  RfmModel& m = result.model;
+  m.norm = normalization_from_points(control, options.rpc00b_normalization);
+  detail::RationalFitInput in = forward_input(control, m.norm);
+  prepare(in, control.size(), options, "height", result.diagnostics);
+  detail::RationalFitOutput out = detail::fit_rational(in, options);
+  m.line_num = out.num[0];
+  m.line_den = out.den[0];
+  m.samp_num = out.num[1];
+  m.samp_den = out.den[1];
+  FitDiagnostics& d = result.diagnostics;
+  d.systems = out.systems;
+  d.min_denominator = out.min_denominator;
+  d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  return result;
+}
+
+GroundPoint image_to_ground_direct(const InverseRfmModel& model, const ImagePoint& image,
+                                   double height) {
+  const Normalization& n = model.norm;
+  const Terms t = rpc00b_terms((image.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
+                               (image.row - kRpcToGdalPixelShift - n.line_off) / n.line_scale,
+                               (height - n.height_off) / n.height_scale);
+  GroundPoint g;
+  g.lon =
+      wrap180(n.lon_off + n.lon_scale * dot_terms(model.lon_num, t) / dot_terms(model.lon_den, t));
+  g.lat = n.lat_off + n.lat_scale * dot_terms(model.lat_num, t) / dot_terms(model.lat_den, t);
+  g.height = height;
+  return g;
+}
+
+InverseFitResult fit_inverse_rfm(const FitPoints& control, const FitOptions& options) {
+  InverseFitResult result;
+  InverseRfmModel& m = result.model;
+  m.norm = normalization_from_points(control, options.rpc00b_normalization);
+  detail::RationalFitInput in = inverse_input(control, m.norm);
+  prepare(in, control.size(), options, "height", result.diagnostics);
+  detail::RationalFitOutput out = detail::fit_rational(in, options);
+  m.lon_num = out.num[0];
+  m.lon_den = out.den[0];
+  m.lat_num = out.num[1];
+  m.lat_den = out.den[1];
+  FitDiagnostics& d = result.diagnostics;
+  d.systems = out.systems;
+  d.min_denominator = out.min_denominator;
+  d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  return result;
+}
+
+}  // namespace rfm
