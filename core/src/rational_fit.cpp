@@ -24,6 +24,9 @@ int count_distinct(const Eigen::VectorXd& v, int cap) {
   return static_cast<int>(seen.size());
 }
 
+// Below this (1 at the domain centre) a denominator magnifies errors 20x.
+constexpr double kNearZero = 0.05;
+
 std::string format_number(double v) {
   std::ostringstream os;
   os.precision(3);
@@ -72,7 +75,9 @@ class System {
       fs.lambda = s.lambda;
       fs.iterations = it + 1;
       const double change = update(s.x);
-      if (!rational_ || change < 1e-10) {
+      // Converged when the predictions stop moving, to round-off of their
+      // magnitude.
+      if (!rational_ || change < std::max(1e-10, 1e-12 * max_prediction())) {
         fs.converged = true;
         break;
       }
@@ -173,6 +178,13 @@ class System {
     return change;
   }
 
+  double max_prediction() const {
+    double m = 0.0;
+    for (std::size_t q = 0; q < axes_.size(); ++q)
+      m = std::max(m, model_[q].cwiseAbs().maxCoeff() * in_.unit[axes_[q]]);
+    return m;
+  }
+
   double true_cost() const {
     double c = 0.0;
     for (std::size_t q = 0; q < axes_.size(); ++q)
@@ -219,7 +231,9 @@ std::array<bool, kTermCount> determinable_terms(const Eigen::MatrixXd& terms, in
   return active;
 }
 
-RationalFitOutput fit_rational(const RationalFitInput& in, const FitOptions& opt) {
+namespace {
+
+RationalFitOutput fit_with(const RationalFitInput& in, const FitOptions& opt) {
   RationalFitOutput out;
   const bool rational = opt.denominator != Denominator::None;
   std::vector<std::vector<int>> groups;
@@ -234,22 +248,66 @@ RationalFitOutput fit_rational(const RationalFitInput& in, const FitOptions& opt
   }
   if (rational) {
     const int nden = opt.denominator == Denominator::Common ? 1 : 2;
-    for (int q = 0; q < nden; ++q) {
-      const double lowest = min_on_grid(out.den[q], opt.denominator_check_grid);
-      out.min_denominator = std::min(out.min_denominator, lowest);
-      const std::string who =
-          opt.denominator == Denominator::Common ? "the common" : "the " + in.axis_name[q];
-      if (lowest <= 0.0)
-        out.warnings.push_back(who + " denominator changes sign inside the domain (minimum " +
-                               format_number(lowest) +
-                               " on the check grid, 1 at the centre): the model has a pole "
-                               "there; use a common denominator, a lower order or "
-                               "--regularization auto");
-      else if (lowest < 0.05)
-        out.warnings.push_back(who + " denominator comes near zero inside the domain (minimum " +
-                               format_number(lowest) + ", 1 at the centre)");
-    }
+    for (int q = 0; q < nden; ++q)
+      out.min_denominator =
+          std::min(out.min_denominator, min_on_grid(out.den[q], opt.denominator_check_grid));
   }
+  return out;
+}
+
+void warn_about_denominators(const RationalFitInput& in, const FitOptions& opt,
+                             RationalFitOutput& out) {
+  if (opt.denominator == Denominator::None) return;
+  const int nden = opt.denominator == Denominator::Common ? 1 : 2;
+  for (int q = 0; q < nden; ++q) {
+    const double lowest = min_on_grid(out.den[q], opt.denominator_check_grid);
+    const std::string who =
+        opt.denominator == Denominator::Common ? "the common" : "the " + in.axis_name[q];
+    if (lowest <= 0.0)
+      out.warnings.push_back(who + " denominator changes sign inside the domain (minimum " +
+                             format_number(lowest) +
+                             " on the check grid, 1 at the centre): the model has a pole "
+                             "there; use a common denominator, a lower order or "
+                             "--regularization auto");
+    else if (lowest < kNearZero)
+      out.warnings.push_back(who + " denominator comes near zero inside the domain (minimum " +
+                             format_number(lowest) + ", 1 at the centre)");
+  }
+}
+
+}  // namespace
+
+RationalFitOutput fit_rational(const RationalFitInput& in, const FitOptions& opt) {
+  RationalFitOutput out = fit_with(in, opt);
+  // Points that a lower-degree rational function fits exactly (a frame
+  // camera is nearly projective) leave a common factor of numerator and
+  // denominator undetermined: its zeros put cancelling poles inside the
+  // domain. With --regularization auto, lambda is then raised (decades above
+  // the GCV choice) until the denominators keep away from zero.
+  if (opt.regularization.mode == Regularization::Mode::Auto && out.min_denominator <= 0.0) {
+    double start = 0.0;
+    for (const FitSystem& s : out.systems) start = std::max(start, s.lambda);
+    const double gcv_lambda = start;
+    start = std::max(start * 10.0, 1e-14);
+    RationalFitOutput best = out;
+    bool found = false;
+    for (double lambda = start; lambda <= 0.1 && !found; lambda *= 10.0) {
+      FitOptions o = opt;
+      o.regularization = Regularization::fixed(lambda);
+      RationalFitOutput trial = fit_with(in, o);
+      if (trial.min_denominator > best.min_denominator) best = trial;
+      found = trial.min_denominator >= kNearZero;
+    }
+    out = best;
+    double used = 0.0;
+    for (const FitSystem& s : out.systems) used = std::max(used, s.lambda);
+    out.warnings.push_back("lambda raised from " + format_number(gcv_lambda) + " (GCV) to " +
+                           format_number(used) +
+                           " to keep the denominators away from zero inside the domain (the "
+                           "points leave a common factor of numerator and denominator "
+                           "undetermined)");
+  }
+  warn_about_denominators(in, opt, out);
   return out;
 }
 

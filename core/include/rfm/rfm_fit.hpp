@@ -43,7 +43,8 @@ std::string to_string(const Regularization& r);
 struct FitOptions {
   int order = 3;                                    ///< 1, 2 or 3
   Denominator denominator = Denominator::Separate;  ///< the paper's three variants
-  Regularization regularization = Regularization::none();
+  /// auto: lambda by GCV, raised when a denominator would change sign.
+  Regularization regularization = Regularization::automatic();
   int max_iterations = 30;   ///< iterations of the reweighting (eq. 12-13)
   int max_refinements = 10;  ///< Gauss-Newton steps after it (0: the paper's result)
   /// Round offsets and scales to what RPC00B's fixed-width fields hold (4
