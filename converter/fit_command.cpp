@@ -1,0 +1,291 @@
+// `rfm fit`: an RFM from a rigorous sensor model by the terrain-independent
+// scheme (Gong & Zhang 2003): control points on an image grid x height
+// layers, check points on a denser offset grid, the fit of one variant (or
+// all nine for the accuracy tables), the model written to every -o.
+#include <cpl_progress.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "rfm/atomic_file.hpp"
+#include "rfm/error.hpp"
+#include "rfm/fit_report.hpp"
+#include "rfm/frame_camera.hpp"
+#include "rfm/linear_pushbroom.hpp"
+#include "rfm/model_io.hpp"
+#include "rfm/number_text.hpp"
+#include "rfm/rfm_fit.hpp"
+#include "rfm/rigorous_model_json.hpp"
+#include "rfm/terrain_independent_points.hpp"
+
+namespace rfm::cli {
+namespace {
+
+const char* const kUsage =
+    "Usage: rfm fit --model MODEL.json -o OUT [-o OUT2 ...]\n"
+    "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
+    "               [--check-grid 18x18] [--check-dem DEM]\n"
+    "               [--order 1|2|3] [--denominator separate|common|none]\n"
+    "               [--regularization none|auto|VALUE] [--all-variants]\n"
+    "               [--pixel-size-mm MM] [--report FILE.json] [--json] [--quiet] [--overwrite]\n"
+    "\n"
+    "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
+    "pushbroom or DLT; JSON, docs/rigorous-model-json.md) by the terrain-independent\n"
+    "scheme of Gong & Zhang (2003): control points on a G x G image grid intersected\n"
+    "with L height layers, check points on a denser grid offset from it (at DEM heights\n"
+    "with --dem/--check-dem, otherwise between the layers).\n"
+    "\n"
+    "  --model FILE         the rigorous model (JSON)\n"
+    "  -o, --output FILE    output model; the format follows the name: .RPB, _RPC.TXT\n"
+    "                       (or _rpc.txt), .json. Repeatable.\n"
+    "  --grid GxG           control grid (default 10x10)\n"
+    "  --layers L           height layers (default 5)\n"
+    "  --height-range MIN MAX  ellipsoidal heights of the layers, metres\n"
+    "  --dem DEM            height range from the DEM under the footprint; check heights\n"
+    "  --check-grid GxG     check grid (default 2 (G - 1) per side)\n"
+    "  --check-dem DEM      check-point heights from this DEM\n"
+    "  --order N            polynomial order 1, 2 or 3 (default 3)\n"
+    "  --denominator D      separate (p2 != p4, default), common (p2 = p4) or none\n"
+    "  --regularization R   none, auto (default: lambda by GCV, raised if a denominator\n"
+    "                       would change sign) or a fixed lambda >= 0\n"
+    "  --all-variants       also fit the other eight variants for the report (Tables 2-5)\n"
+    "  --pixel-size-mm MM   pixel size for the report in mm (default: from the model)\n"
+    "  --report FILE.json   write the accuracy report as JSON\n"
+    "  --json               print the report as JSON instead of text\n"
+    "  --quiet              no progress\n"
+    "  --overwrite          replace existing outputs\n"
+    "\n"
+    "ERR_RAND of the written model is the check-point RMS per horizontal axis (metres).\n";
+
+int parse_grid(const std::string& text, const char* option) {
+  // "10", "10x10": the grid is square.
+  const std::size_t x = text.find_first_of("xX");
+  const std::string a = x == std::string::npos ? text : text.substr(0, x);
+  const std::string b = x == std::string::npos ? text : text.substr(x + 1);
+  const double n = parse_number(a, option);
+  const double m = parse_number(b, option);
+  if (n != m)
+    throw UsageError(std::string(option) + " expects a square grid such as 10x10, got '" + text +
+                     "'");
+  if (n < 1 || n > 100000 || n != std::floor(n))
+    throw UsageError(std::string(option) + " expects a whole number of points per side, got '" +
+                     text + "'");
+  return static_cast<int>(n);
+}
+
+// Takes "--height-range MIN MAX" out of the arguments (two values).
+std::optional<HeightRange> take_height_range(std::vector<std::string>& args) {
+  std::optional<HeightRange> range;
+  for (std::size_t i = 0; i < args.size();) {
+    if (args[i] != "--height-range") {
+      ++i;
+      continue;
+    }
+    if (range) throw UsageError("--height-range given more than once");
+    if (i + 2 >= args.size()) throw UsageError("--height-range expects two values, MIN MAX");
+    HeightRange r;
+    r.min = parse_number(args[i + 1], "--height-range MIN");
+    r.max = parse_number(args[i + 2], "--height-range MAX");
+    if (r.max < r.min)
+      throw UsageError("--height-range expects MIN <= MAX, got " + args[i + 1] + " " + args[i + 2]);
+    range = r;
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
+               args.begin() + static_cast<std::ptrdiff_t>(i + 3));
+  }
+  return range;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::optional<double> model_pixel_size_mm(const SensorModel& model) {
+  if (auto* f = dynamic_cast<const FrameCamera*>(&model)) return f->interior().pixel_size_mm;
+  if (auto* p = dynamic_cast<const LinearPushbroom*>(&model)) return p->interior().pixel_size_mm;
+  return std::nullopt;
+}
+
+// The ground box the control points span: the model's validity domain.
+GroundBox control_box(const FitPoints& pts, const Normalization& n) {
+  GroundBox b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (const FitPoint& p : pts) {
+    const double lon = n.lon_off + wrapped_longitude_difference(p.lon, n.lon_off);
+    b.min_lon = std::min(b.min_lon, lon);
+    b.max_lon = std::max(b.max_lon, lon);
+    b.min_lat = std::min(b.min_lat, p.lat);
+    b.max_lat = std::max(b.max_lat, p.lat);
+    b.min_height = std::min(b.min_height, p.height);
+    b.max_height = std::max(b.max_height, p.height);
+  }
+  return b;
+}
+
+int run_fit(const std::vector<std::string>& raw) {
+  std::vector<std::string> args = raw;
+  std::optional<HeightRange> height_range = take_height_range(args);
+  Arguments a(args);
+  if (a.flag({"--help", "-h"})) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::optional<std::string> model_path = a.value({"--model"});
+  const std::vector<std::string> outputs = a.values({"-o", "--output"});
+  const std::optional<std::string> grid = a.value({"--grid"});
+  const std::optional<double> layers = a.number({"--layers"});
+  const std::optional<std::string> dem = a.value({"--dem"});
+  const std::optional<std::string> check_grid = a.value({"--check-grid"});
+  const std::optional<std::string> check_dem = a.value({"--check-dem"});
+  const std::optional<double> order = a.number({"--order"});
+  const std::optional<std::string> denominator = a.value({"--denominator"});
+  const std::optional<std::string> regularization = a.value({"--regularization"});
+  const bool all_variants = a.flag({"--all-variants"});
+  const std::optional<double> pixel_size = a.number({"--pixel-size-mm"});
+  const std::optional<std::string> report_path = a.value({"--report"});
+  const bool json = a.flag({"--json"});
+  const bool quiet = a.flag({"--quiet", "-q"});
+  const bool overwrite = a.flag({"--overwrite"});
+  const std::vector<std::string> rest = a.positionals();
+  if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
+  if (!model_path) throw UsageError("--model MODEL.json is required");
+  if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
+  if (height_range && dem)
+    throw UsageError("give either --height-range or --dem for the layers, not both");
+
+  FitOptions fit;
+  if (order) {
+    if (*order != 1 && *order != 2 && *order != 3)
+      throw UsageError("--order expects 1, 2 or 3, got " + format_double(*order));
+    fit.order = static_cast<int>(*order);
+  }
+  try {
+    if (denominator) fit.denominator = denominator_from_string(*denominator);
+    if (regularization) fit.regularization = regularization_from_string(*regularization);
+  } catch (const Error& e) {
+    throw UsageError(std::string(denominator && e.where() == "denominator" ? "--denominator"
+                                                                           : "--regularization") +
+                     ": " + e.what());
+  }
+  if (pixel_size && !(*pixel_size > 0.0))
+    throw UsageError("--pixel-size-mm expects a positive number");
+
+  // Everything that can be refused is refused before the work starts.
+  for (const std::string& out : outputs) {
+    format_for_destination(out);
+    if (!overwrite && std::filesystem::exists(out))
+      throw Error(out, "the output exists; use --overwrite to replace it");
+  }
+  if (report_path && !overwrite && std::filesystem::exists(*report_path))
+    throw Error(*report_path, "the report exists; use --overwrite to replace it");
+
+  const std::unique_ptr<SensorModel> sensor = read_rigorous_model(*model_path);
+
+  TerrainPointOptions tp;
+  if (grid) tp.control_grid = parse_grid(*grid, "--grid");
+  if (layers) {
+    if (*layers < 1 || *layers != std::floor(*layers))
+      throw UsageError("--layers expects a whole number >= 1");
+    tp.layers = static_cast<int>(*layers);
+  }
+  if (check_grid) tp.check_grid = parse_grid(*check_grid, "--check-grid");
+  if (height_range) tp.heights = *height_range;
+  if (dem) {
+    tp.heights = height_range_from_dem(*sensor, *dem);
+    tp.dem_path = *dem;
+  }
+  if (check_dem) tp.dem_path = *check_dem;
+  if (!tp.heights && tp.dem_path.empty())
+    throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
+  if (!tp.heights) tp.heights = height_range_from_dem(*sensor, tp.dem_path);
+
+  const bool progress = !quiet && !json;
+  const TerrainIndependentPoints points =
+      make_terrain_independent_points(*sensor, tp, progress ? GDALTermProgress : nullptr, nullptr);
+
+  FitReport report;
+  report.title = *model_path;
+  report.pixel_size_mm = pixel_size ? pixel_size : model_pixel_size_mm(*sensor);
+  RfmModel model;
+  VariantReport chosen = fit_and_evaluate(points.control, points.check, fit, &model);
+  if (!chosen.fitted) throw Error(*model_path, chosen.error);
+  if (all_variants) {
+    for (const auto& [o, d] : all_fit_variants()) {
+      if (o == fit.order && d == fit.denominator) {
+        report.variants.push_back(chosen);
+        continue;
+      }
+      FitOptions other = fit;
+      other.order = o;
+      other.denominator = d;
+      report.variants.push_back(fit_and_evaluate(points.control, points.check, other));
+    }
+  } else {
+    report.variants.push_back(chosen);
+  }
+
+  if (chosen.check && chosen.check->object_failures < chosen.check->points)
+    model.err_rand = chosen.check->horizontal_rms_per_axis_m();
+  model.ground_validity = control_box(points.control, model.norm);
+  model.image_validity = ImageBox{0.0, static_cast<double>(sensor->width()), 0.0,
+                                  static_cast<double>(sensor->height())};
+  for (const std::string& out : outputs) write_model(model, out, overwrite);
+
+  const std::string report_json = format_fit_report_json(report);
+  if (report_path) write_file_atomically(*report_path, report_json, overwrite);
+
+  if (json) {
+    std::ostringstream os;
+    os << "{\n\"outputs\": [";
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      os << (i ? ", " : "") << json_string(outputs[i]);
+    os << "],\n\"order\": " << fit.order << ",\n\"denominator\": \"" << to_string(fit.denominator)
+       << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
+       << ",\n\"report\": " << report_json << "}\n";
+    std::fputs(os.str().c_str(), stdout);
+  } else {
+    std::fputs(format_fit_report_text(report).c_str(), stdout);
+    for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
+  }
+  // The text report lists the warnings; with --json they also go to stderr.
+  if (json)
+    for (const std::string& w : chosen.diagnostics.warnings)
+      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+  return 0;
+}
+
+}  // namespace
+
+RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model (terrain-independent)",
+                     &run_fit);
+
+}  // namespace rfm::cli

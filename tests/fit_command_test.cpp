@@ -1,0 +1,152 @@
+// `rfm fit` end to end: the sample frame camera fitted, the written RPB read
+// back by GDAL's own RPC transformer and compared with the rigorous model;
+// refusals with their messages and exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "rfm/atomic_file.hpp"
+#include "rfm/model_io.hpp"
+#include "rfm/rigorous_model_json.hpp"
+#include "rfm/rpc_metadata.hpp"
+#include "rfm/terrain_independent_points.hpp"
+#include "support/gdal_oracle.hpp"
+
+namespace rfm {
+namespace {
+
+std::string sample(const std::string& name) {
+  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
+}
+
+std::string rfm_fit(const std::string& args) {
+  return std::string(RFM_CLI) + " fit " + args;
+}
+
+TEST(FitCommand, FrameCameraToRpbThatGdalReproduces) {
+  test::TempDir dir;
+  const std::string rpb = dir.file("frame.RPB"), json = dir.file("frame.json");
+  std::string out;
+  const int rc = test::run_command(
+      rfm_fit("--model " + sample("aerial_frame.json") + " --height-range 650 950 --quiet -o " +
+              rpb + " -o " + json + " --report " + dir.file("report.json")),
+      &out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("order 3 separate"), std::string::npos) << out;
+  EXPECT_NE(out.find("wrote " + rpb), std::string::npos) << out;
+
+  // Independent check points from the rigorous model, at heights between
+  // the layers, through GDAL's transformer reading the written RPB.
+  const auto sensor = read_rigorous_model(sample("aerial_frame.json"));
+  TerrainPointOptions tp;
+  tp.heights = HeightRange{650.0, 950.0};
+  tp.check_grid = 13;
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*sensor, tp);
+  const RfmModel written = read_model(rpb);
+  const test::GdalRpcOracle gdal(rpc_metadata_from_model(written));
+  double worst = 0.0;
+  for (const FitPoint& p : pts.check) {
+    ImagePoint q;
+    ASSERT_TRUE(gdal.ground_to_image({p.lon, p.lat, p.height}, q));
+    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_GE(written.err_rand, 0.0);
+  EXPECT_LT(written.err_rand, 1e-6);
+  // The JSON output is the same model.
+  const RfmModel from_json = read_model(json);
+  EXPECT_EQ(from_json.line_num, written.line_num);
+  EXPECT_EQ(from_json.samp_den, written.samp_den);
+
+  const nlohmann::json report = nlohmann::json::parse(read_text_file(dir.file("report.json")));
+  ASSERT_EQ(report["variants"].size(), 1u);
+  EXPECT_EQ(report["variants"][0]["control"]["points"], 500);
+  EXPECT_LT(report["variants"][0]["check"]["image_px"]["row"]["max"].get<double>(), 1e-5);
+  EXPECT_NEAR(report["pixel_size_mm"].get<double>(), 0.025, 1e-12);
+
+  // Without --overwrite an existing output is refused and left alone.
+  const auto before = std::filesystem::last_write_time(rpb);
+  const int again = test::run_command(
+      rfm_fit("--model " + sample("aerial_frame.json") + " --height-range 650 950 -o " + rpb),
+      &out);
+  EXPECT_EQ(again, 1);
+  EXPECT_NE(out.find(rpb), std::string::npos) << out;
+  EXPECT_NE(out.find("--overwrite"), std::string::npos) << out;
+  EXPECT_EQ(std::filesystem::last_write_time(rpb), before);
+}
+
+TEST(FitCommand, AllVariantsAsJson) {
+  test::TempDir dir;
+  std::string out;
+  const int rc = test::run_command(
+      "{ " +
+          rfm_fit("--model " + sample("aerial_dlt.json") + " --height-range 700 900 --layers 3 " +
+                  "--grid 6x6 --order 1 --denominator common --all-variants --json -o " +
+                  dir.file("dlt_RPC.TXT")) +
+          " 2>/dev/null; }",
+      &out);
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["order"], 1);
+  EXPECT_EQ(j["denominator"], "common");
+  ASSERT_EQ(j["report"]["variants"].size(), 9u);
+  // A DLT in UTM is an order-1 common-denominator RFM up to the curvature
+  // of UTM -> lon/lat over the scene: far better than the affine one.
+  const nlohmann::json& o1c = j["report"]["variants"][7];
+  const nlohmann::json& o1n = j["report"]["variants"][8];
+  EXPECT_EQ(o1c["order"], 1);
+  EXPECT_EQ(o1c["denominator"], "common");
+  EXPECT_EQ(o1n["denominator"], "none");
+  EXPECT_LT(o1c["check"]["image_px"]["col"]["max"].get<double>(), 0.2);
+  EXPECT_LT(100.0 * o1c["check"]["image_px"]["col"]["rms"].get<double>(),
+            o1n["check"]["image_px"]["col"]["rms"].get<double>());
+  // 108 points on 3 layers: order 3 loses H^3 and still fits.
+  EXPECT_EQ(j["report"]["variants"][0]["dropped_terms"][0], "H^3");
+  EXPECT_TRUE(std::filesystem::exists(dir.file("dlt_RPC.TXT")));
+}
+
+TEST(FitCommand, TooFewPointsNamesTheNeedAndExitsOne) {
+  test::TempDir dir;
+  std::string out;
+  const int rc = test::run_command(
+      rfm_fit("--model " + sample("aerial_frame.json") +
+              " --height-range 650 950 --grid 2x2 --layers 6 --quiet -o " + dir.file("x.RPB")),
+      &out);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("aerial_frame.json"), std::string::npos) << out;
+  EXPECT_NE(out.find("order 3 separate needs >= 39 control points (78 unknowns, Table 1), got 24"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--order 2"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.RPB")));
+}
+
+TEST(FitCommand, UsageErrorsExitTwo) {
+  test::TempDir dir;
+  std::string out;
+  EXPECT_EQ(test::run_command(rfm_fit("--model " + sample("aerial_frame.json") +
+                                      " --height-range 650 950 --order 4 -o " + dir.file("x.RPB")),
+                              &out),
+            2);
+  EXPECT_NE(out.find("--order expects 1, 2 or 3"), std::string::npos) << out;
+  EXPECT_EQ(test::run_command(
+                rfm_fit("--model " + sample("aerial_frame.json") +
+                        " --height-range 650 950 --regularization lots -o " + dir.file("x.RPB")),
+                &out),
+            2);
+  EXPECT_NE(out.find("--regularization"), std::string::npos) << out;
+  EXPECT_EQ(
+      test::run_command(
+          rfm_fit("--model " + sample("aerial_frame.json") + " -o " + dir.file("x.RPB")), &out),
+      2);
+  EXPECT_NE(out.find("--height-range MIN MAX or --dem DEM"), std::string::npos) << out;
+  EXPECT_EQ(test::run_command(rfm_fit("--model " + sample("aerial_frame.json") +
+                                      " --height-range 650 950 -o " + dir.file("x.tif")),
+                              &out),
+            1);
+  EXPECT_NE(out.find("x.tif"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace rfm
