@@ -221,24 +221,28 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
   }
   const FitRequirements need = requirements_for(active, opt.denominator);
   if (static_cast<long long>(points) < need.minimum_points) {
+    // The nearest variant these points can fit: the shared denominator
+    // first (fewer unknowns, same order), then one order lower, then none.
+    std::vector<std::pair<int, Denominator>> candidates;
+    if (opt.denominator == Denominator::Separate)
+      candidates.emplace_back(opt.order, Denominator::Common);
+    for (int order = opt.order - 1; order >= 1; --order) {
+      candidates.emplace_back(order, opt.denominator);
+      if (opt.denominator == Denominator::Separate)
+        candidates.emplace_back(order, Denominator::Common);
+    }
+    if (opt.denominator != Denominator::None) candidates.emplace_back(opt.order, Denominator::None);
     std::vector<std::string> alternatives;
-    for (int order = opt.order; order >= 1 && alternatives.size() < 2; --order) {
-      for (Denominator d : {Denominator::Separate, Denominator::Common, Denominator::None}) {
-        if (order == opt.order && d == opt.denominator) continue;
-        if (order == opt.order && requirements_for(active, d).minimum_points >= need.minimum_points)
-          continue;
-        std::array<int, 3> dd{};
-        const std::array<bool, kTermCount> act = active_for(order, dd);
-        const int k = static_cast<int>(std::count(act.begin(), act.end(), true));
-        if (static_cast<long long>(points) >= requirements_for(k, d).minimum_points &&
-            alternatives.size() < 2) {
-          std::string alt = order != opt.order ? "--order " + std::to_string(order) : "";
-          if (d != opt.denominator)
-            alt += std::string(alt.empty() ? "" : " ") + "--denominator " + to_string(d);
-          if (std::find(alternatives.begin(), alternatives.end(), alt) == alternatives.end())
-            alternatives.push_back(alt);
-        }
-      }
+    for (const auto& [order, d] : candidates) {
+      std::array<int, 3> dd{};
+      const std::array<bool, kTermCount> act = active_for(order, dd);
+      const int k = static_cast<int>(std::count(act.begin(), act.end(), true));
+      if (static_cast<long long>(points) < requirements_for(k, d).minimum_points) continue;
+      std::string alt = order != opt.order ? "--order " + std::to_string(order) : "";
+      if (d != opt.denominator)
+        alt += std::string(alt.empty() ? "" : " ") + "--denominator " + to_string(d);
+      alternatives.push_back(alt);
+      break;
     }
     std::string msg = variant_name(opt.order, opt.denominator) +
                       " needs >= " + std::to_string(need.minimum_points) + " control points (" +
