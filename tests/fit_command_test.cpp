@@ -106,6 +106,29 @@ TEST(FitCommand, AllVariantsAsJson) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("dlt_RPC.TXT")));
 }
 
+TEST(FitCommand, HeightsFromTheDem) {
+  test::TempDir dir;
+  std::string out;
+  const int rc = test::run_command(
+      "{ " +
+          rfm_fit("--model " + sample("aerial_frame.json") + " --dem " + sample("aerial_dem.tif") +
+                  " --check-grid 9x9 --json -o " + dir.file("f.json")) +
+          " 2>/dev/null; }",
+      &out);
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  const nlohmann::json& v = j["report"]["variants"][0];
+  EXPECT_EQ(v["check"]["points"], 81);
+  EXPECT_LT(v["check"]["image_px"]["row"]["max"].get<double>(), 1e-5);
+  EXPECT_LT(v["check"]["object_m"]["x"]["max"].get<double>(), 1e-5);
+  // The layers span the DEM under the footprint (the sample's relief: about
+  // 650 to 950 m).
+  const RfmModel m = read_model(dir.file("f.json"));
+  ASSERT_TRUE(m.ground_validity);
+  EXPECT_GT(m.ground_validity->max_height - m.ground_validity->min_height, 100.0);
+  EXPECT_NEAR(m.err_rand, j["err_rand_m"].get<double>(), 1e-15);
+}
+
 TEST(FitCommand, TooFewPointsNamesTheNeedAndExitsOne) {
   test::TempDir dir;
   std::string out;

@@ -412,6 +412,18 @@ TEST(FitRfm, RegularizationChoosesLambdaAndReducesCheckErrorOnNoisyPoints) {
   EXPECT_THROW(regularization_from_string("-1"), Error);
 }
 
+TEST(FitRfm, APrioriSigmaWeighsThePoints) {
+  const RfmModel truth = random_model(2, Denominator::Common, 13);
+  const ImageOf image_of = [&](const GroundPoint& g) { return ground_to_image(truth, g); };
+  FitPoints control = ground_grid(truth.ground_domain(), 6, 6, 4, image_of);
+  const FitPoints check = ground_grid(truth.ground_domain(), 9, 9, 5, image_of, 0.05);
+  control[17].col += 25.0;  // a blunder...
+  const FitOptions o = options(2, Denominator::Common);
+  EXPECT_GT(max_image_error(fit_rfm(control, o).model, check), 0.1);
+  control[17].sigma_px = 1e9;  // ...that its sigma weighs out
+  EXPECT_LT(max_image_error(fit_rfm(control, o).model, check), 1e-6);
+}
+
 TEST(FitRfm, AutoRegularizationKeepsExactDataExact) {
   const RfmModel truth = random_model(3, Denominator::Separate, 11);
   const ImageOf image_of = [&](const GroundPoint& g) { return ground_to_image(truth, g); };

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "rfm/error.hpp"
 
 namespace rfm::detail {
 
@@ -86,19 +89,22 @@ double choose_lambda_gcv(const Spectrum& sp, double tol) {
 
 }  // namespace
 
-LeastSquaresSolution solve_least_squares(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                          const Regularization& regularization) {
   const Eigen::Index m = a.rows(), n = a.cols();
   LeastSquaresSolution out;
   out.x = Eigen::VectorXd::Zero(n);
   if (n == 0) return out;
+  if (m < n)
+    throw Error("least squares",
+                std::to_string(m) + " equations for " + std::to_string(n) + " unknowns");
 
   Eigen::VectorXd scale = a.colwise().norm().transpose();
   for (Eigen::Index j = 0; j < n; ++j)
     if (!(scale[j] > 0.0)) scale[j] = 1.0;  // an all-zero column: rank deficiency below
-  const Eigen::MatrixXd as = a * scale.cwiseInverse().asDiagonal();
-
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(as);
+  // Scaled and factorized in place: the tall design is the large object.
+  a *= scale.cwiseInverse().asDiagonal();
+  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(a);
   const Eigen::VectorXd qtb = qr.householderQ().adjoint() * b;
   const Eigen::MatrixXd r = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);

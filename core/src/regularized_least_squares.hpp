@@ -29,7 +29,8 @@ struct LeastSquaresSolution {
 /// 0 for Regularization::none() (singular values at round-off level are then
 /// truncated: the minimum-norm solution), chosen by generalized
 /// cross-validation for auto(), or the given value. Requires rows >= cols.
-LeastSquaresSolution solve_least_squares(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+/// `a` is overwritten (column-scaled and factorized in place).
+LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                          const Regularization& regularization);
 
 }  // namespace rfm::detail
