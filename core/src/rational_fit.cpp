@@ -132,10 +132,12 @@ class System {
   }
 
  private:
-  // Rows of the error equations, weighted by w / B: for SK (gauss_newton
-  // false) v = (N - y (B' )) / B - y / B with B' the denominator without its
-  // constant term; for Gauss-Newton the Jacobian of N/D at the current model
-  // r0, with the target y - r0 + r0 / D0.
+  // Rows of the error equations, weighted by w / B with B the denominator of
+  // the previous solution. Reweighting (eq. 10-13): v = (N - y (D - 1)) / B -
+  // y / B, linear in the numerator and denominator coefficients (the
+  // denominator's constant term is 1). Gauss-Newton: the Jacobian of N / D at
+  // the current model r0 = N0 / B (the same rows with r0 in place of y) and
+  // the target y - r0 + r0 / B.
   void build(bool gauss_newton) {
     const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
     const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
