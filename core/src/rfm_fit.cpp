@@ -12,52 +12,6 @@
 
 namespace rfm {
 
-Regularization regularization_from_string(const std::string& text) {
-  if (text == "none") return Regularization::none();
-  if (text == "auto") return Regularization::automatic();
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || !end || *end != '\0' || !std::isfinite(v) || v < 0.0)
-    throw Error("regularization", "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
-  return Regularization::fixed(v);
-}
-
-std::string to_string(const Regularization& r) {
-  switch (r.mode) {
-    case Regularization::Mode::None:
-      return "none";
-    case Regularization::Mode::Auto:
-      return "auto";
-    case Regularization::Mode::Fixed: {
-      std::ostringstream os;
-      os.precision(17);
-      os << r.lambda;
-      return os.str();
-    }
-  }
-  return "none";
-}
-
-FitRequirements fit_requirements(int order, Denominator denominator) {
-  const int k = term_count_for_order(order);
-  switch (denominator) {
-    case Denominator::Separate:
-      return {2 * (2 * k - 1), 2 * k - 1};
-    case Denominator::Common:
-      return {3 * k - 1, (3 * k - 1 + 1) / 2};
-    case Denominator::None:
-      return {2 * k, k};
-  }
-  return {};
-}
-
-std::string term_name(int term) {
-  static const char* const kNames[kTermCount] = {
-      "1",   "L",   "P",    "H",    "LP",   "LH",  "PH",   "L^2",  "P^2",  "H^2",
-      "PLH", "L^3", "LP^2", "LH^2", "L^2P", "P^3", "PH^2", "L^2H", "P^2H", "H^3"};
-  return term >= 0 && term < kTermCount ? kNames[term] : "?";
-}
-
 double FitDiagnostics::max_condition_number() const {
   double c = 0.0;
   for (const FitSystem& s : systems) c = std::max(c, s.condition_number);
@@ -76,44 +30,16 @@ int FitDiagnostics::max_iterations() const {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kWgs84A = 6378137.0;
-constexpr double kWgs84E2 = 6.69437999014e-3;
-
 double wrap180(double d) {
   while (d > 180.0) d -= 360.0;
   while (d <= -180.0) d += 360.0;
   return d;
 }
 
-// RPC00B's fixed-width fields: offsets to a resolution, scales rounded up so
-// that the normalized points stay within [-1, 1].
-struct Range {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  void add(double v) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-};
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kWgs84A = 6378137.0;
+constexpr double kWgs84E2 = 6.69437999014e-3;
 
-void offset_and_scale(const Range& r, double resolution, bool round, double& off, double& scale) {
-  off = 0.5 * (r.lo + r.hi);
-  scale = 0.5 * (r.hi - r.lo);
-  if (!round) return;
-  off = std::round(off / resolution) * resolution;
-  const double reach = std::max(r.hi - off, off - r.lo);
-  // The 1e-9 keeps an exact multiple from being rounded one step up.
-  scale = std::max(1.0, std::ceil(reach / resolution - 1e-9)) * resolution;
-}
-
-[[noreturn]] void no_range(const char* what, double v) {
-  throw Error("control points", std::string("the points span no ") + what + " range (all at " +
-                                    format_double(v) +
-                                    "); a fit needs points spread over the scene");
-}
-
-// Normalized variables and targets of the forward model.
 detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
   detail::RationalFitInput in;
   const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
@@ -172,6 +98,7 @@ detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization
   return in;
 }
 
+// Normalized variables and targets of the forward model.
 // Unknowns of the systems and points needed once some terms are dropped.
 FitRequirements requirements_for(int active_terms, Denominator d) {
   const int k = active_terms;
@@ -269,37 +196,6 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
 }
 
 }  // namespace
-
-Normalization normalization_from_points(const FitPoints& points, bool round) {
-  if (points.empty()) throw Error("control points", "no points given");
-  const double ref = points.front().lon;
-  Range lon, lat, h, col, row;
-  for (const FitPoint& p : points) {
-    if (!std::isfinite(p.lon) || !std::isfinite(p.lat) || !std::isfinite(p.height) ||
-        !std::isfinite(p.col) || !std::isfinite(p.row))
-      throw Error("control point " + (p.id.empty() ? std::string("?") : p.id),
-                  "expected finite coordinates");
-    lon.add(ref + wrap180(p.lon - ref));  // unwrapped across the antimeridian
-    lat.add(p.lat);
-    h.add(p.height);
-    col.add(p.col - kRpcToGdalPixelShift);
-    row.add(p.row - kRpcToGdalPixelShift);
-  }
-  if (!(lon.hi > lon.lo)) no_range("longitude", points.front().lon);
-  if (!(lat.hi > lat.lo)) no_range("latitude", lat.lo);
-  if (!(col.hi > col.lo)) no_range("column", col.lo + kRpcToGdalPixelShift);
-  if (!(row.hi > row.lo)) no_range("row", row.lo + kRpcToGdalPixelShift);
-  Normalization n;
-  offset_and_scale(lon, 1e-4, round, n.lon_off, n.lon_scale);
-  n.lon_off = wrap180(n.lon_off);
-  offset_and_scale(lat, 1e-4, round, n.lat_off, n.lat_scale);
-  offset_and_scale(h, 1.0, round, n.height_off, n.height_scale);
-  // One height layer: any positive scale (the height terms are dropped).
-  if (!(n.height_scale > 0.0)) n.height_scale = 1.0;
-  offset_and_scale(col, 1.0, round, n.samp_off, n.samp_scale);
-  offset_and_scale(row, 1.0, round, n.line_off, n.line_scale);
-  return n;
-}
 
 FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   FitResult result;

@@ -18,27 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "rfm/fit_normalization.hpp"
 #include "rfm/fit_point.hpp"
+#include "rfm/fit_requirements.hpp"
 #include "rfm/ground_to_image.hpp"
 #include "rfm/rfm_model.hpp"
+#include "rfm/tikhonov_regularization.hpp"
 
 namespace rfm {
-
-/// Tikhonov regularization of the column-scaled unknowns.
-struct Regularization {
-  enum class Mode { None, Auto, Fixed };
-  Mode mode = Mode::None;
-  double lambda = 0.0;  ///< for Fixed: relative to unit-norm design columns
-
-  static Regularization none() { return {}; }
-  static Regularization automatic() { return {Mode::Auto, 0.0}; }
-  static Regularization fixed(double lambda) { return {Mode::Fixed, lambda}; }
-};
-
-/// Parses "none", "auto" or a number >= 0; throws rfm::Error otherwise.
-Regularization regularization_from_string(const std::string& text);
-/// "none", "auto" or the value.
-std::string to_string(const Regularization& r);
 
 struct FitOptions {
   int order = 3;                                    ///< 1, 2 or 3
@@ -56,16 +43,6 @@ struct FitOptions {
   /// denominators are checked.
   int denominator_check_grid = 21;
 };
-
-/// Unknowns and minimum number of control points of a variant (Table 1 of
-/// the paper, extended to order 1 and to "none"): order 3 separate 78/39,
-/// common 59/30, none 40/20; order 2 separate 38/19, common 29/15, none 20/10;
-/// order 1 separate 14/7, common 11/6, none 8/4.
-struct FitRequirements {
-  int unknowns = 0;
-  int minimum_points = 0;
-};
-FitRequirements fit_requirements(int order, Denominator denominator);
 
 /// One least-squares system that the fit solved (separate and none: one per
 /// image axis; common: one joint system for rows and columns).
@@ -104,17 +81,6 @@ struct FitResult {
   RfmModel model;
   FitDiagnostics diagnostics;
 };
-
-/// Offsets (centre of the range) and scales (half the range, no minimum) of
-/// the points; longitudes are unwrapped across the antimeridian. The height
-/// scale is positive even for a single height layer. With `rpc00b_rounding`
-/// the values are rounded as FitOptions::rpc00b_normalization describes.
-/// Throws rfm::Error when the points span no longitude, latitude, column or
-/// row range.
-Normalization normalization_from_points(const FitPoints& points, bool rpc00b_rounding);
-
-/// Name of an RPC00B term: "1", "L", "P", "H", "LP", ..., "L^2", ..., "H^3".
-std::string term_name(int term);
 
 /// Fits the ground -> image RFM (eq. 1-3) of the given variant. Throws
 /// rfm::Error when the points are too few for the variant ("order 3 separate
