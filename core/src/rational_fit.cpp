@@ -86,10 +86,13 @@ class System {
       warnings.push_back(fs.name + ": the reweighting did not converge in " +
                          std::to_string(max_it) + " iterations");
     if (fs.rank < fs.unknowns)
-      warnings.push_back(fs.name + ": the design is rank deficient (rank " +
-                         std::to_string(fs.rank) + " of " + std::to_string(fs.unknowns) +
-                         "); the minimum-norm solution was taken: use a lower order, a common "
-                         "denominator or --regularization auto");
+      warnings.push_back(
+          fs.name + ": the design is rank deficient (rank " + std::to_string(fs.rank) + " of " +
+          std::to_string(fs.unknowns) + "); " +
+          (fs.lambda > 0.0 ? "the regularization (lambda " + format_number(fs.lambda) +
+                                 ") fixes the undetermined combinations"
+                           : std::string("the minimum-norm solution was taken: use a lower "
+                                         "order, a common denominator or --regularization auto")));
     // Gauss-Newton on the true residuals y - N/D (the reweighting's fixed
     // point is not the least-squares minimum in general). Only without
     // regularization: the regularized objective is defined by the last
