@@ -11,7 +11,9 @@
 #include <random>
 
 #include "rfm/error.hpp"
+#include "rfm/rigorous_model_json.hpp"
 #include "rfm/rpc_metadata.hpp"
+#include "rfm/terrain_independent_points.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {
@@ -204,6 +206,34 @@ TEST(FitRfm, ProjectiveMappingByJointCommonDenominator) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("--denominator common"), std::string::npos) << e.what();
   }
+}
+
+TEST(FitRfm, DltCameraInItsOwnCartesianCrsIsAnExactOrder1CommonRfm) {
+  // The sample DLT (eq. 8) maps UTM X, Y, Z projectively to the image. Its
+  // points in the camera's CRS, put into the ground slots by an affine map
+  // (which keeps the mapping projective), are fitted exactly by the joint
+  // order-1 common-denominator solve (11 unknowns).
+  const auto dlt = read_rigorous_model(std::string(RFM_SOURCE_DIR) + "/samples/aerial_dlt.json");
+  TerrainPointOptions tp;
+  tp.heights = HeightRange{650.0, 950.0};
+  tp.control_grid = 3;
+  tp.layers = 2;
+  tp.check_grid = 7;
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*dlt, tp);
+  auto to_fit = [](const CartesianFitPoints& in) {
+    FitPoints out;
+    for (const CartesianFitPoint& c : in)
+      out.push_back({c.x * 1e-5, c.y * 1e-5, c.z, c.col, c.row, 1.0, c.id});
+    return out;
+  };
+  const FitPoints control = to_fit(pts.control_cartesian), check = to_fit(pts.check_cartesian);
+  ASSERT_EQ(control.size(), 18u);
+  const FitResult fit = fit_rfm(control, options(1, Denominator::Common));
+  EXPECT_EQ(fit.diagnostics.systems.size(), 1u);
+  EXPECT_LT(max_image_error(fit.model, check), 1e-6);
+  // The same points in lon/lat carry the curvature of UTM: not exact.
+  const FitResult geographic = fit_rfm(pts.control, options(1, Denominator::Common));
+  EXPECT_GT(max_image_error(geographic.model, pts.check), 1e-4);
 }
 
 // A random model of a given variant whose denominators stay near 1.
