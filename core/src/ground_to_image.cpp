@@ -1,6 +1,7 @@
 #include "rfm/ground_to_image.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace rfm {
 
@@ -43,8 +44,8 @@ ImagePoint ground_to_image(const RfmModel& m, const GroundPoint& g, ImageJacobia
   rpc00b_term_derivatives(x.l, x.p, x.h, tl, tp, th);
 
   // Quotient rule for n/d, then the chain rule through the normalization.
-  auto quotient = [&](const Coefficients& num, const Coefficients& den, double scale,
-                      double& value, double& dl, double& dp, double& dh) {
+  auto quotient = [&](const Coefficients& num, const Coefficients& den, double scale, double& value,
+                      double& dl, double& dp, double& dh) {
     const double n = dot_terms(num, t);
     const double d = dot_terms(den, t);
     const double inv_d = 1.0 / d;
@@ -66,62 +67,105 @@ ImagePoint ground_to_image(const RfmModel& m, const GroundPoint& g, ImageJacobia
           r * m.norm.line_scale + m.norm.line_off + kRpcToGdalPixelShift};
 }
 
-void ground_to_image(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
-                     const double* height, double* col, double* row) {
-  // Blocks of points in structure-of-arrays form so that the compiler keeps
-  // several points per SIMD register; each point costs 20 terms and 80
-  // multiply-adds, shared by the four polynomials.
-  constexpr std::size_t kBlock = 8;
-  const Normalization& nm = m.norm;
-  for (std::size_t start = 0; start < n; start += kBlock) {
-    const std::size_t count = std::min(kBlock, n - start);
-    double t[kTermCount][kBlock];
+namespace {
+
+// Function multiversioning: an AVX2 clone and a baseline one, chosen at load
+// time (no -march=native in the build; the binary runs everywhere).
+#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
+#define RFM_MULTIVERSION __attribute__((target_clones("avx2", "default")))
+#else
+#define RFM_MULTIVERSION
+#endif
+
+// Four doubles per vector (GCC/Clang vector extensions): one AVX2 register
+// in the AVX2 clone, two SSE2 registers in the baseline one. The helpers are
+// always inlined, so no v4d crosses a function boundary (hence -Wpsabi off).
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double v4d __attribute__((vector_size(32)));
+#define RFM_INLINE inline __attribute__((always_inline))
+constexpr std::size_t kBlock = 4;
+
+RFM_INLINE v4d load4(const double* p) {
+  v4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+RFM_INLINE void store4(double* p, v4d v) {
+  std::memcpy(p, &v, sizeof v);
+}
+// 1.0 where a lane of the comparison is true, 0.0 elsewhere.
+template <class Mask>
+RFM_INLINE v4d as_unit(Mask m) {
+  return -__builtin_convertvector(m, v4d);
+}
+
+// One block of four points: per point 20 terms and 80 multiply-adds shared by
+// the four polynomials, all in SIMD lanes.
+RFM_INLINE void forward_block(const Normalization& nm, const double (&c)[4][kTermCount],
+                              const double* lon, const double* lat, const double* height,
+                              double* col, double* row) {
+  // Same wrap rule and same divisions as the single-point version (and GDAL).
+  v4d d = load4(lon) - nm.lon_off;
+  d = d + 360.0 * as_unit(d < -270.0) - 360.0 * as_unit(d > 270.0);
+  const v4d l = d / nm.lon_scale;
+  const v4d p = (load4(lat) - nm.lat_off) / nm.lat_scale;
+  const v4d h = (load4(height) - nm.height_off) / nm.height_scale;
+  const v4d lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const v4d t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+                             ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
+                             ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
+  v4d acc[4];
+  for (int q = 0; q < 4; ++q) {
+    v4d s0 = c[q][0] * t[0], s1 = c[q][1] * t[1];
+    for (int j = 2; j < kTermCount; j += 2) {
+      s0 += c[q][j] * t[j];
+      s1 += c[q][j + 1] * t[j + 1];
+    }
+    acc[q] = s0 + s1;
+  }
+  store4(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
+  store4(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
+}
+
+RFM_MULTIVERSION
+void forward_batch(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
+                   const double* height, double* col, double* row) {
+  const Normalization nm = m.norm;
+  double c[4][kTermCount];
+  for (int j = 0; j < kTermCount; ++j) {
+    c[0][j] = m.line_num[j];
+    c[1][j] = m.line_den[j];
+    c[2][j] = m.samp_num[j];
+    c[3][j] = m.samp_den[j];
+  }
+  std::size_t start = 0;
+  for (; start + kBlock <= n; start += kBlock)
+    forward_block(nm, c, lon + start, lat + start, height + start, col + start, row + start);
+  if (start < n) {
+    // The tail through a padded block (padding repeats the last point).
+    double bl[kBlock], bp[kBlock], bh[kBlock], bc[kBlock], br[kBlock];
     for (std::size_t k = 0; k < kBlock; ++k) {
-      const std::size_t i = start + (k < count ? k : 0);
-      // Divide by the scale (not multiply by its reciprocal), as GDAL does.
-      const double l = wrapped_longitude_difference(lon[i], nm.lon_off) / nm.lon_scale;
-      const double p = (lat[i] - nm.lat_off) / nm.lat_scale;
-      const double h = (height[i] - nm.height_off) / nm.height_scale;
-      t[0][k] = 1.0;
-      t[1][k] = l;
-      t[2][k] = p;
-      t[3][k] = h;
-      t[4][k] = l * p;
-      t[5][k] = l * h;
-      t[6][k] = p * h;
-      t[7][k] = l * l;
-      t[8][k] = p * p;
-      t[9][k] = h * h;
-      t[10][k] = p * l * h;
-      t[11][k] = l * l * l;
-      t[12][k] = l * p * p;
-      t[13][k] = l * h * h;
-      t[14][k] = l * l * p;
-      t[15][k] = p * p * p;
-      t[16][k] = p * h * h;
-      t[17][k] = l * l * h;
-      t[18][k] = p * p * h;
-      t[19][k] = h * h * h;
+      const std::size_t i = std::min(start + k, n - 1);
+      bl[k] = lon[i];
+      bp[k] = lat[i];
+      bh[k] = height[i];
     }
-    double ln[kBlock] = {}, ld[kBlock] = {}, sn[kBlock] = {}, sd[kBlock] = {};
-    for (int j = 0; j < kTermCount; ++j) {
-      const double a = m.line_num[j], b = m.line_den[j], c = m.samp_num[j], d = m.samp_den[j];
-      for (std::size_t k = 0; k < kBlock; ++k) {
-        ln[k] += a * t[j][k];
-        ld[k] += b * t[j][k];
-        sn[k] += c * t[j][k];
-        sd[k] += d * t[j][k];
-      }
-    }
-    for (std::size_t k = 0; k < count; ++k) {
-      col[start + k] = sn[k] / sd[k] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift;
-      row[start + k] = ln[k] / ld[k] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift;
+    forward_block(nm, c, bl, bp, bh, bc, br);
+    for (std::size_t k = 0; start + k < n; ++k) {
+      col[start + k] = bc[k];
+      row[start + k] = br[k];
     }
   }
 }
 
-void denominators_at(const RfmModel& m, const GroundPoint& g, double& line_den,
-                     double& samp_den) {
+}  // namespace
+
+void ground_to_image(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
+                     const double* height, double* col, double* row) {
+  forward_batch(m, n, lon, lat, height, col, row);
+}
+
+void denominators_at(const RfmModel& m, const GroundPoint& g, double& line_den, double& samp_den) {
   const Normalized x = normalize(m.norm, g);
   const Terms t = rpc00b_terms(x.l, x.p, x.h);
   line_den = dot_terms(m.line_den, t);

@@ -1,0 +1,212 @@
+// Transform benchmark: rfm vs GDAL's RPC transformer, single thread, on the
+// same arrays of 1e6 points, in the same run.
+//
+//   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+//   cmake --build build -j2 --target transform_bench
+//   build/bench/transform_bench [rpc_dataset] [points]
+//
+// Default dataset: ../shared/data/rpc/shareloc/wv3_20.NTF (WorldView-3 RPC00B)
+// relative to the repository; default 1000000 points.
+//
+// It prints, for ground->image and for image+height->ground, the time per
+// point of each side, the ratio GDAL/rfm, and the accuracy each reached
+// (forward check: |ground_to_image(result) - target| in pixels). GDAL's
+// inverse runs with RPC_PIXEL_ERROR_THRESHOLD chosen as the loosest value
+// that reaches 1e-6 px on all points, i.e. at equal accuracy.
+#include <cpl_string.h>
+#include <gdal.h>
+#include <gdal_alg.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "rfm/ground_to_image.hpp"
+#include "rfm/image_to_ground.hpp"
+#include "rfm/rpc_metadata.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string default_dataset() {
+  std::string here = __FILE__;  // <repo>/bench/transform_bench.cpp
+  const std::string repo = here.substr(0, here.rfind("/bench/"));
+  return repo + "/../shared/data/rpc/shareloc/wv3_20.NTF";
+}
+
+char** read_rpc_domain(const std::string& path) {
+  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  if (!ds) {
+    std::fprintf(stderr, "cannot open %s\n", path.c_str());
+    std::exit(2);
+  }
+  char** md = CSLDuplicate(GDALGetMetadata(ds, "RPC"));
+  GDALClose(ds);
+  if (!md) {
+    std::fprintf(stderr, "%s has no RPC metadata domain\n", path.c_str());
+    std::exit(2);
+  }
+  return md;
+}
+
+// Best of `repeats` runs, seconds.
+template <class F>
+double best_time(int repeats, F&& f) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return best;
+}
+
+void* gdal_transformer(char** md, const std::vector<std::string>& options) {
+  GDALRPCInfoV2 info;
+  if (!GDALExtractRPCInfoV2(md, &info)) {
+    std::fprintf(stderr, "GDAL refused the RPC domain\n");
+    std::exit(2);
+  }
+  char** opts = nullptr;
+  for (const std::string& o : options) opts = CSLAddString(opts, o.c_str());
+  void* t = GDALCreateRPCTransformerV2(&info, FALSE, 0.0, opts);
+  CSLDestroy(opts);
+  return t;
+}
+
+struct Accuracy {
+  double max_px = 0.0, p99_px = 0.0;
+  std::size_t failed = 0;
+};
+
+// Forward check of inverse results against the targets.
+Accuracy forward_check(const rfm::RfmModel& m, const std::vector<double>& lon,
+                       const std::vector<double>& lat, const std::vector<double>& h,
+                       const std::vector<double>& col, const std::vector<double>& row,
+                       const std::vector<int>& ok) {
+  const std::size_t n = lon.size();
+  std::vector<double> c(n), r(n), err;
+  err.reserve(n);
+  rfm::ground_to_image(m, n, lon.data(), lat.data(), h.data(), c.data(), r.data());
+  Accuracy a;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ok[i] || !std::isfinite(c[i])) {
+      ++a.failed;
+      continue;
+    }
+    err.push_back(std::hypot(c[i] - col[i], r[i] - row[i]));
+  }
+  if (!err.empty()) {
+    std::sort(err.begin(), err.end());
+    a.max_px = err.back();
+    a.p99_px = err[static_cast<std::size_t>(0.99 * static_cast<double>(err.size() - 1))];
+  }
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  GDALAllRegister();
+  const std::string path = argc > 1 ? argv[1] : default_dataset();
+  const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1000000;
+  const int repeats = 3;
+  char** md = read_rpc_domain(path);
+  rfm::KeyValues kv;
+  for (char** it = md; *it; ++it) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(*it, &key);
+    if (key && value) kv.emplace_back(key, value);
+    CPLFree(key);
+  }
+  const rfm::RfmModel m = rfm::model_from_rpc_metadata(kv, path);
+  std::printf("dataset: %s\npoints: %zu, single thread, best of %d runs\n\n", path.c_str(), n,
+              repeats);
+
+  // Random ground points over the model's domain (fixed seed).
+  const rfm::GroundBox dom = m.ground_domain();
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> ux(0.0, 1.0);
+  std::vector<double> lon(n), lat(n), h(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    lon[i] = dom.min_lon + (dom.max_lon - dom.min_lon) * ux(rng);
+    lat[i] = dom.min_lat + (dom.max_lat - dom.min_lat) * ux(rng);
+    h[i] = dom.min_height + (dom.max_height - dom.min_height) * ux(rng);
+  }
+
+  // ---- ground -> image ---------------------------------------------------
+  std::vector<double> col(n), row(n);
+  const double t_ours_fwd = best_time(repeats, [&] {
+    rfm::ground_to_image(m, n, lon.data(), lat.data(), h.data(), col.data(), row.data());
+  });
+  void* gdal_fwd = gdal_transformer(md, {});
+  std::vector<double> gx(n), gy(n), gz(n);
+  std::vector<int> gok(n);
+  const double t_gdal_fwd = best_time(repeats, [&] {
+    std::copy(lon.begin(), lon.end(), gx.begin());
+    std::copy(lat.begin(), lat.end(), gy.begin());
+    std::copy(h.begin(), h.end(), gz.begin());
+    GDALRPCTransform(gdal_fwd, TRUE, static_cast<int>(n), gx.data(), gy.data(), gz.data(),
+                     gok.data());
+  });
+  GDALDestroyRPCTransformer(gdal_fwd);
+  double fwd_diff = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    fwd_diff = std::max({fwd_diff, std::fabs(gx[i] - col[i]), std::fabs(gy[i] - row[i])});
+  std::printf("ground -> image\n");
+  std::printf("  rfm   %8.2f ns/point\n", 1e9 * t_ours_fwd / static_cast<double>(n));
+  std::printf("  GDAL  %8.2f ns/point\n", 1e9 * t_gdal_fwd / static_cast<double>(n));
+  std::printf("  ratio GDAL/rfm %.1fx   max |rfm - GDAL| %.3g px\n\n", t_gdal_fwd / t_ours_fwd,
+              fwd_diff);
+
+  // ---- image + height -> ground ------------------------------------------
+  std::printf("image + height -> ground (targets: the images of the ground points)\n");
+  double t_ours[2] = {0.0, 0.0};
+  const double tolerances[2] = {1e-6, 1e-9};
+  for (int k = 0; k < 2; ++k) {
+    rfm::InverseOptions opt;
+    opt.pixel_tolerance = tolerances[k];
+    const rfm::ImageToGround inv(m, opt);
+    std::vector<double> olon(n), olat(n);
+    std::vector<rfm::InverseStatus> st(n);
+    t_ours[k] = best_time(repeats, [&] {
+      inv.solve(n, col.data(), row.data(), h.data(), olon.data(), olat.data(), st.data());
+    });
+    std::vector<int> ok(n);
+    for (std::size_t i = 0; i < n; ++i) ok[i] = st[i] == rfm::InverseStatus::Converged;
+    const Accuracy a = forward_check(m, olon, olat, h, col, row, ok);
+    std::printf("  rfm  tolerance %-6g %8.2f ns/point  max %.3g px  p99 %.3g px  failed %zu\n",
+                tolerances[k], 1e9 * t_ours[k] / static_cast<double>(n), a.max_px, a.p99_px,
+                a.failed);
+  }
+  // GDAL at the loosest threshold that reaches 1e-6 px on every point.
+  for (const char* threshold : {"1e-6", "3e-7", "1e-7", "3e-8", "1e-8"}) {
+    void* gdal_inv = gdal_transformer(
+        md, {std::string("RPC_PIXEL_ERROR_THRESHOLD=") + threshold, "RPC_MAX_ITERATIONS=100"});
+    const double tg = best_time(repeats, [&] {
+      std::copy(col.begin(), col.end(), gx.begin());
+      std::copy(row.begin(), row.end(), gy.begin());
+      std::copy(h.begin(), h.end(), gz.begin());
+      GDALRPCTransform(gdal_inv, FALSE, static_cast<int>(n), gx.data(), gy.data(), gz.data(),
+                       gok.data());
+    });
+    GDALDestroyRPCTransformer(gdal_inv);
+    const Accuracy ga = forward_check(m, gx, gy, h, col, row, gok);
+    std::printf("  GDAL threshold %-6s %8.2f ns/point  max %.3g px  p99 %.3g px  failed %zu\n",
+                threshold, 1e9 * tg / static_cast<double>(n), ga.max_px, ga.p99_px, ga.failed);
+    if (ga.max_px <= 1e-6 && ga.failed == 0) {
+      std::printf(
+          "  ratio GDAL/rfm at equal accuracy (1e-6 px): %.1fx; GDAL(1e-6)/rfm(1e-9): %.1fx\n",
+          tg / t_ours[0], tg / t_ours[1]);
+      break;
+    }
+  }
+  CSLDestroy(md);
+  return 0;
+}
