@@ -18,10 +18,10 @@
 #include <gdal_alg.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -31,8 +31,6 @@
 #include "rfm/rpc_metadata.hpp"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::string default_dataset() {
   std::string here = __FILE__;  // <repo>/bench/transform_bench.cpp
@@ -55,14 +53,22 @@ char** read_rpc_domain(const std::string& path) {
   return md;
 }
 
-// Best of `repeats` runs, seconds.
+// CPU time of this thread (the machine may be shared: wall time would count
+// the time other processes hold the core).
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Best of `repeats` runs, thread CPU seconds.
 template <class F>
 double best_time(int repeats, F&& f) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = thread_seconds();
     f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+    best = std::min(best, thread_seconds() - t0);
   }
   return best;
 }
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
   GDALAllRegister();
   const std::string path = argc > 1 ? argv[1] : default_dataset();
   const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1000000;
-  const int repeats = 3;
+  const int repeats = 5;
   char** md = read_rpc_domain(path);
   rfm::KeyValues kv;
   for (char** it = md; *it; ++it) {
@@ -126,8 +132,10 @@ int main(int argc, char** argv) {
     CPLFree(key);
   }
   const rfm::RfmModel m = rfm::model_from_rpc_metadata(kv, path);
-  std::printf("dataset: %s\npoints: %zu, single thread, best of %d runs\n\n", path.c_str(), n,
-              repeats);
+  std::printf("start polynomial of the inverse: worst %.3g px over its fitting grid\n",
+              rfm::ImageToGround(m).initial_fit_residual_px());
+  std::printf("dataset: %s\npoints: %zu, single thread, best of %d runs (thread CPU time)\n\n",
+              path.c_str(), n, repeats);
 
   // Random ground points over the model's domain (fixed seed).
   const rfm::GroundBox dom = m.ground_domain();

@@ -170,13 +170,18 @@ TEST(ImageToGround, BatchEqualsSinglePoint) {
     row.push_back(31000.0 - 777.0 * i);
     h.push_back(-300.0 + 25.0 * i);
   }
-  col.push_back(std::nan(""));  // one invalid point in the batch
+  // Points the SIMD lanes hand to the scalar solver: far outside the domain,
+  // and an invalid one (last).
+  col.push_back(1e9);
+  row.push_back(1e9);
+  h.push_back(0.0);
+  col.push_back(std::nan(""));
   row.push_back(1.0);
   h.push_back(0.0);
   std::vector<double> lon(col.size()), lat(col.size());
   std::vector<InverseStatus> st(col.size());
   inv.solve(col.size(), col.data(), row.data(), h.data(), lon.data(), lat.data(), st.data());
-  for (std::size_t i = 0; i + 1 < col.size(); ++i) {
+  for (std::size_t i = 0; i + 2 < col.size(); ++i) {
     const InverseResult r = inv.solve({col[i], row[i]}, h[i]);
     ASSERT_EQ(st[i], InverseStatus::Converged);
     ASSERT_TRUE(r.ok());
@@ -187,8 +192,43 @@ TEST(ImageToGround, BatchEqualsSinglePoint) {
     EXPECT_NEAR(lon[i], r.ground.lon, 1e-12);
     EXPECT_NEAR(lat[i], r.ground.lat, 1e-12);
   }
+  EXPECT_EQ(st[st.size() - 2], inv.solve({1e9, 1e9}, 0.0).status);
+  EXPECT_NE(st[st.size() - 2], InverseStatus::Converged);
+  EXPECT_TRUE(std::isnan(lon[lon.size() - 2]));
   EXPECT_EQ(st.back(), InverseStatus::InvalidInput);
   EXPECT_TRUE(std::isnan(lon.back()));
+}
+
+TEST(ImageToGround, BatchOnArbitraryImagePointsMeetsTheTolerance) {
+  // Image points that are not images of representable degrees: the rounding
+  // check and the 3x3 polish run; every point ends within 1e-9 px or the
+  // rounding limit, as the single-point solver does.
+  const KeyValues kv = test::gdal_rpc_domain(test::shared_data("rpc/shareloc/wv3_20.NTF"));
+  const RfmModel m = model_from_rpc_metadata(kv, "wv3_20.NTF");
+  const ImageToGround inv(m);
+  std::vector<double> col, row, h;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      col.push_back(5000.0 + 1700.123456789 * i);
+      row.push_back(4000.0 + 1500.987654321 * j);
+      h.push_back(-200.0 + 37.0 * ((i + j) % 13));
+    }
+  std::vector<double> lon(col.size()), lat(col.size());
+  std::vector<InverseStatus> st(col.size());
+  inv.solve(col.size(), col.data(), row.data(), h.data(), lon.data(), lat.data(), st.data());
+  int over_tolerance = 0;
+  for (std::size_t i = 0; i < col.size(); ++i) {
+    ASSERT_EQ(st[i], InverseStatus::Converged) << i;
+    const ImagePoint back = ground_to_image(m, {lon[i], lat[i], h[i]});
+    const double px = std::hypot(back.col - col[i], back.row - row[i]);
+    EXPECT_LE(px, std::max(1e-9, degree_rounding_limit_px(m, {lon[i], lat[i], h[i]})));
+    const InverseResult single = inv.solve({col[i], row[i]}, h[i]);
+    EXPECT_NEAR(px, single.residual_px, 1e-10);
+    if (px > 1e-9) ++over_tolerance;
+  }
+  // At 0.3 m pixels near lon -58.6 a third of arbitrary image points have no
+  // (lon, lat) pair of doubles within 1e-9 px; they are within the limit.
+  RecordProperty("over_1e-9_px", over_tolerance);
 }
 
 TEST(ImageToGround, ConfigurableTolerance) {

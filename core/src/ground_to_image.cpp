@@ -69,62 +69,74 @@ ImagePoint ground_to_image(const RfmModel& m, const GroundPoint& g, ImageJacobia
 
 namespace {
 
-// Function multiversioning: an AVX2 clone and a baseline one, chosen at load
-// time (no -march=native in the build; the binary runs everywhere).
+// Function multiversioning: clones for x86-64-v4 (AVX-512), x86-64-v3
+// (AVX2 + FMA) and baseline x86-64, chosen at load time from the CPU's
+// features (no -march=native in the build; the binary runs everywhere).
 #if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
-#define RFM_MULTIVERSION __attribute__((target_clones("avx2", "default")))
+#define RFM_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define RFM_MULTIVERSION
 #endif
 
-// Four doubles per vector (GCC/Clang vector extensions): one AVX2 register
-// in the AVX2 clone, two SSE2 registers in the baseline one. The helpers are
-// always inlined, so no v4d crosses a function boundary (hence -Wpsabi off).
+// Eight doubles per vector (GCC/Clang vector extensions): one AVX-512
+// register in the x86-64-v4 clone, two AVX2 registers in the v3 clone, four
+// SSE2 registers in the baseline one. The helpers are always inlined, so no
+// vector crosses a function boundary (hence -Wpsabi off).
 #pragma GCC diagnostic ignored "-Wpsabi"
-typedef double v4d __attribute__((vector_size(32)));
+typedef double vec __attribute__((vector_size(64)));
 #define RFM_INLINE inline __attribute__((always_inline))
-constexpr std::size_t kBlock = 4;
+constexpr std::size_t kBlock = 8;
 
-RFM_INLINE v4d load4(const double* p) {
-  v4d v;
+// Fused multiply-adds where the clone has them (x86-64-v3/v4); the baseline
+// clone has no FMA and is unaffected. Results stay within 1e-12 px of the
+// single-point evaluation.
+#if defined(__clang__)
+#pragma clang fp contract(fast)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=fast")
+#endif
+
+RFM_INLINE vec load_vec(const double* p) {
+  vec v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-RFM_INLINE void store4(double* p, v4d v) {
+RFM_INLINE void store_vec(double* p, vec v) {
   std::memcpy(p, &v, sizeof v);
 }
-// 1.0 where a lane of the comparison is true, 0.0 elsewhere.
-template <class Mask>
-RFM_INLINE v4d as_unit(Mask m) {
-  return -__builtin_convertvector(m, v4d);
-}
-
-// One block of four points: per point 20 terms and 80 multiply-adds shared by
+// One block of eight points: per point 20 terms and 80 multiply-adds shared by
 // the four polynomials, all in SIMD lanes.
 RFM_INLINE void forward_block(const Normalization& nm, const double (&c)[4][kTermCount],
                               const double* lon, const double* lat, const double* height,
                               double* col, double* row) {
   // Same wrap rule and same divisions as the single-point version (and GDAL).
-  v4d d = load4(lon) - nm.lon_off;
-  d = d + 360.0 * as_unit(d < -270.0) - 360.0 * as_unit(d > 270.0);
-  const v4d l = d / nm.lon_scale;
-  const v4d p = (load4(lat) - nm.lat_off) / nm.lat_scale;
-  const v4d h = (load4(height) - nm.height_off) / nm.height_scale;
-  const v4d lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
-  const v4d t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+  // The wrap in a plain loop: GCC scalarizes comparisons of vectors wider
+  // than the clone's registers, but vectorizes this loop at native width.
+  double wrapped[kBlock];
+  for (std::size_t k = 0; k < kBlock; ++k) {
+    const double d = lon[k] - nm.lon_off;
+    const double d1 = d < -270.0 ? d + 360.0 : d;
+    wrapped[k] = d1 > 270.0 ? d1 - 360.0 : d1;
+  }
+  const vec l = load_vec(wrapped) / nm.lon_scale;
+  const vec p = (load_vec(lat) - nm.lat_off) / nm.lat_scale;
+  const vec h = (load_vec(height) - nm.height_off) / nm.height_scale;
+  const vec lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const vec t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
                              ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
                              ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
-  v4d acc[4];
+  vec acc[4];
   for (int q = 0; q < 4; ++q) {
-    v4d s0 = c[q][0] * t[0], s1 = c[q][1] * t[1];
+    vec s0 = c[q][0] * t[0], s1 = c[q][1] * t[1];
     for (int j = 2; j < kTermCount; j += 2) {
       s0 += c[q][j] * t[j];
       s1 += c[q][j + 1] * t[j + 1];
     }
     acc[q] = s0 + s1;
   }
-  store4(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
-  store4(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
+  store_vec(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
+  store_vec(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
 }
 
 RFM_MULTIVERSION

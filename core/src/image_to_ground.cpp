@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -252,16 +253,22 @@ InverseResult ImageToGround::solve_from(const ImagePoint& image, double height,
   res.residual_px = err;
   if (res.status != InverseStatus::Converged) return res;
 
+  GroundPoint g{wrap_longitude(n.lon_off + l * n.lon_scale), n.lat_off + p * n.lat_scale, height};
+  res.residual_px = polish(image, g);
+  res.ground = g;
+  return res;
+}
+
+double ImageToGround::polish(const ImagePoint& image, GroundPoint& g) const {
   // Degrees: rounding to the nearest double may cost up to half an ulp of
   // lon/lat; when that exceeds the tolerance, pick the best of the 3x3
   // neighbouring doubles by the public forward model.
-  GroundPoint g{wrap_longitude(n.lon_off + l * n.lon_scale), n.lat_off + p * n.lat_scale, height};
   auto forward_px = [&](const GroundPoint& q) {
     const ImagePoint f = ground_to_image(model_, q);
     return std::hypot(f.col - image.col, f.row - image.row);
   };
   double best = forward_px(g);
-  if (best > tol) {
+  if (best > options_.pixel_tolerance) {
     const GroundPoint centre = g;
     for (int i = -1; i <= 1; ++i)
       for (int j = -1; j <= 1; ++j) {
@@ -276,19 +283,293 @@ InverseResult ImageToGround::solve_from(const ImagePoint& image, double height,
         }
       }
   }
-  res.ground = g;
-  res.residual_px = best;
-  return res;
+  return best;
 }
+
+namespace {
+
+// ---- Batch inverse: Newton in SIMD lanes --------------------------------
+// Eight points per vector (GCC/Clang vector extensions), in clones for
+// x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64 chosen at
+// load time. Helpers are always inlined (no vector crosses a call, hence
+// -Wpsabi off). FMA contraction where the clone has it.
+#pragma GCC diagnostic ignored "-Wpsabi"
+constexpr int kLanes = 8;
+typedef double vec __attribute__((vector_size(8 * kLanes)));
+typedef long long vmask __attribute__((vector_size(8 * kLanes)));
+#define RFM_INLINE inline __attribute__((always_inline))
+#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
+#define RFM_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define RFM_MULTIVERSION
+#endif
+#if defined(__clang__)
+#pragma clang fp contract(fast)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=fast")
+#endif
+
+RFM_INLINE vec load_vec(const double* p) {
+  vec v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+RFM_INLINE void store_vec(double* p, vec v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// At a fixed height an RPC00B cubic is a cubic in (l, p) with ten
+// coefficients; collapsing the height once per point makes each Newton
+// iteration (value and both derivatives of four polynomials) cheap.
+struct Bivariate {
+  vec c0, cl, cp, clp, cll, cpp, cllp, clpp, clll, cppp;
+};
+
+RFM_INLINE Bivariate collapse(const Coefficients& c, vec h) {
+  const vec hh = h * h;
+  Bivariate b;
+  b.c0 = c[0] + c[3] * h + c[9] * hh + c[19] * hh * h;
+  b.cl = c[1] + c[5] * h + c[13] * hh;
+  b.cp = c[2] + c[6] * h + c[16] * hh;
+  b.clp = c[4] + c[10] * h;
+  b.cll = c[7] + c[17] * h;
+  b.cpp = c[8] + c[18] * h;
+  b.cllp = h - h + c[14];
+  b.clpp = h - h + c[12];
+  b.clll = h - h + c[11];
+  b.cppp = h - h + c[15];
+  return b;
+}
+
+RFM_INLINE void evaluate(const Bivariate& b, vec l, vec p, vec& v, vec& dl, vec& dp) {
+  const vec lp = l * p;
+  v = b.c0 + l * (b.cl + l * (b.cll + l * b.clll)) + p * (b.cp + p * (b.cpp + p * b.cppp)) +
+      lp * (b.clp + l * b.cllp + p * b.clpp);
+  dl = b.cl + l * (2.0 * b.cll + 3.0 * l * b.clll) + p * (b.clp + 2.0 * l * b.cllp + p * b.clpp);
+  dp = b.cp + p * (2.0 * b.cpp + 3.0 * p * b.cppp) + l * (b.clp + l * b.cllp + 2.0 * p * b.clpp);
+}
+
+// Lane outcome of the fast path.
+enum : std::uint8_t { kLaneDone = 0, kLanePolish = 1, kLaneScalar = 2 };
+
+struct FastInverse {
+  const RfmModel* model;
+  const double* fit_l;
+  const double* fit_p;
+  double tol, max_x;
+  int max_iterations;
+  double ulp_l, ulp_p;  // bounds of one ulp of lon/lat, in normalized units
+};
+
+// Lane bookkeeping goes through plain arrays and loops: GCC scalarizes
+// comparisons of vectors wider than the clone's registers, while simple
+// loops over eight doubles are auto-vectorized at the native width.
+RFM_INLINE vec select(const long long (&mask)[kLanes], vec yes, vec no) {
+  vmask m;
+  std::memcpy(&m, mask, sizeof m);
+  return reinterpret_cast<vec>((reinterpret_cast<vmask>(yes) & m) |
+                               (reinterpret_cast<vmask>(no) & ~m));
+}
+RFM_INLINE vec vabs(vec x) {
+  return reinterpret_cast<vec>(reinterpret_cast<vmask>(x) & 0x7fffffffffffffffLL);
+}
+
+// The forward model on degrees, exactly as ground_to_image's batch evaluates
+// it (same wrap, same divisions), for the rounding check.
+RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const double* lat,
+                                const double* height, vec& col, vec& row) {
+  const Normalization& nm = m.norm;
+  double wrapped[kLanes];
+  for (int k = 0; k < kLanes; ++k) {
+    double d = lon[k] - nm.lon_off;
+    d = d < -270.0 ? d + 360.0 : d;
+    wrapped[k] = d > 270.0 ? d - 360.0 : d;
+  }
+  const vec l = load_vec(wrapped) / nm.lon_scale;
+  const vec p = (load_vec(lat) - nm.lat_off) / nm.lat_scale;
+  const vec h = (load_vec(height) - nm.height_off) / nm.height_scale;
+  const vec lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const vec t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+                             ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
+                             ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
+  const Coefficients* c[4] = {&m.line_num, &m.line_den, &m.samp_num, &m.samp_den};
+  vec acc[4];
+  for (int q = 0; q < 4; ++q) {
+    vec s0 = (*c[q])[0] * t[0], s1 = (*c[q])[1] * t[1];
+    for (int j = 2; j < kTermCount; j += 2) {
+      s0 += (*c[q])[j] * t[j];
+      s1 += (*c[q])[j + 1] * t[j + 1];
+    }
+    acc[q] = s0 + s1;
+  }
+  col = acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift;
+  row = acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift;
+}
+
+// Eight points: Newton steps on all lanes until every lane meets the
+// tolerance (or max_iterations). A lane that ends unconverged, non-finite or
+// outside the domain is handed to the scalar solver, which has the damping
+// and the diagnostics; a converged lane is a root of the same equations.
+RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const double* row,
+                              const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  const RfmModel& m = *f.model;
+  const Normalization& n = m.norm;
+  const double ss = n.samp_scale, ls = n.line_scale;
+  const vec tu = (load_vec(col) - kRpcToGdalPixelShift - n.samp_off) * (1.0 / ss);
+  const vec tv = (load_vec(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
+  const vec h = (load_vec(height) - n.height_off) * (1.0 / n.height_scale);
+  // Start: the fitted inverse polynomial in (u, v, h).
+  vec l, p;
+  {
+    const vec uv = tu * tv, uh = tu * h, vh = tv * h, uu = tu * tu, vv = tv * tv, hh = h * h;
+    const vec t[kTermCount] = {h - h + 1.0, tu,      tv,      h,      uv,      uh,      vh,
+                               uu,          vv,      hh,      uv * h, uu * tu, tu * vv, tu * hh,
+                               uu * tv,     vv * tv, tv * hh, uu * h, vv * h,  hh * h};
+    vec sl = f.fit_l[0] * t[0], sp = f.fit_p[0] * t[0];
+    for (int j = 1; j < kTermCount; ++j) {
+      sl += f.fit_l[j] * t[j];
+      sp += f.fit_p[j] * t[j];
+    }
+    l = sl;
+    p = sp;
+  }
+  const Bivariate sn = collapse(m.samp_num, h), sd = collapse(m.samp_den, h);
+  const Bivariate ln = collapse(m.line_num, h), ld = collapse(m.line_den, h);
+  const double tol2 = f.tol * f.tol;
+  double e2a[kLanes], bound[kLanes];
+  for (int it = 0;; ++it) {
+    vec vsn, sn_l, sn_p, vsd, sd_l, sd_p, vln, ln_l, ln_p, vld, ld_l, ld_p;
+    evaluate(sn, l, p, vsn, sn_l, sn_p);
+    evaluate(sd, l, p, vsd, sd_l, sd_p);
+    evaluate(ln, l, p, vln, ln_l, ln_p);
+    evaluate(ld, l, p, vld, ld_l, ld_p);
+    const vec isd = 1.0 / vsd, ild = 1.0 / vld;
+    const vec u = vsn * isd, v = vln * ild;
+    // Residual and Jacobian in pixels per normalized unit (quotient rule).
+    const vec rc = (u - tu) * ss, rr = (v - tv) * ls;
+    const vec a = (sn_l - u * sd_l) * (isd * ss), b = (sn_p - u * sd_p) * (isd * ss);
+    const vec c = (ln_l - v * ld_l) * (ild * ls), d = (ln_p - v * ld_p) * (ild * ls);
+    store_vec(e2a, rc * rc + rr * rr);
+    long long pending[kLanes];
+    long long any = 0;
+    for (int k = 0; k < kLanes; ++k) {
+      pending[k] = e2a[k] <= tol2 ? 0 : -1;  // NaN stays pending
+      any |= pending[k];
+    }
+    if (!any || it >= f.max_iterations) {
+      // Half an ulp of lon/lat mapped to pixels: what rounding to degrees
+      // may add to the residual.
+      store_vec(bound, 0.5 * ((vabs(a) + vabs(c)) * f.ulp_l + (vabs(b) + vabs(d)) * f.ulp_p));
+      break;
+    }
+    // Newton step on the pending lanes (a singular Jacobian gives non-finite
+    // values, which end in the scalar path).
+    const vec idet = 1.0 / (a * d - b * c);
+    l = select(pending, l + (b * rr - d * rc) * idet, l);
+    p = select(pending, p + (c * rc - a * rr) * idet, p);
+  }
+  store_vec(lon, n.lon_off + l * n.lon_scale);
+  store_vec(lat, n.lat_off + p * n.lat_scale);
+  double la[kLanes], pa[kLanes];
+  store_vec(la, l);
+  store_vec(pa, p);
+  // Rounding to degrees could push the residual over the tolerance: for those
+  // lanes the forward model on the rounded degrees decides, and the scalar
+  // 3x3 search runs only where it is still over.
+  bool any_risky = false;
+  for (int k = 0; k < kLanes; ++k) {
+    const bool ok = e2a[k] <= tol2 && std::fabs(la[k]) <= f.max_x && std::fabs(pa[k]) <= f.max_x;
+    lon[k] = wrap_longitude(lon[k]);
+    const double room = f.tol - 1.01 * bound[k];
+    const bool risky = room <= 0.0 || e2a[k] > room * room;
+    lane[k] = !ok ? kLaneScalar : risky ? kLanePolish : kLaneDone;
+    any_risky = any_risky || (ok && risky);
+  }
+  if (any_risky) {
+    vec fc, fr;
+    forward_degrees(m, lon, lat, height, fc, fr);
+    const vec dc = fc - load_vec(col), dr = fr - load_vec(row);
+    double r2[kLanes];
+    store_vec(r2, dc * dc + dr * dr);
+    for (int k = 0; k < kLanes; ++k)
+      if (lane[k] == kLanePolish && r2[k] <= tol2) lane[k] = kLaneDone;
+  }
+}
+
+RFM_MULTIVERSION
+void inverse_batch(const FastInverse& f, std::size_t n, const double* col, const double* row,
+                   const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  std::size_t start = 0;
+  for (; start + kLanes <= n; start += kLanes)
+    inverse_block(f, col + start, row + start, height + start, lon + start, lat + start,
+                  lane + start);
+  if (start < n) {
+    double bc[kLanes], br[kLanes], bh[kLanes], bl[kLanes], bp[kLanes];
+    std::uint8_t bf[kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      const std::size_t i = std::min(start + k, n - 1);
+      bc[k] = col[i];
+      br[k] = row[i];
+      bh[k] = height[i];
+    }
+    inverse_block(f, bc, br, bh, bl, bp, bf);
+    for (std::size_t k = 0; start + k < n; ++k) {
+      lon[start + k] = bl[k];
+      lat[start + k] = bp[k];
+      lane[start + k] = bf[k];
+    }
+  }
+}
+
+// One ulp of the largest |x| within `reach` of `centre`.
+double ulp_bound(double centre, double reach) {
+  const double x = std::fabs(centre) + std::fabs(reach);
+  return std::nextafter(x, INFINITY) - x;
+}
+
+}  // namespace
 
 void ImageToGround::solve(std::size_t count, const double* col, const double* row,
                           const double* height, double* lon, double* lat,
                           InverseStatus* status) const {
-  for (std::size_t i = 0; i < count; ++i) {
-    const InverseResult r = solve({col[i], row[i]}, height[i]);
-    lon[i] = r.ground.lon;
-    lat[i] = r.ground.lat;
-    if (status) status[i] = r.status;
+  const Normalization& n = model_.norm;
+  FastInverse f;
+  f.model = &model_;
+  f.fit_l = fit_l_.data();
+  f.fit_p = fit_p_.data();
+  f.tol = options_.pixel_tolerance;
+  f.max_x = options_.max_domain_excursion;
+  f.max_iterations = options_.max_iterations;
+  const double lon_reach = std::min(180.0, std::fabs(n.lon_scale) * f.max_x);
+  f.ulp_l =
+      ulp_bound(std::min(180.0, std::fabs(n.lon_off) + lon_reach), 0.0) / std::fabs(n.lon_scale);
+  f.ulp_p =
+      ulp_bound(std::min(90.0, std::fabs(n.lat_off) + std::fabs(n.lat_scale) * f.max_x), 0.0) /
+      std::fabs(n.lat_scale);
+  // Chunks keep the lane flags on the stack.
+  constexpr std::size_t kChunk = 256;
+  std::uint8_t lane[kChunk];
+  for (std::size_t start = 0; start < count; start += kChunk) {
+    const std::size_t m = std::min(kChunk, count - start);
+    inverse_batch(f, m, col + start, row + start, height + start, lon + start, lat + start, lane);
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = start + k;
+      if (lane[k] == kLaneDone) {
+        if (status) status[i] = InverseStatus::Converged;
+      } else if (lane[k] == kLanePolish) {
+        GroundPoint g{lon[i], lat[i], height[i]};
+        polish({col[i], row[i]}, g);
+        lon[i] = g.lon;
+        lat[i] = g.lat;
+        if (status) status[i] = InverseStatus::Converged;
+      } else {
+        const InverseResult r = solve({col[i], row[i]}, height[i]);
+        lon[i] = r.ground.lon;
+        lat[i] = r.ground.lat;
+        if (status) status[i] = r.status;
+      }
+    }
   }
 }
 

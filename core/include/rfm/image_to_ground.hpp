@@ -73,7 +73,10 @@ class ImageToGround {
   InverseResult solve_from(const ImagePoint& image, double height, const GroundPoint& guess) const;
 
   /// n points, arrays of length n. `status` may be nullptr; failed points get
-  /// NaN lon/lat.
+  /// NaN lon/lat. Runs Newton on four points at a time in SIMD lanes (AVX2
+  /// when the CPU has it); a point that does not converge with plain Newton
+  /// steps is solved again by the single-point solver, so results and
+  /// statuses are those of solve() to within the tolerance.
   void solve(std::size_t n, const double* col, const double* row, const double* height, double* lon,
              double* lat, InverseStatus* status) const;
 
@@ -81,6 +84,10 @@ class ImageToGround {
   double initial_fit_residual_px() const { return fit_residual_px_; }
 
  private:
+  // Rounds-to-degrees check: the forward residual of g, replacing g by the
+  // best of its 3x3 neighbouring doubles when it exceeds the tolerance.
+  double polish(const ImagePoint& image, GroundPoint& g) const;
+
   RfmModel model_;
   InverseOptions options_;
   // Normalized (u = sample, v = line, h) -> normalized (l, p), RPC00B terms.
