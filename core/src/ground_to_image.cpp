@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "simd.hpp"
+
 namespace rfm {
 
 double wrapped_longitude_difference(double lon, double lon_off) {
@@ -69,79 +71,33 @@ ImagePoint ground_to_image(const RfmModel& m, const GroundPoint& g, ImageJacobia
 
 namespace {
 
-// Function multiversioning: clones for x86-64-v4 (AVX-512), x86-64-v3
-// (AVX2 + FMA) and baseline x86-64, chosen at load time from the CPU's
-// features (no -march=native in the build; the binary runs everywhere).
-#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
-#define RFM_MULTIVERSION \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define RFM_MULTIVERSION
-#endif
+using simd::Vec;
 
-// Eight doubles per vector (GCC/Clang vector extensions): one AVX-512
-// register in the x86-64-v4 clone, two AVX2 registers in the v3 clone, four
-// SSE2 registers in the baseline one. The helpers are always inlined, so no
-// vector crosses a function boundary (hence -Wpsabi off).
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double vec __attribute__((vector_size(64)));
-#define RFM_INLINE inline __attribute__((always_inline))
-constexpr std::size_t kBlock = 8;
-
-// Fused multiply-adds where the clone has them (x86-64-v3/v4); the baseline
-// clone has no FMA and is unaffected. Results stay within 1e-12 px of the
-// single-point evaluation.
-#if defined(__clang__)
-#pragma clang fp contract(fast)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=fast")
-#endif
-
-RFM_INLINE vec load_vec(const double* p) {
-  vec v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-RFM_INLINE void store_vec(double* p, vec v) {
-  std::memcpy(p, &v, sizeof v);
-}
-// One block of eight points: per point 20 terms and 80 multiply-adds shared by
-// the four polynomials, all in SIMD lanes.
+// One block of W points (one SIMD register): per point 20 terms and 80
+// multiply-adds shared by the four polynomials. Same wrap rule as the
+// single-point version (and GDAL); the normalization multiplies by the
+// reciprocal scales instead of dividing (divisions dominate the cost), which
+// moves the result by an ulp of the normalized coordinate, ~1e-12 px.
+template <int W>
 RFM_INLINE void forward_block(const Normalization& nm, const double (&c)[4][kTermCount],
                               const double* lon, const double* lat, const double* height,
                               double* col, double* row) {
-  // Same wrap rule and same divisions as the single-point version (and GDAL).
-  // The wrap in a plain loop: GCC scalarizes comparisons of vectors wider
-  // than the clone's registers, but vectorizes this loop at native width.
-  double wrapped[kBlock];
-  for (std::size_t k = 0; k < kBlock; ++k) {
-    const double d = lon[k] - nm.lon_off;
-    const double d1 = d < -270.0 ? d + 360.0 : d;
-    wrapped[k] = d1 > 270.0 ? d1 - 360.0 : d1;
-  }
-  const vec l = load_vec(wrapped) / nm.lon_scale;
-  const vec p = (load_vec(lat) - nm.lat_off) / nm.lat_scale;
-  const vec h = (load_vec(height) - nm.height_off) / nm.height_scale;
-  const vec lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
-  const vec t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
-                             ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
-                             ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
-  vec acc[4];
-  for (int q = 0; q < 4; ++q) {
-    vec s0 = c[q][0] * t[0], s1 = c[q][1] * t[1];
-    for (int j = 2; j < kTermCount; j += 2) {
-      s0 += c[q][j] * t[j];
-      s1 += c[q][j + 1] * t[j + 1];
-    }
-    acc[q] = s0 + s1;
-  }
-  store_vec(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
-  store_vec(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
+  const Vec<W> l = simd::wrap_difference<W>(simd::load<W>(lon) - nm.lon_off) * (1.0 / nm.lon_scale);
+  const Vec<W> p = (simd::load<W>(lat) - nm.lat_off) * (1.0 / nm.lat_scale);
+  const Vec<W> h = (simd::load<W>(height) - nm.height_off) * (1.0 / nm.height_scale);
+  const Vec<W> lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const Vec<W> t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+                                ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
+                                ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
+  Vec<W> acc[4];
+  for (int q = 0; q < 4; ++q) acc[q] = simd::dot20<W>(c[q], t);
+  simd::store<W>(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
+  simd::store<W>(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
 }
 
-RFM_MULTIVERSION
-void forward_batch(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
-                   const double* height, double* col, double* row) {
+template <int W>
+RFM_INLINE void forward_loop(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
+                             const double* height, double* col, double* row) {
   const Normalization nm = m.norm;
   double c[4][kTermCount];
   for (int j = 0; j < kTermCount; ++j) {
@@ -151,18 +107,18 @@ void forward_batch(const RfmModel& m, std::size_t n, const double* lon, const do
     c[3][j] = m.samp_den[j];
   }
   std::size_t start = 0;
-  for (; start + kBlock <= n; start += kBlock)
-    forward_block(nm, c, lon + start, lat + start, height + start, col + start, row + start);
+  for (; start + W <= n; start += W)
+    forward_block<W>(nm, c, lon + start, lat + start, height + start, col + start, row + start);
   if (start < n) {
     // The tail through a padded block (padding repeats the last point).
-    double bl[kBlock], bp[kBlock], bh[kBlock], bc[kBlock], br[kBlock];
-    for (std::size_t k = 0; k < kBlock; ++k) {
+    double bl[W], bp[W], bh[W], bc[W], br[W];
+    for (std::size_t k = 0; k < W; ++k) {
       const std::size_t i = std::min(start + k, n - 1);
       bl[k] = lon[i];
       bp[k] = lat[i];
       bh[k] = height[i];
     }
-    forward_block(nm, c, bl, bp, bh, bc, br);
+    forward_block<W>(nm, c, bl, bp, bh, bc, br);
     for (std::size_t k = 0; start + k < n; ++k) {
       col[start + k] = bc[k];
       row[start + k] = br[k];
@@ -170,11 +126,36 @@ void forward_batch(const RfmModel& m, std::size_t n, const double* lon, const do
   }
 }
 
+// One instantiation per instruction set (simd.hpp); the vector is one
+// register of each.
+RFM_TARGET_AVX512 void forward_avx512(const RfmModel& m, std::size_t n, const double* lon,
+                                      const double* lat, const double* height, double* col,
+                                      double* row) {
+  forward_loop<8>(m, n, lon, lat, height, col, row);
+}
+RFM_TARGET_AVX2 void forward_avx2(const RfmModel& m, std::size_t n, const double* lon,
+                                  const double* lat, const double* height, double* col,
+                                  double* row) {
+  forward_loop<4>(m, n, lon, lat, height, col, row);
+}
+void forward_baseline(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
+                      const double* height, double* col, double* row) {
+  forward_loop<2>(m, n, lon, lat, height, col, row);
+}
+
 }  // namespace
 
 void ground_to_image(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
                      const double* height, double* col, double* row) {
-  forward_batch(m, n, lon, lat, height, col, row);
+  switch (simd::level()) {
+    case simd::Level::Avx512:
+      return forward_avx512(m, n, lon, lat, height, col, row);
+    case simd::Level::Avx2:
+      return forward_avx2(m, n, lon, lat, height, col, row);
+    case simd::Level::Baseline:
+      break;
+  }
+  forward_baseline(m, n, lon, lat, height, col, row);
 }
 
 void denominators_at(const RfmModel& m, const GroundPoint& g, double& line_den, double& samp_den) {

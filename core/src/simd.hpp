@@ -1,0 +1,108 @@
+// Private to the batch kernels of ground_to_image.cpp and image_to_ground.cpp:
+// SIMD vectors of W doubles (GCC/Clang vector extensions) and the choice of
+// the instruction set at run time.
+//
+// Each kernel is a template on W, instantiated in three functions compiled
+// for AVX-512 (W = 8), AVX2 + FMA (W = 4) and baseline x86-64 (W = 2), so
+// that a vector is always one native register (wider generic vectors make
+// GCC 12 scalarize comparisons and spill). level() picks the widest one the
+// CPU supports, once; RFM_SIMD_LEVEL=baseline|avx2|avx512 forces a lower one
+// (benchmarks, tests of every path on one machine). No -march=native is
+// needed: the binary runs everywhere.
+#pragma once
+
+#include <cstdlib>
+#include <cstring>
+
+// The kernels are always inlined, so no vector crosses a function boundary
+// and the ABI note about passing AVX vectors does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#define RFM_INLINE inline __attribute__((always_inline))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(RFM_NO_MULTIVERSION)
+#define RFM_HAVE_X86_DISPATCH 1
+#define RFM_TARGET_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
+#define RFM_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#else
+#define RFM_HAVE_X86_DISPATCH 0
+#define RFM_TARGET_AVX512
+#define RFM_TARGET_AVX2
+#endif
+
+namespace rfm::simd {
+
+template <int W>
+struct VectorOf {
+  typedef double type __attribute__((vector_size(8 * W)));
+  typedef long long mask __attribute__((vector_size(8 * W)));
+};
+template <int W>
+using Vec = typename VectorOf<W>::type;
+template <int W>
+using Mask = typename VectorOf<W>::mask;
+
+template <int W>
+RFM_INLINE Vec<W> load(const double* p) {
+  Vec<W> v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <int W>
+RFM_INLINE void store(double* p, Vec<W> v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+/// Lanes where `mask` is set take `yes`, the others `no`.
+template <int W>
+RFM_INLINE Vec<W> select(Mask<W> mask, Vec<W> yes, Vec<W> no) {
+  return reinterpret_cast<Vec<W>>((reinterpret_cast<Mask<W>>(yes) & mask) |
+                                  (reinterpret_cast<Mask<W>>(no) & ~mask));
+}
+
+/// GDAL's longitude wrap (wrapped_longitude_difference) on W lanes.
+template <int W>
+RFM_INLINE Vec<W> wrap_difference(Vec<W> d) {
+  d = select<W>(d < -270.0, d + 360.0, d);
+  return select<W>(d > 270.0, d - 360.0, d);
+}
+
+/// c[0] t[0] + ... + c[19] t[19], written out (two partial sums) so that
+/// every clone keeps the terms in registers.
+template <int W>
+RFM_INLINE Vec<W> dot20(const double* c, const Vec<W>* t) {
+  const Vec<W> s0 = c[0] * t[0] + c[2] * t[2] + c[4] * t[4] + c[6] * t[6] + c[8] * t[8] +
+                    c[10] * t[10] + c[12] * t[12] + c[14] * t[14] + c[16] * t[16] + c[18] * t[18];
+  const Vec<W> s1 = c[1] * t[1] + c[3] * t[3] + c[5] * t[5] + c[7] * t[7] + c[9] * t[9] +
+                    c[11] * t[11] + c[13] * t[13] + c[15] * t[15] + c[17] * t[17] + c[19] * t[19];
+  return s0 + s1;
+}
+
+enum class Level { Baseline = 0, Avx2 = 1, Avx512 = 2 };
+
+inline Level detect_level() {
+  Level best = Level::Baseline;
+#if RFM_HAVE_X86_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) best = Level::Avx2;
+  if (best == Level::Avx2 && __builtin_cpu_supports("avx512f") &&
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+    best = Level::Avx512;
+#endif
+  if (const char* forced = std::getenv("RFM_SIMD_LEVEL")) {
+    Level want = best;
+    if (std::strcmp(forced, "baseline") == 0) want = Level::Baseline;
+    if (std::strcmp(forced, "avx2") == 0) want = Level::Avx2;
+    if (std::strcmp(forced, "avx512") == 0) want = Level::Avx512;
+    if (static_cast<int>(want) < static_cast<int>(best)) best = want;  // never above the CPU
+  }
+  return best;
+}
+
+/// The instruction set of the batch kernels, decided once per process.
+inline Level level() {
+  static const Level l = detect_level();
+  return l;
+}
+
+}  // namespace rfm::simd
