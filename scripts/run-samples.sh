@@ -38,9 +38,12 @@ print(m['image']['width'], m['image']['height'])" "$samples/$name.json")
     -co COMPRESS=DEFLATE -co SPARSE_OK=TRUE "$image"
   "$rfm" convert "$out/$name.RPB" --attach "$image" --overwrite
 
-  echo "=== $name: image centre on the ground, by rfm and by GDAL's RPC transformer"
+  echo "=== $name: image centre -> ground on the DEM (rfm) -> image (rfm and GDAL's RPC transformer)"
   centre="$((width / 2)) $((height / 2))"
-  echo "  rfm eval --inverse --dem:   $(echo "$centre" | "$rfm" eval --inverse --dem "$samples/${dem[$name]}" "$out/$name.RPB")"
-  echo "  gdaltransform -rpc RPC_DEM: $(echo "$centre" | gdaltransform -rpc -to RPC_DEM="$samples/${dem[$name]}" -to RPC_PIXEL_ERROR_THRESHOLD=1e-9 "$image")"
+  ground=$(echo "$centre" | "$rfm" eval --inverse --dem "$samples/${dem[$name]}" "$out/$name.RPB")
+  echo "  image centre:                $centre"
+  echo "  ground (rfm eval --inverse): $ground"
+  echo "  back by rfm eval:            $(echo "$ground" | "$rfm" eval "$out/$name.RPB")"
+  echo "  back by gdaltransform -rpc:  $(echo "$ground" | gdaltransform -rpc -i "$image")"
 done
 echo "Outputs are in $out"
