@@ -19,6 +19,8 @@ CommandRegistrar::CommandRegistrar(const char* name, const char* summary,
             [](const Command& a, const Command& b) { return std::strcmp(a.name, b.name) < 0; });
 }
 
-const std::vector<Command>& commands() { return registry(); }
+const std::vector<Command>& commands() {
+  return registry();
+}
 
 }  // namespace rfm::cli

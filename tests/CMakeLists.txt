@@ -18,3 +18,8 @@ target_compile_definitions(rfm_tests PRIVATE
 add_dependencies(rfm_tests rfm)
 gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
+
+# The installed package works for a program outside the project.
+add_test(NAME InstallPackage
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${RFM_SHARED_DATA_DIR}/rpc/gdal_autotest/md_dg.RPB)

@@ -82,9 +82,9 @@ TEST(Cli, EvalPrintsWhatGdaltransformPrints) {
   std::string ours, gdal;
   ASSERT_EQ(run_command(kCli + " eval " + kDgRpb + " < " + staged.dir.file("in.txt"), &ours), 0)
       << ours;
-  ASSERT_EQ(run_command("gdaltransform -rpc -i " + staged.tif + " < " + staged.dir.file("in.txt"),
-                        &gdal),
-            0)
+  ASSERT_EQ(
+      run_command("gdaltransform -rpc -i " + staged.tif + " < " + staged.dir.file("in.txt"), &gdal),
+      0)
       << gdal;
   const auto a = parse_lines(ours), b = parse_lines(gdal);
   ASSERT_EQ(a.size(), pts.size());
@@ -110,9 +110,8 @@ TEST(Cli, EvalInverseMatchesGdalTightInverse) {
     }
   write_all(staged.dir.file("in.txt"), in.str());
   std::string ours, gdal;
-  ASSERT_EQ(run_command(kCli + " eval --inverse " + kDgRpb + " < " + staged.dir.file("in.txt"),
-                        &ours),
-            0)
+  ASSERT_EQ(
+      run_command(kCli + " eval --inverse " + kDgRpb + " < " + staged.dir.file("in.txt"), &ours), 0)
       << ours;
   // 1e-9 px is the tightest threshold GDAL 3.6.2 reaches on this file.
   ASSERT_EQ(run_command("gdaltransform -rpc -to RPC_PIXEL_ERROR_THRESHOLD=1e-9 -to "
@@ -173,8 +172,8 @@ TEST(Cli, EvalWithDemAgreesWithGdalRpcDem) {
                           "EPSG:4326 -a_ullr 12.54 41.90 12.62 41.86 " +
                           dem),
               0);
-    ASSERT_EQ(run_command("gdal_calc.py --quiet --overwrite -A " + dem + " --outfile=" +
-                          staged.dir.file("dem2.tif") +
+    ASSERT_EQ(run_command("gdal_calc.py --quiet --overwrite -A " + dem +
+                          " --outfile=" + staged.dir.file("dem2.tif") +
                           " --calc=\"0*A + 100 + 2000*(12.54 + 0.08/60*(0.5 + "
                           "numpy.indices(A.shape)[1]) - 12.55)\""),
               0);
@@ -298,9 +297,9 @@ TEST(Cli, ConvertAttachMakesGdaltransformWork) {
     const auto v = parse_lines(out);
     ASSERT_EQ(v.size(), 1u) << out;
     ASSERT_GE(v[0].size(), 2u) << out;
-    const ImagePoint p = ground_to_image(m, {std::stod(std::to_string(g.lon)),
-                                             std::stod(std::to_string(g.lat)),
-                                             std::stod(std::to_string(g.height))});
+    const ImagePoint p =
+        ground_to_image(m, {std::stod(std::to_string(g.lon)), std::stod(std::to_string(g.lat)),
+                            std::stod(std::to_string(g.height))});
     EXPECT_NEAR(v[0][0], p.col, 1e-6) << as;
     EXPECT_NEAR(v[0][1], p.row, 1e-6) << as;
     // Attaching again without --overwrite is refused.
@@ -315,8 +314,8 @@ TEST(Cli, BadSourcesGiveErrorsNamingFileAndKey) {
   std::string out;
   // A missing key.
   std::string missing = text;
-  missing.erase(missing.find("\tlatScale"), missing.find('\n', missing.find("\tlatScale")) -
-                                                missing.find("\tlatScale") + 1);
+  missing.erase(missing.find("\tlatScale"),
+                missing.find('\n', missing.find("\tlatScale")) - missing.find("\tlatScale") + 1);
   write_all(dir.file("missing.RPB"), missing);
   EXPECT_EQ(run_command(kCli + " info " + dir.file("missing.RPB"), &out), 1);
   EXPECT_NE(out.find("missing.RPB"), std::string::npos) << out;

@@ -57,10 +57,9 @@ ModelDescription describe_model(const RfmModel& m) {
 
   const ImageToGround inverse(m);
   const ImageBox& ib = d.image_domain;
-  const std::array<ImagePoint, 4> corners = {ImagePoint{ib.min_col, ib.min_row},
-                                             ImagePoint{ib.max_col, ib.min_row},
-                                             ImagePoint{ib.max_col, ib.max_row},
-                                             ImagePoint{ib.min_col, ib.max_row}};
+  const std::array<ImagePoint, 4> corners = {
+      ImagePoint{ib.min_col, ib.min_row}, ImagePoint{ib.max_col, ib.min_row},
+      ImagePoint{ib.max_col, ib.max_row}, ImagePoint{ib.min_col, ib.max_row}};
   for (int c = 0; c < 4; ++c) {
     const InverseResult lo = inverse.solve(corners[c], d.ground_domain.min_height);
     const InverseResult hi = inverse.solve(corners[c], d.ground_domain.max_height);
@@ -75,8 +74,8 @@ ModelDescription describe_model(const RfmModel& m) {
   }
 
   denominator_ratios(m, d.line_den_min_ratio, d.samp_den_min_ratio);
-  for (const auto& [name, ratio] : {std::pair{"line", d.line_den_min_ratio},
-                                    std::pair{"sample", d.samp_den_min_ratio}}) {
+  for (const auto& [name, ratio] :
+       {std::pair{"line", d.line_den_min_ratio}, std::pair{"sample", d.samp_den_min_ratio}}) {
     if (ratio <= 0.0)
       d.warnings.push_back(std::string("the ") + name +
                            " denominator changes sign inside the validity domain: the model has "
@@ -102,12 +101,11 @@ std::string description_to_text(const ModelDescription& d) {
   o << "  sample  " << format_double(n.samp_off) << ", " << format_double(n.samp_scale) << "\n";
   o << "  lat     " << format_double(n.lat_off) << ", " << format_double(n.lat_scale) << "\n";
   o << "  lon     " << format_double(n.lon_off) << ", " << format_double(n.lon_scale) << "\n";
-  o << "  height  " << format_double(n.height_off) << ", " << format_double(n.height_scale)
-    << "\n";
+  o << "  height  " << format_double(n.height_off) << ", " << format_double(n.height_scale) << "\n";
   const GroundBox& g = d.ground_domain;
   o << "Ground domain: lon " << fixed(g.min_lon, 6) << " .. " << fixed(g.max_lon, 6) << ", lat "
-    << fixed(g.min_lat, 6) << " .. " << fixed(g.max_lat, 6) << ", height "
-    << fixed(g.min_height, 2) << " .. " << fixed(g.max_height, 2) << " m\n";
+    << fixed(g.min_lat, 6) << " .. " << fixed(g.max_lat, 6) << ", height " << fixed(g.min_height, 2)
+    << " .. " << fixed(g.max_height, 2) << " m\n";
   const ImageBox& i = d.image_domain;
   o << "Image domain (GDAL pixel convention): col " << fixed(i.min_col, 3) << " .. "
     << fixed(i.max_col, 3) << ", row " << fixed(i.min_row, 3) << " .. " << fixed(i.max_row, 3)
@@ -144,8 +142,8 @@ std::string description_to_json(const ModelDescription& d) {
                         {"samp_scale", n.samp_scale}, {"lat_scale", n.lat_scale},
                         {"long_scale", n.lon_scale},  {"height_scale", n.height_scale}};
   const GroundBox& g = d.ground_domain;
-  j["ground_domain"] = {{"min_lon", g.min_lon}, {"max_lon", g.max_lon},
-                        {"min_lat", g.min_lat}, {"max_lat", g.max_lat},
+  j["ground_domain"] = {{"min_lon", g.min_lon},       {"max_lon", g.max_lon},
+                        {"min_lat", g.min_lat},       {"max_lat", g.max_lat},
                         {"min_height", g.min_height}, {"max_height", g.max_height}};
   const ImageBox& i = d.image_domain;
   j["image_domain"] = {{"min_col", i.min_col},

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(consumer CXX)
+find_package(rfm REQUIRED)
+add_executable(c main.cpp)
+target_link_libraries(c rfm::rfmcore)

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the build tree into a temporary prefix, builds a consumer with
+# find_package(rfm), and checks what it and the installed rfm tool print.
+set -euo pipefail
+build=$1; here=$(cd "$(dirname "$0")" && pwd); rpb=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+cmake -S "$here" -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
+cmake --build "$tmp/consumer" >/dev/null
+got=$(LD_LIBRARY_PATH="$tmp/prefix/lib" "$tmp/consumer/c" "$rpb")
+# md_dg.RPB at its offsets: SAMP_OFF + SAMP_SCALE*SAMP_NUM[0]/SAMP_DEN[0] + 0.5, likewise the line.
+want=$(echo "12.5798 41.8791 95" | "$tmp/prefix/bin/rfm" eval "$rpb" | awk '{printf "%.6f %.6f", $1, $2}')
+[ "$got" = "$want" ] || { echo "consumer printed '$got', installed rfm '$want'"; exit 1; }
+[ "$got" = "848.263922 806.702140" ] || { echo "unexpected '$got'"; exit 1; }
+test -f "$tmp/prefix/include/rfm/rfm_model.hpp"
+echo "install ok: $got"
