@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rfm/error.hpp"
+#include "simd.hpp"
 
 namespace rfm {
 
@@ -289,65 +290,59 @@ double ImageToGround::polish(const ImagePoint& image, GroundPoint& g) const {
 namespace {
 
 // ---- Batch inverse: Newton in SIMD lanes --------------------------------
-// Eight points per vector (GCC/Clang vector extensions), in clones for
-// x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64 chosen at
-// load time. Helpers are always inlined (no vector crosses a call, hence
-// -Wpsabi off). FMA contraction where the clone has it.
-#pragma GCC diagnostic ignored "-Wpsabi"
-constexpr int kLanes = 8;
-typedef double vec __attribute__((vector_size(8 * kLanes)));
-typedef long long vmask __attribute__((vector_size(8 * kLanes)));
-#define RFM_INLINE inline __attribute__((always_inline))
-#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
-#define RFM_MULTIVERSION \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define RFM_MULTIVERSION
-#endif
-#if defined(__clang__)
-#pragma clang fp contract(fast)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=fast")
-#endif
+// W points per block, one native SIMD register each (simd.hpp): W = 8 with
+// AVX-512, 4 with AVX2 + FMA, 2 on baseline x86-64, chosen at run time.
 
-RFM_INLINE vec load_vec(const double* p) {
-  vec v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+using simd::Mask;
+using simd::Vec;
+
+template <int W>
+RFM_INLINE Vec<W> vabs(Vec<W> x) {
+  return reinterpret_cast<Vec<W>>(reinterpret_cast<Mask<W>>(x) & 0x7fffffffffffffffLL);
 }
-RFM_INLINE void store_vec(double* p, vec v) {
-  std::memcpy(p, &v, sizeof v);
+template <int W>
+RFM_INLINE bool any_lane(Mask<W> m) {
+  long long r = 0;
+  for (int k = 0; k < W; ++k) r |= m[k];
+  return r != 0;
 }
 
 // At a fixed height an RPC00B cubic is a cubic in (l, p) with ten
 // coefficients; collapsing the height once per point makes each Newton
 // iteration (value and both derivatives of four polynomials) cheap.
+template <int W>
 struct Bivariate {
-  vec c0, cl, cp, clp, cll, cpp, cllp, clpp, clll, cppp;
+  Vec<W> c0, cl, cp, clp, cll, cpp;
+  double cllp, clpp, clll, cppp;  // the pure cubic terms do not depend on h
 };
 
-RFM_INLINE Bivariate collapse(const Coefficients& c, vec h) {
-  const vec hh = h * h;
-  Bivariate b;
+template <int W>
+RFM_INLINE Bivariate<W> collapse(const Coefficients& c, Vec<W> h) {
+  const Vec<W> hh = h * h;
+  Bivariate<W> b;
   b.c0 = c[0] + c[3] * h + c[9] * hh + c[19] * hh * h;
   b.cl = c[1] + c[5] * h + c[13] * hh;
   b.cp = c[2] + c[6] * h + c[16] * hh;
   b.clp = c[4] + c[10] * h;
   b.cll = c[7] + c[17] * h;
   b.cpp = c[8] + c[18] * h;
-  b.cllp = h - h + c[14];
-  b.clpp = h - h + c[12];
-  b.clll = h - h + c[11];
-  b.cppp = h - h + c[15];
+  b.cllp = c[14];
+  b.clpp = c[12];
+  b.clll = c[11];
+  b.cppp = c[15];
   return b;
 }
 
-RFM_INLINE void evaluate(const Bivariate& b, vec l, vec p, vec& v, vec& dl, vec& dp) {
-  const vec lp = l * p;
+template <int W>
+RFM_INLINE void evaluate(const Bivariate<W>& b, Vec<W> l, Vec<W> p, Vec<W>& v, Vec<W>& dl,
+                         Vec<W>& dp) {
+  const Vec<W> lp = l * p;
   v = b.c0 + l * (b.cl + l * (b.cll + l * b.clll)) + p * (b.cp + p * (b.cpp + p * b.cppp)) +
       lp * (b.clp + l * b.cllp + p * b.clpp);
-  dl = b.cl + l * (2.0 * b.cll + 3.0 * l * b.clll) + p * (b.clp + 2.0 * l * b.cllp + p * b.clpp);
-  dp = b.cp + p * (2.0 * b.cpp + 3.0 * p * b.cppp) + l * (b.clp + l * b.cllp + 2.0 * p * b.clpp);
+  dl =
+      b.cl + l * (2.0 * b.cll + (3.0 * b.clll) * l) + p * (b.clp + (2.0 * b.cllp) * l + b.clpp * p);
+  dp =
+      b.cp + p * (2.0 * b.cpp + (3.0 * b.cppp) * p) + l * (b.clp + b.cllp * l + (2.0 * b.clpp) * p);
 }
 
 // Lane outcome of the fast path.
@@ -362,164 +357,152 @@ struct FastInverse {
   double ulp_l, ulp_p;  // bounds of one ulp of lon/lat, in normalized units
 };
 
-// Lane bookkeeping goes through plain arrays and loops: GCC scalarizes
-// comparisons of vectors wider than the clone's registers, while simple
-// loops over eight doubles are auto-vectorized at the native width.
-RFM_INLINE vec select(const long long (&mask)[kLanes], vec yes, vec no) {
-  vmask m;
-  std::memcpy(&m, mask, sizeof m);
-  return reinterpret_cast<vec>((reinterpret_cast<vmask>(yes) & m) |
-                               (reinterpret_cast<vmask>(no) & ~m));
-}
-RFM_INLINE vec vabs(vec x) {
-  return reinterpret_cast<vec>(reinterpret_cast<vmask>(x) & 0x7fffffffffffffffLL);
-}
-
-// The forward model on degrees, exactly as ground_to_image's batch evaluates
-// it (same wrap, same divisions), for the rounding check.
+// The forward model on degrees, as ground_to_image's batch evaluates it, for
+// the rounding check.
+template <int W>
 RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const double* lat,
-                                const double* height, vec& col, vec& row) {
+                                const double* height, Vec<W>& col, Vec<W>& row) {
   const Normalization& nm = m.norm;
-  double wrapped[kLanes];
-  for (int k = 0; k < kLanes; ++k) {
-    double d = lon[k] - nm.lon_off;
-    d = d < -270.0 ? d + 360.0 : d;
-    wrapped[k] = d > 270.0 ? d - 360.0 : d;
-  }
-  const vec l = load_vec(wrapped) / nm.lon_scale;
-  const vec p = (load_vec(lat) - nm.lat_off) / nm.lat_scale;
-  const vec h = (load_vec(height) - nm.height_off) / nm.height_scale;
-  const vec lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
-  const vec t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
-                             ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
-                             ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
-  const Coefficients* c[4] = {&m.line_num, &m.line_den, &m.samp_num, &m.samp_den};
-  vec acc[4];
-  for (int q = 0; q < 4; ++q) {
-    vec s0 = (*c[q])[0] * t[0], s1 = (*c[q])[1] * t[1];
-    for (int j = 2; j < kTermCount; j += 2) {
-      s0 += (*c[q])[j] * t[j];
-      s1 += (*c[q])[j + 1] * t[j + 1];
-    }
-    acc[q] = s0 + s1;
-  }
-  col = acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift;
-  row = acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift;
+  const Vec<W> l = simd::wrap_difference<W>(simd::load<W>(lon) - nm.lon_off) * (1.0 / nm.lon_scale);
+  const Vec<W> p = (simd::load<W>(lat) - nm.lat_off) * (1.0 / nm.lat_scale);
+  const Vec<W> h = (simd::load<W>(height) - nm.height_off) * (1.0 / nm.height_scale);
+  const Vec<W> lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const Vec<W> t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+                                ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
+                                ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
+  col =
+      simd::dot20<W>(m.samp_num.data(), t) / simd::dot20<W>(m.samp_den.data(), t) * nm.samp_scale +
+      nm.samp_off + kRpcToGdalPixelShift;
+  row =
+      simd::dot20<W>(m.line_num.data(), t) / simd::dot20<W>(m.line_den.data(), t) * nm.line_scale +
+      nm.line_off + kRpcToGdalPixelShift;
 }
 
-// Eight points: Newton steps on all lanes until every lane meets the
+// W points: Newton steps on all pending lanes until every lane meets the
 // tolerance (or max_iterations). A lane that ends unconverged, non-finite or
 // outside the domain is handed to the scalar solver, which has the damping
 // and the diagnostics; a converged lane is a root of the same equations.
+template <int W>
 RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const double* row,
                               const double* height, double* lon, double* lat, std::uint8_t* lane) {
   const RfmModel& m = *f.model;
   const Normalization& n = m.norm;
   const double ss = n.samp_scale, ls = n.line_scale;
-  const vec tu = (load_vec(col) - kRpcToGdalPixelShift - n.samp_off) * (1.0 / ss);
-  const vec tv = (load_vec(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
-  const vec h = (load_vec(height) - n.height_off) * (1.0 / n.height_scale);
+  const Vec<W> tu = (simd::load<W>(col) - kRpcToGdalPixelShift - n.samp_off) * (1.0 / ss);
+  const Vec<W> tv = (simd::load<W>(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
+  const Vec<W> h = (simd::load<W>(height) - n.height_off) * (1.0 / n.height_scale);
   // Start: the fitted inverse polynomial in (u, v, h).
-  vec l, p;
+  Vec<W> l, p;
   {
-    const vec uv = tu * tv, uh = tu * h, vh = tv * h, uu = tu * tu, vv = tv * tv, hh = h * h;
-    const vec t[kTermCount] = {h - h + 1.0, tu,      tv,      h,      uv,      uh,      vh,
-                               uu,          vv,      hh,      uv * h, uu * tu, tu * vv, tu * hh,
-                               uu * tv,     vv * tv, tv * hh, uu * h, vv * h,  hh * h};
-    vec sl = f.fit_l[0] * t[0], sp = f.fit_p[0] * t[0];
-    for (int j = 1; j < kTermCount; ++j) {
-      sl += f.fit_l[j] * t[j];
-      sp += f.fit_p[j] * t[j];
-    }
-    l = sl;
-    p = sp;
+    const Vec<W> uv = tu * tv, uh = tu * h, vh = tv * h, uu = tu * tu, vv = tv * tv, hh = h * h;
+    const Vec<W> t[kTermCount] = {h - h + 1.0, tu,      tv,      h,      uv,      uh,      vh,
+                                  uu,          vv,      hh,      uv * h, uu * tu, tu * vv, tu * hh,
+                                  uu * tv,     vv * tv, tv * hh, uu * h, vv * h,  hh * h};
+    l = simd::dot20<W>(f.fit_l, t);
+    p = simd::dot20<W>(f.fit_p, t);
   }
-  const Bivariate sn = collapse(m.samp_num, h), sd = collapse(m.samp_den, h);
-  const Bivariate ln = collapse(m.line_num, h), ld = collapse(m.line_den, h);
+  const Bivariate<W> sn = collapse<W>(m.samp_num, h), sd = collapse<W>(m.samp_den, h);
+  const Bivariate<W> ln = collapse<W>(m.line_num, h), ld = collapse<W>(m.line_den, h);
   const double tol2 = f.tol * f.tol;
-  double e2a[kLanes], bound[kLanes];
+  Vec<W> e2, bound;
   for (int it = 0;; ++it) {
-    vec vsn, sn_l, sn_p, vsd, sd_l, sd_p, vln, ln_l, ln_p, vld, ld_l, ld_p;
-    evaluate(sn, l, p, vsn, sn_l, sn_p);
-    evaluate(sd, l, p, vsd, sd_l, sd_p);
-    evaluate(ln, l, p, vln, ln_l, ln_p);
-    evaluate(ld, l, p, vld, ld_l, ld_p);
-    const vec isd = 1.0 / vsd, ild = 1.0 / vld;
-    const vec u = vsn * isd, v = vln * ild;
+    Vec<W> vsn, sn_l, sn_p, vsd, sd_l, sd_p, vln, ln_l, ln_p, vld, ld_l, ld_p;
+    evaluate<W>(sn, l, p, vsn, sn_l, sn_p);
+    evaluate<W>(sd, l, p, vsd, sd_l, sd_p);
+    evaluate<W>(ln, l, p, vln, ln_l, ln_p);
+    evaluate<W>(ld, l, p, vld, ld_l, ld_p);
+    const Vec<W> isd = 1.0 / vsd, ild = 1.0 / vld;
+    const Vec<W> u = vsn * isd, v = vln * ild;
     // Residual and Jacobian in pixels per normalized unit (quotient rule).
-    const vec rc = (u - tu) * ss, rr = (v - tv) * ls;
-    const vec a = (sn_l - u * sd_l) * (isd * ss), b = (sn_p - u * sd_p) * (isd * ss);
-    const vec c = (ln_l - v * ld_l) * (ild * ls), d = (ln_p - v * ld_p) * (ild * ls);
-    store_vec(e2a, rc * rc + rr * rr);
-    long long pending[kLanes];
-    long long any = 0;
-    for (int k = 0; k < kLanes; ++k) {
-      pending[k] = e2a[k] <= tol2 ? 0 : -1;  // NaN stays pending
-      any |= pending[k];
-    }
-    if (!any || it >= f.max_iterations) {
+    const Vec<W> rc = (u - tu) * ss, rr = (v - tv) * ls;
+    const Vec<W> a = (sn_l - u * sd_l) * (isd * ss), b = (sn_p - u * sd_p) * (isd * ss);
+    const Vec<W> c = (ln_l - v * ld_l) * (ild * ls), d = (ln_p - v * ld_p) * (ild * ls);
+    e2 = rc * rc + rr * rr;
+    const Mask<W> pending = ~(e2 <= tol2);  // NaN stays pending
+    if (!any_lane<W>(pending) || it >= f.max_iterations) {
       // Half an ulp of lon/lat mapped to pixels: what rounding to degrees
       // may add to the residual.
-      store_vec(bound, 0.5 * ((vabs(a) + vabs(c)) * f.ulp_l + (vabs(b) + vabs(d)) * f.ulp_p));
+      bound = 0.5 * ((vabs<W>(a) + vabs<W>(c)) * f.ulp_l + (vabs<W>(b) + vabs<W>(d)) * f.ulp_p);
       break;
     }
     // Newton step on the pending lanes (a singular Jacobian gives non-finite
     // values, which end in the scalar path).
-    const vec idet = 1.0 / (a * d - b * c);
-    l = select(pending, l + (b * rr - d * rc) * idet, l);
-    p = select(pending, p + (c * rc - a * rr) * idet, p);
+    const Vec<W> idet = 1.0 / (a * d - b * c);
+    l = simd::select<W>(pending, l + (b * rr - d * rc) * idet, l);
+    p = simd::select<W>(pending, p + (c * rc - a * rr) * idet, p);
   }
-  store_vec(lon, n.lon_off + l * n.lon_scale);
-  store_vec(lat, n.lat_off + p * n.lat_scale);
-  double la[kLanes], pa[kLanes];
-  store_vec(la, l);
-  store_vec(pa, p);
+  Vec<W> glon = n.lon_off + l * n.lon_scale;
+  glon = simd::select<W>(glon > 180.0, glon - 360.0, glon);
+  glon = simd::select<W>(glon < -180.0, glon + 360.0, glon);
+  simd::store<W>(lon, glon);
+  simd::store<W>(lat, n.lat_off + p * n.lat_scale);
   // Rounding to degrees could push the residual over the tolerance: for those
   // lanes the forward model on the rounded degrees decides, and the scalar
   // 3x3 search runs only where it is still over.
-  bool any_risky = false;
-  for (int k = 0; k < kLanes; ++k) {
-    const bool ok = e2a[k] <= tol2 && std::fabs(la[k]) <= f.max_x && std::fabs(pa[k]) <= f.max_x;
-    lon[k] = wrap_longitude(lon[k]);
-    const double room = f.tol - 1.01 * bound[k];
-    const bool risky = room <= 0.0 || e2a[k] > room * room;
-    lane[k] = !ok ? kLaneScalar : risky ? kLanePolish : kLaneDone;
-    any_risky = any_risky || (ok && risky);
+  const Mask<W> ok = (e2 <= tol2) & (vabs<W>(l) <= f.max_x) & (vabs<W>(p) <= f.max_x);
+  const Vec<W> room = f.tol - 1.01 * bound;
+  Mask<W> risky = ok & ((room <= 0.0) | (e2 > room * room));
+  if (any_lane<W>(risky)) {
+    Vec<W> fc, fr;
+    forward_degrees<W>(m, lon, lat, height, fc, fr);
+    const Vec<W> dc = fc - simd::load<W>(col), dr = fr - simd::load<W>(row);
+    risky &= ~(dc * dc + dr * dr <= tol2);
   }
-  if (any_risky) {
-    vec fc, fr;
-    forward_degrees(m, lon, lat, height, fc, fr);
-    const vec dc = fc - load_vec(col), dr = fr - load_vec(row);
-    double r2[kLanes];
-    store_vec(r2, dc * dc + dr * dr);
-    for (int k = 0; k < kLanes; ++k)
-      if (lane[k] == kLanePolish && r2[k] <= tol2) lane[k] = kLaneDone;
-  }
+  for (int k = 0; k < W; ++k) lane[k] = !ok[k] ? kLaneScalar : risky[k] ? kLanePolish : kLaneDone;
 }
 
-RFM_MULTIVERSION
-void inverse_batch(const FastInverse& f, std::size_t n, const double* col, const double* row,
-                   const double* height, double* lon, double* lat, std::uint8_t* lane) {
+template <int W>
+RFM_INLINE void inverse_loop(const FastInverse& f, std::size_t n, const double* col,
+                             const double* row, const double* height, double* lon, double* lat,
+                             std::uint8_t* lane) {
   std::size_t start = 0;
-  for (; start + kLanes <= n; start += kLanes)
-    inverse_block(f, col + start, row + start, height + start, lon + start, lat + start,
-                  lane + start);
+  for (; start + W <= n; start += W)
+    inverse_block<W>(f, col + start, row + start, height + start, lon + start, lat + start,
+                     lane + start);
   if (start < n) {
-    double bc[kLanes], br[kLanes], bh[kLanes], bl[kLanes], bp[kLanes];
-    std::uint8_t bf[kLanes];
-    for (std::size_t k = 0; k < kLanes; ++k) {
+    double bc[W], br[W], bh[W], bl[W], bp[W];
+    std::uint8_t bf[W];
+    for (std::size_t k = 0; k < W; ++k) {
       const std::size_t i = std::min(start + k, n - 1);
       bc[k] = col[i];
       br[k] = row[i];
       bh[k] = height[i];
     }
-    inverse_block(f, bc, br, bh, bl, bp, bf);
+    inverse_block<W>(f, bc, br, bh, bl, bp, bf);
     for (std::size_t k = 0; start + k < n; ++k) {
       lon[start + k] = bl[k];
       lat[start + k] = bp[k];
       lane[start + k] = bf[k];
     }
   }
+}
+
+RFM_TARGET_AVX512 void inverse_avx512(const FastInverse& f, std::size_t n, const double* col,
+                                      const double* row, const double* height, double* lon,
+                                      double* lat, std::uint8_t* lane) {
+  inverse_loop<8>(f, n, col, row, height, lon, lat, lane);
+}
+RFM_TARGET_AVX2 void inverse_avx2(const FastInverse& f, std::size_t n, const double* col,
+                                  const double* row, const double* height, double* lon, double* lat,
+                                  std::uint8_t* lane) {
+  inverse_loop<4>(f, n, col, row, height, lon, lat, lane);
+}
+void inverse_baseline(const FastInverse& f, std::size_t n, const double* col, const double* row,
+                      const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  inverse_loop<2>(f, n, col, row, height, lon, lat, lane);
+}
+
+void inverse_batch(const FastInverse& f, std::size_t n, const double* col, const double* row,
+                   const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  switch (simd::level()) {
+    case simd::Level::Avx512:
+      return inverse_avx512(f, n, col, row, height, lon, lat, lane);
+    case simd::Level::Avx2:
+      return inverse_avx2(f, n, col, row, height, lon, lat, lane);
+    case simd::Level::Baseline:
+      break;
+  }
+  inverse_baseline(f, n, col, row, height, lon, lat, lane);
 }
 
 // One ulp of the largest |x| within `reach` of `centre`.
