@@ -12,6 +12,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rfm/dem_intersection.hpp"
@@ -150,6 +151,33 @@ TEST(Dem, UtmSlopeThroughProj) {
   EXPECT_EQ(other->sample(147.2, -42.8).height, dem.sample(147.2, -42.8).height);
 }
 
+TEST(Dem, ConcurrentSamplingOnOneDemAndOnClones) {
+  // The documented guarantee: const calls from several threads at once.
+  test::TempDir dir;
+  const std::string path = dir.file("utm_mt.tif");
+  write_dem(path, "EPSG:32755", kGtUtm, 400, 350, slope_utm);
+  const Dem dem(path);
+  const auto clone = dem.clone();
+  std::vector<double> lon, lat;
+  for (int i = 0; i < 2000; ++i) {
+    lon.push_back(147.05 + 0.35 * (i % 97) / 97.0);
+    lat.push_back(-42.95 + 0.2 * (i % 89) / 89.0);
+  }
+  std::vector<double> expected(lon.size());
+  dem.sample(lon.size(), lon.data(), lat.data(), expected.data(), nullptr);
+  std::vector<double> a(lon.size()), b(lon.size()), c(lon.size());
+  std::thread t1([&] { dem.sample(lon.size(), lon.data(), lat.data(), a.data(), nullptr); });
+  std::thread t2([&] { dem.sample(lon.size(), lon.data(), lat.data(), b.data(), nullptr); });
+  std::thread t3([&] { clone->sample(lon.size(), lon.data(), lat.data(), c.data(), nullptr); });
+  t1.join();
+  t2.join();
+  t3.join();
+  EXPECT_EQ(a, expected);
+  EXPECT_EQ(b, expected);
+  EXPECT_EQ(c, expected);
+  EXPECT_FALSE(std::isnan(expected[0]));
+}
+
 TEST(Dem, NoDataAndOutsideFailOrFallBack) {
   test::TempDir dir;
   const std::string path = dir.file("holes.tif");
@@ -280,6 +308,28 @@ TEST(DemIntersection, ClosedFormSlope) {
       EXPECT_NEAR(r.ground.height, 400.0 + 2000.0 * (lon - 7.0), 1e-6);
       EXPECT_LE(std::fabs(r.height_error_m), 1e-6);
       EXPECT_LE(r.residual_px, 1e-9);
+    }
+}
+
+TEST(DemIntersection, ClosedFormFlatUtm) {
+  // A flat 450 m DEM in UTM 32N under the oblique model: the intersection is
+  // the inverse at 450 m, L = u - 0.5 H with H = -50/300.
+  test::TempDir dir;
+  const std::string path = dir.file("flat_utm.tif");
+  write_dem(path, "EPSG:32632", {320000.0, 100.0, 0.0, 5004000.0, 0.0, -100.0}, 450, 380,
+            [](double, double) { return 450.0; });
+  const RfmModel m = oblique_model(0.5);
+  const ImageToGround inv(m);
+  const Dem dem(path);
+  const DemIntersector isect(inv, dem);
+  for (double col : {85.0, 100.5, 121.0})
+    for (double row : {190.0, 210.5}) {
+      const double u = (col - 100.5) / 50.0, v = (row - 200.5) / 80.0;
+      const IntersectionResult r = isect.intersect({col, row});
+      ASSERT_TRUE(r.ok()) << to_string(r.status);
+      EXPECT_NEAR(r.ground.lon, 7.0 + 0.2 * (u - 0.5 * (-50.0 / 300.0)), 1e-11);
+      EXPECT_NEAR(r.ground.lat, 45.0 - 0.1 * v, 1e-11);
+      EXPECT_NEAR(r.ground.height, 450.0, 1e-6);
     }
 }
 
