@@ -12,7 +12,9 @@
 // point of each side, the ratio GDAL/rfm, and the accuracy each reached
 // (forward check: |ground_to_image(result) - target| in pixels). GDAL's
 // inverse runs with RPC_PIXEL_ERROR_THRESHOLD chosen as the loosest value
-// that reaches 1e-6 px on all points, i.e. at equal accuracy.
+// that reaches 1e-6 px on all points, i.e. at equal accuracy. Times are the
+// thread's CPU time (the machine may be shared). RFM_SIMD_LEVEL=avx2 or
+// =baseline forces a narrower SIMD path. Results: bench/README.md.
 #include <cpl_string.h>
 #include <gdal.h>
 #include <gdal_alg.h>
@@ -132,10 +134,10 @@ int main(int argc, char** argv) {
     CPLFree(key);
   }
   const rfm::RfmModel m = rfm::model_from_rpc_metadata(kv, path);
-  std::printf("start polynomial of the inverse: worst %.3g px over its fitting grid\n",
-              rfm::ImageToGround(m).initial_fit_residual_px());
   std::printf("dataset: %s\npoints: %zu, single thread, best of %d runs (thread CPU time)\n\n",
               path.c_str(), n, repeats);
+  std::printf("start polynomial of the inverse: worst %.3g px over its fitting grid\n\n",
+              rfm::ImageToGround(m).initial_fit_residual_px());
 
   // Random ground points over the model's domain (fixed seed).
   const rfm::GroundBox dom = m.ground_domain();

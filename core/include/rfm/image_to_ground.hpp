@@ -73,8 +73,9 @@ class ImageToGround {
   InverseResult solve_from(const ImagePoint& image, double height, const GroundPoint& guess) const;
 
   /// n points, arrays of length n. `status` may be nullptr; failed points get
-  /// NaN lon/lat. Runs Newton on four points at a time in SIMD lanes (AVX2
-  /// when the CPU has it); a point that does not converge with plain Newton
+  /// NaN lon/lat. Runs Newton on several points at a time in SIMD lanes
+  /// (AVX-512, AVX2 or SSE2, chosen at run time); a point that does not
+  /// converge with plain Newton
   /// steps is solved again by the single-point solver, so results and
   /// statuses are those of solve() to within the tolerance.
   void solve(std::size_t n, const double* col, const double* row, const double* height, double* lon,
