@@ -16,7 +16,7 @@ namespace rfm {
 
 /// Why a point was (or was not) solved.
 enum class InverseStatus : std::uint8_t {
-  Converged = 0,     ///< |ground_to_image(result) - target| <= pixel_tolerance
+  Converged = 0,     ///< the solution meets pixel_tolerance (see InverseOptions)
   InvalidInput,      ///< a non-finite column, row or height
   ZeroDenominator,   ///< a denominator vanished (or the model gave no finite value)
   SingularJacobian,  ///< d(col,row)/d(lon,lat) is not invertible at an iterate
@@ -48,8 +48,10 @@ struct InverseOptions {
 struct InverseResult {
   GroundPoint ground;  ///< lon, lat (degrees) at the requested height
   InverseStatus status = InverseStatus::InvalidInput;
-  int iterations = 0;        ///< Newton steps taken
-  double residual_px = 0.0;  ///< |forward(ground) - target| in pixels at the returned point
+  int iterations = 0;  ///< Newton steps taken
+  /// |ground_to_image(ground) - target| in pixels at the returned (rounded)
+  /// degrees; on failure, the residual of the last iterate.
+  double residual_px = 0.0;
   bool ok() const { return status == InverseStatus::Converged; }
 };
 
@@ -75,9 +77,9 @@ class ImageToGround {
   /// n points, arrays of length n. `status` may be nullptr; failed points get
   /// NaN lon/lat. Runs Newton on several points at a time in SIMD lanes
   /// (AVX-512, AVX2 or SSE2, chosen at run time); a point that does not
-  /// converge with plain Newton
-  /// steps is solved again by the single-point solver, so results and
-  /// statuses are those of solve() to within the tolerance.
+  /// converge with plain Newton steps is solved again by the single-point
+  /// solver, so results and statuses are those of solve() to within the
+  /// tolerance.
   void solve(std::size_t n, const double* col, const double* row, const double* height, double* lon,
              double* lat, InverseStatus* status) const;
 
