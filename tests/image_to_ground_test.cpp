@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,12 @@ namespace rfm {
 namespace {
 
 constexpr double kMetresPerDegree = 111319.49079327357;  // WGS84 equatorial arc
+
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
 
 double ground_distance_m(const GroundPoint& a, const GroundPoint& b) {
   const double dn = (a.lat - b.lat) * kMetresPerDegree;
@@ -102,8 +109,8 @@ TEST_P(RealRpc, RoundTripClosesOverTheDomain) {
   EXPECT_LE(worst_m, 1e-6) << GetParam().file;
   // The cubic start is good: Newton needs few steps.
   EXPECT_LE(max_iter, 4) << GetParam().file;
-  RecordProperty("worst_px", std::to_string(worst_px));
-  RecordProperty("worst_m", std::to_string(worst_m));
+  RecordProperty("worst_px", sci(worst_px));
+  RecordProperty("worst_m", sci(worst_m));
   EXPECT_EQ(count, 11 * 11 * 5);
 }
 
@@ -115,7 +122,7 @@ TEST_P(RealRpc, AgreesWithGdalWhereGdalConverges) {
   const ImageBox box = m.image_domain();
   const GroundBox dom = m.ground_domain();
   int gdal_ok = 0, total = 0;
-  double worst_excess = 0.0;
+  double worst_excess = -INFINITY;
   for (int i = 0; i <= 8; ++i)
     for (int j = 0; j <= 8; ++j)
       for (int k = 0; k <= 2; ++k) {
@@ -140,10 +147,15 @@ TEST_P(RealRpc, AgreesWithGdalWhereGdalConverges) {
         const double dc = jac.dcol_dlon * dlon + jac.dcol_dlat * dlat;
         const double dr = jac.drow_dlon * dlon + jac.drow_dlat * dlat;
         const double diff_px = std::hypot(dc, dr);
-        worst_excess = std::max(worst_excess, diff_px - (1.01 * gdal_px + 1e-9));
-        EXPECT_LE(diff_px, 1.01 * gdal_px + 1e-9) << "GDAL reached " << gdal_px << " px";
+        // Triangle inequality: both are within their residuals of the exact
+        // solution (plus a linearization margin).
+        const double allowed = gdal_px + ours.residual_px + 1e-10;
+        worst_excess = std::max(worst_excess, diff_px - allowed);
+        EXPECT_LE(diff_px, allowed) << "GDAL reached " << gdal_px << " px";
       }
   EXPECT_GE(gdal_ok, total / 3) << "GDAL's inverse should converge on much of the image";
+  RecordProperty("gdal_converged", gdal_ok);
+  RecordProperty("worst_excess_px", sci(worst_excess));
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -13,6 +13,9 @@
 //   declare them with vertical_crs ("EPSG:5773" for EGM96, "EPSG:3855" for
 //   EGM2008).
 //
+// Memory: the whole band is read as doubles (8 bytes per cell); crop a large
+// DEM to the scene (gdal_translate -projwin) before use.
+//
 // Thread safety: the constructor reads the band into memory and closes the
 // GDAL dataset (GDAL datasets are not thread-safe, so none is kept). The PROJ
 // objects are guarded by a mutex, so every const method may be called from
