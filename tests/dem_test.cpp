@@ -9,6 +9,7 @@
 #include <ogr_srs_api.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <string>
@@ -421,6 +422,7 @@ void compare_with_gdal(const std::string& dem_path) {
   const test::GdalRpcOracle gdal(
       kv, {"RPC_DEM=" + dem_path, "RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"});
   int compared = 0;
+  double worst_diff = 0.0, worst_gdal = 0.0;
   for (int i = 0; i <= 6; ++i)
     for (int j = 0; j <= 6; ++j) {
       const ImagePoint p{m.norm.samp_off + m.norm.samp_scale * (-0.6 + 0.2 * i),
@@ -445,11 +447,17 @@ void compare_with_gdal(const std::string& dem_path) {
       // Both are intersections to within what each reached (GDAL's residual,
       // our 1e-9 px and its rounding).
       EXPECT_LE(diff_px, 2.0 * gdal_px + 2e-9) << "GDAL reached " << gdal_px << " px";
+      worst_diff = std::max(worst_diff, diff_px);
+      worst_gdal = std::max(worst_gdal, gdal_px);
       EXPECT_NEAR(s.height, ours.ground.height, 1e-3 + 1e3 * gdal_px);
       ++compared;
     }
   // GDAL 3.6.2's RPC_DEM iteration stops short of 1e-9 px on some points.
   EXPECT_GE(compared, 15) << "GDAL's RPC_DEM inverse should converge on many points";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%d of 49, max diff %.3g px, GDAL max residual %.3g px", compared,
+                worst_diff, worst_gdal);
+  ::testing::Test::RecordProperty("gdal_comparison", buf);
 }
 
 TEST(DemIntersection, AgreesWithGdalRpcDemInLonLat) {
