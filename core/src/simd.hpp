@@ -7,7 +7,8 @@
 // that a vector is always one native register (wider generic vectors make
 // GCC 12 scalarize comparisons and spill). level() picks the widest one the
 // CPU supports, once; RFM_SIMD_LEVEL=baseline|avx2|avx512 forces a lower one
-// (benchmarks, tests of every path on one machine). No -march=native is
+// (benchmarks, tests of every path on one machine); -DRFM_NO_MULTIVERSION
+// compiles the baseline only (valgrind, non-x86 targets). No -march=native is
 // needed: the binary runs everywhere.
 #pragma once
 
