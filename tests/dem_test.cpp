@@ -9,9 +9,11 @@
 #include <ogr_srs_api.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rfm/dem_intersection.hpp"
@@ -150,6 +152,33 @@ TEST(Dem, UtmSlopeThroughProj) {
   EXPECT_EQ(other->sample(147.2, -42.8).height, dem.sample(147.2, -42.8).height);
 }
 
+TEST(Dem, ConcurrentSamplingOnOneDemAndOnClones) {
+  // The documented guarantee: const calls from several threads at once.
+  test::TempDir dir;
+  const std::string path = dir.file("utm_mt.tif");
+  write_dem(path, "EPSG:32755", kGtUtm, 400, 350, slope_utm);
+  const Dem dem(path);
+  const auto clone = dem.clone();
+  std::vector<double> lon, lat;
+  for (int i = 0; i < 2000; ++i) {
+    lon.push_back(147.05 + 0.35 * (i % 97) / 97.0);
+    lat.push_back(-42.95 + 0.2 * (i % 89) / 89.0);
+  }
+  std::vector<double> expected(lon.size());
+  dem.sample(lon.size(), lon.data(), lat.data(), expected.data(), nullptr);
+  std::vector<double> a(lon.size()), b(lon.size()), c(lon.size());
+  std::thread t1([&] { dem.sample(lon.size(), lon.data(), lat.data(), a.data(), nullptr); });
+  std::thread t2([&] { dem.sample(lon.size(), lon.data(), lat.data(), b.data(), nullptr); });
+  std::thread t3([&] { clone->sample(lon.size(), lon.data(), lat.data(), c.data(), nullptr); });
+  t1.join();
+  t2.join();
+  t3.join();
+  EXPECT_EQ(a, expected);
+  EXPECT_EQ(b, expected);
+  EXPECT_EQ(c, expected);
+  EXPECT_FALSE(std::isnan(expected[0]));
+}
+
 TEST(Dem, NoDataAndOutsideFailOrFallBack) {
   test::TempDir dir;
   const std::string path = dir.file("holes.tif");
@@ -283,6 +312,28 @@ TEST(DemIntersection, ClosedFormSlope) {
     }
 }
 
+TEST(DemIntersection, ClosedFormFlatUtm) {
+  // A flat 450 m DEM in UTM 32N under the oblique model: the intersection is
+  // the inverse at 450 m, L = u - 0.5 H with H = -50/300.
+  test::TempDir dir;
+  const std::string path = dir.file("flat_utm.tif");
+  write_dem(path, "EPSG:32632", {320000.0, 100.0, 0.0, 5004000.0, 0.0, -100.0}, 450, 380,
+            [](double, double) { return 450.0; });
+  const RfmModel m = oblique_model(0.5);
+  const ImageToGround inv(m);
+  const Dem dem(path);
+  const DemIntersector isect(inv, dem);
+  for (double col : {85.0, 100.5, 121.0})
+    for (double row : {190.0, 210.5}) {
+      const double u = (col - 100.5) / 50.0, v = (row - 200.5) / 80.0;
+      const IntersectionResult r = isect.intersect({col, row});
+      ASSERT_TRUE(r.ok()) << to_string(r.status);
+      EXPECT_NEAR(r.ground.lon, 7.0 + 0.2 * (u - 0.5 * (-50.0 / 300.0)), 1e-11);
+      EXPECT_NEAR(r.ground.lat, 45.0 - 0.1 * v, 1e-11);
+      EXPECT_NEAR(r.ground.height, 450.0, 1e-6);
+    }
+}
+
 TEST(DemIntersection, FirstSurfaceFromAbove) {
   // A plateau at 800 m west of lon 7.0, a plain at 200 m east of it. As the
   // line of sight descends it moves east (k = 0.5): one that reaches 800 m
@@ -371,6 +422,7 @@ void compare_with_gdal(const std::string& dem_path) {
   const test::GdalRpcOracle gdal(
       kv, {"RPC_DEM=" + dem_path, "RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"});
   int compared = 0;
+  double worst_diff = 0.0, worst_gdal = 0.0;
   for (int i = 0; i <= 6; ++i)
     for (int j = 0; j <= 6; ++j) {
       const ImagePoint p{m.norm.samp_off + m.norm.samp_scale * (-0.6 + 0.2 * i),
@@ -395,11 +447,17 @@ void compare_with_gdal(const std::string& dem_path) {
       // Both are intersections to within what each reached (GDAL's residual,
       // our 1e-9 px and its rounding).
       EXPECT_LE(diff_px, 2.0 * gdal_px + 2e-9) << "GDAL reached " << gdal_px << " px";
+      worst_diff = std::max(worst_diff, diff_px);
+      worst_gdal = std::max(worst_gdal, gdal_px);
       EXPECT_NEAR(s.height, ours.ground.height, 1e-3 + 1e3 * gdal_px);
       ++compared;
     }
   // GDAL 3.6.2's RPC_DEM iteration stops short of 1e-9 px on some points.
   EXPECT_GE(compared, 15) << "GDAL's RPC_DEM inverse should converge on many points";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%d of 49, max diff %.3g px, GDAL max residual %.3g px", compared,
+                worst_diff, worst_gdal);
+  ::testing::Test::RecordProperty("gdal_comparison", buf);
 }
 
 TEST(DemIntersection, AgreesWithGdalRpcDemInLonLat) {
