@@ -1,0 +1,33 @@
+// Test helper: how far an RFM is from a rigorous sensor model over the image.
+// Image grid points go through the rigorous model (image + height -> ground,
+// PROJ to WGS84 lon/lat) and back through the RFM (ground -> image); the
+// differences are in pixels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rfm/rfm_model.hpp"
+#include "rfm/sensor_model.hpp"
+
+namespace rfm::test {
+
+struct PixelDifferences {
+  double max = 0.0;                     ///< largest |d| (Euclidean), px
+  double rms = 0.0;                     ///< RMS of |d|, px
+  double max_col = 0.0, max_row = 0.0;  ///< largest |d| per axis
+  double mean_col = 0.0, mean_row = 0.0;
+  std::size_t count = 0;
+  std::string summary() const;
+};
+
+/// An n x n grid over the image (corners included) at each height.
+PixelDifferences compare_with_rfm(const SensorModel& model, const RfmModel& rfm, int n,
+                                  const std::vector<double>& heights);
+
+/// Same, but only the rigorous model's ground->image of its own image->ground
+/// (closure of the rigorous model), px.
+PixelDifferences rigorous_round_trip(const SensorModel& model, int n,
+                                     const std::vector<double>& heights);
+
+}  // namespace rfm::test
