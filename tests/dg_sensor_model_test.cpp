@@ -6,6 +6,8 @@
 // errors naming the element.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -20,12 +22,49 @@
 #include "support/model_comparison.hpp"
 
 namespace rfm {
-namespace {}  // namespace
-}  // namespace rfm
-namespace rfm {
 namespace {
 std::string wv(const std::string& name) {
   return test::shared_data("rigorous/rpcm_worldview/" + name);
+}
+
+// An RFM fitted to a rigorous model by the terrain-independent scheme
+// (Gong & Zhang 2003, section 3): 10 x 10 x 5 control points over the height
+// range, order 3, separate denominators.
+FitResult fit_to_model(const SensorModel& model, HeightRange heights) {
+  TerrainPointOptions options;
+  options.heights = heights;
+  const auto points = make_terrain_independent_points(model, options);
+  return fit_rfm(points.control, FitOptions{});
+}
+
+// The difference of two RFMs at the ground points where the rigorous model
+// images an n x n grid at each height.
+test::PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const RfmModel& b,
+                                    int n, const std::vector<double>& heights) {
+  std::vector<CartesianPoint> ground;
+  for (double h : heights)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        ground.push_back(model.image_to_ground({model.width() * static_cast<double>(i) / (n - 1),
+                                                model.height() * static_cast<double>(j) / (n - 1)},
+                                               h));
+  test::PixelDifferences d;
+  double sum2 = 0.0;
+  for (const GroundPoint& g : to_wgs84_geographic(model.crs(), ground)) {
+    const ImagePoint p = ground_to_image(a, g), q = ground_to_image(b, g);
+    const double e = std::hypot(p.col - q.col, p.row - q.row);
+    d.max = std::max(d.max, e);
+    d.max_col = std::max(d.max_col, std::abs(p.col - q.col));
+    d.max_row = std::max(d.max_row, std::abs(p.row - q.row));
+    d.mean_col += p.col - q.col;
+    d.mean_row += p.row - q.row;
+    sum2 += e * e;
+    ++d.count;
+  }
+  d.rms = std::sqrt(sum2 / static_cast<double>(d.count));
+  d.mean_col /= static_cast<double>(d.count);
+  d.mean_row /= static_cast<double>(d.count);
+  return d;
 }
 
 std::vector<double> rpc_heights(const RfmModel& rpc) {
@@ -48,24 +87,39 @@ TEST(DgSensorModel, Wv1RigorousAgainstVendorRpb) {
     const RfmModel rpb = read_dg_xml_rpc(wv(file));
     const auto d = test::compare_with_rfm(*model, rpb, 21, rpc_heights(rpb));
     std::printf("%s rigorous vs vendor RPB: %s\n", file, d.summary().c_str());
-    EXPECT_LT(d.max, 1.0) << file;
+    // Without aberration and refraction the model is 20-26 px off, so these
+    // bounds test the corrections. The remaining WV1 difference is a
+    // function of the row only (attitude variation faster than a cubic RPC
+    // can follow, see FittedRpcAgainstVendorRpb).
+    EXPECT_LT(d.rms, 0.12) << file;
+    EXPECT_LT(d.max, 0.3) << file;
+    EXPECT_LT(std::abs(d.mean_col), 0.03) << file;
+    EXPECT_LT(std::abs(d.mean_row), 0.04) << file;
+  }
+}
+
+TEST(DgSensorModel, FittedRpcAgainstVendorRpb) {
+  for (const char* file : {"rpc_WV1.xml", "rpc_WV3.xml"}) {
+    const auto model = read_dg_xml_sensor_model(wv(file));
+    const RfmModel rpb = read_dg_xml_rpc(wv(file));
+    const double o = rpb.norm.height_off, s = rpb.norm.height_scale;
+    const FitResult fit = fit_to_model(*model, {o - s, o + s});
+    const auto heights = rpc_heights(rpb);
+    const auto vendor = compare_rfms(*model, fit.model, rpb, 21, heights);
+    const auto own = test::compare_with_rfm(*model, fit.model, 21, heights);
+    const auto vendor_own = test::compare_with_rfm(*model, rpb, 21, heights);
+    std::printf("%s fitted RPC vs vendor RPB: %s\n", file, vendor.summary().c_str());
+    std::printf("%s fitted RPC vs rigorous:   %s\n", file, own.summary().c_str());
+    std::printf("%s vendor RPB vs rigorous:   %s\n", file, vendor_own.summary().c_str());
+    // The two cubic RFMs agree better with each other than either with the
+    // rigorous model: what remains is the rigorous model's row-only
+    // attitude wobble, which no cubic RFM follows.
+    // Measured: WV1 max 0.150 rms 0.084 px, WV3 max 0.071 rms 0.024 px.
+    EXPECT_LT(vendor.rms, 0.1) << file;
+    EXPECT_LT(vendor.max, 0.2) << file;
+    EXPECT_LT(own.rms, vendor_own.rms + 0.01) << file;
   }
 }
 
 }  // namespace
-}  // namespace rfm
-namespace rfm {
-TEST(DgExperiment, Variants) {
-  for (const char* file : {"rpc_WV1.xml", "rpc_WV3.xml"}) {
-    auto data = parse_dg_xml_sensor_data(read_text_file(wv(file)), file);
-    const RfmModel rpb = read_dg_xml_rpc(wv(file));
-    for (int v = 0; v < 4; ++v) {
-      data.velocity_aberration = v & 1;
-      data.atmospheric_refraction = v & 2;
-      OrbitalPushbroom m(data);
-      const auto d = test::compare_with_rfm(m, rpb, 21, rpc_heights(rpb));
-      std::printf("%s aberration %d refraction %d: %s\n", file, v & 1, v & 2, d.summary().c_str());
-    }
-  }
-}
 }  // namespace rfm

@@ -340,7 +340,8 @@ double OrbitalPushbroom::column_of_cross_track(double ratio) const {
 }
 
 CartesianPoint OrbitalPushbroom::refract(const CartesianPoint& u, const CartesianPoint& p,
-                                         double ground_height, double sign) const {
+                                         double ground_height, double ground_radius,
+                                         double sign) const {
   const CartesianPoint nadir = scale(p, -1.0 / norm(p));
   const double c = std::clamp(dot(u, nadir), -1.0, 1.0);
   const double a = std::acos(c);
@@ -351,7 +352,11 @@ CartesianPoint OrbitalPushbroom::refract(const CartesianPoint& u, const Cartesia
   if (!(dh > 1.0)) return u;  // not an orbital geometry: no correction
   const double k = 1e-6 * (2335.0 / dh * std::pow(1.0 - 0.02257 * ground_km, 5.256) -
                            std::pow(0.8540, camera_km - 11.0) * (82.2 - 521.0 / dh));
-  const double a2 = a + sign * k * std::tan(a);
+  // The ray's zenith angle where it crosses the atmosphere, at the ground:
+  // sin z = |P| sin(a) / |G| (larger than a by the Earth's curvature).
+  const double sz = std::min(norm(p) * std::sin(a) / ground_radius, 0.999999);
+  const double tan_z = sz / std::sqrt(1.0 - sz * sz);
+  const double a2 = a + sign * k * tan_z;
   return add(scale(nadir, std::cos(a2)), scale(e, std::sin(a2)));
 }
 
@@ -363,8 +368,9 @@ CartesianPoint OrbitalPushbroom::to_apparent(const CartesianPoint& geometric,
   if (data_.atmospheric_refraction) {
     // d depends on the apparent nadir angle: one fixed-point pass suffices
     // (d changes by ~1e-11 rad between the two).
-    const CartesianPoint first = refract(u, p, ground_height, 1.0);
-    const CartesianPoint back = refract(first, p, ground_height, -1.0);
+    const double r = norm(ground);
+    const CartesianPoint first = refract(u, p, ground_height, r, 1.0);
+    const CartesianPoint back = refract(first, p, ground_height, r, -1.0);
     u = add(first, sub(u, back));
     u = unit(u);
   }
@@ -473,7 +479,7 @@ CartesianPoint OrbitalPushbroom::image_to_ground(const ImagePoint& image, double
   // Undo the aberration, then the refraction; the light-time term needs the
   // ground point, so iterate (it changes the ray by ~1e-7 rad; converged
   // after 2-3 passes).
-  CartesianPoint ground = p;
+  CartesianPoint ground = intersect_height_surface(crs(), p, seen, h, true);
   CartesianPoint u = seen;
   for (int i = 0; i < 4; ++i) {
     CartesianPoint g = seen;
@@ -482,7 +488,7 @@ CartesianPoint OrbitalPushbroom::image_to_ground(const ImagePoint& image, double
       g = unit(sub(seen, scale(perpendicular(w, u), 1.0 / kSpeedOfLight)));
     }
     u = g;
-    if (data_.atmospheric_refraction) g = refract(g, p, h, -1.0);
+    if (data_.atmospheric_refraction) g = refract(g, p, h, norm(ground), -1.0);
     ground = intersect_height_surface(crs(), p, g, h, true);
   }
   return ground;

@@ -25,7 +25,8 @@
 //   rotation during the light time).
 // * Atmospheric refraction (optional), the photogrammetric form of
 //   Saastamoinen's model that ASP also uses: the camera sees a ground point
-//   at a nadir angle larger by d = K tan(a), a the nadir angle at the camera,
+//   at a nadir angle larger by d = K tan(z), z the ray's zenith angle at the
+//   ground (sin z = |P| sin(a) / |G|, a the nadir angle at the camera),
 //   K = 1e-6 [2335/(H-h) (1 - 0.02257 h)^5.256 - 0.8540^(H-11) (82.2 -
 //   521/(H-h))], H and h the camera and ground heights in km (about 2e-6 rad,
 //   a metre on the ground, at 22 degrees off nadir from 500 km).
@@ -138,7 +139,7 @@ class OrbitalPushbroom : public SensorModel {
                              const CartesianPoint& v, const CartesianPoint& ground,
                              double ground_height) const;
   CartesianPoint refract(const CartesianPoint& u, const CartesianPoint& p, double ground_height,
-                         double sign) const;
+                         double ground_radius, double sign) const;
   double column_of_cross_track(double ratio) const;
 
   OrbitalPushbroomData data_;
