@@ -1,0 +1,32 @@
+// Reading a rigorous sensor model from any supported metadata, format
+// detected by content or named (`rfm fit --model-format`):
+// * "json": the project's rigorous-model JSON (rigorous_model_json.hpp);
+// * "dg-xml": a DigitalGlobe/Maxar product XML with EPH/ATT/GEO/IMD blocks
+//   (dg_xml_sensor_model.hpp);
+// * "location-grid": a CNES location grid GeoTIFF (location_grid_model.hpp);
+// * "opensfm": an OpenSfM/ODM reconstruction.json with exactly one shot
+//   (several: use read_opensfm_reconstruction for the batch).
+// Detection: XML root <isd> -> dg-xml; a JSON array -> opensfm; a JSON
+// object -> json; a GDAL raster with ALTITUDE_B0 metadata -> location-grid.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rfm/sensor_model.hpp"
+
+namespace rfm {
+
+enum class SensorModelFormat { Auto, Json, DigitalGlobeXml, LocationGrid, OpenSfm };
+
+/// "auto", "json", "dg-xml", "location-grid", "opensfm".
+const char* to_string(SensorModelFormat f);
+/// Parses those names; throws rfm::Error naming the accepted ones.
+SensorModelFormat sensor_model_format_from_string(const std::string& name);
+
+/// Reads one rigorous model. Throws rfm::Error naming the file (and the
+/// element or key) when the format is not recognised or the content is bad.
+std::unique_ptr<SensorModel> read_sensor_model(const std::string& path,
+                                               SensorModelFormat format = SensorModelFormat::Auto);
+
+}  // namespace rfm

@@ -1,0 +1,91 @@
+#include "rfm/sensor_model_io.hpp"
+
+#include "cpl_xml_document.hpp"
+#include "rfm/atomic_file.hpp"
+#include "rfm/dg_xml_rpc_format.hpp"
+#include "rfm/dg_xml_sensor_model.hpp"
+#include "rfm/error.hpp"
+#include "rfm/frame_camera_readers.hpp"
+#include "rfm/location_grid_model.hpp"
+#include "rfm/rigorous_model_json.hpp"
+
+namespace rfm {
+
+namespace {
+
+char first_non_blank(const std::string& text) {
+  std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (i < text.size() &&
+         (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n'))
+    ++i;
+  return i < text.size() ? text[i] : '\0';
+}
+
+std::unique_ptr<SensorModel> single_shot(const std::string& text, const std::string& path) {
+  auto cams = parse_opensfm_reconstruction(text, path);
+  if (cams.size() != 1)
+    throw Error(path, "the reconstruction has " + std::to_string(cams.size()) +
+                          " shots; one model per file is read here (use the batch reader "
+                          "read_opensfm_reconstruction for all of them)");
+  return std::move(cams.front().model);
+}
+
+}  // namespace
+
+const char* to_string(SensorModelFormat f) {
+  switch (f) {
+    case SensorModelFormat::Auto:
+      return "auto";
+    case SensorModelFormat::Json:
+      return "json";
+    case SensorModelFormat::DigitalGlobeXml:
+      return "dg-xml";
+    case SensorModelFormat::LocationGrid:
+      return "location-grid";
+    case SensorModelFormat::OpenSfm:
+      return "opensfm";
+  }
+  return "auto";
+}
+
+SensorModelFormat sensor_model_format_from_string(const std::string& name) {
+  for (SensorModelFormat f :
+       {SensorModelFormat::Auto, SensorModelFormat::Json, SensorModelFormat::DigitalGlobeXml,
+        SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm})
+    if (name == to_string(f)) return f;
+  throw Error("--model-format", "unknown format '" + name +
+                                    "'; expected auto, json, dg-xml, location-grid or opensfm");
+}
+
+std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
+  switch (format) {
+    case SensorModelFormat::Json:
+      return read_rigorous_model(path);
+    case SensorModelFormat::DigitalGlobeXml:
+      return read_dg_xml_sensor_model(path);
+    case SensorModelFormat::LocationGrid:
+      return read_location_grid(path);
+    case SensorModelFormat::OpenSfm:
+      return single_shot(read_text_file(path), path);
+    case SensorModelFormat::Auto:
+      break;
+  }
+  // Rasters first (binary content), then text formats by their first bytes.
+  if (is_location_grid(path)) return read_location_grid(path);
+  const std::string text = read_text_file(path);
+  const char c = first_non_blank(text);
+  if (c == '<') {
+    const std::string root = detail::xml_root_element(text);
+    if (is_dg_xml_root_element(root)) return parse_dg_xml_sensor_model(text, path);
+    throw Error(path, "XML with root <" + root +
+                          "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
+                          "product XML");
+  }
+  if (c == '[') return single_shot(text, path);
+  if (c == '{') return parse_rigorous_model(text, path);
+  throw Error(path,
+              "not a recognised rigorous model (expected rigorous-model JSON, DigitalGlobe XML, "
+              "an OpenSfM reconstruction.json or a CNES location grid GeoTIFF)");
+}
+
+}  // namespace rfm
