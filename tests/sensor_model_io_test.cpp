@@ -48,8 +48,14 @@ TEST(ReadSensorModel, DetectsEachFormat) {
           test::shared_data("rigorous/shareloc_pleiades/GRID_P1BP--2018122638935449CP.tif"))
           ->type(),
       "location_grid");
-  EXPECT_STREQ(read_sensor_model(std::string(RFM_SOURCE_DIR) + "/samples/aerial_frame.json")->type(),
-               "frame");
+  EXPECT_STREQ(
+      read_sensor_model(std::string(RFM_SOURCE_DIR) + "/samples/aerial_frame.json")->type(),
+      "frame");
+  EXPECT_STREQ(
+      read_sensor_model(
+          test::shared_data("rigorous/shareloc_pleiades/PHRDIMAP_P1BP--2018122638935449CP.XML"))
+          ->type(),
+      "orbital_pushbroom");
   EXPECT_STREQ(read_sensor_model(kWv1, SensorModelFormat::DigitalGlobeXml)->type(),
                "orbital_pushbroom");
   EXPECT_NE(message_of([] {
@@ -59,7 +65,7 @@ TEST(ReadSensorModel, DetectsEachFormat) {
   EXPECT_EQ(sensor_model_format_from_string("dg-xml"), SensorModelFormat::DigitalGlobeXml);
   EXPECT_NE(message_of([] {
               sensor_model_format_from_string("spot");
-            }).find("unknown format 'spot'; expected auto, json, dg-xml"),
+            }).find("unknown format 'spot'; expected auto, json, dg-xml, phr-dimap"),
             std::string::npos);
 }
 

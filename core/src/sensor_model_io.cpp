@@ -7,6 +7,8 @@
 #include "rfm/error.hpp"
 #include "rfm/frame_camera_readers.hpp"
 #include "rfm/location_grid_model.hpp"
+#include "rfm/orbital_pushbroom.hpp"
+#include "rfm/phr_dimap_sensor_model.hpp"
 #include "rfm/rigorous_model_json.hpp"
 
 namespace rfm {
@@ -44,6 +46,8 @@ const char* to_string(SensorModelFormat f) {
       return "location-grid";
     case SensorModelFormat::OpenSfm:
       return "opensfm";
+    case SensorModelFormat::PhrDimap:
+      return "phr-dimap";
   }
   return "auto";
 }
@@ -51,10 +55,11 @@ const char* to_string(SensorModelFormat f) {
 SensorModelFormat sensor_model_format_from_string(const std::string& name) {
   for (SensorModelFormat f :
        {SensorModelFormat::Auto, SensorModelFormat::Json, SensorModelFormat::DigitalGlobeXml,
-        SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm})
+        SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm, SensorModelFormat::PhrDimap})
     if (name == to_string(f)) return f;
-  throw Error("--model-format", "unknown format '" + name +
-                                    "'; expected auto, json, dg-xml, location-grid or opensfm");
+  throw Error("--model-format",
+              "unknown format '" + name +
+                  "'; expected auto, json, dg-xml, phr-dimap, location-grid or opensfm");
 }
 
 std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
@@ -67,6 +72,8 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
       return read_location_grid(path);
     case SensorModelFormat::OpenSfm:
       return single_shot(read_text_file(path), path);
+    case SensorModelFormat::PhrDimap:
+      return read_phr_dimap_sensor_model(path);
     case SensorModelFormat::Auto:
       break;
   }
@@ -77,9 +84,11 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
   if (c == '<') {
     const std::string root = detail::xml_root_element(text);
     if (is_dg_xml_root_element(root)) return parse_dg_xml_sensor_model(text, path);
+    if (is_phr_dimap_root_element(root))
+      return std::make_unique<OrbitalPushbroom>(parse_phr_dimap_sensor_data(text, path));
     throw Error(path, "XML with root <" + root +
                           "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
-                          "product XML");
+                          "product XML or a Pleiades <PHR_Dimap_Document>");
   }
   if (c == '[') return single_shot(text, path);
   if (c == '{') return parse_rigorous_model(text, path);

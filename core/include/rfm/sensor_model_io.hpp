@@ -3,11 +3,13 @@
 // * "json": the project's rigorous-model JSON (rigorous_model_json.hpp);
 // * "dg-xml": a DigitalGlobe/Maxar product XML with EPH/ATT/GEO/IMD blocks
 //   (dg_xml_sensor_model.hpp);
+// * "phr-dimap": a CNES Pleiades PHR DIMAP v1 document's physical model
+//   (phr_dimap_sensor_model.hpp);
 // * "location-grid": a CNES location grid GeoTIFF (location_grid_model.hpp);
 // * "opensfm": an OpenSfM/ODM reconstruction.json with exactly one shot
 //   (several: use read_opensfm_reconstruction for the batch).
-// Detection: XML root <isd> -> dg-xml; a JSON array -> opensfm; a JSON
-// object -> json; a GDAL raster with ALTITUDE_B0 metadata -> location-grid.
+// Detection: XML root <isd> -> dg-xml, <PHR_Dimap_Document> -> phr-dimap; a JSON array -> opensfm;
+// a JSON object -> json; a GDAL raster with ALTITUDE_B0 metadata -> location-grid.
 #pragma once
 
 #include <memory>
@@ -17,9 +19,9 @@
 
 namespace rfm {
 
-enum class SensorModelFormat { Auto, Json, DigitalGlobeXml, LocationGrid, OpenSfm };
+enum class SensorModelFormat { Auto, Json, DigitalGlobeXml, PhrDimap, LocationGrid, OpenSfm };
 
-/// "auto", "json", "dg-xml", "location-grid", "opensfm".
+/// "auto", "json", "dg-xml", "phr-dimap", "location-grid", "opensfm".
 const char* to_string(SensorModelFormat f);
 /// Parses those names; throws rfm::Error naming the accepted ones.
 SensorModelFormat sensor_model_format_from_string(const std::string& name);

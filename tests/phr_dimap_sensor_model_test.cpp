@@ -1,0 +1,91 @@
+// The Pleiades PHR DIMAP v1 physical model (phr_dimap_sensor_model.hpp)
+// against the CNES location grid and the vendor RFM of the same scene.
+#include "rfm/phr_dimap_sensor_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "rfm/atomic_file.hpp"
+#include "rfm/dimap_rpc_format.hpp"
+#include "rfm/location_grid_model.hpp"
+#include "rfm/rfm_fit.hpp"
+#include "rfm/terrain_independent_points.hpp"
+#include "support/gdal_oracle.hpp"
+#include "support/model_comparison.hpp"
+
+namespace rfm {
+namespace {
+
+std::string phr(const std::string& name) {
+  return test::shared_data("rigorous/shareloc_pleiades/" + name);
+}
+
+// Physical model vs vendor RFM (5 heights over the RFM's range) and vs the
+// CNES grid, then an RFM fitted to the physical model vs the vendor RFM.
+TEST(PhrDimapSensorModel, AgainstVendorRfmAndCnesGrid) {
+  const std::string file = phr("PHRDIMAP_P1BP--2018122638935449CP.XML");
+  const auto model = read_phr_dimap_sensor_model(file);
+  EXPECT_EQ(model->width(), 40000);
+  EXPECT_EQ(model->height(), 38248);
+  const RfmModel vendor = read_dimap_rpc(file);
+  const double o = vendor.norm.height_off, s = vendor.norm.height_scale;
+  const std::vector<double> heights{o - s, o - 0.5 * s, o, o + 0.5 * s, o + s};
+  const auto d = test::compare_with_rfm(*model, vendor, 21, heights);
+  std::printf("PHR physical vs vendor RFM: %s\n", d.summary().c_str());
+  EXPECT_LT(d.max, 0.005);  // measured 0.0013 px
+
+  const auto grid = read_location_grid(phr("GRID_P1BP--2018122638935449CP.tif"), 40000, 38248);
+  double worst = 0.0;
+  for (double h : {-30.0, 586.25, 1202.5})
+    for (int j = 0; j <= 10; ++j)
+      for (int i = 0; i <= 10; ++i) {
+        const ImagePoint p{40000.0 * i / 10, 38248.0 * j / 10};
+        const ImagePoint q = model->ground_to_image(grid->image_to_ground(p, h));
+        worst = std::max(worst, std::hypot(q.col - p.col, q.row - p.row));
+      }
+  std::printf("PHR physical vs CNES grid (3 layers): max %.4f px\n", worst);
+  EXPECT_LT(worst, 0.01);
+
+  TerrainPointOptions options;
+  options.heights = HeightRange{o - s, o + s};
+  const auto points = make_terrain_independent_points(*model, options);
+  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  double fitted = 0.0;
+  std::vector<CartesianPoint> ground;
+  for (double h : heights)
+    for (int j = 0; j <= 20; ++j)
+      for (int i = 0; i <= 20; ++i)
+        ground.push_back(model->image_to_ground({40000.0 * i / 20, 38248.0 * j / 20}, h));
+  for (const GroundPoint& g : to_wgs84_geographic(model->crs(), ground)) {
+    const ImagePoint a = ground_to_image(fit.model, g), b = ground_to_image(vendor, g);
+    fitted = std::max(fitted, std::hypot(a.col - b.col, a.row - b.row));
+  }
+  std::printf("RPC fitted to the PHR physical model vs vendor RFM: max %.4f px\n", fitted);
+  EXPECT_LT(fitted, 0.01);
+}
+
+TEST(PhrDimapSensorModel, SecondSceneAgainstVendorRfm) {
+  const std::string file = phr("PHRDIMAP_P1BP--2017030824934340CP.XML");
+  const auto model = read_phr_dimap_sensor_model(file);
+  const RfmModel vendor = read_dimap_rpc(file);
+  const double o = vendor.norm.height_off, s = vendor.norm.height_scale;
+  const auto d = test::compare_with_rfm(*model, vendor, 21, {o - s, o, o + s});
+  std::printf("PHR 2017030824934340 physical vs vendor RFM: %s\n", d.summary().c_str());
+  // Measured 0.012 px max (0.005 rms), in the column at the image edges.
+  EXPECT_LT(d.max, 0.02);
+  EXPECT_LT(d.rms, 0.01);
+  TerrainPointOptions options;
+  options.heights = HeightRange{o - s, o + s};
+  const auto points = make_terrain_independent_points(*model, options);
+  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  const auto own = test::compare_with_rfm(*model, fit.model, 21, {o - s, o, o + s});
+  std::printf("PHR 2017030824934340 fitted RPC vs physical: %s\n", own.summary().c_str());
+  EXPECT_LT(own.max, 0.01);
+}
+
+}  // namespace
+}  // namespace rfm
