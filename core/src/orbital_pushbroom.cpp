@@ -262,10 +262,11 @@ double OrbitalPushbroom::row_of_time(double time) const {
   return a.row + (time - a.time) * (b.row - a.row) / (b.time - a.time);
 }
 
-CartesianPoint OrbitalPushbroom::position_at(double t) const {
-  const auto& e = data_.ephemeris;
-  if (data_.ephemeris_interpolation == EphemerisInterpolation::Lagrange) {
-    const std::size_t n = static_cast<std::size_t>(data_.lagrange_points);
+CartesianPoint interpolate_position(const std::vector<EphemerisSample>& e, double t,
+                                    EphemerisInterpolation method, int lagrange_points) {
+  if (method == EphemerisInterpolation::Lagrange) {
+    const std::size_t n =
+        std::min(static_cast<std::size_t>(std::max(lagrange_points, 2)), e.size());
     const std::size_t k = interval_of(e, t);
     std::size_t start = k + 1 >= n / 2 ? k + 1 - n / 2 : 0;
     start = std::min(start, e.size() - n);
@@ -288,11 +289,19 @@ CartesianPoint OrbitalPushbroom::position_at(double t) const {
              add(scale(e[k + 1].position, h01), scale(e[k + 1].velocity, h11 * h)));
 }
 
-CartesianPoint OrbitalPushbroom::velocity_at(double t) const {
-  const auto& e = data_.ephemeris;
+CartesianPoint interpolate_velocity(const std::vector<EphemerisSample>& e, double t) {
   const std::size_t k = interval_of(e, t);
   const double s = (t - e[k].time) / (e[k + 1].time - e[k].time);
   return add(scale(e[k].velocity, 1.0 - s), scale(e[k + 1].velocity, s));
+}
+
+CartesianPoint OrbitalPushbroom::position_at(double t) const {
+  return interpolate_position(data_.ephemeris, t, data_.ephemeris_interpolation,
+                              data_.lagrange_points);
+}
+
+CartesianPoint OrbitalPushbroom::velocity_at(double t) const {
+  return interpolate_velocity(data_.ephemeris, t);
 }
 
 Quaternion OrbitalPushbroom::attitude_at(double t) const {

@@ -10,6 +10,7 @@
 #include "rfm/orbital_pushbroom.hpp"
 #include "rfm/phr_dimap_sensor_model.hpp"
 #include "rfm/rigorous_model_json.hpp"
+#include "rfm/spot_dimap_sensor_model.hpp"
 
 namespace rfm {
 
@@ -48,6 +49,8 @@ const char* to_string(SensorModelFormat f) {
       return "opensfm";
     case SensorModelFormat::PhrDimap:
       return "phr-dimap";
+    case SensorModelFormat::Spot5Dimap:
+      return "spot5-dimap";
   }
   return "auto";
 }
@@ -55,11 +58,13 @@ const char* to_string(SensorModelFormat f) {
 SensorModelFormat sensor_model_format_from_string(const std::string& name) {
   for (SensorModelFormat f :
        {SensorModelFormat::Auto, SensorModelFormat::Json, SensorModelFormat::DigitalGlobeXml,
-        SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm, SensorModelFormat::PhrDimap})
+        SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm, SensorModelFormat::PhrDimap,
+        SensorModelFormat::Spot5Dimap})
     if (name == to_string(f)) return f;
-  throw Error("--model-format",
-              "unknown format '" + name +
-                  "'; expected auto, json, dg-xml, phr-dimap, location-grid or opensfm");
+  throw Error(
+      "--model-format",
+      "unknown format '" + name +
+          "'; expected auto, json, dg-xml, phr-dimap, spot5-dimap, location-grid or opensfm");
 }
 
 std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
@@ -74,6 +79,8 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
       return single_shot(read_text_file(path), path);
     case SensorModelFormat::PhrDimap:
       return read_phr_dimap_sensor_model(path);
+    case SensorModelFormat::Spot5Dimap:
+      return read_spot5_dimap_sensor_model(path);
     case SensorModelFormat::Auto:
       break;
   }
@@ -84,11 +91,14 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
   if (c == '<') {
     const std::string root = detail::xml_root_element(text);
     if (is_dg_xml_root_element(root)) return parse_dg_xml_sensor_model(text, path);
+    if (root == "Dimap_Document" && is_spot5_dimap(text))
+      return std::make_unique<OrbitalPushbroom>(parse_spot5_dimap_sensor_data(text, path));
     if (is_phr_dimap_root_element(root))
       return std::make_unique<OrbitalPushbroom>(parse_phr_dimap_sensor_data(text, path));
     throw Error(path, "XML with root <" + root +
                           "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
-                          "product XML or a Pleiades <PHR_Dimap_Document>");
+                          "product XML, a Pleiades <PHR_Dimap_Document> or a SPOT 5 "
+                          "METADATA.DIM");
   }
   if (c == '[') return single_shot(text, path);
   if (c == '{') return parse_rigorous_model(text, path);

@@ -76,6 +76,14 @@ struct LineTime {
 
 enum class EphemerisInterpolation { Hermite, Lagrange };
 
+/// The interpolated position (Hermite: from positions and velocities of the
+/// two neighbours; Lagrange: over `lagrange_points` positions around t) of
+/// samples with increasing times; beyond the ends the end pieces extrapolate.
+CartesianPoint interpolate_position(const std::vector<EphemerisSample>& samples, double t,
+                                    EphemerisInterpolation method, int lagrange_points = 8);
+/// The velocity, linear between the two neighbouring samples.
+CartesianPoint interpolate_velocity(const std::vector<EphemerisSample>& samples, double t);
+
 struct OrbitalPushbroomData {
   int width = 0, height = 0;
   std::vector<EphemerisSample> ephemeris;  ///< increasing times

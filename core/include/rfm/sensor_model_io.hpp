@@ -5,10 +5,13 @@
 //   (dg_xml_sensor_model.hpp);
 // * "phr-dimap": a CNES Pleiades PHR DIMAP v1 document's physical model
 //   (phr_dimap_sensor_model.hpp);
+// * "spot5-dimap": a SPOT 5 METADATA.DIM's physical model
+//   (spot_dimap_sensor_model.hpp);
 // * "location-grid": a CNES location grid GeoTIFF (location_grid_model.hpp);
 // * "opensfm": an OpenSfM/ODM reconstruction.json with exactly one shot
 //   (several: use read_opensfm_reconstruction for the batch).
-// Detection: XML root <isd> -> dg-xml, <PHR_Dimap_Document> -> phr-dimap; a JSON array -> opensfm;
+// Detection: XML root <isd> -> dg-xml, <PHR_Dimap_Document> -> phr-dimap,
+// <Dimap_Document> of MISSION SPOT with a Data_Strip -> spot5-dimap; a JSON array -> opensfm;
 // a JSON object -> json; a GDAL raster with ALTITUDE_B0 metadata -> location-grid.
 #pragma once
 
@@ -19,9 +22,18 @@
 
 namespace rfm {
 
-enum class SensorModelFormat { Auto, Json, DigitalGlobeXml, PhrDimap, LocationGrid, OpenSfm };
+enum class SensorModelFormat {
+  Auto,
+  Json,
+  DigitalGlobeXml,
+  PhrDimap,
+  Spot5Dimap,
+  LocationGrid,
+  OpenSfm
+};
 
-/// "auto", "json", "dg-xml", "phr-dimap", "location-grid", "opensfm".
+/// "auto", "json", "dg-xml", "phr-dimap", "spot5-dimap", "location-grid",
+/// "opensfm".
 const char* to_string(SensorModelFormat f);
 /// Parses those names; throws rfm::Error naming the accepted ones.
 SensorModelFormat sensor_model_format_from_string(const std::string& name);
