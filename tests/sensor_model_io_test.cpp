@@ -56,6 +56,9 @@ TEST(ReadSensorModel, DetectsEachFormat) {
           test::shared_data("rigorous/shareloc_pleiades/PHRDIMAP_P1BP--2018122638935449CP.XML"))
           ->type(),
       "orbital_pushbroom");
+  EXPECT_EQ(
+      read_sensor_model(test::shared_data("rigorous/cosicorr_noncommercial/SPOT6.XML"))->width(),
+      25669);
   EXPECT_STREQ(read_sensor_model(kWv1, SensorModelFormat::DigitalGlobeXml)->type(),
                "orbital_pushbroom");
   EXPECT_NE(message_of([] {
@@ -102,7 +105,7 @@ TEST(ReadSensorModel, TruncatedOrInconsistentDgMetadata) {
                                               "<TLCTIME>2017-05-25T13:38:09.990312Z"));
   EXPECT_NE(message_of([&] {
               read_sensor_model(late);
-            }).find("late.xml, element EPH.EPHEMLISTList: image lines 0..26828"),
+            }).find("late.xml, element EPH.EPHEMLISTList: image rows 0.5 .. 26827.5 (row centres"),
             std::string::npos)
       << message_of([&] { read_sensor_model(late); });
   EXPECT_NE(message_of([&] { read_sensor_model(late); }).find("outside the ephemeris span"),

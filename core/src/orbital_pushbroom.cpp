@@ -227,19 +227,22 @@ OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
   // The rows the orbit data cover, and the image inside them.
   const double t0 = std::max(data_.ephemeris.front().time, data_.attitude.front().time);
   const double t1 = std::min(data_.ephemeris.back().time, data_.attitude.back().time);
-  min_row_ = row_of_time(t0);
-  max_row_ = row_of_time(t1);
-  const double ti0 = time_of_row(0.0), ti1 = time_of_row(static_cast<double>(height()));
-  if (ti0 < data_.ephemeris.front().time || ti1 > data_.ephemeris.back().time)
-    throw fail(data_.ephemeris_element, "image lines 0.." + std::to_string(height()) +
-                                            " (t = " + number(ti0) + " .. " + number(ti1) +
-                                            " s) are outside the ephemeris span (t = " +
-                                            number(data_.ephemeris.front().time) + " .. " +
-                                            number(data_.ephemeris.back().time) + " s)");
-  if (ti0 < data_.attitude.front().time || ti1 > data_.attitude.back().time)
+  // One row of extrapolation beyond the spans: metadata often cover the row
+  // centres exactly, not the outer edges of the first and last rows.
+  min_row_ = row_of_time(t0) - 1.0;
+  max_row_ = row_of_time(t1) + 1.0;
+  const double ti0 = time_of_row(0.5), ti1 = time_of_row(static_cast<double>(height()) - 0.5);
+  const double eps = 1e-6;  // s
+  if (ti0 < data_.ephemeris.front().time - eps || ti1 > data_.ephemeris.back().time + eps)
+    throw fail(data_.ephemeris_element,
+               "image rows 0.5 .. " + number(height() - 0.5) + " (row centres, t = " + number(ti0) +
+                   " .. " + number(ti1) + " s) are outside the ephemeris span (t = " +
+                   number(data_.ephemeris.front().time) + " .. " +
+                   number(data_.ephemeris.back().time) + " s)");
+  if (ti0 < data_.attitude.front().time - eps || ti1 > data_.attitude.back().time + eps)
     throw fail(data_.attitude_element,
-               "image lines 0.." + std::to_string(height()) + " (t = " + number(ti0) + " .. " +
-                   number(ti1) +
+               "image rows 0.5 .. " + number(height() - 0.5) + " (row centres, t = " + number(ti0) +
+                   " .. " + number(ti1) +
                    " s) are outside the attitude span (t = " + number(data_.attitude.front().time) +
                    " .. " + number(data_.attitude.back().time) + " s)");
 }

@@ -4,6 +4,7 @@
 #include "rfm/atomic_file.hpp"
 #include "rfm/dg_xml_rpc_format.hpp"
 #include "rfm/dg_xml_sensor_model.hpp"
+#include "rfm/dimap_v2_sensor_model.hpp"
 #include "rfm/error.hpp"
 #include "rfm/frame_camera_readers.hpp"
 #include "rfm/location_grid_model.hpp"
@@ -51,6 +52,8 @@ const char* to_string(SensorModelFormat f) {
       return "phr-dimap";
     case SensorModelFormat::Spot5Dimap:
       return "spot5-dimap";
+    case SensorModelFormat::DimapV2:
+      return "dimap-v2";
   }
   return "auto";
 }
@@ -59,12 +62,11 @@ SensorModelFormat sensor_model_format_from_string(const std::string& name) {
   for (SensorModelFormat f :
        {SensorModelFormat::Auto, SensorModelFormat::Json, SensorModelFormat::DigitalGlobeXml,
         SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm, SensorModelFormat::PhrDimap,
-        SensorModelFormat::Spot5Dimap})
+        SensorModelFormat::Spot5Dimap, SensorModelFormat::DimapV2})
     if (name == to_string(f)) return f;
-  throw Error(
-      "--model-format",
-      "unknown format '" + name +
-          "'; expected auto, json, dg-xml, phr-dimap, spot5-dimap, location-grid or opensfm");
+  throw Error("--model-format", "unknown format '" + name +
+                                    "'; expected auto, json, dg-xml, phr-dimap, spot5-dimap, "
+                                    "dimap-v2, location-grid or opensfm");
 }
 
 std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
@@ -81,6 +83,8 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
       return read_phr_dimap_sensor_model(path);
     case SensorModelFormat::Spot5Dimap:
       return read_spot5_dimap_sensor_model(path);
+    case SensorModelFormat::DimapV2:
+      return read_dimap_v2_sensor_model(path);
     case SensorModelFormat::Auto:
       break;
   }
@@ -91,14 +95,16 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
   if (c == '<') {
     const std::string root = detail::xml_root_element(text);
     if (is_dg_xml_root_element(root)) return parse_dg_xml_sensor_model(text, path);
+    if (root == "Dimap_Document" && is_dimap_v2_physical(text))
+      return std::make_unique<OrbitalPushbroom>(parse_dimap_v2_sensor_data(text, path));
     if (root == "Dimap_Document" && is_spot5_dimap(text))
       return std::make_unique<OrbitalPushbroom>(parse_spot5_dimap_sensor_data(text, path));
     if (is_phr_dimap_root_element(root))
       return std::make_unique<OrbitalPushbroom>(parse_phr_dimap_sensor_data(text, path));
     throw Error(path, "XML with root <" + root +
                           "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
-                          "product XML, a Pleiades <PHR_Dimap_Document> or a SPOT 5 "
-                          "METADATA.DIM");
+                          "product XML, a Pleiades <PHR_Dimap_Document>, a SPOT 5 "
+                          "METADATA.DIM or a DIMAP v2 DIM with a Refined_Model");
   }
   if (c == '[') return single_shot(text, path);
   if (c == '{') return parse_rigorous_model(text, path);

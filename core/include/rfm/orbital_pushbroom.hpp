@@ -110,8 +110,9 @@ class OrbitalPushbroom : public SensorModel {
   /// Checks the data: at least 2 ephemeris and attitude samples (4 for
   /// Lagrange), strictly increasing times, finite values, a line table with
   /// increasing rows and times, at least 2 look directions, a monotonic
-  /// cross-track angle along the array, and image rows 0..height inside the
-  /// ephemeris and attitude spans. Each error names `where` and the element.
+  /// cross-track angle along the array, and the image's row centres inside
+  /// the ephemeris and attitude spans. Each error names `where` and the
+  /// element.
   explicit OrbitalPushbroom(OrbitalPushbroomData data);
 
   const char* type() const override { return "orbital_pushbroom"; }
@@ -131,7 +132,7 @@ class OrbitalPushbroom : public SensorModel {
   CartesianPoint apparent_direction(const ImagePoint& image) const;
 
   /// Rows (GDAL convention) whose times lie in both the ephemeris and the
-  /// attitude spans.
+  /// attitude spans, plus one row of extrapolation at each end.
   double min_row() const { return min_row_; }
   double max_row() const { return max_row_; }
 

@@ -7,11 +7,14 @@
 //   (phr_dimap_sensor_model.hpp);
 // * "spot5-dimap": a SPOT 5 METADATA.DIM's physical model
 //   (spot_dimap_sensor_model.hpp);
+// * "dimap-v2": an Airbus DIMAP v2 DIM (SPOT 6/7, Pleiades) physical model
+//   (dimap_v2_sensor_model.hpp);
 // * "location-grid": a CNES location grid GeoTIFF (location_grid_model.hpp);
 // * "opensfm": an OpenSfM/ODM reconstruction.json with exactly one shot
 //   (several: use read_opensfm_reconstruction for the batch).
 // Detection: XML root <isd> -> dg-xml, <PHR_Dimap_Document> -> phr-dimap,
-// <Dimap_Document> of MISSION SPOT with a Data_Strip -> spot5-dimap; a JSON array -> opensfm;
+// <Dimap_Document> with a Refined_Model -> dimap-v2, of MISSION SPOT with a
+// Data_Strip -> spot5-dimap; a JSON array -> opensfm;
 // a JSON object -> json; a GDAL raster with ALTITUDE_B0 metadata -> location-grid.
 #pragma once
 
@@ -28,12 +31,13 @@ enum class SensorModelFormat {
   DigitalGlobeXml,
   PhrDimap,
   Spot5Dimap,
+  DimapV2,
   LocationGrid,
   OpenSfm
 };
 
-/// "auto", "json", "dg-xml", "phr-dimap", "spot5-dimap", "location-grid",
-/// "opensfm".
+/// "auto", "json", "dg-xml", "phr-dimap", "spot5-dimap", "dimap-v2",
+/// "location-grid", "opensfm".
 const char* to_string(SensorModelFormat f);
 /// Parses those names; throws rfm::Error naming the accepted ones.
 SensorModelFormat sensor_model_format_from_string(const std::string& name);
