@@ -166,6 +166,20 @@ TEST(OpenSfmReconstruction, MatchesOpenSfmBrownCamera) {
     EXPECT_NEAR(p.row, row, 1e-6);
   }
   EXPECT_GE(checked, 2);
+
+  // The same cameras for the delivered 5472 x 3648 images: 4 times the
+  // pixel coordinates of the 1368 x 912 working images.
+  const auto full = read_opensfm_reconstruction(ortho("reconstruction.json"), 5472, 3648);
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    const CartesianPoint g = cams[i].model->image_to_ground({300.0, 700.0}, 100.0);
+    const ImagePoint p = full[i].model->ground_to_image(g);
+    EXPECT_NEAR(p.col, 1200.0, 1e-6);
+    EXPECT_NEAR(p.row, 2800.0, 1e-6);
+  }
+  EXPECT_NE(message_of([&] {
+              read_opensfm_reconstruction(ortho("reconstruction.json"), 5472, 5472);
+            }).find("has another aspect ratio"),
+            std::string::npos);
 }
 
 TEST(OpenSfmReconstruction, FittedRpcReproducesEachImage) {

@@ -422,7 +422,9 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
 }
 
 std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& text,
-                                                           const std::string& where) {
+                                                           const std::string& where,
+                                                           int width_override,
+                                                           int height_override) {
   json doc;
   try {
     doc = json::parse(text);
@@ -472,8 +474,19 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
       const std::string cw = rw + ".cameras." + cam_id;
       const std::string type =
           cam.contains("projection_type") ? cam["projection_type"].get<std::string>() : "";
-      const int width = static_cast<int>(json_number(cam, "width", cw, 0, true));
-      const int height = static_cast<int>(json_number(cam, "height", cw, 0, true));
+      int width = static_cast<int>(json_number(cam, "width", cw, 0, true));
+      int height = static_cast<int>(json_number(cam, "height", cw, 0, true));
+      if (width_override > 0 && height_override > 0) {
+        if (std::abs(static_cast<double>(width_override) * height -
+                     static_cast<double>(height_override) * width) >
+            0.01 * static_cast<double>(width) * height)
+          throw Error(cw, "the image size " + std::to_string(width_override) + " x " +
+                              std::to_string(height_override) +
+                              " has another aspect ratio than the camera's " +
+                              std::to_string(width) + " x " + std::to_string(height));
+        width = width_override;
+        height = height_override;
+      }
       const double size = std::max(width, height);
       InteriorOrientation io;
       io.pixel_size_mm = 1.0;  // units: pixels
@@ -525,8 +538,9 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
   return out;
 }
 
-std::vector<NamedFrameCamera> read_opensfm_reconstruction(const std::string& path) {
-  return parse_opensfm_reconstruction(read_text_file(path), path);
+std::vector<NamedFrameCamera> read_opensfm_reconstruction(const std::string& path, int width,
+                                                          int height) {
+  return parse_opensfm_reconstruction(read_text_file(path), path, width, height);
 }
 
 }  // namespace rfm

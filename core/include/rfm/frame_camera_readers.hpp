@@ -48,10 +48,16 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
                                                            const std::string& interior_yaml,
                                                            const std::string& crs = "");
 
-/// All shots of an OpenSfM/ODM reconstruction.json.
-std::vector<NamedFrameCamera> read_opensfm_reconstruction(const std::string& path);
+/// All shots of an OpenSfM/ODM reconstruction.json. The cameras' width and
+/// height are those of the images OpenSfM worked on (ODM often resizes them);
+/// `width` and `height`, when given (same aspect ratio), make the models for
+/// the images actually delivered, since normalized coordinates scale with
+/// max(w, h).
+std::vector<NamedFrameCamera> read_opensfm_reconstruction(const std::string& path, int width = 0,
+                                                          int height = 0);
 std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& text,
-                                                           const std::string& where);
+                                                           const std::string& where, int width = 0,
+                                                           int height = 0);
 
 /// The omega, phi, kappa angles (degrees) of a rotation R = Rx Ry Rz.
 std::array<double, 3> omega_phi_kappa_of(const Matrix3& rotation);
