@@ -317,12 +317,15 @@ TEST(FitRfm, SmallAerialFrameFitsAsWellAsASatelliteScene) {
   EXPECT_LT(max_image_error(fit.model, check), 1e-4);
   // Nearly projective points leave a common factor of the separate
   // numerators and denominators undetermined: without regularization the
-  // fit reproduces the points but has cancelling poles inside the domain,
-  // and says so.
-  bool pole_reported = false;
-  for (const std::string& w : fit.diagnostics.warnings)
+  // reweighting wanders along that family and says so; the iterate kept has
+  // no pole inside the domain, or the pole is reported.
+  bool pole_reported = false, wandering_reported = false;
+  for (const std::string& w : fit.diagnostics.warnings) {
     pole_reported |= w.find("changes sign inside the domain") != std::string::npos;
-  EXPECT_TRUE(pole_reported);
+    wandering_reported |= w.find("did not converge") != std::string::npos;
+  }
+  EXPECT_TRUE(wandering_reported);
+  EXPECT_TRUE(pole_reported || fit.diagnostics.min_denominator > 0.0);
   // --regularization auto raises lambda until the denominators keep away
   // from zero, and stays accurate.
   const FitResult stable =

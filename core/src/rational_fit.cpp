@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "regularized_least_squares.hpp"
@@ -67,6 +68,11 @@ class System {
     fs.equations = static_cast<int>(equations());
     fs.converged = false;
     const int max_it = rational_ ? std::max(1, opt.max_iterations) : 1;
+    // Noisy points can make the reweighting oscillate: then the iterate with
+    // the smallest true residual (and a positive denominator) is kept.
+    Eigen::VectorXd best_x;
+    FitSystem best_fs;
+    double best_cost = std::numeric_limits<double>::infinity();
     for (int it = 0; it < max_it; ++it) {
       build(false);
       const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
@@ -75,6 +81,12 @@ class System {
       fs.lambda = s.lambda;
       fs.iterations = it + 1;
       const double change = update(s.x);
+      const double cost = true_cost();
+      if (cost < best_cost && (den_.array() > 0.0).all()) {
+        best_cost = cost;
+        best_x = x_;
+        best_fs = fs;
+      }
       // Converged when the predictions stop moving, to round-off of their
       // magnitude.
       if (!rational_ || change < std::max(1e-10, 1e-12 * max_prediction())) {
@@ -82,9 +94,18 @@ class System {
         break;
       }
     }
-    if (!fs.converged)
+    if (!fs.converged) {
+      if (best_x.size()) {
+        update(best_x);
+        const int iterations = fs.iterations;
+        fs = best_fs;
+        fs.iterations = iterations;
+        fs.converged = false;
+      }
       warnings.push_back(fs.name + ": the reweighting did not converge in " +
-                         std::to_string(max_it) + " iterations");
+                         std::to_string(max_it) +
+                         " iterations; the iterate with the smallest residual was kept");
+    }
     if (fs.rank < fs.unknowns)
       warnings.push_back(
           fs.name + ": the design is rank deficient (rank " + std::to_string(fs.rank) + " of " +
