@@ -104,7 +104,8 @@ class System {
       }
       warnings.push_back(fs.name + ": the reweighting did not converge in " +
                          std::to_string(max_it) +
-                         " iterations; the iterate with the smallest residual was kept");
+                         " iterations (noisy points, or points that leave a combination of terms "
+                         "undetermined); the iterate with the smallest residual was kept");
     }
     if (fs.rank < fs.unknowns)
       warnings.push_back(
