@@ -9,8 +9,11 @@
 #include <proj.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -226,6 +229,21 @@ TEST(TerrainPoints, BadInputsAreClearErrors) {
 }
 
 // ---- The committed samples (samples/README.md) ----
+
+TEST(Samples, JsonFilesAreWhatTheWriterWrites) {
+  // Each sample reads back into a model that formats to the same bytes: the
+  // files are canonical and every value in them was understood.
+  for (const char* name :
+       {"aerial_frame.json", "aerial_distorted.json", "aerial_dlt.json", "spot_pushbroom.json"}) {
+    std::ifstream in(sample(name), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    const auto model = parse_rigorous_model(text.str(), name);
+    const std::string description =
+        nlohmann::json::parse(text.str()).at("description").get<std::string>();
+    EXPECT_EQ(format_rigorous_model(*model, description), text.str()) << name;
+  }
+}
 
 TEST(Samples, AerialFrameIsAt1To2750Over300mOfRelief) {
   const auto model = read_rigorous_model(sample("aerial_frame.json"));
