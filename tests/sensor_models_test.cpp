@@ -436,7 +436,7 @@ TEST(RigorousModelJson, ErrorsNameTheFileTheKeyAndWhatWasExpected) {
   expect_error(
       replaced(replaced(j, "\"frame\"", "\"linear_pushbroom\""), "\"convention\"",
                "\"position_rate\": [1, 2, 3], \"angles_rate_deg\": [0, 0, 0], \"convention\""),
-      "interior.distortion", "unknown key");
+      "interior.distortion", "only supported for \"type\": \"frame\"");
   expect_error(replaced(replaced(j, "\"frame\"", "\"linear_pushbroom\""),
                         "\"distortion\": {\"k1\": -1e-3}", "\"principal_point_mm\": [0, 0]"),
                "exterior.position_rate", "missing");

@@ -102,6 +102,8 @@ CartesianPoint point(const std::array<double, 3>& a) {
 InteriorOrientation read_interior(const Context& c, const json& root, bool allow_distortion) {
   const std::string p = "interior.";
   const json& in = object(c, root, "", "interior");
+  if (!allow_distortion && in.contains("distortion"))
+    throw c.error(p + "distortion", "lens distortion is only supported for \"type\": \"frame\"");
   if (allow_distortion)
     check_keys(c, in, p, {"focal_length_mm", "pixel_size_mm", "principal_point_mm", "distortion"});
   else
