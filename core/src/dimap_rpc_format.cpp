@@ -177,7 +177,9 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   // DOUBT: Airbus documents PNEO as 0-based pixel centre, which matches GDAL,
   // but CNES shareloc treats DIMAP v3 as corner-based (subtracts 0.5); and
   // using FIRST_COL for the line offset is GDAL's simplification. We replicate
-  // GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses.
+  // GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses. (GDAL also
+  // prints the shifted offsets with %.15g; we keep the exact difference, so
+  // e.g. Ventoux's 21110.49999999999 - 1 differs from GDAL's 21109.5 by 1e-11.)
   const CPLXMLNode* i2g_domain = doc.find("ImagetoGround_Validity_Domain");
   out.offset_shift = 1.0;
   if (i2g_domain) {
@@ -220,14 +222,19 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
     const std::string dctx = ctx + "." + direct->pszValue;
     const char* lon = v3 ? "LON" : "SAMP";
     const char* lat = v3 ? "LAT" : "LINE";
-    if (has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF")) {
-      DimapDirectModel d;
-      d.norm = n;
-      d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
-      d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
-      d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
-      d.lat_den = numbered_coefficients(direct, where, dctx, std::string(lat) + "_DEN_COEFF");
-      out.direct = d;
+    out.direct_present = has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF");
+    if (out.direct_present) {
+      try {
+        DimapDirectModel d;
+        d.norm = n;
+        d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
+        d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
+        d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
+        d.lat_den = numbered_coefficients(direct, where, dctx, std::string(lat) + "_DEN_COEFF");
+        out.direct = d;
+      } catch (const Error& e) {
+        out.direct_problem = e.what();
+      }
     }
   }
   return out;
@@ -275,12 +282,17 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
   m.image_validity = image_validity(xml_child(validity, "Direct_Model_Validity_Domain"), where,
                                     vctx + ".Direct_Model_Validity_Domain", out.offset_shift);
   const CPLXMLNode* direct = xml_child(rfm, "Direct_Model");
-  if (direct && xml_text(direct, "F_LON") && xml_text(direct, "F_LAT")) {
-    DimapDirectModel d;
-    d.norm = n;
-    forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
-    forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
-    out.direct = d;
+  out.direct_present = direct && (xml_text(direct, "F_LON") || xml_text(direct, "F_LAT"));
+  if (out.direct_present) {
+    try {
+      DimapDirectModel d;
+      d.norm = n;
+      forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
+      forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
+      out.direct = d;
+    } catch (const Error& e) {
+      out.direct_problem = e.what();
+    }
   }
   return out;
 }
