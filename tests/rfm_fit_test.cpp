@@ -11,6 +11,7 @@
 #include <random>
 
 #include "rfm/error.hpp"
+#include "rfm/number_text.hpp"
 #include "rfm/rigorous_model_json.hpp"
 #include "rfm/rpc_metadata.hpp"
 #include "rfm/terrain_independent_points.hpp"
@@ -109,8 +110,12 @@ TEST(FitNormalization, FromDataWithoutMinimumScale) {
   EXPECT_NEAR(exact.samp_off, 499.5, 1e-12);  // RPC00B: centre based
   EXPECT_NEAR(exact.line_scale, 400.0, 1e-12);
   const Normalization rounded = normalization_from_points(pts, true);
-  EXPECT_NEAR(rounded.lon_off, 18.0003, 1e-12);
-  EXPECT_NEAR(rounded.lon_scale, 0.0003, 1e-12);
+  // Rounded to RPC00B's field resolution, as the doubles nearest the
+  // decimals: any writer prints them short and exact.
+  EXPECT_EQ(rounded.lon_off, 18.0003);
+  EXPECT_EQ(rounded.lon_scale, 0.0003);
+  EXPECT_EQ(rounded.lat_off, -33.8998);
+  EXPECT_EQ(format_double(rounded.lon_off), "18.0003");
   EXPECT_EQ(rounded.samp_off, 500.0);  // whole pixels, scale rounded up to cover the points
   EXPECT_EQ(rounded.samp_scale, 501.0);
   // One height layer still gets a positive height scale.

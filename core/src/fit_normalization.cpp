@@ -29,14 +29,17 @@ struct Range {
   }
 };
 
-void offset_and_scale(const Range& r, double resolution, bool round, double& off, double& scale) {
+// `steps` per unit (1e4: 4 decimals). Dividing by an exact power of ten
+// gives the double nearest the decimal, which writers print short.
+void offset_and_scale(const Range& r, double steps, bool round, double& off, double& scale) {
   off = 0.5 * (r.lo + r.hi);
   scale = 0.5 * (r.hi - r.lo);
   if (!round) return;
-  off = std::round(off / resolution) * resolution;
+  off = std::round(off * steps) / steps;
   const double reach = std::max(r.hi - off, off - r.lo);
-  // The 1e-9 keeps an exact multiple from being rounded one step up.
-  scale = std::max(1.0, std::ceil(reach / resolution - 1e-9)) * resolution;
+  // The tolerance keeps a range that is a whole number of steps up to
+  // round-off (heights through PROJ) from being rounded one step up.
+  scale = std::max(1.0, std::ceil(reach * steps - 1e-6)) / steps;
 }
 
 [[noreturn]] void no_range(const char* what, double v) {
@@ -67,9 +70,9 @@ Normalization normalization_from_points(const FitPoints& points, bool round) {
   if (!(col.hi > col.lo)) no_range("column", col.lo + kRpcToGdalPixelShift);
   if (!(row.hi > row.lo)) no_range("row", row.lo + kRpcToGdalPixelShift);
   Normalization n;
-  offset_and_scale(lon, 1e-4, round, n.lon_off, n.lon_scale);
+  offset_and_scale(lon, 1e4, round, n.lon_off, n.lon_scale);
   n.lon_off = wrap180(n.lon_off);
-  offset_and_scale(lat, 1e-4, round, n.lat_off, n.lat_scale);
+  offset_and_scale(lat, 1e4, round, n.lat_off, n.lat_scale);
   offset_and_scale(h, 1.0, round, n.height_off, n.height_scale);
   // One height layer: any positive scale (the height terms are dropped).
   if (!(n.height_scale > 0.0)) n.height_scale = 1.0;
