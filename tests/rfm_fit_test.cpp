@@ -11,7 +11,10 @@
 #include <random>
 
 #include "rfm/error.hpp"
+#include "rfm/number_text.hpp"
+#include "rfm/rigorous_model_json.hpp"
 #include "rfm/rpc_metadata.hpp"
+#include "rfm/terrain_independent_points.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {
@@ -107,8 +110,12 @@ TEST(FitNormalization, FromDataWithoutMinimumScale) {
   EXPECT_NEAR(exact.samp_off, 499.5, 1e-12);  // RPC00B: centre based
   EXPECT_NEAR(exact.line_scale, 400.0, 1e-12);
   const Normalization rounded = normalization_from_points(pts, true);
-  EXPECT_NEAR(rounded.lon_off, 18.0003, 1e-12);
-  EXPECT_NEAR(rounded.lon_scale, 0.0003, 1e-12);
+  // Rounded to RPC00B's field resolution, as the doubles nearest the
+  // decimals: any writer prints them short and exact.
+  EXPECT_EQ(rounded.lon_off, 18.0003);
+  EXPECT_EQ(rounded.lon_scale, 0.0003);
+  EXPECT_EQ(rounded.lat_off, -33.8998);
+  EXPECT_EQ(format_double(rounded.lon_off), "18.0003");
   EXPECT_EQ(rounded.samp_off, 500.0);  // whole pixels, scale rounded up to cover the points
   EXPECT_EQ(rounded.samp_scale, 501.0);
   // One height layer still gets a positive height scale.
@@ -206,6 +213,34 @@ TEST(FitRfm, ProjectiveMappingByJointCommonDenominator) {
   }
 }
 
+TEST(FitRfm, DltCameraInItsOwnCartesianCrsIsAnExactOrder1CommonRfm) {
+  // The sample DLT (eq. 8) maps UTM X, Y, Z projectively to the image. Its
+  // points in the camera's CRS, put into the ground slots by an affine map
+  // (which keeps the mapping projective), are fitted exactly by the joint
+  // order-1 common-denominator solve (11 unknowns).
+  const auto dlt = read_rigorous_model(std::string(RFM_SOURCE_DIR) + "/samples/aerial_dlt.json");
+  TerrainPointOptions tp;
+  tp.heights = HeightRange{650.0, 950.0};
+  tp.control_grid = 3;
+  tp.layers = 2;
+  tp.check_grid = 7;
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*dlt, tp);
+  auto to_fit = [](const CartesianFitPoints& in) {
+    FitPoints out;
+    for (const CartesianFitPoint& c : in)
+      out.push_back({c.x * 1e-5, c.y * 1e-5, c.z, c.col, c.row, 1.0, c.id});
+    return out;
+  };
+  const FitPoints control = to_fit(pts.control_cartesian), check = to_fit(pts.check_cartesian);
+  ASSERT_EQ(control.size(), 18u);
+  const FitResult fit = fit_rfm(control, options(1, Denominator::Common));
+  EXPECT_EQ(fit.diagnostics.systems.size(), 1u);
+  EXPECT_LT(max_image_error(fit.model, check), 1e-6);
+  // The same points in lon/lat carry the curvature of UTM: not exact.
+  const FitResult geographic = fit_rfm(pts.control, options(1, Denominator::Common));
+  EXPECT_GT(max_image_error(geographic.model, pts.check), 1e-4);
+}
+
 // A random model of a given variant whose denominators stay near 1.
 RfmModel random_model(int order, Denominator d, unsigned seed) {
   std::mt19937 rng(seed);
@@ -287,12 +322,15 @@ TEST(FitRfm, SmallAerialFrameFitsAsWellAsASatelliteScene) {
   EXPECT_LT(max_image_error(fit.model, check), 1e-4);
   // Nearly projective points leave a common factor of the separate
   // numerators and denominators undetermined: without regularization the
-  // fit reproduces the points but has cancelling poles inside the domain,
-  // and says so.
-  bool pole_reported = false;
-  for (const std::string& w : fit.diagnostics.warnings)
+  // reweighting wanders along that family and says so; the iterate kept has
+  // no pole inside the domain, or the pole is reported.
+  bool pole_reported = false, wandering_reported = false;
+  for (const std::string& w : fit.diagnostics.warnings) {
     pole_reported |= w.find("changes sign inside the domain") != std::string::npos;
-  EXPECT_TRUE(pole_reported);
+    wandering_reported |= w.find("did not converge") != std::string::npos;
+  }
+  EXPECT_TRUE(wandering_reported);
+  EXPECT_TRUE(pole_reported || fit.diagnostics.min_denominator > 0.0);
   // --regularization auto raises lambda until the denominators keep away
   // from zero, and stays accurate.
   const FitResult stable =
