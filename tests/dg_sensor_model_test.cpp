@@ -81,6 +81,29 @@ TEST(DgSensorModel, Wv1ClosesImageGroundImage) {
   EXPECT_LT(d.max, 1e-6);
 }
 
+// A reverse scan (times decreasing down the image): the same XML with its
+// TLC list reversed images every ground point at row H + 1 - r (line l at
+// the time of line H - 1 - l of the forward image).
+TEST(DgSensorModel, ReverseScanMirrorsTheRows) {
+  std::string xml = read_text_file(wv("rpc_WV1.xml"));
+  const std::string a = "<TLCLIST>0.000000000000000e+00 0.000000000000000e+00</TLCLIST>";
+  const std::string b = "<TLCLIST>2.682800000000000e+04 1.117833000000000e+00</TLCLIST>";
+  const std::size_t pa = xml.find(a), pb = xml.find(b);
+  ASSERT_NE(pa, std::string::npos);
+  ASSERT_NE(pb, std::string::npos);
+  xml.replace(pb, b.size(), "<TLCLIST>2.682800000000000e+04 0.000000000000000e+00</TLCLIST>");
+  xml.replace(pa, a.size(), "<TLCLIST>0.000000000000000e+00 1.117833000000000e+00</TLCLIST>");
+  const auto forward = read_dg_xml_sensor_model(wv("rpc_WV1.xml"));
+  const auto reverse = parse_dg_xml_sensor_model(xml, "reverse.xml");
+  for (double r : {10.0, 5000.0, 20000.0})
+    for (double c : {100.0, 17000.0}) {
+      const CartesianPoint g = forward->image_to_ground({c, r}, 100.0);
+      const ImagePoint p = reverse->ground_to_image(g);
+      EXPECT_NEAR(p.col, c, 1e-6);
+      EXPECT_NEAR(p.row, 26828.0 + 1.0 - r, 1e-6);
+    }
+}
+
 TEST(DgSensorModel, Wv1RigorousAgainstVendorRpb) {
   for (const char* file : {"rpc_WV1.xml", "rpc_WV3.xml"}) {
     const auto model = read_dg_xml_sensor_model(wv(file));

@@ -185,14 +185,17 @@ OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
   // Line dating.
   if (data_.line_times.size() < 2)
     throw fail(data_.line_time_element, "expected at least 2 (row, time) entries");
+  // Rows increase; times increase (forward scan) or decrease (reverse scan).
+  times_increase_ = data_.line_times[1].time > data_.line_times[0].time;
   for (std::size_t i = 1; i < data_.line_times.size(); ++i) {
     const LineTime& a = data_.line_times[i - 1];
     const LineTime& b = data_.line_times[i];
-    if (!(b.row > a.row) || !(b.time > a.time))
-      throw fail(data_.line_time_element,
-                 "line dating entries out of order: entry " + std::to_string(i + 1) + " (row " +
-                     number(b.row) + ", t = " + number(b.time) + " s) after (row " + number(a.row) +
-                     ", t = " + number(a.time) + " s); expected increasing rows and times");
+    if (!(b.row > a.row) || !(times_increase_ ? b.time > a.time : b.time < a.time))
+      throw fail(data_.line_time_element, "line dating entries out of order: entry " +
+                                              std::to_string(i + 1) + " (row " + number(b.row) +
+                                              ", t = " + number(b.time) + " s) after (row " +
+                                              number(a.row) + ", t = " + number(a.time) +
+                                              " s); expected increasing rows and monotonic times");
   }
   // Look directions and the detector frame: z the mean look, x across the array.
   const auto& looks = data_.look_directions;
@@ -229,9 +232,10 @@ OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
   const double t1 = std::min(data_.ephemeris.back().time, data_.attitude.back().time);
   // One row of extrapolation beyond the spans: metadata often cover the row
   // centres exactly, not the outer edges of the first and last rows.
-  min_row_ = row_of_time(t0) - 1.0;
-  max_row_ = row_of_time(t1) + 1.0;
-  const double ti0 = time_of_row(0.5), ti1 = time_of_row(static_cast<double>(height()) - 0.5);
+  min_row_ = std::min(row_of_time(t0), row_of_time(t1)) - 1.0;
+  max_row_ = std::max(row_of_time(t0), row_of_time(t1)) + 1.0;
+  const double ta = time_of_row(0.5), tb = time_of_row(static_cast<double>(height()) - 0.5);
+  const double ti0 = std::min(ta, tb), ti1 = std::max(ta, tb);
   const double eps = 1e-6;  // s
   if (ti0 < data_.ephemeris.front().time - eps || ti1 > data_.ephemeris.back().time + eps)
     throw fail(data_.ephemeris_element,
@@ -259,7 +263,8 @@ double OrbitalPushbroom::time_of_row(double row) const {
 double OrbitalPushbroom::row_of_time(double time) const {
   const auto& lt = data_.line_times;
   std::size_t k = 0;
-  while (k + 2 < lt.size() && time > lt[k + 1].time) ++k;
+  while (k + 2 < lt.size() && (times_increase_ ? time > lt[k + 1].time : time < lt[k + 1].time))
+    ++k;
   const LineTime& a = lt[k];
   const LineTime& b = lt[k + 1];
   return a.row + (time - a.time) * (b.row - a.row) / (b.time - a.time);

@@ -11,7 +11,8 @@
 // * Attitude: unit quaternions (w, x, y, z) turning body vectors into ECEF,
 //   spherically interpolated (SLERP) between neighbours.
 // * Line dating: (row, time) pairs, piecewise linear (first-line time + line
-//   period is a two-entry table); rows in GDAL's convention, continuous.
+//   period is a two-entry table); rows in GDAL's convention, continuous,
+//   increasing; times increasing (forward scan) or decreasing (reverse).
 // * Look directions: one body-frame vector per detector (not necessarily
 //   unit), detector i seen at GDAL column first_detector_col + i; linear
 //   interpolation between neighbours (exact for a straight detector array)
@@ -155,6 +156,7 @@ class OrbitalPushbroom : public SensorModel {
   Matrix3 detector_frame_;                         // columns: detector-frame axes in the body frame
   std::vector<double> cross_ratio_, along_ratio_;  // per detector, detector frame
   bool cross_increasing_ = true;
+  bool times_increase_ = true;
   double min_row_ = 0.0, max_row_ = 0.0;
 };
 
