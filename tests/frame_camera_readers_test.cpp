@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -94,6 +95,53 @@ TEST(OrthorityFrameCameras, MatchOrthorityProjection) {
   EXPECT_EQ(legacy[3].name, "3324c_2015_1004_06_0253_RGB");
   EXPECT_NEAR(legacy[3].model->exterior().position.x, cams[3].model->exterior().position.x, 1e-3);
   EXPECT_NEAR(legacy[3].model->exterior().angles_deg[2], 0.720681, 1e-12);
+}
+
+// orthority's GeoJSON exterior (WKT CRS, angles in radians) holds the same
+// orientations as the CSV.
+TEST(OrthorityFrameCameras, GeoJsonMatchesTheCsv) {
+  const auto csv =
+      read_orthority_frame_cameras(ortho("ngi_xyz_opk.csv"), ortho("ngi_int_param.yaml"));
+  const auto geo =
+      read_orthority_frame_cameras(ortho("ngi_ext_param.geojson"), ortho("ngi_int_param.yaml"));
+  ASSERT_EQ(geo.size(), csv.size());
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    EXPECT_EQ(geo[i].name, csv[i].name);
+    const CartesianPoint g = csv[i].model->image_to_ground({100.0, 1000.0}, 300.0);
+    const ImagePoint p = geo[i].model->ground_to_image(g);
+    // The CSV rounds angles to 1e-3 degree: ~0.015 px at f = 833 px.
+    EXPECT_NEAR(p.col, 100.0, 0.05) << geo[i].name;
+    EXPECT_NEAR(p.row, 1000.0, 0.05) << geo[i].name;
+  }
+}
+
+// orthority's ODM exterior CSV (UTM 51N) with the interior from the OpenSfM
+// reconstruction: the CSV comes from another georeferencing of the same
+// solution (its centres sit 1.5-2.3 m east/north of the reconstruction's,
+// heights agree to 3 mm), so the images agree only to ~25 px; wrong axis or
+// angle conventions would put them hundreds of pixels apart.
+TEST(OrthorityFrameCameras, OdmCsvWithOpenSfmInteriorMatchesTheShots) {
+  const auto csv = read_orthority_frame_cameras(ortho("odm_xyz_opk.csv"),
+                                                ortho("reconstruction.json"), "EPSG:32651");
+  const auto shots = read_opensfm_reconstruction(ortho("reconstruction.json"));
+  ASSERT_EQ(csv.size(), 4u);
+  for (const auto& cam : csv) {
+    const NamedFrameCamera* shot = nullptr;
+    for (const auto& s : shots)
+      if (s.name == cam.name) shot = &s;
+    ASSERT_NE(shot, nullptr) << cam.name;
+    double worst = 0.0;
+    for (const ImagePoint& p :
+         {ImagePoint{200, 150}, ImagePoint{684, 456}, ImagePoint{1200, 800}}) {
+      const CartesianPoint ecef = shot->model->image_to_ground(p, 100.0);
+      const auto geo = to_wgs84_geographic(shot->model->crs(), {ecef});
+      const auto utm = from_wgs84_geographic(cam.model->crs(), geo);
+      const ImagePoint q = cam.model->ground_to_image(utm[0]);
+      worst = std::max(worst, std::hypot(q.col - p.col, q.row - p.row));
+    }
+    std::printf("ODM %s: orthority CSV vs OpenSfM shot: max %.3f px\n", cam.name.c_str(), worst);
+    EXPECT_LT(worst, 40.0) << cam.name;  // measured 17-25 px
+  }
 }
 
 TEST(OrthorityFrameCameras, FittedRpcReproducesEachImage) {

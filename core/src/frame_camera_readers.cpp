@@ -322,6 +322,89 @@ std::array<double, 3> json_vector3(const json& obj, const char* key, const std::
   return v;
 }
 
+// An OpenSfM camera (normalized image coordinates, see the header) as a
+// FrameCamera interior in pixel units, for the JSON's image size or another
+// of the same aspect ratio.
+Interior opensfm_interior(const json& cam, const std::string& cw, int width_override,
+                          int height_override) {
+  if (!cam.is_object()) throw Error(cw, "expected an object");
+  const std::string type = cam.contains("projection_type") && cam["projection_type"].is_string()
+                               ? cam["projection_type"].get<std::string>()
+                               : "";
+  int width = static_cast<int>(json_number(cam, "width", cw, 0, true));
+  int height = static_cast<int>(json_number(cam, "height", cw, 0, true));
+  if (width < 1 || height < 1) throw Error(cw + ".width", "expected a positive image size");
+  if (width_override > 0 && height_override > 0) {
+    if (std::abs(static_cast<double>(width_override) * height -
+                 static_cast<double>(height_override) * width) >
+        0.01 * static_cast<double>(width) * height)
+      throw Error(cw, "the image size " + std::to_string(width_override) + " x " +
+                          std::to_string(height_override) +
+                          " has another aspect ratio than the camera's " + std::to_string(width) +
+                          " x " + std::to_string(height));
+    width = width_override;
+    height = height_override;
+  }
+  const double size = std::max(width, height);
+  Interior out;
+  out.width = width;
+  out.height = height;
+  InteriorOrientation& io = out.io;
+  io.pixel_size_mm = 1.0;  // units: pixels
+  double focal = 0.0;
+  if (type == "perspective") {
+    focal = json_number(cam, "focal", cw, 0, true);
+    io.distortion.k1 = json_number(cam, "k1", cw, 0, false);
+    io.distortion.k2 = json_number(cam, "k2", cw, 0, false);
+  } else if (type == "brown") {
+    focal = json_number(cam, "focal_x", cw, 0, true);
+    const double fy = json_number(cam, "focal_y", cw, focal, false);
+    if (std::abs(fy - focal) > 1e-12 * focal)
+      throw Error(cw + ".focal_y", "focal_x != focal_y (non-square pixels) is not supported");
+    io.x0_mm = json_number(cam, "c_x", cw, 0, false) * size;
+    io.y0_mm = -json_number(cam, "c_y", cw, 0, false) * size;
+    io.distortion.k1 = json_number(cam, "k1", cw, 0, false);
+    io.distortion.k2 = json_number(cam, "k2", cw, 0, false);
+    io.distortion.k3 = json_number(cam, "k3", cw, 0, false);
+    io.distortion.p1 = -json_number(cam, "p1", cw, 0, false);  // y down -> y up
+    io.distortion.p2 = json_number(cam, "p2", cw, 0, false);
+  } else {
+    throw Error(cw + ".projection_type",
+                "'" + type + "' is not supported; expected \"perspective\" or \"brown\"");
+  }
+  if (!(focal > 0.0)) throw Error(cw, "expected a positive focal length");
+  io.focal_length_mm = focal * size;
+  return out;
+}
+
+// OpenSfM cameras by id from reconstruction.json (a list: the first
+// reconstruction's "cameras") or cameras.json (an object of cameras);
+// orthority drops the "v2 " prefix of the ids.
+std::map<std::string, json> opensfm_cameras(const std::string& text, const std::string& where) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error(where, std::string("not valid JSON: ") + e.what());
+  }
+  const json* cams = &doc;
+  if (doc.is_array()) {
+    if (doc.empty() || !doc[0].is_object() || !doc[0].contains("cameras"))
+      throw Error(where, "expected a reconstruction list with 'cameras'");
+    cams = &doc[0]["cameras"];
+  } else if (doc.contains("cameras")) {
+    cams = &doc["cameras"];
+  }
+  if (!cams->is_object() || cams->empty()) throw Error(where, "no cameras found");
+  std::map<std::string, json> out;
+  for (auto it = cams->begin(); it != cams->end(); ++it) {
+    std::string id = it.key();
+    if (id.rfind("v2 ", 0) == 0) id = id.substr(3);
+    out[id] = it.value();
+  }
+  return out;
+}
+
 }  // namespace
 
 std::array<double, 3> omega_phi_kappa_of(const Matrix3& r) {
@@ -332,10 +415,114 @@ std::array<double, 3> omega_phi_kappa_of(const Matrix3& r) {
   return {omega * d, phi * d, kappa * d};
 }
 
+namespace {
+
+char first_char(const std::string& text) {
+  for (char c : text)
+    if (!std::isspace(static_cast<unsigned char>(c))) return c;
+  return '\0';
+}
+
+// The interior parameters by camera id: orthority YAML, or OpenSfM JSON.
+class InteriorSource {
+ public:
+  explicit InteriorSource(const std::string& path) : path_(path) {
+    const std::string text = read_text_file(path);
+    const char c = first_char(text);
+    if (c == '[' || c == '{')
+      opensfm_ = opensfm_cameras(text, path);
+    else
+      yaml_ = parse_interior_yaml(text, path);
+  }
+  std::size_t size() const { return yaml_.empty() ? opensfm_.size() : yaml_.size(); }
+  /// The camera `id`, or the only one when `id` is empty.
+  Interior get(const std::string& id, const std::string& at) const {
+    if (!yaml_.empty()) {
+      auto it = id.empty() ? yaml_.begin() : yaml_.find(id);
+      check(it != yaml_.end(), id, at);
+      return interior_from_yaml(it->second, path_, it->first);
+    }
+    auto it = id.empty() ? opensfm_.begin() : opensfm_.find(id);
+    check(it != opensfm_.end(), id, at);
+    return opensfm_interior(it->second, path_ + ", key cameras." + it->first, 0, 0);
+  }
+
+ private:
+  void check(bool found, const std::string& id, const std::string& at) const {
+    if (id.empty() && size() != 1)
+      throw Error(at, "no camera column and " + std::to_string(size()) + " cameras in " + path_ +
+                          "; expected exactly one");
+    if (!found) throw Error(at, "camera '" + id + "' is not in " + path_);
+  }
+  std::string path_;
+  std::map<std::string, YamlCamera> yaml_;
+  std::map<std::string, json> opensfm_;
+};
+
+NamedFrameCamera make_camera(const std::string& name, const Interior& interior,
+                             const CartesianCrs& crs, const CartesianPoint& position,
+                             const std::array<double, 3>& opk_deg) {
+  ExteriorOrientation eo;
+  eo.position = position;
+  eo.angles_deg = opk_deg;
+  eo.convention = AngleConvention::OmegaPhiKappa;
+  NamedFrameCamera named;
+  named.name = name;
+  named.model =
+      std::make_unique<FrameCamera>(crs, interior.width, interior.height, interior.io, eo);
+  return named;
+}
+
+// orthority's GeoJSON exterior: world_crs (WKT), features with properties
+// filename, camera, xyz and opk (radians).
+std::vector<NamedFrameCamera> read_geojson_exterior(const std::string& text,
+                                                    const std::string& where,
+                                                    const InteriorSource& interior,
+                                                    const std::string& crs_in) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error(where, std::string("not valid JSON: ") + e.what());
+  }
+  std::string crs_text = crs_in;
+  if (crs_text.empty()) {
+    if (!doc.contains("world_crs") || !doc["world_crs"].is_string())
+      throw Error(where + ", key world_crs", "missing; give the CRS of the camera positions");
+    crs_text = doc["world_crs"].get<std::string>();
+  }
+  const CartesianCrs crs = resolve_cartesian_crs(normalize_crs(crs_text), where + " CRS");
+  if (!doc.contains("features") || !doc["features"].is_array())
+    throw Error(where + ", key features", "missing; expected a FeatureCollection");
+  std::vector<NamedFrameCamera> out;
+  const json& features = doc["features"];
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const std::string fw = where + ", key features[" + std::to_string(i) + "].properties";
+    if (!features[i].contains("properties") || !features[i]["properties"].is_object())
+      throw Error(fw, "missing");
+    const json& p = features[i]["properties"];
+    if (!p.contains("filename") || !p["filename"].is_string())
+      throw Error(fw + ".filename", "missing");
+    const std::string id =
+        p.contains("camera") && p["camera"].is_string() ? p["camera"].get<std::string>() : "";
+    const auto xyz = json_vector3(p, "xyz", fw);
+    const auto opk = json_vector3(p, "opk", fw);
+    const double d = 180.0 / kPi;
+    out.push_back(make_camera(stem_of(p["filename"].get<std::string>()), interior.get(id, fw), crs,
+                              {xyz[0], xyz[1], xyz[2]}, {opk[0] * d, opk[1] * d, opk[2] * d}));
+  }
+  if (out.empty()) throw Error(where, "no camera positions found");
+  return out;
+}
+
+}  // namespace
+
 std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& exterior_csv,
-                                                           const std::string& interior_yaml,
+                                                           const std::string& interior_path,
                                                            const std::string& crs_in) {
-  const auto cameras = parse_interior_yaml(read_text_file(interior_yaml), interior_yaml);
+  const InteriorSource interior(interior_path);
+  const std::string text = read_text_file(exterior_csv);
+  if (first_char(text) == '{') return read_geojson_exterior(text, exterior_csv, interior, crs_in);
   std::string crs_text = crs_in.empty() ? crs_beside(exterior_csv) : crs_in;
   if (crs_text.empty())
     throw Error(exterior_csv,
@@ -343,10 +530,9 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
                 "(WKT or PROJ string) beside the CSV");
   const CartesianCrs crs = resolve_cartesian_crs(normalize_crs(crs_text), exterior_csv + " CRS");
 
-  std::istringstream in(read_text_file(exterior_csv));
+  std::istringstream in(text);
   std::string line;
   int number = 0;
-  std::vector<std::string> header;
   bool comma = false;
   std::map<std::string, std::size_t> column;
   std::vector<NamedFrameCamera> out;
@@ -389,33 +575,10 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
                     std::string("'") + key + "': expected a number, found '" + field(key) + "'");
       return v;
     };
-    std::string camera_id;
-    if (column.count("camera")) camera_id = field("camera");
-    const YamlCamera* cam = nullptr;
-    std::string id;
-    if (!camera_id.empty()) {
-      auto it = cameras.find(camera_id);
-      if (it == cameras.end())
-        throw Error(at, "camera '" + camera_id + "' is not in " + interior_yaml);
-      cam = &it->second;
-      id = it->first;
-    } else {
-      if (cameras.size() != 1)
-        throw Error(at, "no camera column and " + std::to_string(cameras.size()) + " cameras in " +
-                            interior_yaml + "; expected exactly one");
-      cam = &cameras.begin()->second;
-      id = cameras.begin()->first;
-    }
-    const Interior interior = interior_from_yaml(*cam, interior_yaml, id);
-    ExteriorOrientation eo;
-    eo.position = {value("x"), value("y"), value("z")};
-    eo.angles_deg = {value("omega"), value("phi"), value("kappa")};
-    eo.convention = AngleConvention::OmegaPhiKappa;
-    NamedFrameCamera named;
-    named.name = stem_of(field("filename"));
-    named.model =
-        std::make_unique<FrameCamera>(crs, interior.width, interior.height, interior.io, eo);
-    out.push_back(std::move(named));
+    const std::string camera_id = column.count("camera") ? field("camera") : "";
+    out.push_back(make_camera(stem_of(field("filename")), interior.get(camera_id, at), crs,
+                              {value("x"), value("y"), value("z")},
+                              {value("omega"), value("phi"), value("kappa")}));
   }
   if (out.empty()) throw Error(exterior_csv, "no camera positions found");
   return out;
@@ -472,46 +635,9 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
         throw Error(sw + ".camera", "camera '" + cam_id + "' is not in 'cameras'");
       const json& cam = cams[cam_id];
       const std::string cw = rw + ".cameras." + cam_id;
-      const std::string type =
-          cam.contains("projection_type") ? cam["projection_type"].get<std::string>() : "";
-      int width = static_cast<int>(json_number(cam, "width", cw, 0, true));
-      int height = static_cast<int>(json_number(cam, "height", cw, 0, true));
-      if (width_override > 0 && height_override > 0) {
-        if (std::abs(static_cast<double>(width_override) * height -
-                     static_cast<double>(height_override) * width) >
-            0.01 * static_cast<double>(width) * height)
-          throw Error(cw, "the image size " + std::to_string(width_override) + " x " +
-                              std::to_string(height_override) +
-                              " has another aspect ratio than the camera's " +
-                              std::to_string(width) + " x " + std::to_string(height));
-        width = width_override;
-        height = height_override;
-      }
-      const double size = std::max(width, height);
-      InteriorOrientation io;
-      io.pixel_size_mm = 1.0;  // units: pixels
-      double focal = 0.0;
-      if (type == "perspective") {
-        focal = json_number(cam, "focal", cw, 0, true);
-        io.distortion.k1 = json_number(cam, "k1", cw, 0, false);
-        io.distortion.k2 = json_number(cam, "k2", cw, 0, false);
-      } else if (type == "brown") {
-        focal = json_number(cam, "focal_x", cw, 0, true);
-        const double fy = json_number(cam, "focal_y", cw, focal, false);
-        if (std::abs(fy - focal) > 1e-12 * focal)
-          throw Error(cw + ".focal_y", "focal_x != focal_y (non-square pixels) is not supported");
-        io.x0_mm = json_number(cam, "c_x", cw, 0, false) * size;
-        io.y0_mm = -json_number(cam, "c_y", cw, 0, false) * size;
-        io.distortion.k1 = json_number(cam, "k1", cw, 0, false);
-        io.distortion.k2 = json_number(cam, "k2", cw, 0, false);
-        io.distortion.k3 = json_number(cam, "k3", cw, 0, false);
-        io.distortion.p1 = -json_number(cam, "p1", cw, 0, false);  // y down -> y up
-        io.distortion.p2 = json_number(cam, "p2", cw, 0, false);
-      } else {
-        throw Error(cw + ".projection_type",
-                    "'" + type + "' is not supported; expected \"perspective\" or \"brown\"");
-      }
-      io.focal_length_mm = focal * size;
+      const Interior interior = opensfm_interior(cam, cw, width_override, height_override);
+      const int width = interior.width, height = interior.height;
+      const InteriorOrientation io = interior.io;
       const auto rot = json_vector3(shot, "rotation", sw);
       const auto tr = json_vector3(shot, "translation", sw);
       const Matrix3 world_to_cam = rodrigues(rot[0], rot[1], rot[2]);

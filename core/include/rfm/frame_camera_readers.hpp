@@ -42,10 +42,14 @@ struct NamedFrameCamera {
   std::unique_ptr<FrameCamera> model;
 };
 
-/// All images of an orthority exterior CSV with the interior YAML. Errors
-/// name the file, the line or the key.
-std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& exterior_csv,
-                                                           const std::string& interior_yaml,
+/// All images of an orthority exterior file (CSV / legacy text, or
+/// orthority's GeoJSON: world_crs WKT, features with filename, camera, xyz,
+/// opk in radians) with the interior parameters (orthority YAML, or the
+/// OpenSfM cameras of a reconstruction.json / cameras.json, ids without the
+/// "v2 " prefix, as orthority reads them). Errors name the file, the line or
+/// the key.
+std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& exterior,
+                                                           const std::string& interior,
                                                            const std::string& crs = "");
 
 /// All shots of an OpenSfM/ODM reconstruction.json. The cameras' width and
