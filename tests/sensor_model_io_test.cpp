@@ -126,6 +126,40 @@ TEST(ReadSensorModel, TruncatedOrInconsistentDgMetadata) {
             std::string::npos);
 }
 
+TEST(ReadSensorModel, BadPleiadesAndSpotMetadataNameTheElement) {
+  test::TempDir dir;
+  // PHR DIMAP v1 without its ephemeris.
+  const std::string phr = read_text_file(
+      test::shared_data("rigorous/shareloc_pleiades/PHRDIMAP_P1BP--2018122638935449CP.XML"));
+  const std::size_t a = phr.find("<Sensor_Ephemeris>");
+  const std::size_t b = phr.find("</Sensor_Ephemeris>") + 19;
+  ASSERT_NE(a, std::string::npos);
+  const std::string no_eph = write(dir, "phr.XML", phr.substr(0, a) + phr.substr(b));
+  EXPECT_NE(message_of([&] { read_sensor_model(no_eph); })
+                .find("phr.XML, element Geometric_Data.Sensor_Model_Characteristics.Sensor_"
+                      "Ephemeris.Point_List: missing"),
+            std::string::npos)
+      << message_of([&] { read_sensor_model(no_eph); });
+  // SPOT 6 with two quaternions swapped in time.
+  const std::string spot6 =
+      read_text_file(test::shared_data("rigorous/cosicorr_noncommercial/SPOT6.XML"));
+  const std::string swapped =
+      write(dir, "s6.XML",
+            replace_once(spot6, "<TIME>2018-09-15T18:19:32.528005Z</TIME>\n          </Quaternion>",
+                         "<TIME>2018-09-15T18:19:26.000000Z</TIME>\n          </Quaternion>"));
+  EXPECT_NE(message_of([&] { read_sensor_model(swapped); })
+                .find("s6.XML, element Geometric_Data.Refined_Model.Attitudes.Quaternion_List: "
+                      "attitude times out of order"),
+            std::string::npos)
+      << message_of([&] { read_sensor_model(swapped); });
+  // A CNES grid whose altitude metadata is missing is refused by name.
+  EXPECT_NE(message_of([&] {
+              read_sensor_model(
+                  test::shared_data("rigorous/shareloc_pleiades/MNT_P1BP--2018122638935449CP.tif"));
+            }).find("MNT_P1BP--2018122638935449CP.tif"),
+            std::string::npos);
+}
+
 TEST(ReadSensorModel, ImageRowOutsideTheEphemerisIsAnError) {
   const auto model = read_sensor_model(kWv1);
   const auto& op = dynamic_cast<const OrbitalPushbroom&>(*model);
