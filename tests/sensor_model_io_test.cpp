@@ -72,6 +72,18 @@ TEST(ReadSensorModel, DetectsEachFormat) {
             std::string::npos);
 }
 
+TEST(ReadSensorModel, BatchReadsEveryShot) {
+  const auto all =
+      read_sensor_models(test::shared_data("rigorous/orthority_frame/reconstruction.json"));
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[0].name, "100_0005_0018");
+  EXPECT_STREQ(all[0].model->type(), "frame");
+  const auto one = read_sensor_models(kWv1);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].name, "rpc_WV1.xml");
+  EXPECT_EQ(one[0].model->height(), 26828);
+}
+
 TEST(ReadSensorModel, TruncatedOrInconsistentDgMetadata) {
   test::TempDir dir;
   const std::string xml = read_text_file(kWv1);

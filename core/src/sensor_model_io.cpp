@@ -113,4 +113,21 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
               "an OpenSfM reconstruction.json or a CNES location grid GeoTIFF)");
 }
 
+std::vector<NamedSensorModel> read_sensor_models(const std::string& path,
+                                                 SensorModelFormat format) {
+  std::vector<NamedSensorModel> out;
+  bool opensfm = format == SensorModelFormat::OpenSfm;
+  if (format == SensorModelFormat::Auto && !is_location_grid(path))
+    opensfm = first_non_blank(read_text_file(path)) == '[';
+  if (opensfm) {
+    for (auto& cam : read_opensfm_reconstruction(path))
+      out.push_back({cam.name, std::move(cam.model)});
+    return out;
+  }
+  const std::size_t slash = path.find_last_of('/');
+  out.push_back({slash == std::string::npos ? path : path.substr(slash + 1),
+                 read_sensor_model(path, format)});
+  return out;
+}
+
 }  // namespace rfm

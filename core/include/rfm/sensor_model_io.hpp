@@ -20,6 +20,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "rfm/sensor_model.hpp"
 
@@ -46,5 +47,17 @@ SensorModelFormat sensor_model_format_from_string(const std::string& name);
 /// element or key) when the format is not recognised or the content is bad.
 std::unique_ptr<SensorModel> read_sensor_model(const std::string& path,
                                                SensorModelFormat format = SensorModelFormat::Auto);
+
+/// One model of a file that holds several (an image name and its model).
+struct NamedSensorModel {
+  std::string name;
+  std::unique_ptr<SensorModel> model;
+};
+
+/// Every model of a file: all shots of an OpenSfM reconstruction, otherwise
+/// the one model (named after the file). For orthority CSV/GeoJSON + interior
+/// files use read_orthority_frame_cameras (frame_camera_readers.hpp).
+std::vector<NamedSensorModel> read_sensor_models(
+    const std::string& path, SensorModelFormat format = SensorModelFormat::Auto);
 
 }  // namespace rfm
