@@ -11,6 +11,7 @@
 #include <random>
 
 #include "rfm/error.hpp"
+#include "rfm/number_text.hpp"
 #include "rfm/rigorous_model_json.hpp"
 #include "rfm/rpc_metadata.hpp"
 #include "rfm/terrain_independent_points.hpp"
@@ -109,8 +110,12 @@ TEST(FitNormalization, FromDataWithoutMinimumScale) {
   EXPECT_NEAR(exact.samp_off, 499.5, 1e-12);  // RPC00B: centre based
   EXPECT_NEAR(exact.line_scale, 400.0, 1e-12);
   const Normalization rounded = normalization_from_points(pts, true);
-  EXPECT_NEAR(rounded.lon_off, 18.0003, 1e-12);
-  EXPECT_NEAR(rounded.lon_scale, 0.0003, 1e-12);
+  // Rounded to RPC00B's field resolution, as the doubles nearest the
+  // decimals: any writer prints them short and exact.
+  EXPECT_EQ(rounded.lon_off, 18.0003);
+  EXPECT_EQ(rounded.lon_scale, 0.0003);
+  EXPECT_EQ(rounded.lat_off, -33.8998);
+  EXPECT_EQ(format_double(rounded.lon_off), "18.0003");
   EXPECT_EQ(rounded.samp_off, 500.0);  // whole pixels, scale rounded up to cover the points
   EXPECT_EQ(rounded.samp_scale, 501.0);
   // One height layer still gets a positive height scale.
@@ -317,12 +322,15 @@ TEST(FitRfm, SmallAerialFrameFitsAsWellAsASatelliteScene) {
   EXPECT_LT(max_image_error(fit.model, check), 1e-4);
   // Nearly projective points leave a common factor of the separate
   // numerators and denominators undetermined: without regularization the
-  // fit reproduces the points but has cancelling poles inside the domain,
-  // and says so.
-  bool pole_reported = false;
-  for (const std::string& w : fit.diagnostics.warnings)
+  // reweighting wanders along that family and says so; the iterate kept has
+  // no pole inside the domain, or the pole is reported.
+  bool pole_reported = false, wandering_reported = false;
+  for (const std::string& w : fit.diagnostics.warnings) {
     pole_reported |= w.find("changes sign inside the domain") != std::string::npos;
-  EXPECT_TRUE(pole_reported);
+    wandering_reported |= w.find("did not converge") != std::string::npos;
+  }
+  EXPECT_TRUE(wandering_reported);
+  EXPECT_TRUE(pole_reported || fit.diagnostics.min_denominator > 0.0);
   // --regularization auto raises lambda until the denominators keep away
   // from zero, and stays accurate.
   const FitResult stable =
