@@ -4,3 +4,4 @@ add_executable(rfm_make_samples make_samples.cpp)
 target_link_libraries(rfm_make_samples PRIVATE rfmcore rfm_warnings)
 target_compile_definitions(rfm_make_samples PRIVATE
   RFM_SAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_subdirectory(ortho)

@@ -275,8 +275,28 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
                                           to_string(m.denominator()) + "\"");
     }
   }
-  // "affine_correction", "inverse" and "fit_report" are reserved for later
-  // versions of this reader and ignored here.
+  // The affine-corrected RFM (affine_correction.hpp, docs/plugin.md):
+  // {"row": [u1, v1, w1], "col": [u2, v2, w2]}, RPC00B pixels.
+  if (doc.contains("affine_correction")) {
+    const json& a = r.object(doc, "", "affine_correction");
+    r.only_keys(a, "affine_correction", {"row", "col"});
+    AffineCorrection c;
+    for (const auto& [key, target] : {std::pair{"row", &c.row}, std::pair{"col", &c.col}}) {
+      const std::string path = std::string("affine_correction.") + key;
+      const json& v = r.member(a, "affine_correction", key, "an array of 3 numbers");
+      if (!v.is_array() || v.size() != 3)
+        r.fail(path, "expected an array of 3 numbers [u, v, w] (RFM = u*row + v*col + w), found " +
+                         Reader::excerpt(v.dump()));
+      for (std::size_t i = 0; i < 3; ++i)
+        (*target)[i] = r.number(v[i], path + "[" + std::to_string(i) + "]");
+    }
+    if (!(std::fabs(c.determinant()) > 1e-12))
+      r.fail("affine_correction", "the 2x2 part [[u1, v1], [u2, v2]] is singular (determinant " +
+                                      std::to_string(c.determinant()) + ")");
+    m.affine_correction = c;
+  }
+  // "inverse" and "fit_report" are reserved for later versions of this
+  // reader and ignored here.
 
   m.validate(where);
   m.source_path = where;
@@ -333,6 +353,11 @@ std::string format_json_model(const RfmModel& m) {
                              {"max_col", b.max_col - kRpcToGdalPixelShift},
                              {"min_row", b.min_row - kRpcToGdalPixelShift},
                              {"max_row", b.max_row - kRpcToGdalPixelShift}};
+  }
+  if (m.affine_correction) {
+    const AffineCorrection& c = *m.affine_correction;
+    doc["affine_correction"] = {{"row", {c.row[0], c.row[1], c.row[2]}},
+                                {"col", {c.col[0], c.col[1], c.col[2]}}};
   }
   return doc.dump(2) + "\n";
 }

@@ -207,6 +207,11 @@ ModelFormat format_for_destination(const std::string& dest) {
 
 void write_model(const RfmModel& model, const std::string& dest, bool overwrite) {
   const ModelFormat f = format_for_destination(dest);
+  // Only the JSON format has a place for the affine correction; dropping it
+  // would silently move the image by the correction.
+  if (model.affine_correction && f != ModelFormat::Json)
+    throw Error(dest, std::string("this model has an affine correction, which only the JSON format "
+                                  "can store; write a .json file"));
   std::string content;
   switch (f) {
     case ModelFormat::Rpb:

@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "rfm/affine_correction.hpp"
 #include "rfm/polynomial_terms.hpp"
 
 namespace rfm {
@@ -62,6 +63,12 @@ struct RfmModel {
   /// DIMAP validity domains); otherwise the domain is offset +- scale.
   std::optional<GroundBox> ground_validity;
   std::optional<ImageBox> image_validity;
+
+  /// The image-space affine correction of the affine-corrected RFM
+  /// (affine_correction.hpp), JSON key "affine_correction". The plain
+  /// evaluators (ground_to_image, ImageToGround) ignore it; RfmTransformer
+  /// applies it. Only the JSON format can store it.
+  std::optional<AffineCorrection> affine_correction;
 
   /// Where the model was read from (path) and in which format ("RPB", ...).
   std::string source_path;

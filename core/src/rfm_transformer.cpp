@@ -1,0 +1,149 @@
+// RfmTransformer: heights (DEM or constant), the RFM, the affine correction
+// and the overview ratios in one image <-> ground mapping.
+#include "rfm/rfm_transformer.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "rfm/error.hpp"
+
+namespace rfm {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
+    : options_(std::move(options)) {
+  model.validate(model.source_path.empty() ? "model" : model.source_path);
+  if (model.affine_correction && !(std::fabs(model.affine_correction->determinant()) > 0.0))
+    throw Error(model.source_path, "the affine correction is singular");
+  if (!(options_.ratio_x > 0.0) || !(options_.ratio_y > 0.0) || !std::isfinite(options_.ratio_x) ||
+      !std::isfinite(options_.ratio_y))
+    throw Error("RfmTransformer", "the overview ratios must be positive and finite");
+  if (!std::isfinite(options_.heights.constant))
+    throw Error("RfmTransformer", "the constant height must be finite");
+  model_ = std::make_shared<const RfmModel>(std::move(model));
+  inverse_ = std::make_shared<const ImageToGround>(*model_, options_.inverse);
+  if (!options_.heights.dem_path.empty()) {
+    dem_ = std::make_unique<Dem>(options_.heights.dem_path, options_.heights.dem);
+    intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+  }
+}
+
+RfmTransformer::RfmTransformer(const RfmTransformer& from, double ratio_x, double ratio_y)
+    : model_(from.model_), options_(from.options_), inverse_(from.inverse_) {
+  options_.ratio_x *= ratio_x;
+  options_.ratio_y *= ratio_y;
+  if (from.dem_) {
+    dem_ = from.dem_->clone();
+    intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+  }
+}
+
+RfmTransformer::~RfmTransformer() = default;
+
+std::unique_ptr<RfmTransformer> RfmTransformer::similar(double ratio_x, double ratio_y) const {
+  if (!(ratio_x > 0.0) || !(ratio_y > 0.0) || !std::isfinite(ratio_x) || !std::isfinite(ratio_y))
+    throw Error("RfmTransformer::similar", "the overview ratios must be positive and finite");
+  return std::unique_ptr<RfmTransformer>(new RfmTransformer(*this, ratio_x, ratio_y));
+}
+
+std::unique_ptr<RfmTransformer> RfmTransformer::clone() const {
+  return std::unique_ptr<RfmTransformer>(new RfmTransformer(*this, 1.0, 1.0));
+}
+
+bool RfmTransformer::to_rfm_pixel(double pixel, double line, double& col, double& row) const {
+  col = pixel * options_.ratio_x;
+  row = line * options_.ratio_y;
+  if (model_->affine_correction) {
+    // The correction works on RPC00B (centre based) pixels.
+    double r = 0, c = 0;
+    model_->affine_correction->to_rfm(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r, c);
+    row = r + kRpcToGdalPixelShift;
+    col = c + kRpcToGdalPixelShift;
+  }
+  return std::isfinite(col) && std::isfinite(row);
+}
+
+bool RfmTransformer::from_rfm_pixel(double col, double row, double& pixel, double& line) const {
+  if (model_->affine_correction) {
+    double r = 0, c = 0;
+    if (!model_->affine_correction->to_image(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift,
+                                             r, c))
+      return false;
+    row = r + kRpcToGdalPixelShift;
+    col = c + kRpcToGdalPixelShift;
+  }
+  pixel = col / options_.ratio_x;
+  line = row / options_.ratio_y;
+  return std::isfinite(pixel) && std::isfinite(line);
+}
+
+bool RfmTransformer::ground_to_image_at(double lon, double lat, double height, double& pixel,
+                                        double& line) const {
+  pixel = line = kNaN;
+  if (!std::isfinite(lon) || !std::isfinite(lat) || !std::isfinite(height)) return false;
+  const ImagePoint p = rfm::ground_to_image(*model_, {lon, lat, height});
+  if (!std::isfinite(p.col) || !std::isfinite(p.row)) return false;
+  if (!from_rfm_pixel(p.col, p.row, pixel, line)) {
+    pixel = line = kNaN;
+    return false;
+  }
+  return true;
+}
+
+bool RfmTransformer::ground_to_image(double lon, double lat, double z, double& pixel,
+                                     double& line) const {
+  double h = options_.heights.constant;
+  if (dem_) {
+    const DemSample s = dem_->sample(lon, lat);
+    if (!s.ok()) {
+      pixel = line = kNaN;
+      return false;
+    }
+    h = s.height;
+  }
+  return ground_to_image_at(lon, lat, h + (std::isfinite(z) ? z : 0.0), pixel, line);
+}
+
+bool RfmTransformer::image_to_ground(double pixel, double line, double z, GroundPoint& out) const {
+  out = {kNaN, kNaN, kNaN};
+  double col = 0, row = 0;
+  if (!std::isfinite(pixel) || !std::isfinite(line) || !to_rfm_pixel(pixel, line, col, row))
+    return false;
+  if (intersector_) {
+    const IntersectionResult r = intersector_->intersect({col, row});
+    if (!r.ok()) return false;
+    out = r.ground;
+    return true;
+  }
+  const double h = options_.heights.constant + (std::isfinite(z) ? z : 0.0);
+  const InverseResult r = inverse_->solve({col, row}, h);
+  if (!r.ok()) return false;
+  out = r.ground;
+  return true;
+}
+
+void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double* y, double* z,
+                               int* success) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double zi = z ? z[i] : 0.0;
+    bool ok = false;
+    if (dst_to_src) {
+      double pixel = 0, line = 0;
+      ok = ground_to_image(x[i], y[i], zi, pixel, line);
+      x[i] = pixel;
+      y[i] = line;
+    } else {
+      GroundPoint g;
+      ok = image_to_ground(x[i], y[i], zi, g);
+      x[i] = g.lon;
+      y[i] = g.lat;
+    }
+    if (!ok) x[i] = y[i] = HUGE_VAL;
+    success[i] = ok ? 1 : 0;
+  }
+}
+
+}  // namespace rfm
