@@ -156,16 +156,13 @@ void* approx_deserialize(CPLXMLNode* node) {
   }
 }
 
-// Is (x, y, z) a row of evenly spaced points at one y and z?
-bool regular_row(int n, const double* x, const double* y, const double* z, double& dx) {
-  if (n < 5) return false;
-  dx = (x[n - 1] - x[0]) / (n - 1);
-  const double tol = 1e-9 * (std::fabs(dx) + std::fabs(x[0]) + 1.0);
-  for (int i = 0; i < n; ++i) {
-    if (y[i] != y[0] || (z && z[i] != z[0])) return false;
-    if (std::fabs(x[i] - (x[0] + i * dx)) > tol) return false;
-  }
-  return std::isfinite(dx) && std::isfinite(y[0]);
+// Is (x, y, z) a run of consecutive pixel centres of one row (x = x0 + i,
+// one y, one z)? That is what GDAL's warp kernel asks for, row by row.
+bool unit_row(int n, const double* x, const double* y, const double* z) {
+  if (n < 1 || !std::isfinite(x[0]) || !std::isfinite(y[0]) || std::fabs(x[0]) > 1e9) return false;
+  for (int i = 0; i < n; ++i)
+    if (y[i] != y[0] || (z && z[i] != z[0]) || x[i] != x[0] + i) return false;
+  return true;
 }
 
 }  // namespace
@@ -277,63 +274,72 @@ void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, Approx
 int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
                      int* success) {
   auto* a = static_cast<ApproxArg*>(arg);
-  double dx = 0;
   g_points += static_cast<unsigned long long>(n > 0 ? n : 0);
-  if (a->options.max_error <= 0.0 || !regular_row(n, x, y, z, dx)) {
+  if (a->options.max_error <= 0.0 || !unit_row(n, x, y, z)) {
     g_exact += static_cast<unsigned long long>(n > 0 ? n : 0);
     return a->base(a->base_arg, dst_to_src, n, x, y, z, success);
   }
-  const double x0 = x[0], y0 = y[0], z0 = z ? z[0] : 0.0;
+  // Knots and midpoints sit at absolute columns (multiples of knot_spacing,
+  // then halves), whatever part of the row is asked for, so that every
+  // chunking of a warp (blocks, threads, VRT tiles) gives the same values.
+  const double first = std::floor(x[0]);
+  const double frac = x[0] - first;
+  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
+  const long long k = a->options.knot_spacing;
+  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const long long ka = floor_div(j0, k) * k;
+  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
+  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
+  const double y0 = y[0], z0 = z ? z[0] : 0.0;
   const double half = 0.5 * a->options.max_error;
-  std::vector<double> ex(n), ey(n);
-  std::vector<int> ok(n, 0);
-  std::vector<char> known(n, 0);
+  std::vector<double> ex(m), ey(m);
+  std::vector<int> ok(m, 0);
+  std::vector<char> known(m, 0);
   std::vector<double> bx, by, bz;
-  std::vector<int> bs, bidx;
-  // Exact values at the listed indices, in one call of the base transformer.
-  auto evaluate = [&](const std::vector<int>& idx) -> bool {
-    if (idx.empty()) return true;
-    const std::size_t m = idx.size();
-    bx.resize(m);
-    by.assign(m, y0);
-    bz.assign(m, z0);
-    bs.assign(m, 0);
-    for (std::size_t k = 0; k < m; ++k) bx[k] = x0 + idx[k] * dx;
-    g_exact += m;
-    if (!a->base(a->base_arg, dst_to_src, static_cast<int>(m), bx.data(), by.data(), bz.data(),
+  std::vector<int> bs;
+  // Exact values at the listed columns (offsets from ka), one base call.
+  auto evaluate = [&](const std::vector<long long>& cols) -> bool {
+    if (cols.empty()) return true;
+    const std::size_t c = cols.size();
+    bx.resize(c);
+    by.assign(c, y0);
+    bz.assign(c, z0);
+    bs.assign(c, 0);
+    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + cols[q]);
+    g_exact += c;
+    if (!a->base(a->base_arg, dst_to_src, static_cast<int>(c), bx.data(), by.data(), bz.data(),
                  bs.data()))
       return false;
-    for (std::size_t k = 0; k < m; ++k) {
-      const int i = idx[k];
-      ex[i] = bx[k];
-      ey[i] = by[k];
-      ok[i] = bs[k] && std::isfinite(bx[k]) && std::isfinite(by[k]);
+    for (std::size_t q = 0; q < c; ++q) {
+      const std::size_t i = static_cast<std::size_t>(cols[q]);
+      ex[i] = bx[q];
+      ey[i] = by[q];
+      ok[i] = bs[q] && std::isfinite(bx[q]) && std::isfinite(by[q]);
       known[i] = 1;
     }
     return true;
   };
-  std::vector<int> knots;
-  const int step = a->options.knot_spacing;
-  for (int i = 0; i < n - 1; i += step) knots.push_back(i);
-  knots.push_back(n - 1);
-  if (!evaluate(knots)) return FALSE;
-  std::vector<std::pair<int, int>> pending, next;
-  for (std::size_t k = 0; k + 1 < knots.size(); ++k) pending.emplace_back(knots[k], knots[k + 1]);
+  std::vector<long long> cols;
+  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
+  if (!evaluate(cols)) return FALSE;
+  std::vector<std::pair<long long, long long>> pending, next;
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
   while (!pending.empty()) {
-    bidx.clear();
+    cols.clear();
     for (const auto& [lo, hi] : pending)
-      if (hi - lo >= 2) bidx.push_back((lo + hi) / 2);
-    const std::vector<int> mids = bidx;
-    if (!evaluate(mids)) return FALSE;
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return FALSE;
     next.clear();
     for (const auto& [lo, hi] : pending) {
       if (hi - lo < 2) continue;  // both ends exact
-      const int mid = (lo + hi) / 2;
-      bool split = !ok[lo] || !ok[hi] || !ok[mid];
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      bool split = !ok[l] || !ok[h] || !ok[md];
       if (!split) {
-        const double t = static_cast<double>(mid - lo) / (hi - lo);
-        const double ix = ex[lo] + t * (ex[hi] - ex[lo]), iy = ey[lo] + t * (ey[hi] - ey[lo]);
-        split = std::hypot(ex[mid] - ix, ey[mid] - iy) > half;
+        const double t = static_cast<double>(mid - lo) / static_cast<double>(hi - lo);
+        const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
+        split = std::hypot(ex[md] - ix, ey[md] - iy) > half;
       }
       if (split) {
         next.emplace_back(lo, mid);
@@ -342,22 +348,25 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     }
     pending.swap(next);
   }
-  // Every unknown point lies between two known ones of an accepted interval.
-  int prev = 0;
-  for (int i = 0; i < n; ++i) {
+  // Every other column lies between two known ones of an accepted interval.
+  std::size_t prev = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (known[i]) prev = i;
+    const long long col = ka + static_cast<long long>(i);
+    if (col < j0 || col > j1) continue;
+    const std::size_t out = static_cast<std::size_t>(col - j0);
     if (known[i]) {
-      prev = i;
-      x[i] = ok[i] ? ex[i] : HUGE_VAL;
-      y[i] = ok[i] ? ey[i] : HUGE_VAL;
-      success[i] = ok[i];
+      x[out] = ok[i] ? ex[i] : HUGE_VAL;
+      y[out] = ok[i] ? ey[i] : HUGE_VAL;
+      success[out] = ok[i];
       continue;
     }
-    int nxt = i + 1;
+    std::size_t nxt = i + 1;
     while (!known[nxt]) ++nxt;
-    const double t = static_cast<double>(i - prev) / (nxt - prev);
-    x[i] = ex[prev] + t * (ex[nxt] - ex[prev]);
-    y[i] = ey[prev] + t * (ey[nxt] - ey[prev]);
-    success[i] = 1;
+    const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
+    x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
+    y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);
+    success[out] = 1;
   }
   return TRUE;
 }
