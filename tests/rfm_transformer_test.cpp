@@ -1,0 +1,233 @@
+// RfmTransformer and its GDAL glue: round trips, the affine-corrected RFM in
+// closed form, overview ratios, XML round trips, GDALTransformerFunc
+// per-point failures, and the checked approximation (error bound, chunking
+// independence).
+#include "rfm/rfm_transformer.hpp"
+
+#include <cpl_conv.h>
+#include <gdal.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rfm/error.hpp"
+#include "rfm/gdal_rfm_transformer.hpp"
+#include "rfm/model_io.hpp"
+#include "rfm/rpc_metadata.hpp"
+#include "support/gdal_oracle.hpp"
+
+namespace {
+
+using namespace rfm;
+
+std::string sample(const std::string& name) {
+  return std::string(RFM_SOURCE_DIR) + "/samples/ortho/" + name;
+}
+
+RfmTransformerOptions with_dem() {
+  RfmTransformerOptions o;
+  o.heights.dem_path = sample("ortho_dem.tif");
+  return o;
+}
+
+TEST(RfmTransformer, ConstantHeightRoundTripAndGdalAgreement) {
+  GDALAllRegister();
+  const RfmModel model = read_model(sample("ortho_image.RPB"));
+  RfmTransformerOptions o;
+  o.heights.constant = 650.0;
+  const RfmTransformer t(model, o);
+  const test::GdalRpcOracle gdal(rpc_metadata_from_model(model),
+                                 {"RPC_PIXEL_ERROR_THRESHOLD=1e-9"});
+  double worst = 0, worst_gdal = 0;
+  for (double line = 0; line <= 400; line += 50)
+    for (double pixel = 0; pixel <= 600; pixel += 60) {
+      GroundPoint g;
+      ASSERT_TRUE(t.image_to_ground(pixel, line, 0.0, g));
+      EXPECT_DOUBLE_EQ(g.height, 650.0);
+      double p = 0, l = 0;
+      ASSERT_TRUE(t.ground_to_image(g.lon, g.lat, 0.0, p, l));
+      worst = std::max(worst, std::hypot(p - pixel, l - line));
+      ImagePoint q;
+      ASSERT_TRUE(gdal.ground_to_image({g.lon, g.lat, 650.0}, q));
+      worst_gdal = std::max(worst_gdal, std::hypot(q.col - pixel, q.row - line));
+    }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(worst_gdal, 1e-8);  // GDAL's RPC transformer maps our ground point back
+}
+
+TEST(RfmTransformer, DemHeightsAreUsedBothWays) {
+  GDALAllRegister();
+  const RfmModel model = read_model(sample("ortho_image.RPB"));
+  const RfmTransformer t(model, with_dem());
+  GroundPoint g;
+  ASSERT_TRUE(t.image_to_ground(321.5, 188.25, 0.0, g));
+  const DemSample s = t.dem()->sample(g.lon, g.lat);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(g.height, s.height, 1e-5);  // on the terrain
+  EXPECT_GT(g.height, 500.0);             // the hill, not the constant
+  double p = 0, l = 0;
+  ASSERT_TRUE(t.ground_to_image(g.lon, g.lat, 0.0, p, l));
+  EXPECT_NEAR(p, 321.5, 1e-6);
+  EXPECT_NEAR(l, 188.25, 1e-6);
+  // Outside the DEM: a per-point failure, not an exception.
+  EXPECT_FALSE(t.ground_to_image(8.0, 45.0, 0.0, p, l));
+  EXPECT_TRUE(std::isnan(p));
+}
+
+TEST(RfmTransformer, AffineCorrectionClosedForm) {
+  GDALAllRegister();
+  const RfmModel corrected = read_model(sample("ortho_affine.json"));
+  ASSERT_TRUE(corrected.affine_correction.has_value());
+  RfmModel plain = corrected;
+  plain.affine_correction.reset();
+  RfmTransformerOptions o;
+  o.heights.constant = 480.0;
+  const RfmTransformer t(corrected, o);
+  const AffineCorrection& a = *corrected.affine_correction;
+  for (double lon : {6.996, 7.0, 7.004})
+    for (double lat : {44.998, 45.0, 45.002}) {
+      double p = 0, l = 0;
+      ASSERT_TRUE(t.ground_to_image(lon, lat, 0.0, p, l));
+      const ImagePoint raw = ground_to_image(plain, {lon, lat, 480.0});
+      // u1*r + v1*c + w1 = RFM row, u2*r + v2*c + w2 = RFM column (centre based).
+      const double r = l - 0.5, c = p - 0.5;
+      EXPECT_NEAR(a.row[0] * r + a.row[1] * c + a.row[2], raw.row - 0.5, 1e-9);
+      EXPECT_NEAR(a.col[0] * r + a.col[1] * c + a.col[2], raw.col - 0.5, 1e-9);
+      GroundPoint g;
+      ASSERT_TRUE(t.image_to_ground(p, l, 0.0, g));
+      EXPECT_NEAR(g.lon, lon, 1e-10);
+      EXPECT_NEAR(g.lat, lat, 1e-10);
+    }
+  // The correction moves the image by pixels, so it is not a no-op.
+  double p = 0, l = 0;
+  ASSERT_TRUE(t.ground_to_image(7.0, 45.0, 0.0, p, l));
+  const ImagePoint raw = ground_to_image(plain, {7.0, 45.0, 480.0});
+  EXPECT_GT(std::hypot(p - raw.col, l - raw.row), 2.0);
+}
+
+TEST(RfmTransformer, SimilarDividesPixelCoordinates) {
+  GDALAllRegister();
+  const RfmTransformer t(read_model(sample("ortho_affine.json")), with_dem());
+  const auto half = t.similar(2.0, 4.0);
+  const auto quarter = half->similar(2.0, 1.0);
+  double p = 0, l = 0, p2 = 0, l2 = 0, p4 = 0, l4 = 0;
+  ASSERT_TRUE(t.ground_to_image(7.001, 44.999, 0.0, p, l));
+  ASSERT_TRUE(half->ground_to_image(7.001, 44.999, 0.0, p2, l2));
+  ASSERT_TRUE(quarter->ground_to_image(7.001, 44.999, 0.0, p4, l4));
+  EXPECT_NEAR(p2, p / 2.0, 1e-12);
+  EXPECT_NEAR(l2, l / 4.0, 1e-12);
+  EXPECT_NEAR(p4, p / 4.0, 1e-12);
+  EXPECT_NEAR(l4, l / 4.0, 1e-12);
+  EXPECT_THROW(t.similar(0.0, 1.0), Error);
+}
+
+TEST(GdalRfmTransformer, XmlRoundTripGivesTheSameMapping) {
+  GDALAllRegister();
+  RfmTransformerOptions o = with_dem();
+  o.heights.dem.interpolation = DemInterpolation::Cubic;
+  o.heights.dem.fallback_height = 333.0;
+  o.ratio_x = 2.0;
+  const RfmTransformer t(read_model(sample("ortho_affine.json")), o);
+  CPLXMLNode* xml = gdal::serialize(t);
+  char* text = CPLSerializeXMLTree(xml);
+  CPLDestroyXMLNode(xml);
+  CPLXMLNode* parsed = CPLParseXMLString(text);
+  CPLFree(text);
+  const auto back = gdal::deserialize(parsed);
+  CPLDestroyXMLNode(parsed);
+  ASSERT_TRUE(back->model().affine_correction.has_value());
+  EXPECT_EQ(back->options().heights.dem.interpolation, DemInterpolation::Cubic);
+  EXPECT_EQ(*back->options().heights.dem.fallback_height, 333.0);
+  for (double lon : {6.995, 7.0, 7.003, 7.5}) {  // 7.5: off the DEM, the fallback height
+    double p = 0, l = 0, pb = 0, lb = 0;
+    ASSERT_TRUE(t.ground_to_image(lon, 45.001, 0.0, p, l));
+    ASSERT_TRUE(back->ground_to_image(lon, 45.001, 0.0, pb, lb));
+    EXPECT_EQ(p, pb);
+    EXPECT_EQ(l, lb);
+  }
+}
+
+TEST(GdalRfmTransformer, BadXmlIsAnErrorNamingTheElement) {
+  CPLXMLNode* node = CPLParseXMLString("<RFMTransformer><Height>abc</Height></RFMTransformer>");
+  try {
+    gdal::deserialize(node);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("element Model"), std::string::npos) << e.what();
+  }
+  CPLDestroyXMLNode(node);
+}
+
+TEST(GdalRfmTransformer, TransformerFuncReportsEveryPoint) {
+  GDALAllRegister();
+  void* arg = gdal::create_transformer(
+      std::make_unique<RfmTransformer>(read_model(sample("ortho_image.RPB")), with_dem()));
+  double x[3] = {7.0, 9.0, 7.002}, y[3] = {45.0, 45.0, 44.999}, z[3] = {0, 0, 0};
+  int ok[3] = {-1, -1, -1};
+  EXPECT_TRUE(gdal::transform(arg, TRUE, 3, x, y, z, ok));
+  EXPECT_EQ(ok[0], 1);
+  EXPECT_EQ(ok[1], 0);  // outside the DEM
+  EXPECT_EQ(ok[2], 1);
+  EXPECT_EQ(x[1], HUGE_VAL);
+  // And back: image -> ground -> the same lon/lat.
+  double bx[2] = {x[0], x[2]}, by[2] = {y[0], y[2]}, bz[2] = {0, 0};
+  int bok[2] = {0, 0};
+  EXPECT_TRUE(gdal::transform(arg, FALSE, 2, bx, by, bz, bok));
+  EXPECT_EQ(bok[0], 1);
+  EXPECT_NEAR(bx[0], 7.0, 1e-9);
+  EXPECT_NEAR(by[1], 44.999, 1e-9);
+  GDALDestroyTransformer(arg);
+}
+
+TEST(GdalRfmTransformer, ApproximationIsCheckedAndChunkingIndependent) {
+  GDALAllRegister();
+  // Ground -> image along "rows" of lon: x = column index of a 1e-5 deg grid.
+  void* rfm = gdal::create_transformer(
+      std::make_unique<RfmTransformer>(read_model(sample("ortho_affine.json")), with_dem()));
+  // A base transformer: output-grid pixel (col + 0.5, row + 0.5) -> image.
+  static void* s_rfm = nullptr;
+  s_rfm = rfm;
+  GDALTransformerFunc base = [](void*, int, int n, double* x, double* y, double* z,
+                                int* ok) -> int {
+    for (int i = 0; i < n; ++i) {
+      x[i] = 6.9925 + x[i] * 2e-5;
+      y[i] = 45.0035 - y[i] * 2e-5;
+    }
+    return gdal::transform(s_rfm, TRUE, n, x, y, z, ok);
+  };
+  gdal::ApproxOptions o;  // 0.01 px, knots every 16
+  // Not owned: pass a dummy handle that approx never destroys (we free it).
+  auto* a = static_cast<GDALTransformerInfo*>(gdal::create_approx_transformer(base, nullptr, o));
+  double worst = 0;
+  for (double row : {10.5, 120.5, 260.5}) {
+    const int n = 700;
+    std::vector<double> ex(n), ey(n), ez(n, 0.0), ax(n), ay(n), az(n, 0.0);
+    std::vector<int> eok(n), aok(n);
+    for (int i = 0; i < n; ++i) ex[i] = ax[i] = i + 0.5, ey[i] = ay[i] = row;
+    base(nullptr, TRUE, n, ex.data(), ey.data(), ez.data(), eok.data());
+    gdal::approx_transform(a, TRUE, n, ax.data(), ay.data(), az.data(), aok.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(aok[i], eok[i]) << i;
+      if (eok[i]) worst = std::max(worst, std::hypot(ax[i] - ex[i], ay[i] - ey[i]));
+    }
+    // The same columns asked for in pieces give bit-identical values.
+    for (int start : {0, 7, 333, 650}) {
+      const int m = std::min(37, n - start);
+      std::vector<double> px(m), py(m, row), pz(m, 0.0);
+      std::vector<int> pok(m);
+      for (int i = 0; i < m; ++i) px[i] = start + i + 0.5;
+      gdal::approx_transform(a, TRUE, m, px.data(), py.data(), pz.data(), pok.data());
+      for (int i = 0; i < m; ++i) {
+        EXPECT_EQ(px[i], ax[start + i]);
+        EXPECT_EQ(py[i], ay[start + i]);
+      }
+    }
+  }
+  EXPECT_LE(worst, 0.01);
+  EXPECT_GT(worst, 0.0);  // it did approximate
+  GDALDestroyTransformer(a);
+  GDALDestroyTransformer(rfm);
+}
+
+}  // namespace
