@@ -116,7 +116,19 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   }
   void* base = info->pfnCreateSimilar(a->base_arg, ratio_x, ratio_y);
   if (!base) return nullptr;
-  return create_approx_transformer(a->base, base, a->options);
+  // A warped VRT's overview calls GDALSetTransformerDstGeoTransform on what
+  // this returns, and that function only looks inside GDAL's own
+  // ApproxTransformer (or a bare GenImgProj): so an overview gets GDAL's
+  // approximation of the similar base, at the same error threshold.
+  // approx_transform() forwards to it (the overview keeps this function).
+  if (a->options.max_error <= 0.0) return base;
+  void* approx = GDALCreateApproxTransformer(a->base, base, a->options.max_error);
+  if (!approx) {
+    GDALDestroyTransformer(base);
+    return nullptr;
+  }
+  GDALApproxTransformerOwnsSubtransformer(approx, TRUE);
+  return approx;
 }
 
 double parse_number(const CPLXMLNode* node, const char* element, const char* where) {
@@ -273,6 +285,9 @@ void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, Approx
 
 int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
                      int* success) {
+  auto* info = static_cast<GDALTransformerInfo*>(arg);
+  if (info->pszClassName != kApproxClass)  // an overview's transformer (approx_create_similar)
+    return info->pfnTransform(arg, dst_to_src, n, x, y, z, success);
   auto* a = static_cast<ApproxArg*>(arg);
   g_points += static_cast<unsigned long long>(n > 0 ? n : 0);
   if (a->options.max_error <= 0.0 || !unit_row(n, x, y, z)) {
