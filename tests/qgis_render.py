@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""Opens a warped VRT of `rfm ortho -of VRT` in QGIS (headless) and renders it.
+
+    QT_QPA_PLATFORM=offscreen GDAL_DRIVER_PATH=build/gdalplugins \\
+        python3 tests/qgis_render.py ORTHO.vrt OUT.png [REFERENCE.tif]
+
+QGIS reads the VRT through GDAL, which needs the plugin gdal_RFM.so for the
+RFMTransformer. The script fails (exit 1) when the layer is not valid, when
+the rendering is blank, or, given REFERENCE (the same ortho as a GeoTIFF),
+when the pixel values QGIS reads differ from it. Prints "rendered ..." on
+success.
+"""
+import os
+import sys
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+from qgis.core import (QgsApplication, QgsMapRendererParallelJob, QgsMapSettings,  # noqa: E402
+                       QgsRasterLayer)
+from qgis.PyQt.QtCore import QSize  # noqa: E402
+from qgis.PyQt.QtGui import QColor  # noqa: E402
+
+
+def main(argv):
+    if len(argv) not in (3, 4):
+        print(__doc__, file=sys.stderr)
+        return 2
+    vrt, png = argv[1], argv[2]
+    QgsApplication.setPrefixPath("/usr", True)
+    app = QgsApplication([], False)
+    app.initQgis()
+    try:
+        layer = QgsRasterLayer(vrt, "ortho", "gdal")
+        if not layer.isValid():
+            print(f"{vrt}: QGIS cannot open it: {layer.error().summary()}", file=sys.stderr)
+            return 1
+        w, h = layer.width(), layer.height()
+        settings = QgsMapSettings()
+        settings.setLayers([layer])
+        settings.setDestinationCrs(layer.crs())
+        settings.setExtent(layer.extent())
+        settings.setOutputSize(QSize(w, h))
+        settings.setBackgroundColor(QColor(255, 0, 255))
+        job = QgsMapRendererParallelJob(settings)
+        job.start()
+        job.waitForFinished()
+        image = job.renderedImage()
+        if not image.save(png, "PNG"):
+            print(f"{png}: cannot write the PNG", file=sys.stderr)
+            return 1
+        # Not blank: most pixels are neither the background nor black.
+        painted = 0
+        for y in range(0, image.height(), 5):
+            for x in range(0, image.width(), 5):
+                c = image.pixelColor(x, y)
+                painted += (c.red(), c.green(), c.blue()) not in ((255, 0, 255), (0, 0, 0))
+        total = len(range(0, image.height(), 5)) * len(range(0, image.width(), 5))
+        if painted < total // 3:
+            print(f"{png}: the rendering is blank ({painted} of {total} samples painted)",
+                  file=sys.stderr)
+            return 1
+        if len(argv) == 4:
+            from osgeo import gdal
+            ref_ds = gdal.Open(argv[3])  # kept alive while its band is read
+            ref = ref_ds.GetRasterBand(1).ReadAsArray()
+            block = layer.dataProvider().block(1, layer.extent(), w, h)
+            differ = sum(1 for y in range(0, h, 3) for x in range(0, w, 3)
+                         if block.value(y, x) != ref[y, x])
+            if differ:
+                print(f"{vrt}: {differ} sampled pixels differ from {argv[3]}", file=sys.stderr)
+                return 1
+        print(f"rendered {vrt} ({w} x {h}) to {png}: {painted} of {total} samples painted")
+        return 0
+    finally:
+        # No app.exitQgis(): QGIS 3.22 crashes in it after a headless render;
+        # the process ends with os._exit below.
+        pass
+
+
+if __name__ == "__main__":
+    code = main(sys.argv)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # QGIS 3.22's Python bindings may crash while tearing down; the result is
+    # already written and printed.
+    os._exit(code)
