@@ -403,7 +403,7 @@ TEST(FormatsText, JsonHandWrittenModelAndReservedKeys) {
   const RfmModel m =
       parse_json_model(minimal_json(R"(, "ground_crs": "EPSG:4979", "comment": "hand written",
          "variant": {"order": 1, "denominator": "none"},
-         "affine_correction": {"a": [1, 2, 3]}, "inverse": {}, "fit_report": {"rms": 0.1})"),
+         "affine_correction": {"row": [1, 0, 0], "col": [0, 1, 0]}, "inverse": {}, "fit_report": {"rms": 0.1})"),
                        "hand.json");
   // Closed form: col = 200 + 200 * L + 0.5, row = 100 - 100 * P + 0.5.
   const ImagePoint p = ground_to_image(m, {7.05, 44.95, 0.0});
