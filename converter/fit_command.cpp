@@ -13,6 +13,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "fit_gcps.hpp"
 #include "rfm/atomic_file.hpp"
 #include "rfm/error.hpp"
 #include "rfm/fit_report.hpp"
@@ -29,6 +30,7 @@ namespace {
 
 const char* const kUsage =
     "Usage: rfm fit --model MODEL.json -o OUT [-o OUT2 ...]\n"
+    "       rfm fit --gcps GCPS -o OUT ... (see rfm fit --gcps x --help)\n"
     "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
     "               [--check-grid 18x18] [--check-dem DEM]\n"
     "               [--order 1|2|3] [--denominator separate|common|none]\n"
@@ -152,6 +154,8 @@ GroundBox control_box(const FitPoints& pts, const Normalization& n) {
 }
 
 int run_fit(const std::vector<std::string>& raw) {
+  // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
+  if (has_gcps_option(raw)) return run_fit_gcps(raw);
   std::vector<std::string> args = raw;
   std::optional<HeightRange> height_range = take_height_range(args);
   Arguments a(args);
@@ -285,7 +289,8 @@ int run_fit(const std::vector<std::string>& raw) {
 
 }  // namespace
 
-RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model (terrain-independent)",
+RFM_REGISTER_COMMAND(fit, "fit",
+                     "fit an RFM to a rigorous sensor model or to GCPs (--gcps)",
                      &run_fit);
 
 }  // namespace rfm::cli

@@ -5,6 +5,7 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "gcp_readers.hpp"
@@ -62,6 +63,8 @@ RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& opti
 }
 
 RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   CPLPopErrorHandler();

@@ -1,0 +1,172 @@
+#include "fit_gcps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "arguments.hpp"
+#include "gcp_options.hpp"
+#include "rfm/atomic_file.hpp"
+#include "rfm/error.hpp"
+#include "rfm/gcp_fit.hpp"
+#include "rfm/model_io.hpp"
+#include "rfm/number_text.hpp"
+
+namespace rfm::cli {
+namespace {
+
+const char* const kUsage =
+    "Usage: rfm fit --gcps GCPS -o OUT [-o OUT2 ...] [--dem DEM] [--gcp-srs CRS]\n"
+    "               [--order 1|2|3|auto] [--denominator separate|common|none|auto]\n"
+    "               [--regularization none|auto|VALUE] [--folds K]\n"
+    "               [--check-fraction F] [--outlier-threshold PX] [--image IMAGE]\n"
+    "               [--report FILE.json] [--json] [--overwrite]\n"
+    "\n"
+    "Fits a Rational Function Model to ground control points (the terrain-dependent\n"
+    "scheme of Gong & Zhang 2003). With --order auto and/or --denominator auto the\n"
+    "variant and the regularization are chosen by cross-validation (leave-one-out\n"
+    "up to 40 points, else 10-fold); the report shows each candidate's score. GCPs\n"
+    "whose residual exceeds --outlier-threshold are removed, worst first, and listed.\n"
+    "GCPs at one height are refused (no 3D model); at two or three heights the\n"
+    "height terms they cannot determine are dropped and the report says so.\n"
+    "\n"
+    "  -o, --output FILE    output model (.RPB, _RPC.TXT, .json); repeatable\n"
+    "  --order N|auto       polynomial order (default 3)\n"
+    "  --denominator D|auto separate (default), common, none\n"
+    "  --regularization R   none, auto (default, GCV) or a lambda\n"
+    "  --folds K            cross-validation folds (default: leave-one-out <= 40 points)\n"
+    "  --report FILE.json   the accuracy report as JSON\n"
+    "  --json               print the report as JSON\n"
+    "  --overwrite          replace existing outputs\n";
+
+std::string json_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+bool has_gcps_option(const std::vector<std::string>& args) {
+  return std::find(args.begin(), args.end(), "--gcps") != args.end();
+}
+
+int run_fit_gcps(const std::vector<std::string>& raw) {
+  Arguments a(raw);
+  if (a.flag({"--help", "-h"})) {
+    std::fputs(kUsage, stdout);
+    std::fputs(kGcpOptionsUsage, stdout);
+    return 0;
+  }
+  if (a.value({"--model"})) throw UsageError("give either --model or --gcps, not both");
+  const std::vector<std::string> outputs = a.values({"-o", "--output"});
+  const std::optional<std::string> order = a.value({"--order"});
+  const std::optional<std::string> denominator = a.value({"--denominator"});
+  const std::optional<std::string> regularization = a.value({"--regularization"});
+  const std::optional<double> folds = a.number({"--folds"});
+  const std::optional<std::string> report_path = a.value({"--report"});
+  const bool json = a.flag({"--json"});
+  a.flag({"--quiet", "-q"});
+  const bool overwrite = a.flag({"--overwrite"});
+  GcpCommandOptions g = take_gcp_options(a);
+  const std::vector<std::string> rest = a.positionals();
+  if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
+  if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
+
+  GcpFitOptions opt;
+  opt.outlier_threshold_px = g.outlier_threshold;
+  if (order) {
+    if (*order == "auto") {
+      opt.auto_order = true;
+    } else {
+      const double o = parse_number(*order, "--order");
+      if (o != 1 && o != 2 && o != 3)
+        throw UsageError("--order expects 1, 2, 3 or auto, got " + *order);
+      opt.fit.order = static_cast<int>(o);
+    }
+  }
+  try {
+    if (denominator && *denominator == "auto")
+      opt.auto_denominator = true;
+    else if (denominator)
+      opt.fit.denominator = denominator_from_string(*denominator);
+    if (regularization) opt.fit.regularization = regularization_from_string(*regularization);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--denominator/--regularization: ") + e.what());
+  }
+  if (folds) {
+    if (*folds < 2 || *folds != std::floor(*folds))
+      throw UsageError("--folds expects a whole number >= 2");
+    opt.folds = static_cast<int>(*folds);
+  }
+  for (const std::string& out : outputs) {
+    format_for_destination(out);
+    if (!overwrite && std::filesystem::exists(out))
+      throw Error(out, "the output exists; use --overwrite to replace it");
+  }
+
+  const Gcps gcps = read_command_gcps(g);
+  FitPoints control, check;
+  split_gcps(gcps, control, check);
+  GcpFitResult r;
+  try {
+    r = fit_rfm_to_gcps(control, check, opt);
+  } catch (const Error& e) {
+    throw Error(g.path, e.what());
+  }
+
+  RfmModel& m = r.model;
+  if (r.report.check && r.report.check->points > 0 &&
+      r.report.check->object_failures < r.report.check->points)
+    m.err_rand = r.report.check->horizontal_rms_per_axis_m();
+  GroundBox gb{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  ImageBox ib{1e300, -1e300, 1e300, -1e300};
+  for (const FitPoint& p : r.control) {
+    gb.min_lon = std::min(gb.min_lon, p.lon);
+    gb.max_lon = std::max(gb.max_lon, p.lon);
+    gb.min_lat = std::min(gb.min_lat, p.lat);
+    gb.max_lat = std::max(gb.max_lat, p.lat);
+    gb.min_height = std::min(gb.min_height, p.height);
+    gb.max_height = std::max(gb.max_height, p.height);
+    ib.min_col = std::min(ib.min_col, p.col);
+    ib.max_col = std::max(ib.max_col, p.col);
+    ib.min_row = std::min(ib.min_row, p.row);
+    ib.max_row = std::max(ib.max_row, p.row);
+  }
+  m.ground_validity = gb;
+  m.image_validity = g.read.image_box ? *g.read.image_box : ib;
+  for (const std::string& out : outputs) write_model(m, out, overwrite);
+
+  FitReport report;
+  report.title = g.path;
+  report.variants.push_back(r.report);
+  const std::string report_json = "{\n\"fit\": " + format_fit_report_json(report) +
+                                  ",\n\"gcps\": " + format_gcp_fit_json(r) + "\n}\n";
+  if (report_path) write_file_atomically(*report_path, report_json, overwrite);
+  if (json) {
+    std::ostringstream os;
+    os << "{\n\"outputs\": [";
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      os << (i ? ", " : "") << json_quote(outputs[i]);
+    os << "],\n\"order\": " << r.report.order << ",\n\"denominator\": \""
+       << to_string(r.report.denominator)
+       << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")
+       << ",\n\"report\": " << report_json << "}\n";
+    std::fputs(os.str().c_str(), stdout);
+  } else {
+    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(), g.path.c_str(),
+                control.size(), check.size());
+    std::fputs(format_gcp_fit_text(r).c_str(), stdout);
+    std::fputs(format_fit_report_text(report).c_str(), stdout);
+    for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace rfm::cli

@@ -1,0 +1,77 @@
+#include "gcp_options.hpp"
+
+#include <cpl_error.h>
+#include <gdal.h>
+
+#include <mutex>
+
+#include "rfm/error.hpp"
+
+namespace rfm::cli {
+
+const char* const kGcpOptionsUsage =
+    "  --gcps FILE          GCPs: CSV (.csv/.txt, header col,row or pixel,line and\n"
+    "                       lon,lat[,h] or x,y[,z]; optional id, sigma, check), QGIS\n"
+    "                       georeferencer .points, orthority .geojson, or any GDAL\n"
+    "                       dataset with GCPs (docs/gcps.md)\n"
+    "  --gcp-srs CRS        CRS of the GCP ground coordinates (x,y,z CSV; overrides\n"
+    "                       the file's); heights must end up ellipsoidal\n"
+    "  --dem DEM            heights for GCPs without one (ellipsoidal; a DEM with a\n"
+    "                       vertical CRS is converted by PROJ)\n"
+    "  --geoid CRS          vertical CRS of a DEM that does not declare one (EPSG:5773)\n"
+    "  --pixel-convention corner|center  override the file's pixel convention\n"
+    "  --image IMAGE        the image: GCPs outside it are an error\n"
+    "  --allow-outside      accept GCPs outside the image\n"
+    "  --check-fraction F   withhold this share of the GCPs as check points\n"
+    "  --outlier-threshold PX  remove GCPs whose residual exceeds PX, worst first\n"
+    "                       (default 3; 0 disables)\n";
+
+GcpCommandOptions take_gcp_options(Arguments& a) {
+  GcpCommandOptions o;
+  const std::optional<std::string> gcps = a.value({"--gcps"});
+  if (!gcps) throw UsageError("--gcps FILE is required");
+  o.path = *gcps;
+  if (auto s = a.value({"--gcp-srs"})) o.read.srs = *s;
+  if (auto d = a.value({"--dem"})) o.read.dem_path = *d;
+  if (auto g = a.value({"--geoid"})) o.read.dem.vertical_crs = *g;
+  if (auto p = a.value({"--pixel-convention"})) {
+    try {
+      o.read.pixel_convention = pixel_convention_from_string(*p);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--pixel-convention: ") + e.what());
+    }
+  }
+  o.image = a.value({"--image"});
+  o.read.allow_outside = a.flag({"--allow-outside"});
+  if (auto f = a.number({"--check-fraction"})) {
+    if (!(*f >= 0.0 && *f < 1.0)) throw UsageError("--check-fraction expects a number in [0, 1)");
+    o.check_fraction = *f;
+  }
+  if (auto t = a.number({"--outlier-threshold"})) {
+    if (*t < 0.0) throw UsageError("--outlier-threshold expects pixels >= 0 (0 disables)");
+    o.outlier_threshold = *t;
+  }
+  if (o.image) o.read.image_box = image_box_of(*o.image);
+  return o;
+}
+
+ImageBox image_box_of(const std::string& image) {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  GDALDatasetH ds = GDALOpen(image.c_str(), GA_ReadOnly);
+  CPLPopErrorHandler();
+  if (!ds) throw Error(image, "GDAL cannot open the image");
+  const ImageBox b{0.0, static_cast<double>(GDALGetRasterXSize(ds)), 0.0,
+                   static_cast<double>(GDALGetRasterYSize(ds))};
+  GDALClose(ds);
+  return b;
+}
+
+Gcps read_command_gcps(const GcpCommandOptions& o) {
+  Gcps g = read_gcps(o.path, o.read);
+  if (o.check_fraction > 0.0) withhold_check_points(g, o.check_fraction);
+  return g;
+}
+
+}  // namespace rfm::cli

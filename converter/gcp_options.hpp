@@ -1,0 +1,35 @@
+// Command-line options shared by `rfm fit --gcps` and `rfm refine`: where the
+// GCPs come from and how they are read (docs/gcps.md).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "arguments.hpp"
+#include "rfm/gcp_io.hpp"
+
+namespace rfm::cli {
+
+struct GcpCommandOptions {
+  std::string path;  ///< --gcps
+  GcpReadOptions read;
+  double check_fraction = 0.0;       ///< --check-fraction
+  double outlier_threshold = 3.0;    ///< --outlier-threshold (0: off)
+  std::optional<std::string> image;  ///< --image: its size bounds the GCPs
+};
+
+/// Takes --gcps, --gcp-srs, --dem, --geoid, --pixel-convention, --image,
+/// --allow-outside, --check-fraction and --outlier-threshold out of `a`.
+GcpCommandOptions take_gcp_options(Arguments& a);
+
+/// The usage lines of these options.
+extern const char* const kGcpOptionsUsage;
+
+/// Reads the GCPs (rfm::Error on bad files) and withholds check points.
+Gcps read_command_gcps(const GcpCommandOptions& o);
+
+/// Image size of a GDAL dataset as a box (GDAL convention); UsageError when
+/// GDAL cannot open it.
+ImageBox image_box_of(const std::string& image);
+
+}  // namespace rfm::cli
