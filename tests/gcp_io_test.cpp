@@ -90,6 +90,25 @@ TEST(GcpIo, CsvProjectedCoordinatesGoThroughProj) {
   EXPECT_NEAR(g[0].point.lat, 45.6, 1e-8);
   EXPECT_NEAR(g[0].point.height, 1500.0, 1e-6);
   EXPECT_DOUBLE_EQ(g[0].point.col, 5.0);
+  // A compound CRS: EGM96 heights become ellipsoidal through PROJ's grid
+  // (egm96_15.gtx is installed here), never with a zero geoid.
+  GcpReadOptions egm96;
+  egm96.srs = "EPSG:32632+5773";
+  const Gcps h = read_gcps(d.file("utm.csv"), egm96);
+  EXPECT_GT(std::fabs(h[0].point.height - 1500.0), 10.0);  // the geoid is ~50 m here
+  EXPECT_LT(std::fabs(h[0].point.height - 1500.0), 100.0);
+  // EGM2008 without its grid (not installed here): refused, never a zero geoid.
+  GcpReadOptions egm08;
+  egm08.srs = "EPSG:32632+3855";
+  try {
+    const Gcps e = read_gcps(d.file("utm.csv"), egm08);
+    EXPECT_GT(std::fabs(e[0].point.height - 1500.0), 10.0) << "the grid is installed";
+  } catch (const Error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("without ignoring the geoid (is the geoid grid installed?"),
+        std::string::npos)
+        << e.what();
+  }
   // Without --gcp-srs the x,y columns are refused.
   const std::string m = expect_error(d.file("utm.csv"));
   EXPECT_NE(m.find("utm.csv, line 1"), std::string::npos) << m;

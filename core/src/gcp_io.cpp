@@ -28,6 +28,12 @@ bool ends_with_ci(const std::string& s, const std::string& tail) {
   return true;
 }
 
+// PROJ's message, without the WKT it may quote at length.
+std::string brief(const std::string& msg) {
+  if (msg.empty()) return "";
+  return ": " + (msg.size() > 120 ? msg.substr(0, 120) + "..." : msg);
+}
+
 // Converts x, y, z in `srs` to lon, lat, ellipsoidal height (EPSG:4979).
 class ToWgs84 {
  public:
@@ -41,13 +47,22 @@ class ToWgs84 {
     source_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     target_.importFromEPSG(4979);
     target_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    // Heights in a vertical datum must really be converted: no "ballpark"
+    // (zero geoid) transformation when the CRS has a vertical part.
+    const bool vertical = source_.IsCompound() || source_.IsVertical();
+    OGRCoordinateTransformationOptions options;
+    if (vertical) options.SetBallparkAllowed(false);
+    CPLErrorReset();
     CPLPushErrorHandler(CPLQuietErrorHandler);
-    transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_));
+    transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
     CPLPopErrorHandler();
     if (!transform_)
-      throw Error(path, "PROJ cannot transform from the CRS '" + srs.substr(0, 80) +
-                            "' to WGS84 (EPSG:4979): " + CPLGetLastErrorMsg());
-    has_vertical_ = source_.IsCompound() || source_.GetAxesCount() == 3;
+      throw Error(path, "PROJ cannot transform from the CRS '" + srs.substr(0, 80) + "' to WGS84 " +
+                            "with ellipsoidal heights (EPSG:4979)" +
+                            (vertical ? " without ignoring the geoid (is the geoid grid "
+                                        "installed? projsync --file <grid>, or PROJ_NETWORK=ON)"
+                                      : "") +
+                            brief(CPLGetLastErrorMsg()));
   }
   bool transform(double& x, double& y, double& z) const {
     return transform_->Transform(1, &x, &y, &z) == TRUE && std::isfinite(x) && std::isfinite(y);
@@ -56,7 +71,6 @@ class ToWgs84 {
  private:
   OGRSpatialReference source_, target_;
   std::unique_ptr<OGRCoordinateTransformation> transform_;
-  bool has_vertical_ = false;
 };
 
 }  // namespace
