@@ -147,6 +147,20 @@ TEST(GcpFit, OneHeightIsRefusedWithTheReason) {
   }
 }
 
+TEST(GcpFit, NarrowHeightRangeIsReported) {
+  // 60 GCPs between 1000 and 1003 m: about 1 px of relief displacement.
+  const FitPoints gcps = simulate(60, {1000.0, 1003.0}, 0.3, 45, true);
+  GcpFitOptions o;
+  o.fit.order = 1;
+  const GcpFitResult r = fit_rfm_to_gcps(gcps, {}, o);
+  bool said = false;
+  for (const std::string& n : r.notes) said |= n.find("weakly determined") != std::string::npos;
+  EXPECT_TRUE(said);
+  // A wide range says nothing of the kind.
+  const GcpFitResult wide = fit_rfm_to_gcps(simulate(60, kFourHeights, 0.3, 46), {}, o);
+  for (const std::string& n : wide.notes) EXPECT_EQ(n.find("weakly determined"), std::string::npos);
+}
+
 TEST(GcpFit, TooFewPointsListsTheVariantsTheySupport) {
   const FitPoints gcps = simulate(12, kFourHeights, 0.0, 51);
   try {

@@ -256,6 +256,15 @@ TEST(GcpCommands, BadGcpFilesExitWithTheMessage) {
   rc = run_command(cli("fit --gcps " + d.file("nan.csv") + " -o " + d.file("o.RPB")), &out);
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("line 3, column lat"), std::string::npos) << out;
+  write(d.file("nocol.csv"), "id,col,lon,lat,h\na,1,7,45,100\n");
+  rc = run_command(
+      cli("refine " + src + " --gcps " + d.file("nocol.csv") + " -o " + d.file("o.RPB")), &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("nocol.csv, line 1: missing pixel columns"), std::string::npos) << out;
+  write(d.file("dup.csv"), "id,col,row,lon,lat,h\na,1,2,7,45,100\na,3,4,7.1,45,100\n");
+  rc = run_command(cli("fit --gcps " + d.file("dup.csv") + " -o " + d.file("o.RPB")), &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("dup.csv, line 3: duplicate id 'a'"), std::string::npos) << out;
   // GCPs outside the RPC's image domain.
   write(d.file("far.csv"), "id,col,row,lon,lat,h\nfar,-5000,2,7,45,100\n");
   rc = run_command(cli("refine " + src + " --gcps " + d.file("far.csv") +

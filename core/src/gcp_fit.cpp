@@ -240,6 +240,29 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
                              format_double(hmin) + " to " + format_double(hmax) + " m)");
       break;
     }
+  // Relief displacement the GCP heights span: when it is small, the height
+  // terms rest on little evidence and the model must not be used outside
+  // the GCPs' heights (its validity domain); say so.
+  // The rate comes from the plain order-1 polynomial, the most stable
+  // estimate (the chosen model's own height terms may be noise).
+  double parallax = 0.0;
+  FitOptions linear;
+  linear.order = 1;
+  linear.denominator = Denominator::None;
+  linear.regularization = Regularization::none();
+  const RfmModel plane = fit_rfm(pts, linear).model;
+  for (const FitPoint& p : pts) {
+    ImageJacobian j;
+    ground_to_image(plane, GroundPoint{p.lon, p.lat, p.height}, j);
+    parallax = std::max(parallax, std::hypot(j.dcol_dh, j.drow_dh) * (hmax - hmin));
+  }
+  if (parallax < 5.0)
+    result.notes.push_back(
+        "the GCP heights span " + format_double(std::round((hmax - hmin) * 10) / 10) + " m, only " +
+        format_double(std::round(parallax * 100) / 100) +
+        " px of relief displacement: the height terms are weakly determined; "
+        "use the model only between " +
+        format_double(hmin) + " and " + format_double(hmax) + " m (its validity domain)");
   result.control = pts;
   return result;
 }
