@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -380,6 +381,34 @@ TEST(GcpCommands, FitFromGcpsWithAutoOrderAndCheckFraction) {
   const double rms = std::sqrt(s2 / n);
   std::printf("rfm fit --gcps: 90 GCPs at 0.3 px, RMS vs the IKONOS RPC %.4f px\n", rms);
   EXPECT_LT(rms, 0.15);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(GcpCommands, QuickBirdRefineReportsTheLeaveOneOutGain) {
+  TempDir d;
+  const std::string dir = rfm::test::shared_data("rpc/orthority/");
+  std::string out;
+  const int rc = rfm::test::run_command(
+      std::string(RFM_CLI) + " refine " + dir + "qb2_basic1b.tif --gcps " + dir +
+          "gcps.geojson --correction shift -o " + d.file("qb.RPB") + " --json 2>/dev/null",
+      &out);
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  const double before = j["residuals"]["loo_before"]["rms_px"].get<double>();
+  const double after = j["residuals"]["loo_after"]["rms_px"].get<double>();
+  std::printf("QuickBird via rfm refine: leave-one-out RMS %.3f -> %.3f px\n", before, after);
+  EXPECT_GT(before, 2.0);
+  EXPECT_LT(after, 0.2 * before);
+  EXPECT_EQ(j["standard_rpc"]["method"], "exact: shift folded into LINE_OFF/SAMP_OFF");
+  // The written RPB is the vendor RPC moved by the shift.
+  const rfm::RfmModel vendor = rfm::read_model(dir + "qb2_basic1b.tif");
+  const rfm::RfmModel refined = rfm::read_model(d.file("qb.RPB"));
+  EXPECT_NEAR(refined.norm.line_off - vendor.norm.line_off,
+              -j["correction"]["row"][2].get<double>(), 1e-9);
+  EXPECT_EQ(refined.line_num, vendor.line_num);
 }
 
 }  // namespace
