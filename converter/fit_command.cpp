@@ -30,12 +30,12 @@ namespace {
 
 const char* const kUsage =
     "Usage: rfm fit --model MODEL.json -o OUT [-o OUT2 ...]\n"
-    "       rfm fit --gcps GCPS -o OUT ... (see rfm fit --gcps x --help)\n"
     "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
     "               [--check-grid 18x18] [--check-dem DEM]\n"
     "               [--order 1|2|3] [--denominator separate|common|none]\n"
     "               [--regularization none|auto|VALUE] [--all-variants]\n"
     "               [--pixel-size-mm MM] [--report FILE.json] [--json] [--quiet] [--overwrite]\n"
+    "       rfm fit --gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)\n"
     "\n"
     "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
     "pushbroom or DLT; JSON, docs/rigorous-model-json.md) by the terrain-independent\n"
