@@ -173,6 +173,18 @@ TEST(RefineRpc, ShiftFoldsIntoTheOffsetsExactly) {
   EXPECT_LE(max_gdal_error(*gdal_reads(r.standard.model, dir), source, shift), 1e-6);
 }
 
+TEST(RefineRpc, CorrectionWithoutCrossTermsFoldsIntoOffsetsAndScales) {
+  const RfmModel source = read_model(shared_data("rpc/gdal_autotest/md_dg.RPB"));
+  AffineCorrection scale;
+  scale.row = {1.0003, 0.0, -2.0};
+  scale.col = {0.0, 0.9996, 1.0};
+  const FoldedModel f = fold_affine_correction(source, scale);
+  EXPECT_EQ(f.method, FoldMethod::OffsetsAndScales);
+  EXPECT_NEAR(f.model.norm.line_scale, source.norm.line_scale / 1.0003, 1e-9);
+  TempDir dir;
+  EXPECT_LE(max_gdal_error(*gdal_reads(f.model, dir), source, scale), 1e-6);
+}
+
 TEST(RefineRpc, OutliersAreRemovedAndListed) {
   const RfmModel source = read_model(shared_data("rpc/rpcm/rpc_IKONOS.txt"));
   const AffineCorrection truth = distortion();
