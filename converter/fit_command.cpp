@@ -289,8 +289,7 @@ int run_fit(const std::vector<std::string>& raw) {
 
 }  // namespace
 
-RFM_REGISTER_COMMAND(fit, "fit",
-                     "fit an RFM to a rigorous sensor model or to GCPs (--gcps)",
+RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model or to GCPs (--gcps)",
                      &run_fit);
 
 }  // namespace rfm::cli
