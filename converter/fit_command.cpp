@@ -13,6 +13,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "fit_gcps.hpp"
 #include "rfm/atomic_file.hpp"
 #include "rfm/error.hpp"
 #include "rfm/fit_report.hpp"
@@ -34,6 +35,7 @@ const char* const kUsage =
     "               [--order 1|2|3] [--denominator separate|common|none]\n"
     "               [--regularization none|auto|VALUE] [--all-variants]\n"
     "               [--pixel-size-mm MM] [--report FILE.json] [--json] [--quiet] [--overwrite]\n"
+    "       rfm fit --gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)\n"
     "\n"
     "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
     "pushbroom or DLT; JSON, docs/rigorous-model-json.md) by the terrain-independent\n"
@@ -152,6 +154,8 @@ GroundBox control_box(const FitPoints& pts, const Normalization& n) {
 }
 
 int run_fit(const std::vector<std::string>& raw) {
+  // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
+  if (has_gcps_option(raw)) return run_fit_gcps(raw);
   std::vector<std::string> args = raw;
   std::optional<HeightRange> height_range = take_height_range(args);
   Arguments a(args);
@@ -285,7 +289,7 @@ int run_fit(const std::vector<std::string>& raw) {
 
 }  // namespace
 
-RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model (terrain-independent)",
+RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model or to GCPs (--gcps)",
                      &run_fit);
 
 }  // namespace rfm::cli
