@@ -18,18 +18,20 @@
 #include "rfm/error.hpp"
 #include "rfm/fit_report.hpp"
 #include "rfm/frame_camera.hpp"
+#include "rfm/frame_camera_readers.hpp"
 #include "rfm/linear_pushbroom.hpp"
 #include "rfm/model_io.hpp"
 #include "rfm/number_text.hpp"
 #include "rfm/rfm_fit.hpp"
 #include "rfm/rigorous_model_json.hpp"
+#include "rfm/sensor_model_io.hpp"
 #include "rfm/terrain_independent_points.hpp"
 
 namespace rfm::cli {
 namespace {
 
 const char* const kUsage =
-    "Usage: rfm fit --model MODEL.json -o OUT [-o OUT2 ...]\n"
+    "Usage: rfm fit --model MODEL -o OUT [-o OUT2 ...] [--model-format F] [--interior FILE]\n"
     "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
     "               [--check-grid 18x18] [--check-dem DEM]\n"
     "               [--order 1|2|3] [--denominator separate|common|none]\n"
@@ -43,9 +45,19 @@ const char* const kUsage =
     "with L height layers, check points on a denser grid offset from it (at DEM heights\n"
     "with --dem/--check-dem, otherwise between the layers).\n"
     "\n"
-    "  --model FILE         the rigorous model (JSON)\n"
+    "  --model FILE         the rigorous model: rfm JSON (docs/rigorous-model-json.md), or\n"
+    "                       vendor/photogrammetry metadata (docs/sensor-metadata.md):\n"
+    "                       DigitalGlobe XML, Pleiades PHR DIMAP v1, SPOT5 METADATA.DIM,\n"
+    "                       SPOT6/7 DIMAP v2, CNES location grid, OpenSfM/ODM\n"
+    "                       reconstruction.json, orthority exterior CSV/GeoJSON\n"
+    "  --model-format F     auto (default), json, dg-xml, phr-dimap, spot5-dimap,\n"
+    "                       dimap-v2, location-grid, opensfm\n"
+    "  --interior FILE      with an orthority exterior file: its interior parameters\n"
+    "                       (orthority YAML or OpenSfM cameras)\n"
     "  -o, --output FILE    output model; the format follows the name: .RPB, _RPC.TXT\n"
-    "                       (or _rpc.txt), .json. Repeatable.\n"
+    "                       (or _rpc.txt), .json. Repeatable. A file with several\n"
+    "                       images gives one RPC per image: put {name} in FILE\n"
+    "                       (and in --report), e.g. -o out/{name}.RPB\n"
     "  --grid GxG           control grid (default 10x10)\n"
     "  --layers L           height layers (default 5)\n"
     "  --height-range MIN MAX  ellipsoidal heights of the layers, metres\n"
@@ -153,96 +165,51 @@ GroundBox control_box(const FitPoints& pts, const Normalization& n) {
   return b;
 }
 
-int run_fit(const std::vector<std::string>& raw) {
-  // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
-  if (has_gcps_option(raw)) return run_fit_gcps(raw);
-  std::vector<std::string> args = raw;
-  std::optional<HeightRange> height_range = take_height_range(args);
-  Arguments a(args);
-  if (a.flag({"--help", "-h"})) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  const std::optional<std::string> model_path = a.value({"--model"});
-  const std::vector<std::string> outputs = a.values({"-o", "--output"});
-  const std::optional<std::string> grid = a.value({"--grid"});
-  const std::optional<double> layers = a.number({"--layers"});
-  const std::optional<std::string> dem = a.value({"--dem"});
-  const std::optional<std::string> check_grid = a.value({"--check-grid"});
-  const std::optional<std::string> check_dem = a.value({"--check-dem"});
-  const std::optional<double> order = a.number({"--order"});
-  const std::optional<std::string> denominator = a.value({"--denominator"});
-  const std::optional<std::string> regularization = a.value({"--regularization"});
-  const bool all_variants = a.flag({"--all-variants"});
-  const std::optional<double> pixel_size = a.number({"--pixel-size-mm"});
-  const std::optional<std::string> report_path = a.value({"--report"});
-  const bool json = a.flag({"--json"});
-  const bool quiet = a.flag({"--quiet", "-q"});
-  const bool overwrite = a.flag({"--overwrite"});
-  const std::vector<std::string> rest = a.positionals();
-  if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
-  if (!model_path) throw UsageError("--model MODEL.json is required");
-  if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
-  if (height_range && dem)
-    throw UsageError("give either --height-range or --dem for the layers, not both");
+/// Replaces every "{name}" in `pattern` by `name`.
+std::string expand_name(std::string pattern, const std::string& name) {
+  for (std::size_t at = pattern.find("{name}"); at != std::string::npos;
+       at = pattern.find("{name}", at + name.size()))
+    pattern.replace(at, 6, name);
+  return pattern;
+}
 
+/// What one fit needs besides the sensor model: the parsed options.
+struct FitJob {
   FitOptions fit;
-  if (order) {
-    if (*order != 1 && *order != 2 && *order != 3)
-      throw UsageError("--order expects 1, 2 or 3, got " + format_double(*order));
-    fit.order = static_cast<int>(*order);
-  }
-  try {
-    if (denominator) fit.denominator = denominator_from_string(*denominator);
-    if (regularization) fit.regularization = regularization_from_string(*regularization);
-  } catch (const Error& e) {
-    throw UsageError(std::string(denominator && e.where() == "denominator" ? "--denominator"
-                                                                           : "--regularization") +
-                     ": " + e.what());
-  }
-  if (pixel_size && !(*pixel_size > 0.0))
-    throw UsageError("--pixel-size-mm expects a positive number");
+  TerrainPointOptions points;
+  std::optional<HeightRange> height_range;
+  std::optional<std::string> dem, check_dem;
+  std::optional<double> pixel_size;
+  bool all_variants = false, json = false, overwrite = false;
+};
 
-  // Everything that can be refused is refused before the work starts.
-  for (const std::string& out : outputs) {
-    format_for_destination(out);
-    if (!overwrite && std::filesystem::exists(out))
-      throw Error(out, "the output exists; use --overwrite to replace it");
+/// Fits one sensor model and writes its outputs; returns the JSON summary.
+std::string fit_one(const SensorModel& sensor, const std::string& title, const FitJob& job,
+                    const std::vector<std::string>& outputs,
+                    const std::optional<std::string>& report_path, GDALProgressFunc progress,
+                    void* progress_data) {
+  TerrainPointOptions tp = job.points;
+  if (job.height_range) tp.heights = *job.height_range;
+  if (job.dem) {
+    tp.heights = height_range_from_dem(sensor, *job.dem);
+    tp.dem_path = *job.dem;
   }
-  if (report_path && !overwrite && std::filesystem::exists(*report_path))
-    throw Error(*report_path, "the report exists; use --overwrite to replace it");
-
-  const std::unique_ptr<SensorModel> sensor = read_rigorous_model(*model_path);
-
-  TerrainPointOptions tp;
-  if (grid) tp.control_grid = parse_grid(*grid, "--grid");
-  if (layers) {
-    if (*layers < 1 || *layers != std::floor(*layers))
-      throw UsageError("--layers expects a whole number >= 1");
-    tp.layers = static_cast<int>(*layers);
-  }
-  if (check_grid) tp.check_grid = parse_grid(*check_grid, "--check-grid");
-  if (height_range) tp.heights = *height_range;
-  if (dem) {
-    tp.heights = height_range_from_dem(*sensor, *dem);
-    tp.dem_path = *dem;
-  }
-  if (check_dem) tp.dem_path = *check_dem;
+  if (job.check_dem) tp.dem_path = *job.check_dem;
   if (!tp.heights && tp.dem_path.empty())
     throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
-  if (!tp.heights) tp.heights = height_range_from_dem(*sensor, tp.dem_path);
+  if (!tp.heights) tp.heights = height_range_from_dem(sensor, tp.dem_path);
 
-  const bool progress = !quiet && !json;
   const TerrainIndependentPoints points =
-      make_terrain_independent_points(*sensor, tp, progress ? GDALTermProgress : nullptr, nullptr);
+      make_terrain_independent_points(sensor, tp, progress, progress_data);
 
+  const FitOptions& fit = job.fit;
   FitReport report;
-  report.title = *model_path;
-  report.pixel_size_mm = pixel_size ? pixel_size : model_pixel_size_mm(*sensor);
+  report.title = title;
+  report.pixel_size_mm = job.pixel_size ? job.pixel_size : model_pixel_size_mm(sensor);
   RfmModel model;
   VariantReport chosen = fit_and_evaluate(points.control, points.check, fit, &model);
-  if (!chosen.fitted) throw Error(*model_path, chosen.error);
-  if (all_variants) {
+  if (!chosen.fitted) throw Error(title, chosen.error);
+  if (job.all_variants) {
     for (const auto& [o, d] : all_fit_variants()) {
       if (o == fit.order && d == fit.denominator) {
         report.variants.push_back(chosen);
@@ -260,30 +227,168 @@ int run_fit(const std::vector<std::string>& raw) {
   if (chosen.check && chosen.check->object_failures < chosen.check->points)
     model.err_rand = chosen.check->horizontal_rms_per_axis_m();
   model.ground_validity = control_box(points.control, model.norm);
-  model.image_validity = ImageBox{0.0, static_cast<double>(sensor->width()), 0.0,
-                                  static_cast<double>(sensor->height())};
-  for (const std::string& out : outputs) write_model(model, out, overwrite);
+  model.image_validity =
+      ImageBox{0.0, static_cast<double>(sensor.width()), 0.0, static_cast<double>(sensor.height())};
+  for (const std::string& out : outputs) write_model(model, out, job.overwrite);
 
   const std::string report_json = format_fit_report_json(report);
-  if (report_path) write_file_atomically(*report_path, report_json, overwrite);
+  if (report_path) write_file_atomically(*report_path, report_json, job.overwrite);
 
-  if (json) {
-    std::ostringstream os;
-    os << "{\n\"outputs\": [";
+  std::ostringstream os;
+  if (job.json) {
+    os << "{\n\"name\": " << json_string(title) << ",\n\"outputs\": [";
     for (std::size_t i = 0; i < outputs.size(); ++i)
       os << (i ? ", " : "") << json_string(outputs[i]);
     os << "],\n\"order\": " << fit.order << ",\n\"denominator\": \"" << to_string(fit.denominator)
        << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
-       << ",\n\"report\": " << report_json << "}\n";
-    std::fputs(os.str().c_str(), stdout);
+       << ",\n\"report\": " << report_json << "}";
+    // The text report lists the warnings; with --json they also go to stderr.
+    for (const std::string& w : chosen.diagnostics.warnings)
+      std::fprintf(stderr, "rfm fit: warning: %s: %s\n", title.c_str(), w.c_str());
   } else {
     std::fputs(format_fit_report_text(report).c_str(), stdout);
     for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
   }
-  // The text report lists the warnings; with --json they also go to stderr.
-  if (json)
-    for (const std::string& w : chosen.diagnostics.warnings)
-      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+  return os.str();
+}
+
+int run_fit(const std::vector<std::string>& raw) {
+  // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
+  if (has_gcps_option(raw)) return run_fit_gcps(raw);
+  std::vector<std::string> args = raw;
+  FitJob job;
+  job.height_range = take_height_range(args);
+  Arguments a(args);
+  if (a.flag({"--help", "-h"})) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::optional<std::string> model_path = a.value({"--model"});
+  const std::optional<std::string> model_format = a.value({"--model-format"});
+  const std::optional<std::string> interior = a.value({"--interior"});
+  const std::vector<std::string> outputs = a.values({"-o", "--output"});
+  const std::optional<std::string> grid = a.value({"--grid"});
+  const std::optional<double> layers = a.number({"--layers"});
+  job.dem = a.value({"--dem"});
+  const std::optional<std::string> check_grid = a.value({"--check-grid"});
+  job.check_dem = a.value({"--check-dem"});
+  const std::optional<double> order = a.number({"--order"});
+  const std::optional<std::string> denominator = a.value({"--denominator"});
+  const std::optional<std::string> regularization = a.value({"--regularization"});
+  job.all_variants = a.flag({"--all-variants"});
+  job.pixel_size = a.number({"--pixel-size-mm"});
+  const std::optional<std::string> report_path = a.value({"--report"});
+  job.json = a.flag({"--json"});
+  const bool quiet = a.flag({"--quiet", "-q"});
+  job.overwrite = a.flag({"--overwrite"});
+  const std::vector<std::string> rest = a.positionals();
+  if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
+  if (!model_path) throw UsageError("--model MODEL is required");
+  if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
+  if (job.height_range && job.dem)
+    throw UsageError("give either --height-range or --dem for the layers, not both");
+  if (interior && model_format)
+    throw UsageError("--interior goes with an orthority exterior file; drop --model-format");
+
+  FitOptions& fit = job.fit;
+  if (order) {
+    if (*order != 1 && *order != 2 && *order != 3)
+      throw UsageError("--order expects 1, 2 or 3, got " + format_double(*order));
+    fit.order = static_cast<int>(*order);
+  }
+  SensorModelFormat format = SensorModelFormat::Auto;
+  try {
+    if (denominator) fit.denominator = denominator_from_string(*denominator);
+    if (regularization) fit.regularization = regularization_from_string(*regularization);
+  } catch (const Error& e) {
+    throw UsageError(std::string(denominator && e.where() == "denominator" ? "--denominator"
+                                                                           : "--regularization") +
+                     ": " + e.what());
+  }
+  if (model_format) {
+    try {
+      format = sensor_model_format_from_string(*model_format);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--model-format: ") + e.what());
+    }
+  }
+  if (job.pixel_size && !(*job.pixel_size > 0.0))
+    throw UsageError("--pixel-size-mm expects a positive number");
+  if (grid) job.points.control_grid = parse_grid(*grid, "--grid");
+  if (layers) {
+    if (*layers < 1 || *layers != std::floor(*layers))
+      throw UsageError("--layers expects a whole number >= 1");
+    job.points.layers = static_cast<int>(*layers);
+  }
+  if (check_grid) job.points.check_grid = parse_grid(*check_grid, "--check-grid");
+  if (!job.height_range && !job.dem && !job.check_dem)
+    throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
+
+  // One file may hold several images (OpenSfM, orthority): one fit each.
+  std::vector<NamedSensorModel> models;
+  if (interior) {
+    for (NamedFrameCamera& c : read_orthority_frame_cameras(*model_path, *interior))
+      models.push_back({c.name, std::move(c.model)});
+  } else {
+    models = read_sensor_models(*model_path, format);
+  }
+  if (models.empty()) throw Error(*model_path, "holds no image model");
+  const bool batch = models.size() > 1;
+  if (batch) {
+    for (const std::string& out : outputs)
+      if (out.find("{name}") == std::string::npos)
+        throw UsageError(*model_path + " holds " + std::to_string(models.size()) +
+                         " images: put {name} in every -o (e.g. -o out/{name}.RPB) to get one "
+                         "RPC per image");
+    if (report_path && report_path->find("{name}") == std::string::npos)
+      throw UsageError("with several images, put {name} in --report too");
+  }
+
+  // Everything that can be refused is refused before the work starts.
+  auto outputs_of = [&](const std::string& name) {
+    std::vector<std::string> o;
+    for (const std::string& out : outputs) o.push_back(batch ? expand_name(out, name) : out);
+    return o;
+  };
+  auto report_of = [&](const std::string& name) -> std::optional<std::string> {
+    if (!report_path) return std::nullopt;
+    return batch ? expand_name(*report_path, name) : *report_path;
+  };
+  for (const NamedSensorModel& m : models) {
+    for (const std::string& out : outputs_of(m.name)) {
+      format_for_destination(out);
+      if (!job.overwrite && std::filesystem::exists(out))
+        throw Error(out, "the output exists; use --overwrite to replace it");
+    }
+    const std::optional<std::string> rp = report_of(m.name);
+    if (rp && !job.overwrite && std::filesystem::exists(*rp))
+      throw Error(*rp, "the report exists; use --overwrite to replace it");
+  }
+
+  const bool progress = !quiet && !job.json;
+  std::vector<std::string> summaries;
+  const double count = static_cast<double>(models.size());
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const NamedSensorModel& m = models[i];
+    void* scaled = progress ? GDALCreateScaledProgress(static_cast<double>(i) / count,
+                                                       static_cast<double>(i + 1) / count,
+                                                       GDALTermProgress, nullptr)
+                            : nullptr;
+    const std::string title = batch ? m.name : *model_path;
+    summaries.push_back(fit_one(*m.model, title, job, outputs_of(m.name), report_of(m.name),
+                                progress ? GDALScaledProgress : nullptr, scaled));
+    if (scaled) GDALDestroyScaledProgress(scaled);
+  }
+  if (job.json) {
+    if (!batch) {
+      std::printf("%s\n", summaries.front().c_str());
+    } else {
+      std::printf("[\n");
+      for (std::size_t i = 0; i < summaries.size(); ++i)
+        std::printf("%s%s\n", summaries[i].c_str(), i + 1 < summaries.size() ? "," : "");
+      std::printf("]\n");
+    }
+  }
   return 0;
 }
 

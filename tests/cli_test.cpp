@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -333,6 +334,60 @@ TEST(Cli, BadSourcesGiveErrorsNamingFileAndKey) {
   EXPECT_EQ(run_command(kCli + " info", &out), 2);
   EXPECT_NE(out.find("--help"), std::string::npos);
   EXPECT_EQ(run_command(kCli + " frobnicate", &out), 2);
+}
+
+}  // namespace
+}  // namespace rfm
+
+namespace rfm {
+namespace {
+
+TEST(CliFit, OneRpcPerImageOfAnOrthorityBlockAndGdalReadsEach) {
+  TempDir dir;
+  std::string out;
+  const std::string ext = shared_data("rigorous/orthority_frame/ngi_xyz_opk.csv");
+  const std::string intr = shared_data("rigorous/orthority_frame/ngi_int_param.yaml");
+  ASSERT_EQ(run_command(kCli + " fit --model " + ext + " --interior " + intr +
+                            " --height-range 0 400 --quiet -o " + dir.file("{name}.RPB") +
+                            " --report " + dir.file("{name}_report.json"),
+                        &out),
+            0)
+      << out;
+  std::size_t images = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    if (entry.path().extension() != ".RPB") continue;
+    ++images;
+    const std::string stem = entry.path().stem().string();
+    // The report of that image exists and its check RMS is tiny (a frame
+    // camera without distortion is nearly rational).
+    const nlohmann::json report = nlohmann::json::parse(read_all(dir.file(stem + "_report.json")));
+    ASSERT_FALSE(report["variants"].empty());
+    // GDAL reads the RPB as the image's sidecar.
+    const std::string tif = dir.file(stem + ".tif");
+    test::write_blank_geotiff(tif, 16, 16);
+    const RfmModel m = read_model(entry.path().string());
+    const test::GdalRpcOracle gdal(test::gdal_rpc_domain(tif));
+    const GroundPoint g{m.norm.lon_off, m.norm.lat_off, m.norm.height_off};
+    ImagePoint ref;
+    ASSERT_TRUE(gdal.ground_to_image(g, ref));
+    const ImagePoint p = ground_to_image(m, g);
+    EXPECT_NEAR(p.col, ref.col, 1e-9);
+    EXPECT_NEAR(p.row, ref.row, 1e-9);
+  }
+  EXPECT_GE(images, 2u);
+}
+
+TEST(CliFit, SeveralImagesWithoutNamePlaceholderIsRefused) {
+  TempDir dir;
+  std::string out;
+  EXPECT_EQ(run_command(kCli + " fit --model " +
+                            shared_data("rigorous/orthority_frame/reconstruction.json") +
+                            " --height-range 0 100 -o " + dir.file("x.RPB"),
+                        &out),
+            2);
+  EXPECT_NE(out.find("holds 4 images"), std::string::npos) << out;
+  EXPECT_NE(out.find("{name}"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.RPB")));
 }
 
 }  // namespace

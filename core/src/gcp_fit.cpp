@@ -12,6 +12,7 @@
 #include "rfm/fit_requirements.hpp"
 #include "rfm/ground_to_image.hpp"
 #include "rfm/number_text.hpp"
+#include "rfm/outlier_rejection.hpp"
 
 namespace rfm {
 namespace {
@@ -190,31 +191,34 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
     choose(result.candidates, chosen);
   }
 
-  // Iterative residual test: remove the worst point beyond the threshold,
-  // refit, until none is left or the share limit is reached.
+  // Iterative residual test (outlier_rejection.hpp).
   if (opt.outlier_threshold_px > 0.0) {
-    const auto limit = static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(n));
-    while (result.outliers.size() < limit) {
-      const FitResult r = fit_rfm(pts, chosen);
-      std::size_t worst = pts.size();
-      double worst_norm = opt.outlier_threshold_px, wr = 0.0, wc = 0.0;
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        double dr = 0.0, dc = 0.0;
-        residual(r.model, pts[i], dr, dc);
-        if (std::hypot(dr, dc) > worst_norm) {
-          worst_norm = std::hypot(dr, dc);
-          worst = i;
-          wr = dr;
-          wc = dc;
-        }
+    OutlierTestOptions test;
+    test.threshold_px = opt.outlier_threshold_px;
+    test.max_outliers = static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(n));
+    test.min_kept =
+        static_cast<std::size_t>(fit_requirements(chosen.order, chosen.denominator).minimum_points);
+    RfmModel last;
+    const std::vector<bool> outlier = reject_outliers(
+        pts.size(), test,
+        [&](const std::vector<bool>& kept) {
+          FitPoints subset;
+          for (std::size_t i = 0; i < pts.size(); ++i)
+            if (kept[i]) subset.push_back(pts[i]);
+          last = fit_rfm(subset, chosen).model;
+        },
+        [&](std::size_t i, double& dr, double& dc) { residual(last, pts[i], dr, dc); });
+    FitPoints inliers;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!outlier[i]) {
+        inliers.push_back(pts[i]);
+        continue;
       }
-      if (worst == pts.size()) break;
-      if (static_cast<long long>(pts.size()) - 1 <
-          fit_requirements(chosen.order, chosen.denominator).minimum_points)
-        break;
-      result.outliers.push_back({pts[worst].id, wr, wc});
-      pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(worst));
+      double dr = 0.0, dc = 0.0;
+      residual(last, pts[i], dr, dc);
+      result.outliers.push_back({pts[i].id, dr, dc});
     }
+    pts = std::move(inliers);
     if (!result.outliers.empty()) {
       result.notes.push_back(std::to_string(result.outliers.size()) + " outlier(s) beyond " +
                              format_double(opt.outlier_threshold_px) + " px removed");

@@ -12,6 +12,7 @@
 #include "rfm/error.hpp"
 #include "rfm/ground_to_image.hpp"
 #include "rfm/number_text.hpp"
+#include "rfm/outlier_rejection.hpp"
 #include "rfm/rfm_fit.hpp"
 
 namespace rfm {
@@ -321,36 +322,28 @@ RefineResult refine_rpc(const RfmModel& source, const FitPoints& control_in, con
   std::vector<Obs> obs;
   for (const FitPoint& p : control) obs.push_back(observe(source, p));
 
-  // Worst-first outlier test, as in the GCP fit.
-  std::vector<bool> outlier(control.size(), false);
-  AffineCorrection a = estimate(obs, opt.kind);
-  if (opt.outlier_threshold_px > 0.0) {
-    const auto limit =
-        static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
-    for (;;) {
-      std::vector<Obs> kept;
-      for (std::size_t i = 0; i < obs.size(); ++i)
-        if (!outlier[i]) kept.push_back(obs[i]);
-      a = estimate(kept, opt.kind);
-      if (res.outliers.size() >= limit || static_cast<int>(kept.size()) - 1 < need) break;
-      std::size_t worst = obs.size();
-      double wn = opt.outlier_threshold_px, wr = 0.0, wc = 0.0;
-      for (std::size_t i = 0; i < obs.size(); ++i) {
-        if (outlier[i]) continue;
-        double dr = 0.0, dc = 0.0;
-        after(a, obs[i], dr, dc);
-        if (std::hypot(dr, dc) > wn) {
-          wn = std::hypot(dr, dc);
-          worst = i;
-          wr = dr;
-          wc = dc;
-        }
-      }
-      if (worst == obs.size()) break;
-      outlier[worst] = true;
-      res.outliers.push_back({control[worst].id, wr, wc});
+  // Iterative residual test (outlier_rejection.hpp).
+  OutlierTestOptions test;
+  test.threshold_px = opt.outlier_threshold_px;
+  test.max_outliers =
+      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
+  test.min_kept = static_cast<std::size_t>(need);
+  AffineCorrection a;
+  const std::vector<bool> outlier = reject_outliers(
+      obs.size(), test,
+      [&](const std::vector<bool>& keep) {
+        std::vector<Obs> subset;
+        for (std::size_t i = 0; i < obs.size(); ++i)
+          if (keep[i]) subset.push_back(obs[i]);
+        a = estimate(subset, opt.kind);
+      },
+      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); });
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (outlier[i]) {
+      double dr = 0.0, dc = 0.0;
+      after(a, obs[i], dr, dc);
+      res.outliers.push_back({control[i].id, dr, dc});
     }
-  }
   res.correction = a;
   std::vector<Obs> kept;
   for (std::size_t i = 0; i < obs.size(); ++i)
