@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "rfm/rpc_metadata.hpp"
+#include "rfm/sensor_model_io.hpp"
+#include "rfm/terrain_independent_points.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {
@@ -136,6 +138,33 @@ TEST(FitReport, VariantThatCannotBeFittedBecomesARowWithTheReason) {
   const nlohmann::json j = nlohmann::json::parse(format_fit_report_json(report));
   EXPECT_EQ(j["variants"][0]["fitted"], false);
   EXPECT_NE(j["variants"][0]["error"].get<std::string>().find("needs"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rfm
+
+namespace rfm {
+namespace {
+
+// Three height layers leave WorldView-1's cubic free to wander between them
+// (20 px at check heights): the report must say so, and five layers must
+// not trigger the warning.
+TEST(FitReportWarnings, CheckPointsFarWorseThanControlPointsAreFlagged) {
+  const std::unique_ptr<SensorModel> wv1 =
+      read_sensor_model(test::shared_data("rigorous/rpcm_worldview/rpc_WV1.xml"));
+  auto unstable_warning = [&](int layers) {
+    TerrainPointOptions tp;
+    tp.layers = layers;
+    tp.heights = HeightRange{-418.0, 584.0};
+    const TerrainIndependentPoints pts = make_terrain_independent_points(*wv1, tp);
+    const VariantReport r = fit_and_evaluate(pts.control, pts.check, FitOptions{});
+    EXPECT_TRUE(r.fitted) << r.error;
+    for (const std::string& w : r.diagnostics.warnings)
+      if (w.find("unstable between the control points") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(unstable_warning(3));
+  EXPECT_FALSE(unstable_warning(5));
 }
 
 }  // namespace

@@ -124,6 +124,14 @@ std::vector<std::pair<int, Denominator>> all_fit_variants() {
   return v;
 }
 
+namespace {
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+}  // namespace
+
 VariantReport fit_and_evaluate(const FitPoints& control, const FitPoints& check,
                                const FitOptions& options, RfmModel* model) {
   VariantReport r;
@@ -139,7 +147,19 @@ VariantReport fit_and_evaluate(const FitPoints& control, const FitPoints& check,
     r.fitted = true;
     r.diagnostics = fit.diagnostics;
     r.control = evaluate_accuracy(fit.model, control);
-    if (!check.empty()) r.check = evaluate_accuracy(fit.model, check);
+    if (!check.empty()) {
+      r.check = evaluate_accuracy(fit.model, check);
+      // Check points far worse than control points: the model wanders
+      // between the control points (e.g. between too few height layers).
+      const double control_max = std::max(r.control.row_px.max, r.control.col_px.max);
+      const double check_max = std::max(r.check->row_px.max, r.check->col_px.max);
+      if (check_max > std::max(0.1, 10.0 * control_max))
+        r.diagnostics.warnings.push_back(
+            "check points are up to " + short_number(check_max) +
+            " px off while control points fit to " + short_number(control_max) +
+            " px: the model is unstable between the control points (add height layers or "
+            "control points, or use a lower order)");
+    }
     if (model) *model = fit.model;
   } catch (const Error& e) {
     r.error = e.what();
