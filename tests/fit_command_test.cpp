@@ -173,3 +173,80 @@ TEST(FitCommand, UsageErrorsExitTwo) {
 
 }  // namespace
 }  // namespace rfm
+
+namespace rfm {
+namespace {
+
+// The paper's SPOT case: order 3 separate reproduces the pushbroom to
+// <= 1e-5 px RMS and <= 1e-4 px max at check points with DEM heights, all
+// nine variants fit and report, and the written RPB read by GDAL's own
+// transformer reproduces the rigorous model at independent check points
+// within the maximum the report claims.
+TEST(FitCommand, SpotPushbroomReportIsWhatGdalFinds) {
+  test::TempDir dir;
+  const std::string rpb = dir.file("spot.RPB");
+  std::string out;
+  ASSERT_EQ(test::run_command(rfm_fit("--model " + sample("spot_pushbroom.json") + " --dem " +
+                                      sample("spot_dem.tif") + " --all-variants --quiet -o " + rpb +
+                                      " --report " + dir.file("r.json")),
+                              &out),
+            0)
+      << out;
+  const nlohmann::json report = nlohmann::json::parse(read_text_file(dir.file("r.json")));
+  ASSERT_EQ(report["variants"].size(), 9u);
+  for (const nlohmann::json& v : report["variants"]) {
+    EXPECT_TRUE(v["fitted"].get<bool>()) << v.dump();
+    EXPECT_EQ(v["check"]["points"], 324) << v.dump();
+  }
+  const nlohmann::json& best = report["variants"][0];
+  ASSERT_EQ(best["order"], 3);
+  ASSERT_EQ(best["denominator"], "separate");
+  const auto& px = best["check"]["image_px"];
+  EXPECT_LE(px["row"]["rms"].get<double>(), 1e-5);
+  EXPECT_LE(px["col"]["rms"].get<double>(), 1e-5);
+  const double reported_max =
+      std::max(px["row"]["max"].get<double>(), px["col"]["max"].get<double>());
+  EXPECT_LE(reported_max, 1e-4);
+
+  // Independent: the check points again from the rigorous model at DEM
+  // heights, through GDAL reading the RPB as the sidecar of an image.
+  const auto sensor = read_rigorous_model(sample("spot_pushbroom.json"));
+  TerrainPointOptions tp;
+  tp.dem_path = sample("spot_dem.tif");
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*sensor, tp);
+  ASSERT_EQ(pts.check.size(), 324u);
+  const std::string tif = dir.file("spot.tif");
+  test::write_blank_geotiff(tif, 16, 16);
+  const test::GdalRpcOracle gdal(test::gdal_rpc_domain(tif));
+  double worst = 0.0;
+  for (const FitPoint& p : pts.check) {
+    ImagePoint q;
+    ASSERT_TRUE(gdal.ground_to_image({p.lon, p.lat, p.height}, q));
+    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
+  }
+  EXPECT_LE(worst, reported_max * (1.0 + 1e-6) + 1e-9);
+  EXPECT_GT(worst, 0.0);
+}
+
+TEST(FitCommand, BadRigorousModelsAndHeightRangesAreClearErrors) {
+  test::TempDir dir;
+  std::string out;
+  write_file_atomically(dir.file("bad.json"), "{\"type\": \"frame\", \"crs\": \"EPSG:32650\"}",
+                        false);
+  EXPECT_EQ(test::run_command(rfm_fit("--model " + dir.file("bad.json") +
+                                      " --height-range 0 100 -o " + dir.file("o.RPB")),
+                              &out),
+            1);
+  EXPECT_NE(out.find("bad.json"), std::string::npos) << out;
+  EXPECT_NE(out.find("image"), std::string::npos) << out;
+  // MIN > MAX is refused before any work.
+  EXPECT_EQ(test::run_command(rfm_fit("--model " + sample("aerial_frame.json") +
+                                      " --height-range 900 100 -o " + dir.file("o.RPB")),
+                              &out),
+            2);
+  EXPECT_NE(out.find("MIN <= MAX"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o.RPB")));
+}
+
+}  // namespace
+}  // namespace rfm
