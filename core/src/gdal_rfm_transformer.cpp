@@ -121,6 +121,9 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   // ApproxTransformer (or a bare GenImgProj): so an overview gets GDAL's
   // approximation of the similar base, at the same error threshold.
   // approx_transform() forwards to it (the overview keeps this function).
+  // Ratio 1 is a clone (GDALCloneTransformer for a multi-threaded warp): the
+  // same approximation, so that every thread computes the same values.
+  if (ratio_x == 1.0 && ratio_y == 1.0) return create_approx_transformer(a->base, base, a->options);
   if (a->options.max_error <= 0.0) return base;
   void* approx = GDALCreateApproxTransformer(a->base, base, a->options.max_error);
   if (!approx) {
@@ -306,12 +309,15 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
   const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
   const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
   const double y0 = y[0], z0 = z ? z[0] : 0.0;
-  const double half = 0.5 * a->options.max_error;
-  std::vector<double> ex(m), ey(m);
-  std::vector<int> ok(m, 0);
-  std::vector<char> known(m, 0);
-  std::vector<double> bx, by, bz;
-  std::vector<int> bs;
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Scratch per thread (a warp calls this for every row).
+  thread_local std::vector<double> ex, ey, bx, by, bz;
+  thread_local std::vector<int> ok, bs;
+  thread_local std::vector<char> known;
+  ex.resize(m);
+  ey.resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
   // Exact values at the listed columns (offsets from ka), one base call.
   auto evaluate = [&](const std::vector<long long>& cols) -> bool {
     if (cols.empty()) return true;
@@ -334,10 +340,12 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     }
     return true;
   };
-  std::vector<long long> cols;
+  thread_local std::vector<long long> cols;
+  cols.clear();
   for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
   if (!evaluate(cols)) return FALSE;
-  std::vector<std::pair<long long, long long>> pending, next;
+  thread_local std::vector<std::pair<long long, long long>> pending, next;
+  pending.clear();
   for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
   while (!pending.empty()) {
     cols.clear();
@@ -354,7 +362,8 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
       if (!split) {
         const double t = static_cast<double>(mid - lo) / static_cast<double>(hi - lo);
         const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
-        split = std::hypot(ex[md] - ix, ey[md] - iy) > half;
+        const double dx = ex[md] - ix, dy = ey[md] - iy;
+        split = dx * dx + dy * dy > half2;
       }
       if (split) {
         next.emplace_back(lo, mid);

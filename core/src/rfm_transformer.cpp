@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "rfm/error.hpp"
 
@@ -127,21 +128,51 @@ bool RfmTransformer::image_to_ground(double pixel, double line, double z, Ground
 
 void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double* y, double* z,
                                int* success) const {
+  if (dst_to_src) {
+    // Ground -> image in one vectorized RFM evaluation (ground_to_image's
+    // batch form: each point's value does not depend on the others).
+    thread_local std::vector<double> lon, lat, h, col, row;
+    thread_local std::vector<std::size_t> index;
+    lon.clear(), lat.clear(), h.clear(), index.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      success[i] = 0;
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+      double height = options_.heights.constant;
+      if (dem_) {
+        const DemSample s = dem_->sample(x[i], y[i]);
+        if (!s.ok()) continue;
+        height = s.height;
+      }
+      const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
+      lon.push_back(x[i]);
+      lat.push_back(y[i]);
+      h.push_back(height + zi);
+      index.push_back(i);
+    }
+    col.resize(index.size());
+    row.resize(index.size());
+    if (!index.empty())
+      rfm::ground_to_image(*model_, index.size(), lon.data(), lat.data(), h.data(), col.data(),
+                           row.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] = y[i] = HUGE_VAL;
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const std::size_t i = index[k];
+      double pixel = 0, line = 0;
+      if (std::isfinite(col[k]) && std::isfinite(row[k]) &&
+          from_rfm_pixel(col[k], row[k], pixel, line)) {
+        x[i] = pixel;
+        y[i] = line;
+        success[i] = 1;
+      }
+    }
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double zi = z ? z[i] : 0.0;
-    bool ok = false;
-    if (dst_to_src) {
-      double pixel = 0, line = 0;
-      ok = ground_to_image(x[i], y[i], zi, pixel, line);
-      x[i] = pixel;
-      y[i] = line;
-    } else {
-      GroundPoint g;
-      ok = image_to_ground(x[i], y[i], zi, g);
-      x[i] = g.lon;
-      y[i] = g.lat;
-    }
-    if (!ok) x[i] = y[i] = HUGE_VAL;
+    GroundPoint g;
+    const bool ok = image_to_ground(x[i], y[i], zi, g);
+    x[i] = ok ? g.lon : HUGE_VAL;
+    y[i] = ok ? g.lat : HUGE_VAL;
     success[i] = ok ? 1 : 0;
   }
 }
