@@ -90,47 +90,56 @@ TEST(Plugin, GdalLoadsItFromTheDriverPath) {
 }
 
 // Standard RPC + DEM: rfm ortho and gdalwarp -rpc -to RPC_DEM= on one grid.
-TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDem) {
+struct Grid {
+  std::string srs, te, tr;
+  std::array<double, 6> gt;
+  int w, h;
+};
+
+void compare_with_gdalwarp(const Grid& grid) {
   GDALAllRegister();
+  const int width = grid.w, height = grid.h;
+  const std::string te_args = grid.te + " -t_srs " + grid.srs, tr_args = grid.tr;
   test::TempDir dir;
   const std::string dem = sample("ortho_dem.tif"), image = sample("ortho_image.tif");
   std::string out;
-  ASSERT_EQ(run("gdalwarp -q -rpc -to RPC_DEM=" + dem + " " + kTe + " " + kTr + " -r near " +
-                    image + " " + dir.file("gdalwarp.tif"),
+  ASSERT_EQ(run("gdalwarp -q -rpc -to RPC_DEM=" + dem + " " + te_args + " " + tr_args +
+                    " -r near " + image + " " + dir.file("gdalwarp.tif"),
                 &out),
             0)
       << out;
-  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("rfm.tif") + " --dem " + dem + " " + kTe +
-                    " " + kTr + " -r near -q",
+  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("rfm.tif") + " --dem " + dem + " " +
+                    te_args + " " + tr_args + " -r near -q",
                 &out),
             0)
       << out;
   const Raster g = read_raster(dir.file("gdalwarp.tif")), r = read_raster(dir.file("rfm.tif"));
-  ASSERT_EQ(g.width, kW);
-  ASSERT_EQ(g.height, kH);
+  ASSERT_EQ(g.width, width);
+  ASSERT_EQ(g.height, height);
   ASSERT_EQ(r.width, g.width);
   ASSERT_EQ(r.height, g.height);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.gt[i], g.gt[i], 1e-15) << i;
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.gt[i], g.gt[i], 1e-9 * std::fabs(g.gt[i])) << i;
 
   // The mapped source coordinates of every output pixel centre: GDAL's
   // GenImgProj(RPC, RPC_DEM) and ours, exact and approximated.
   GDALDatasetH src = GDALOpen(image.c_str(), GA_ReadOnly);
   ASSERT_NE(src, nullptr);
   const std::string dem_opt = "RPC_DEM=" + dem;
-  const char* to[] = {"METHOD=RPC", dem_opt.c_str(), "DST_SRS=EPSG:4326", nullptr};
+  const std::string dst_opt = "DST_SRS=" + grid.srs;
+  const char* to[] = {"METHOD=RPC", dem_opt.c_str(), dst_opt.c_str(), nullptr};
   void* gdal_t = GDALCreateGenImgProjTransformer2(src, nullptr, const_cast<char**>(to));
   ASSERT_NE(gdal_t, nullptr);
   double gt[6];
-  std::copy(kGt, kGt + 6, gt);
+  std::copy(grid.gt.begin(), grid.gt.end(), gt);
   GDALSetGenImgProjTransformerDstGeoTransform(gdal_t, gt);
   RfmTransformerOptions o;
   o.heights.dem_path = dem;
   const RfmTransformer rfm_t(read_model(image), o);
   OGRSpatialReferenceH wgs = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(wgs, "EPSG:4326");
+  OSRSetFromUserInput(wgs, grid.srs.c_str());
   char* wkt = nullptr;
   OSRExportToWkt(wgs, &wkt);
-  const std::array<double, 6> gta{kGt[0], kGt[1], kGt[2], kGt[3], kGt[4], kGt[5]};
+  const std::array<double, 6> gta = grid.gt;
   GDALTransformerFunc fe = nullptr, fa = nullptr;
   void* exact = create_ortho_transformer(rfm_t, wkt, gta, 0.0, 16, &fe);
   void* approx = create_ortho_transformer(rfm_t, wkt, gta, 0.01, 16, &fa);
@@ -139,18 +148,19 @@ TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDem) {
 
   std::size_t valid = 0, agree = 0, compared = 0, mismatched = 0;
   double worst_gdal = 0, worst_approx = 0;
-  std::vector<double> gx(kW), gy(kW), gz(kW), ex(kW), ey(kW), ez(kW), ax(kW), ay(kW), az(kW);
-  std::vector<int> gs(kW), es(kW), as(kW);
-  for (int row = 0; row < kH; ++row) {
-    for (int c = 0; c < kW; ++c) {
+  std::vector<double> gx(width), gy(width), gz(width), ex(width), ey(width), ez(width), ax(width),
+      ay(width), az(width);
+  std::vector<int> gs(width), es(width), as(width);
+  for (int row = 0; row < height; ++row) {
+    for (int c = 0; c < width; ++c) {
       gx[c] = ex[c] = ax[c] = c + 0.5;
       gy[c] = ey[c] = ay[c] = row + 0.5;
       gz[c] = ez[c] = az[c] = 0;
     }
-    GDALGenImgProjTransform(gdal_t, TRUE, kW, gx.data(), gy.data(), gz.data(), gs.data());
-    fe(exact, TRUE, kW, ex.data(), ey.data(), ez.data(), es.data());
-    fa(approx, TRUE, kW, ax.data(), ay.data(), az.data(), as.data());
-    for (int c = 0; c < kW; ++c) {
+    GDALGenImgProjTransform(gdal_t, TRUE, width, gx.data(), gy.data(), gz.data(), gs.data());
+    fe(exact, TRUE, width, ex.data(), ey.data(), ez.data(), es.data());
+    fa(approx, TRUE, width, ax.data(), ay.data(), az.data(), as.data());
+    for (int c = 0; c < width; ++c) {
       ASSERT_EQ(es[c], as[c]);
       if (!es[c] || !gs[c]) continue;
       worst_approx = std::max(worst_approx, std::hypot(ax[c] - ex[c], ay[c] - ey[c]));
@@ -164,7 +174,7 @@ TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDem) {
       auto edge = [](double v) { return std::fabs(v - std::round(v)); };
       if (edge(ex[c]) < 0.02 || edge(ey[c]) < 0.02) continue;
       ++compared;
-      const std::size_t i = static_cast<std::size_t>(row) * kW + c;
+      const std::size_t i = static_cast<std::size_t>(row) * width + c;
       mismatched += g.v[i] != r.v[i];
     }
   }
@@ -176,12 +186,26 @@ TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDem) {
       "valid %zu, agree within 0.01 px %zu, compared %zu, mismatched %zu, "
       "max |ours - GDAL| %.3g px, max |approx - exact| %.3g px\n",
       valid, agree, compared, mismatched, worst_gdal, worst_approx);
-  EXPECT_GT(valid, static_cast<std::size_t>(kW * kH / 2));
+  EXPECT_GT(valid, static_cast<std::size_t>(width * height / 2));
   EXPECT_GT(agree, valid * 99 / 100);
   EXPECT_GT(compared, valid * 9 / 10);
   EXPECT_EQ(mismatched, 0u);
   EXPECT_LE(worst_approx, 0.01);  // the default geometric accuracy, everywhere
   EXPECT_LT(worst_gdal, 0.05);
+}
+
+TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDemInLonLat) {
+  compare_with_gdalwarp(
+      {"EPSG:4326", kTe, kTr, {kGt[0], kGt[1], kGt[2], kGt[3], kGt[4], kGt[5]}, kW, kH});
+}
+
+TEST(Ortho, SameGridAndPixelsAsGdalwarpRpcDemInUtm) {
+  compare_with_gdalwarp({"EPSG:32632",
+                         "-te 341800 4984100 342800 4984900",
+                         "-tr 2 2",
+                         {341800, 2, 0, 4984900, 0, -2},
+                         500,
+                         400});
 }
 
 struct AffineOutputs {
@@ -389,12 +413,12 @@ TEST(Ortho, QgisRendersTheWarpedVrt) {
     GTEST_SKIP() << "python3-qgis is not installed (apt-get install python3-qgis); not rendering";
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(
-      run(kCli + " ortho " + sample("ortho_image.tif") + " " + dir.file("a.vrt") + " --model " +
-              sample("ortho_affine.json") + " --dem " + sample("ortho_dem.tif") + " -of VRT -q",
-          &out),
-      0)
+  const std::string args =
+      " --model " + sample("ortho_affine.json") + " --dem " + sample("ortho_dem.tif") + " -q";
+  const std::string image = sample("ortho_image.tif");
+  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("a.vrt") + args + " -of VRT", &out), 0)
       << out;
+  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("a.tif") + args, &out), 0) << out;
   ASSERT_EQ(run("QT_QPA_PLATFORM=offscreen /usr/bin/python3 " + std::string(RFM_SOURCE_DIR) +
                     "/tests/qgis_render.py " + dir.file("a.vrt") + " " + dir.file("a.png") + " " +
                     dir.file("a.tif"),
@@ -402,6 +426,15 @@ TEST(Ortho, QgisRendersTheWarpedVrt) {
             0)
       << out;
   EXPECT_NE(out.find("rendered"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir.file("a.png")));
+  // Without the plugin QGIS cannot open it: the test above did need it.
+  EXPECT_NE(test::run_command("GDAL_DRIVER_PATH=/nonexistent QT_QPA_PLATFORM=offscreen "
+                              "/usr/bin/python3 " +
+                                  std::string(RFM_SOURCE_DIR) + "/tests/qgis_render.py " +
+                                  dir.file("a.vrt") + " " + dir.file("b.png"),
+                              &out),
+            0);
+  EXPECT_NE(out.find("RFMApproxTransformer"), std::string::npos) << out;
 }
 
 }  // namespace
