@@ -36,6 +36,8 @@ void print_help() {
       "  -multi                     overlap reading and warping (GDALChunkAndWarpMulti)\n"
       "  -et PX                     geometric tolerance, source pixels (default 0.01; 0 =\n"
       "                             exact mapping for every pixel)\n"
+      "  --terrain-approx           interpolate the RFM and its height derivative, heights\n"
+      "                             from the DEM per pixel (closer to exact, slower)\n"
       "  -overwrite, --overwrite    replace an existing OUT\n"
       "  -q, --quiet                no progress bar\n"
       "  --json                     print the output grid as JSON\n");
@@ -92,6 +94,7 @@ int run_ortho(const std::vector<std::string>& argv) {
   o.multi = args.flag({"-multi", "--multi"});
   o.overwrite = args.flag({"-overwrite", "--overwrite"});
   if (const auto et = args.number({"-et"})) o.max_error = *et;
+  o.terrain_approx = args.flag({"--terrain-approx"});
   const bool quiet = args.flag({"-q", "--quiet"});
   const bool json = args.flag({"--json"});
   const std::vector<std::string> pos = args.positionals();

@@ -143,6 +143,8 @@ void compare_with_gdalwarp(const Grid& grid) {
   GDALTransformerFunc fe = nullptr, fa = nullptr;
   void* exact = create_ortho_transformer(rfm_t, wkt, gta, 0.0, 16, &fe);
   void* approx = create_ortho_transformer(rfm_t, wkt, gta, 0.01, 16, &fa);
+  GDALTransformerFunc ft = nullptr;
+  void* terrain = create_ortho_transformer(rfm_t, wkt, gta, 0.01, 16, &ft, true);
   CPLFree(wkt);
   OSRDestroySpatialReference(wgs);
 
@@ -150,13 +152,17 @@ void compare_with_gdalwarp(const Grid& grid) {
   double worst_gdal = 0, worst_approx = 0;
   std::vector<double> gx(width), gy(width), gz(width), ex(width), ey(width), ez(width), ax(width),
       ay(width), az(width);
-  std::vector<int> gs(width), es(width), as(width);
+  std::vector<double> tx(width), ty(width), tz(width);
+  std::vector<int> gs(width), es(width), as(width), ts(width);
+  double worst_terrain = 0;
   for (int row = 0; row < height; ++row) {
     for (int c = 0; c < width; ++c) {
       gx[c] = ex[c] = ax[c] = c + 0.5;
       gy[c] = ey[c] = ay[c] = row + 0.5;
       gz[c] = ez[c] = az[c] = 0;
+      tx[c] = c + 0.5, ty[c] = row + 0.5, tz[c] = 0;
     }
+    ft(terrain, TRUE, width, tx.data(), ty.data(), tz.data(), ts.data());
     GDALGenImgProjTransform(gdal_t, TRUE, width, gx.data(), gy.data(), gz.data(), gs.data());
     fe(exact, TRUE, width, ex.data(), ey.data(), ez.data(), es.data());
     fa(approx, TRUE, width, ax.data(), ay.data(), az.data(), as.data());
@@ -164,6 +170,8 @@ void compare_with_gdalwarp(const Grid& grid) {
       ASSERT_EQ(es[c], as[c]);
       if (!es[c] || !gs[c]) continue;
       worst_approx = std::max(worst_approx, std::hypot(ax[c] - ex[c], ay[c] - ey[c]));
+      EXPECT_EQ(ts[c], 1);
+      worst_terrain = std::max(worst_terrain, std::hypot(tx[c] - ex[c], ty[c] - ey[c]));
       if (ex[c] < 0 || ey[c] < 0 || ex[c] >= 600 || ey[c] >= 400) continue;
       ++valid;
       const double d = std::hypot(gx[c] - ex[c], gy[c] - ey[c]);
@@ -181,16 +189,18 @@ void compare_with_gdalwarp(const Grid& grid) {
   GDALDestroyGenImgProjTransformer(gdal_t);
   GDALDestroyTransformer(exact);
   GDALDestroyTransformer(approx);
+  GDALDestroyTransformer(terrain);
   GDALClose(src);
   std::printf(
       "valid %zu, agree within 0.01 px %zu, compared %zu, mismatched %zu, "
-      "max |ours - GDAL| %.3g px, max |approx - exact| %.3g px\n",
-      valid, agree, compared, mismatched, worst_gdal, worst_approx);
+      "max |ours - GDAL| %.3g px, max |approx - exact| %.3g px (terrain mode %.3g px)\n",
+      valid, agree, compared, mismatched, worst_gdal, worst_approx, worst_terrain);
   EXPECT_GT(valid, static_cast<std::size_t>(width * height / 2));
   EXPECT_GT(agree, valid * 99 / 100);
   EXPECT_GT(compared, valid * 9 / 10);
   EXPECT_EQ(mismatched, 0u);
   EXPECT_LE(worst_approx, 0.01);  // the default geometric accuracy, everywhere
+  EXPECT_LE(worst_terrain, 0.01);
   EXPECT_LT(worst_gdal, 0.05);
 }
 

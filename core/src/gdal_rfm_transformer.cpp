@@ -31,6 +31,10 @@ struct ApproxArg {
   GDALTransformerFunc base;
   void* base_arg;
   ApproxOptions options;
+  // Terrain mode (when the base is GenImgProj with an RFM source): the same
+  // GenImgProj with an identity source (output pixel -> lon/lat) and the RFM.
+  void* ground_arg;
+  RfmTransformer* rfm;
 };
 
 constexpr const char* kRfmClass = "RFMTransformer";
@@ -90,6 +94,8 @@ void* rfm_deserialize(CPLXMLNode* node) {
 void approx_cleanup(void* arg) {
   auto* a = static_cast<ApproxArg*>(arg);
   if (a->base_arg) GDALDestroyTransformer(a->base_arg);
+  if (a->ground_arg) GDALDestroyTransformer(a->ground_arg);
+  delete a->rfm;
   delete a;
 }
 
@@ -100,6 +106,7 @@ CPLXMLNode* approx_serialize(void* arg) {
   CPLXMLNode* node = CPLCreateXMLNode(nullptr, CXT_Element, kApproxElement);
   add_value(node, "MaxError", number(a->options.max_error));
   add_value(node, "KnotSpacing", std::to_string(a->options.knot_spacing));
+  if (a->options.terrain) add_value(node, "TerrainMode", "1");
   CPLXMLNode* container = CPLCreateXMLNode(node, CXT_Element, "BaseTransformer");
   CPLAddXMLChild(container, base);
   return node;
@@ -150,6 +157,7 @@ void* approx_deserialize(CPLXMLNode* node) {
     o.max_error = parse_number(node, "MaxError", kApproxElement);
     if (CPLGetXMLValue(node, "KnotSpacing", nullptr))
       o.knot_spacing = static_cast<int>(parse_number(node, "KnotSpacing", kApproxElement));
+    o.terrain = CPLTestBool(CPLGetXMLValue(node, "TerrainMode", "NO"));
     if (!(o.max_error >= 0.0) || o.knot_spacing < 1)
       throw Error(std::string(kApproxElement),
                   "MaxError must be >= 0 and KnotSpacing a positive integer");
@@ -178,6 +186,181 @@ bool unit_row(int n, const double* x, const double* y, const double* z) {
   for (int i = 0; i < n; ++i)
     if (y[i] != y[0] || (z && z[i] != z[0]) || x[i] != x[0] + i) return false;
   return true;
+}
+
+// Terrain mode set-up: from the base's XML, the RFM source and a copy of the
+// GenImgProj with an identity source geotransform. Leaves the mode off when
+// the base is anything else.
+void attach_terrain(ApproxArg* a) {
+  CPLXMLNode* tree = GDALSerializeTransformer(a->base, a->base_arg);
+  if (!tree) return;
+  CPLXMLNode* src = nullptr;
+  if (EQUAL(tree->pszValue, "GenImgProjTransformer"))
+    for (CPLXMLNode* c = tree->psChild; c; c = c->psNext)
+      if (c->eType == CXT_Element && STARTS_WITH_CI(c->pszValue, "Src") && c->psChild &&
+          EQUAL(c->psChild->pszValue, kTransformerElement))
+        src = c;
+  if (src) {
+    try {
+      std::unique_ptr<RfmTransformer> rfm = deserialize(src->psChild);
+      CPLRemoveXMLChild(tree, src);
+      CPLDestroyXMLNode(src);
+      CPLCreateXMLElementAndValue(tree, "SrcGeoTransform", "0,1,0,0,0,1");
+      CPLCreateXMLElementAndValue(tree, "SrcInvGeoTransform", "0,1,0,0,0,1");
+      GDALTransformerFunc f = nullptr;
+      void* ground = nullptr;
+      if (GDALDeserializeTransformer(tree, &f, &ground) == CE_None && ground) {
+        a->ground_arg = ground;
+        a->rfm = rfm.release();
+      }
+    } catch (const std::exception&) {
+      // terrain mode stays off; the generic approximation is still right
+    }
+  }
+  CPLDestroyXMLNode(tree);
+}
+
+// Terrain mode, output -> image along a unit row (see approx_transform): the
+// DEM cell edges put kinks into the mapping, so instead of interpolating the
+// image position, interpolate the RFM's value F at the interpolated height
+// and its height derivative F_h between knots, and take each pixel's height
+// from the DEM:  F(i) ~ lerp(F) + lerp(F_h) * (h(i) - lerp(h)).
+// lon/lat are interpolated too (the output grid -> lon/lat map is smooth).
+// Every interval is checked at its midpoint against the exact mapping.
+int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
+  const RfmTransformer& t = *a->rfm;
+  const double first = std::floor(x[0]);
+  const double frac = x[0] - first;
+  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
+  const long long k = a->options.knot_spacing;
+  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const long long ka = floor_div(j0, k) * k;
+  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
+  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
+  const double y0 = y[0];
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
+  thread_local std::vector<double> lon, lat, hh, fx, fy, fhx, fhy, bx, by, bz;
+  thread_local std::vector<int> ok, bs;
+  thread_local std::vector<char> known;
+  thread_local std::vector<long long> cols;
+  thread_local std::vector<std::pair<long long, long long>> pending, next, accepted;
+  for (auto* v : {&lon, &lat, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
+  const Dem* dem = t.dem();
+  const double constant = t.options().heights.constant;
+  auto height = [&](double lo, double la, double& h) {
+    if (!dem) {
+      h = constant;
+      return true;
+    }
+    const DemSample d = dem->sample(lo, la);
+    h = d.height;
+    return d.ok();
+  };
+  // Exact lon/lat (one ground-transformer call), height, F and F_h.
+  auto evaluate = [&](const std::vector<long long>& c) -> bool {
+    if (c.empty()) return true;
+    const std::size_t q = c.size();
+    bx.resize(q);
+    by.assign(q, y0);
+    bz.assign(q, 0.0);
+    bs.assign(q, 0);
+    for (std::size_t i = 0; i < q; ++i) bx[i] = frac + static_cast<double>(ka + c[i]);
+    g_exact += q;
+    if (!GDALGenImgProjTransform(a->ground_arg, TRUE, static_cast<int>(q), bx.data(), by.data(),
+                                 bz.data(), bs.data()))
+      return false;
+    for (std::size_t i = 0; i < q; ++i) {
+      const auto o = static_cast<std::size_t>(c[i]);
+      known[o] = 1;
+      lon[o] = bx[i];
+      lat[o] = by[i];
+      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0;
+      ok[o] = bs[i] && height(bx[i], by[i], h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
+              t.ground_to_image_at(bx[i], by[i], h + 1.0, px1, py1);
+      hh[o] = h;
+      fx[o] = px;
+      fy[o] = py;
+      fhx[o] = px1 - px;
+      fhy[o] = py1 - py;
+    }
+    return true;
+  };
+  // The approximation at column o inside the interval (lo, hi).
+  auto approximate = [&](std::size_t lo, std::size_t hi, std::size_t o, double& px,
+                         double& py) -> bool {
+    const double s = static_cast<double>(o - lo) / static_cast<double>(hi - lo);
+    const double lo_lon = lon[lo] + s * (lon[hi] - lon[lo]);
+    const double lo_lat = lat[lo] + s * (lat[hi] - lat[lo]);
+    double h = 0;
+    if (!height(lo_lon, lo_lat, h)) return false;
+    const double dh = h - (hh[lo] + s * (hh[hi] - hh[lo]));
+    px = fx[lo] + s * (fx[hi] - fx[lo]) + (fhx[lo] + s * (fhx[hi] - fhx[lo])) * dh;
+    py = fy[lo] + s * (fy[hi] - fy[lo]) + (fhy[lo] + s * (fhy[hi] - fhy[lo])) * dh;
+    return true;
+  };
+  cols.clear();
+  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
+  if (!evaluate(cols)) return FALSE;
+  pending.clear();
+  accepted.clear();
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
+  while (!pending.empty()) {
+    cols.clear();
+    for (const auto& [lo, hi] : pending)
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return FALSE;
+    next.clear();
+    for (const auto& [lo, hi] : pending) {
+      if (hi - lo < 2) continue;  // both ends exact
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      bool split = !ok[l] || !ok[h] || !ok[md];
+      if (!split) {
+        double px = 0, py = 0;
+        split = !approximate(l, h, md, px, py);
+        if (!split) {
+          const double dx = fx[md] - px, dy = fy[md] - py;
+          split = dx * dx + dy * dy > half2;
+        }
+      }
+      if (split) {
+        next.emplace_back(lo, mid);
+        next.emplace_back(mid, hi);
+      } else {
+        accepted.emplace_back(lo, hi);
+      }
+    }
+    pending.swap(next);
+  }
+  for (int i = 0; i < n; ++i) success[i] = 0;
+  // Exact columns first, then the inside of every accepted interval.
+  for (std::size_t o = 0; o < m; ++o) {
+    const long long col = ka + static_cast<long long>(o);
+    if (!known[o] || col < j0 || col > j1) continue;
+    const auto out = static_cast<std::size_t>(col - j0);
+    x[out] = ok[o] ? fx[o] : HUGE_VAL;
+    y[out] = ok[o] ? fy[o] : HUGE_VAL;
+    success[out] = ok[o];
+  }
+  for (const auto& [lo, hi] : accepted) {
+    const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+    for (long long c = from; c <= to; ++c) {
+      const auto o = static_cast<std::size_t>(c);
+      if (known[o]) continue;
+      const auto out = static_cast<std::size_t>(ka + c - j0);
+      double px = 0, py = 0;
+      const bool good =
+          approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
+      x[out] = good ? px : HUGE_VAL;
+      y[out] = good ? py : HUGE_VAL;
+      success[out] = good;
+    }
+  }
+  return TRUE;
 }
 
 }  // namespace
@@ -283,6 +466,7 @@ void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, Approx
   a->base_arg = base_arg;
   a->options = options;
   if (a->options.knot_spacing < 1) a->options.knot_spacing = 1;
+  if (a->options.terrain) attach_terrain(a);
   return a;
 }
 
@@ -297,6 +481,7 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     g_exact += static_cast<unsigned long long>(n > 0 ? n : 0);
     return a->base(a->base_arg, dst_to_src, n, x, y, z, success);
   }
+  if (a->rfm && dst_to_src && (!z || z[0] == 0.0)) return approx_terrain(a, n, x, y, success);
   // Knots and midpoints sit at absolute columns (multiples of knot_spacing,
   // then halves), whatever part of the row is asked for, so that every
   // chunking of a warp (blocks, threads, VRT tiles) gives the same values.

@@ -126,7 +126,8 @@ std::string absolute(const std::string& path) {
 
 void* create_ortho_transformer(const RfmTransformer& transformer, const std::string& target_wkt,
                                const std::array<double, 6>& geotransform, double max_error,
-                               int knot_spacing, GDALTransformerFunc* function) {
+                               int knot_spacing, GDALTransformerFunc* function,
+                               bool terrain_approx) {
   gdal::register_deserializers();
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
@@ -164,6 +165,7 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
     gdal::ApproxOptions o;
     o.max_error = max_error;
     o.knot_spacing = knot_spacing;
+    o.terrain = terrain_approx;
     arg = gdal::create_approx_transformer(func, arg, o);
     func = gdal::approx_transform;
   }
@@ -338,7 +340,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   // The warp.
   GDALTransformerFunc func = nullptr;
   void* targ = create_ortho_transformer(transformer, target_wkt, result.geotransform, opt.max_error,
-                                        opt.knot_spacing, &func);
+                                        opt.knot_spacing, &func, opt.terrain_approx);
   GDALWarpOptions* wo = GDALCreateWarpOptions();
   wo->eResampleAlg = alg;
   wo->hSrcDS = src;

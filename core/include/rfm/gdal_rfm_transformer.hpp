@@ -14,7 +14,7 @@
 //     <DEMAssumeEllipsoidal/> <RatioX/> <RatioY/> <PixelTolerance/>
 //   </RFMTransformer>
 //   <RFMApproxTransformer>
-//     <MaxError>px</MaxError> <KnotSpacing>n</KnotSpacing>
+//     <MaxError>px</MaxError> <KnotSpacing>n</KnotSpacing> <TerrainMode>0|1</TerrainMode>
 //     <BaseTransformer>any serialized GDAL transformer</BaseTransformer>
 //   </RFMApproxTransformer>
 #pragma once
@@ -51,6 +51,13 @@ struct ApproxOptions {
   double max_error = 0.01;
   /// Exact points are computed at least every this many points of a row.
   int knot_spacing = 16;
+  /// When the base is GenImgProj with an RFMTransformer source: interpolate
+  /// the RFM's value and height derivative and take every pixel's height
+  /// from the DEM (terrain mode), so that DEM cell edges need no extra
+  /// exact points. Checked the same way; about 4x closer to the exact
+  /// mapping, but slower as long as a DEM sample costs more than an RFM
+  /// evaluation. XML: <TerrainMode>1</TerrainMode>.
+  bool terrain = false;
 };
 
 /// Approximates `base` along rows of evenly spaced points (what GDAL's warp

@@ -48,6 +48,8 @@ struct OrthoOptions {
   /// Geometric tolerance (source pixels) of the approximation; 0 = exact.
   double max_error = 0.01;
   int knot_spacing = 16;
+  /// The approximation's terrain mode (gdal_rfm_transformer.hpp).
+  bool terrain_approx = false;
   GDALProgressFunc progress = nullptr;
   void* progress_arg = nullptr;
 };
@@ -70,6 +72,7 @@ OrthoResult orthorectify(const OrthoOptions& options);
 /// RFMApproxTransformer when max_error > 0. Free with GDALDestroyTransformer.
 void* create_ortho_transformer(const RfmTransformer& transformer, const std::string& target_wkt,
                                const std::array<double, 6>& geotransform, double max_error,
-                               int knot_spacing, GDALTransformerFunc* function);
+                               int knot_spacing, GDALTransformerFunc* function,
+                               bool terrain_approx = false);
 
 }  // namespace rfm
