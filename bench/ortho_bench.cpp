@@ -5,7 +5,8 @@
 // over every output pixel.
 //   build/bench/ortho_bench [WORK_DIR]      (not run by CI)
 // Scenes: the sample (samples/ortho) on a 0.5 m grid, and the real
-// QuickBird-2 crop of ../shared/data (its RPC) on a synthetic 30 m DEM.
+// QuickBird-2 crop of ../shared/data (its RPC) on synthetic 30 m and 90 m
+// DEMs.
 #include <cpl_conv.h>
 #include <gdal.h>
 #include <gdal_alg.h>
@@ -203,24 +204,6 @@ int main(int argc, char** argv) {
       lo0 = std::min(lo0, g.lon), lo1 = std::max(lo1, g.lon);
       la0 = std::min(la0, g.lat), la1 = std::max(la1, g.lat);
     }
-  const double d = 1.0 / 3600, m = 0.01;
-  const int nx = static_cast<int>((lo1 - lo0 + 2 * m) / d) + 1,
-            ny = static_cast<int>((la1 - la0 + 2 * m) / d) + 1;
-  std::vector<float> h(static_cast<std::size_t>(nx) * ny);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      h[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
-          703 + 120 * std::sin(i * 0.21) * std::cos(j * 0.17) + 60 * std::sin(0.05 * (i + j)));
-  const std::string dem = work + "/qb_dem.tif";
-  GDALDatasetH ds =
-      GDALCreate(GDALGetDriverByName("GTiff"), dem.c_str(), nx, ny, 1, GDT_Float32, nullptr);
-  double dgt[6] = {lo0 - m, d, 0, la1 + m, 0, -d};
-  GDALSetGeoTransform(ds, dgt);
-  GDALSetProjection(ds, wgs84_wkt().c_str());
-  if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny, GDT_Float32,
-                   0, 0) != CE_None)
-    return 1;
-  GDALClose(ds);
   // Twice the image's sampling along each axis (about 4x its pixel count).
   const double res = std::sqrt((lo1 - lo0) * (la1 - la0) / (850.0 * 1450.0)) / 2.0;
   const int w = static_cast<int>((lo1 - lo0) / res), hh = static_cast<int>((la1 - la0) / res);
@@ -228,14 +211,39 @@ int main(int argc, char** argv) {
   std::snprintf(te, sizeof te, "-te %.10f %.10f %.10f %.10f", lo0, la1 - hh * res, lo0 + w * res,
                 la1);
   std::snprintf(tr, sizeof tr, "-tr %.10g %.10g", res, res);
-  Scene b{"QuickBird-2 crop (850 x 1450) on a synthetic 30 m DEM",
-          qb,
-          dem,
-          te,
-          tr,
-          {lo0, res, 0, la1, 0, -res},
-          w,
-          hh};
-  run_scene(b, rfm, work);
+  // The same hills (wavelengths of about 1 km, slopes up to about 40
+  // degrees) sampled with 1" (30 m, SRTM1-like) and 3" (90 m) posts.
+  for (const int arcsec : {1, 3}) {
+    const double d = arcsec / 3600.0, m = 0.01;
+    const int nx = static_cast<int>((lo1 - lo0 + 2 * m) / d) + 1,
+              ny = static_cast<int>((la1 - la0 + 2 * m) / d) + 1;
+    std::vector<float> h(static_cast<std::size_t>(nx) * ny);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double e = i * arcsec, n = j * arcsec;  // in 1" steps
+        h[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
+            703 + 120 * std::sin(e * 0.21) * std::cos(n * 0.17) + 60 * std::sin(0.05 * (e + n)));
+      }
+    const std::string dem = work + "/qb_dem_" + std::to_string(arcsec) + "s.tif";
+    GDALDatasetH ds =
+        GDALCreate(GDALGetDriverByName("GTiff"), dem.c_str(), nx, ny, 1, GDT_Float32, nullptr);
+    double dgt[6] = {lo0 - m, d, 0, la1 + m, 0, -d};
+    GDALSetGeoTransform(ds, dgt);
+    GDALSetProjection(ds, wgs84_wkt().c_str());
+    if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny,
+                     GDT_Float32, 0, 0) != CE_None)
+      return 1;
+    GDALClose(ds);
+    Scene b{"QuickBird-2 crop (850 x 1450), synthetic DEM with " + std::to_string(arcsec * 30) +
+                " m posts",
+            qb,
+            dem,
+            te,
+            tr,
+            {lo0, res, 0, la1, 0, -res},
+            w,
+            hh};
+    run_scene(b, rfm, work);
+  }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <cpl_conv.h>
 #include <gdal.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -36,6 +37,8 @@ void print_help() {
       "  -multi                     overlap reading and warping (GDALChunkAndWarpMulti)\n"
       "  -et PX                     geometric tolerance, source pixels (default 0.01; 0 =\n"
       "                             exact mapping for every pixel)\n"
+      "  --knot-spacing N           exact points at least every N output pixels of a row\n"
+      "                             (default 16 with a DEM, 64 with a constant height)\n"
       "  --terrain-approx           interpolate the RFM and its height derivative, heights\n"
       "                             from the DEM per pixel (closer to exact, slower)\n"
       "  -overwrite, --overwrite    replace an existing OUT\n"
@@ -95,6 +98,11 @@ int run_ortho(const std::vector<std::string>& argv) {
   o.overwrite = args.flag({"-overwrite", "--overwrite"});
   if (const auto et = args.number({"-et"})) o.max_error = *et;
   o.terrain_approx = args.flag({"--terrain-approx"});
+  if (const auto k = args.number({"--knot-spacing"})) {
+    if (!(*k >= 1 && *k <= 4096 && *k == std::floor(*k)))
+      throw rfm::cli::UsageError("--knot-spacing expects an integer 1..4096");
+    o.knot_spacing = static_cast<int>(*k);
+  }
   const bool quiet = args.flag({"-q", "--quiet"});
   const bool json = args.flag({"--json"});
   const std::vector<std::string> pos = args.positionals();

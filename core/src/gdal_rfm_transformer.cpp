@@ -558,7 +558,7 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     pending.swap(next);
   }
   // Every other column lies between two known ones of an accepted interval.
-  std::size_t prev = 0;
+  std::size_t prev = 0, nxt = 0;
   for (std::size_t i = 0; i < m; ++i) {
     if (known[i]) prev = i;
     const long long col = ka + static_cast<long long>(i);
@@ -570,8 +570,8 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
       success[out] = ok[i];
       continue;
     }
-    std::size_t nxt = i + 1;
-    while (!known[nxt]) ++nxt;
+    if (nxt <= i)  // the next known column, found once per segment
+      for (nxt = i + 1; !known[nxt];) ++nxt;
     const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
     x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
     y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);

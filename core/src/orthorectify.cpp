@@ -340,7 +340,10 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   // The warp.
   GDALTransformerFunc func = nullptr;
   void* targ = create_ortho_transformer(transformer, target_wkt, result.geotransform, opt.max_error,
-                                        opt.knot_spacing, &func, opt.terrain_approx);
+                                        opt.knot_spacing > 0           ? opt.knot_spacing
+                                        : opt.heights.dem_path.empty() ? 64
+                                                                       : 16,
+                                        &func, opt.terrain_approx);
   GDALWarpOptions* wo = GDALCreateWarpOptions();
   wo->eResampleAlg = alg;
   wo->hSrcDS = src;

@@ -47,7 +47,9 @@ struct OrthoOptions {
   bool overwrite = false;
   /// Geometric tolerance (source pixels) of the approximation; 0 = exact.
   double max_error = 0.01;
-  int knot_spacing = 16;
+  /// Exact points at least every this many output pixels of a row; 0 = 16
+  /// with a DEM (its cell edges bend the mapping), 64 with a constant height.
+  int knot_spacing = 0;
   /// The approximation's terrain mode (gdal_rfm_transformer.hpp).
   bool terrain_approx = false;
   GDALProgressFunc progress = nullptr;
