@@ -111,6 +111,7 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   const Timing t_gw_m = time_command(gw + mt + " " + work + "/gw_m.tif");
   const Timing t_ro = time_command(ro + work + "/ro.tif --dem " + s.dem + grid);
   const Timing t_ro_m = time_command(ro + work + "/ro_m.tif --dem " + s.dem + grid + mt);
+  const Timing t_rt = time_command(ro + work + "/rt.tif --terrain-approx --dem " + s.dem + grid);
 
   // gdalwarp's own approximation: does its default differ from -et 0?
   std::string cmp = "gdalcompare.py " + work + "/gw.tif " + work + "/gw_et0.tif";
@@ -132,6 +133,10 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   void* r_exact = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.0, 16, &fe);
   void* r_approx = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 16, &fa);
   const double dev_ro = max_deviation(fa, r_approx, fe, r_exact, s.w, s.h);
+  GDALTransformerFunc ft = nullptr;
+  void* r_terrain = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 16, &ft, true);
+  const double dev_rt = max_deviation(ft, r_terrain, fe, r_exact, s.w, s.h);
+  GDALDestroyTransformer(r_terrain);
   const double dev_gw_approx =
       max_deviation(GDALApproxTransform, g_approx, GDALGenImgProjTransform, g_exact, s.w, s.h);
   const double dev_between = max_deviation(fe, r_exact, GDALGenImgProjTransform, g_exact, s.w, s.h);
@@ -155,6 +160,7 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   row("gdalwarp -rpc -to RPC_DEM (default)", t_gw, &t_gw_m, gw_exact ? 0.0 : dev_gw_approx);
   row("gdalwarp ... -et 0", t_gw_et0, nullptr, 0.0);
   row("rfm ortho --dem (default -et 0.01)", t_ro, &t_ro_m, dev_ro);
+  row("rfm ortho --dem --terrain-approx", t_rt, nullptr, dev_rt);
   std::printf(
       "speed-up rfm / gdalwarp: wall %.2fx single, %.2fx -multi; cpu %.2fx single, "
       "%.2fx -multi\n",
@@ -204,16 +210,17 @@ int main(int argc, char** argv) {
       lo0 = std::min(lo0, g.lon), lo1 = std::max(lo1, g.lon);
       la0 = std::min(la0, g.lat), la1 = std::max(la1, g.lat);
     }
-  // Twice the image's sampling along each axis (about 4x its pixel count).
-  const double res = std::sqrt((lo1 - lo0) * (la1 - la0) / (850.0 * 1450.0)) / 2.0;
-  const int w = static_cast<int>((lo1 - lo0) / res), hh = static_cast<int>((la1 - la0) / res);
-  char te[200], tr[100];
-  std::snprintf(te, sizeof te, "-te %.10f %.10f %.10f %.10f", lo0, la1 - hh * res, lo0 + w * res,
-                la1);
-  std::snprintf(tr, sizeof tr, "-tr %.10g %.10g", res, res);
   // The same hills (wavelengths of about 1 km, slopes up to about 40
-  // degrees) sampled with 1" (30 m, SRTM1-like) and 3" (90 m) posts.
-  for (const int arcsec : {1, 3}) {
+  // degrees) sampled with 1" (30 m, SRTM1-like) and 3" (90 m) posts; output
+  // grids 2x and 4x finer than the image's sampling along each axis (the
+  // crop is a downsampled product, about 7 m per pixel).
+  for (const auto& [arcsec, oversampling] : {std::pair{1, 4}, std::pair{1, 2}, std::pair{3, 2}}) {
+    const double res = std::sqrt((lo1 - lo0) * (la1 - la0) / (850.0 * 1450.0)) / oversampling;
+    const int w = static_cast<int>((lo1 - lo0) / res), hh = static_cast<int>((la1 - la0) / res);
+    char te[200], tr[100];
+    std::snprintf(te, sizeof te, "-te %.10f %.10f %.10f %.10f", lo0, la1 - hh * res, lo0 + w * res,
+                  la1);
+    std::snprintf(tr, sizeof tr, "-tr %.10g %.10g", res, res);
     const double d = arcsec / 3600.0, m = 0.01;
     const int nx = static_cast<int>((lo1 - lo0 + 2 * m) / d) + 1,
               ny = static_cast<int>((la1 - la0 + 2 * m) / d) + 1;
@@ -235,7 +242,7 @@ int main(int argc, char** argv) {
       return 1;
     GDALClose(ds);
     Scene b{"QuickBird-2 crop (850 x 1450), synthetic DEM with " + std::to_string(arcsec * 30) +
-                " m posts",
+                " m posts, " + std::to_string(oversampling) + "x finer grid",
             qb,
             dem,
             te,

@@ -413,9 +413,14 @@ DemSample Dem::sample_raw(double x, double y) const {
 
 DemSample Dem::sample(double lon, double lat) const {
   double x = 0, y = 0;
+  if (!std::isfinite(lon) || !std::isfinite(lat) || !to_pixel(lon, lat, x, y)) x = y = kNaN;
+  return sample_pixel(x, y);
+}
+
+DemSample Dem::sample_pixel(double x, double y) const {
   DemSample s;
   s.height = kNaN;
-  if (!std::isfinite(lon) || !std::isfinite(lat) || !to_pixel(lon, lat, x, y)) {
+  if (!std::isfinite(x) || !std::isfinite(y)) {
     s.status = DemStatus::Outside;
   } else {
     s = sample_raw(x, y);

@@ -240,22 +240,24 @@ int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
   const double y0 = y[0];
   const double half = 0.5 * a->options.max_error, half2 = half * half;
   // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
-  thread_local std::vector<double> lon, lat, hh, fx, fy, fhx, fhy, bx, by, bz;
+  thread_local std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
   thread_local std::vector<int> ok, bs;
   thread_local std::vector<char> known;
   thread_local std::vector<long long> cols;
   thread_local std::vector<std::pair<long long, long long>> pending, next, accepted;
-  for (auto* v : {&lon, &lat, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
+  for (auto* v : {&lon, &lat, &dpx, &dpy, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
   ok.assign(m, 0);
   known.assign(m, 0);
   const Dem* dem = t.dem();
   const double constant = t.options().heights.constant;
-  auto height = [&](double lo, double la, double& h) {
+  // Heights at DEM pixel positions; the positions are exact at evaluated
+  // columns and interpolated in between (lon/lat -> DEM pixel is smooth).
+  auto height = [&](double px, double py, double& h) {
     if (!dem) {
       h = constant;
       return true;
     }
-    const DemSample d = dem->sample(lo, la);
+    const DemSample d = dem->sample_pixel(px, py);
     h = d.height;
     return d.ok();
   };
@@ -277,8 +279,11 @@ int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
       known[o] = 1;
       lon[o] = bx[i];
       lat[o] = by[i];
-      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0;
-      ok[o] = bs[i] && height(bx[i], by[i], h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
+      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
+      const bool at = !dem || dem->to_pixel(bx[i], by[i], dx, dy);
+      dpx[o] = dx;
+      dpy[o] = dy;
+      ok[o] = bs[i] && at && height(dx, dy, h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
               t.ground_to_image_at(bx[i], by[i], h + 1.0, px1, py1);
       hh[o] = h;
       fx[o] = px;
@@ -292,10 +297,9 @@ int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
   auto approximate = [&](std::size_t lo, std::size_t hi, std::size_t o, double& px,
                          double& py) -> bool {
     const double s = static_cast<double>(o - lo) / static_cast<double>(hi - lo);
-    const double lo_lon = lon[lo] + s * (lon[hi] - lon[lo]);
-    const double lo_lat = lat[lo] + s * (lat[hi] - lat[lo]);
     double h = 0;
-    if (!height(lo_lon, lo_lat, h)) return false;
+    if (!height(dpx[lo] + s * (dpx[hi] - dpx[lo]), dpy[lo] + s * (dpy[hi] - dpy[lo]), h))
+      return false;
     const double dh = h - (hh[lo] + s * (hh[hi] - hh[lo]));
     px = fx[lo] + s * (fx[hi] - fx[lo]) + (fhx[lo] + s * (fhx[hi] - fhx[lo])) * dh;
     py = fy[lo] + s * (fy[hi] - fy[lo]) + (fhy[lo] + s * (fhy[hi] - fhy[lo])) * dh;

@@ -78,6 +78,10 @@ class Dem {
 
   /// Ellipsoidal height at WGS84 lon/lat (degrees).
   DemSample sample(double lon, double lat) const;
+  /// The same at DEM pixel coordinates (GDAL convention, from to_pixel()):
+  /// sample(lon, lat) == sample_pixel(to_pixel(lon, lat)). Lets a caller that
+  /// interpolates pixel positions along a row skip the PROJ call.
+  DemSample sample_pixel(double x, double y) const;
   /// n points; `status` may be nullptr. Failed points get NaN.
   void sample(std::size_t n, const double* lon, const double* lat, double* height,
               DemStatus* status) const;
