@@ -240,11 +240,23 @@ int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
   const double y0 = y[0];
   const double half = 0.5 * a->options.max_error, half2 = half * half;
   // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
-  thread_local std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
-  thread_local std::vector<int> ok, bs;
-  thread_local std::vector<char> known;
-  thread_local std::vector<long long> cols;
-  thread_local std::vector<std::pair<long long, long long>> pending, next, accepted;
+  // Scratch per thread, bound once (a thread_local in a shared library costs
+  // a call per access).
+  struct Scratch {
+    std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next, accepted;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;
+  auto &lon = sc.lon, &lat = sc.lat, &dpx = sc.dpx, &dpy = sc.dpy, &hh = sc.hh, &fx = sc.fx,
+       &fy = sc.fy, &fhx = sc.fhx, &fhy = sc.fhy, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next, &accepted = sc.accepted;
   for (auto* v : {&lon, &lat, &dpx, &dpy, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
   ok.assign(m, 0);
   known.assign(m, 0);
@@ -500,28 +512,39 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
   const double y0 = y[0], z0 = z ? z[0] : 0.0;
   const double half = 0.5 * a->options.max_error, half2 = half * half;
   // Scratch per thread (a warp calls this for every row).
-  thread_local std::vector<double> ex, ey, bx, by, bz;
-  thread_local std::vector<int> ok, bs;
-  thread_local std::vector<char> known;
+  struct Scratch {
+    std::vector<double> ex, ey, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+  auto &ex = sc.ex, &ey = sc.ey, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next;
   ex.resize(m);
   ey.resize(m);
   ok.assign(m, 0);
   known.assign(m, 0);
   // Exact values at the listed columns (offsets from ka), one base call.
-  auto evaluate = [&](const std::vector<long long>& cols) -> bool {
-    if (cols.empty()) return true;
-    const std::size_t c = cols.size();
+  auto evaluate = [&](const std::vector<long long>& at) -> bool {
+    if (at.empty()) return true;
+    const std::size_t c = at.size();
     bx.resize(c);
     by.assign(c, y0);
     bz.assign(c, z0);
     bs.assign(c, 0);
-    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + cols[q]);
+    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + at[q]);
     g_exact += c;
     if (!a->base(a->base_arg, dst_to_src, static_cast<int>(c), bx.data(), by.data(), bz.data(),
                  bs.data()))
       return false;
     for (std::size_t q = 0; q < c; ++q) {
-      const std::size_t i = static_cast<std::size_t>(cols[q]);
+      const std::size_t i = static_cast<std::size_t>(at[q]);
       ex[i] = bx[q];
       ey[i] = by[q];
       ok[i] = bs[q] && std::isfinite(bx[q]) && std::isfinite(by[q]);
@@ -529,11 +552,9 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     }
     return true;
   };
-  thread_local std::vector<long long> cols;
   cols.clear();
   for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
   if (!evaluate(cols)) return FALSE;
-  thread_local std::vector<std::pair<long long, long long>> pending, next;
   pending.clear();
   for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
   while (!pending.empty()) {

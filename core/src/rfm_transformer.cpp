@@ -131,8 +131,14 @@ void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double
   if (dst_to_src) {
     // Ground -> image in one vectorized RFM evaluation (ground_to_image's
     // batch form: each point's value does not depend on the others).
-    thread_local std::vector<double> lon, lat, h, col, row;
-    thread_local std::vector<std::size_t> index;
+    struct Scratch {
+      std::vector<double> lon, lat, h, col, row;
+      std::vector<std::size_t> index;
+    };
+    thread_local Scratch scratch;
+    Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+    auto &lon = sc.lon, &lat = sc.lat, &h = sc.h, &col = sc.col, &row = sc.row;
+    auto& index = sc.index;
     lon.clear(), lat.clear(), h.clear(), index.clear();
     for (std::size_t i = 0; i < n; ++i) {
       success[i] = 0;
