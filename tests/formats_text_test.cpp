@@ -592,7 +592,7 @@ TEST(FormatsTextErrors, Json) {
       {f, "key pixel_convention", "expected \"rpc00b-center\"", "centre of the first pixel"});
   expect_error(parse(replace_once(good, ", \"pixel_convention\": \"rpc00b-center\"", "")),
                {f, "missing key pixel_convention"});
-  expect_error(parse(minimal_json(R"(, "ground_crs": "EPSG:32631")")),
+  expect_error(parse(minimal_json(R"(, "ground_crs": "EPSG:5773")")),
                {f, "key ground_crs", "EPSG:4979"});
   expect_error(parse(minimal_json(R"(, "variant": {"order": 3, "denominator": "none"})")),
                {f, "key variant.order", "order 1"});

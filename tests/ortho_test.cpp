@@ -418,6 +418,41 @@ TEST(Ortho, BadInputsAreClearErrorsAndLeaveNothingBehind) {
   EXPECT_NE(out.find("--dem DEM or --height H"), std::string::npos) << out;
 }
 
+// A model whose ground CRS is UTM 32N (JSON "ground_crs"): GeoTIFF and VRT
+// agree, and the picture is there.
+TEST(Ortho, ModelInAProjectedGroundCrs) {
+  GDALAllRegister();
+  test::TempDir dir;
+  std::string zeros16;
+  for (int i = 0; i < 16; ++i) zeros16 += ", 0";
+  {
+    std::ofstream(dir.file("utm.json"))
+        << R"({"format": "rfm-model", "version": 1, "ground_crs": "EPSG:32632",
+      "pixel_convention": "rpc00b-center",
+      "normalization": {"line_off": 199.5, "samp_off": 299.5, "lat_off": 4984896.17,
+        "lon_off": 342369.36, "height_off": 500, "line_scale": 200, "samp_scale": 300,
+        "lat_scale": 400, "lon_scale": 600, "height_scale": 500},
+      "line_num_coeff": [0, 0, -1, 0.05)"
+        << zeros16 << R"(], "line_den_coeff": [1, 0, 0, 0)" << zeros16
+        << R"(], "samp_num_coeff": [0, 1, 0, 0.15)" << zeros16
+        << R"(], "samp_den_coeff": [1, 0.01, 0, 0)" << zeros16 << "]}";
+  }
+  const std::string args = " --model " + dir.file("utm.json") + " --dem " +
+                           sample("ortho_dem.tif") + " -t_srs EPSG:32632 -tr 2 2 -q";
+  const std::string image = sample("ortho_image.tif");
+  std::string out;
+  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("u.tif") + args, &out), 0) << out;
+  ASSERT_EQ(run(kCli + " ortho " + image + " " + dir.file("u.vrt") + args + " -of VRT", &out), 0)
+      << out;
+  ASSERT_EQ(run("gdal_translate -q " + dir.file("u.vrt") + " " + dir.file("v.tif"), &out), 0)
+      << out;
+  const Raster a = read_raster(dir.file("u.tif"));
+  EXPECT_NEAR(a.width, 600, 10);  // 2 m pixels over a 1200 m x 800 m footprint
+  EXPECT_NEAR(a.height, 400, 10);
+  EXPECT_GT(count_nonzero(a), a.v.size() * 8 / 10);
+  EXPECT_EQ(count_different(a, read_raster(dir.file("v.tif"))), 0u);
+}
+
 TEST(Ortho, QgisRendersTheWarpedVrt) {
   if (test::run_command("QT_QPA_PLATFORM=offscreen /usr/bin/python3 -c 'import qgis.core'") != 0)
     GTEST_SKIP() << "python3-qgis is not installed (apt-get install python3-qgis); not rendering";

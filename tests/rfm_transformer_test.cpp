@@ -7,12 +7,14 @@
 #include <cpl_conv.h>
 #include <gdal.h>
 #include <gtest/gtest.h>
+#include <ogr_srs_api.h>
 
 #include <cmath>
 #include <vector>
 
 #include "rfm/error.hpp"
 #include "rfm/gdal_rfm_transformer.hpp"
+#include "rfm/json_model_format.hpp"
 #include "rfm/model_io.hpp"
 #include "rfm/rpc_metadata.hpp"
 #include "support/gdal_oracle.hpp"
@@ -228,6 +230,104 @@ TEST(GdalRfmTransformer, ApproximationIsCheckedAndChunkingIndependent) {
   EXPECT_GT(worst, 0.0);  // it did approximate
   GDALDestroyTransformer(a);
   GDALDestroyTransformer(rfm);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace rfm;
+
+// A model in UTM 32N (EPSG:32632), closed form: col = 299.5 + 300 (L + 0.15 H)
+// + 0.5, row = 199.5 + 200 (-P + 0.05 H) + 0.5, L = (E - E0) / 600,
+// P = (N - N0) / 400, H = (h - 500) / 500.
+constexpr double kE0 = 342369.36, kN0 = 4984896.17;
+
+std::string utm_model_json() {
+  auto zeros = [](std::initializer_list<double> head) {
+    std::string s = "[";
+    int i = 0;
+    for (double v : head) s += (i++ ? ", " : "") + std::to_string(v);
+    for (; i < 20; ++i) s += ", 0";
+    return s + "]";
+  };
+  return std::string(R"({"format": "rfm-model", "version": 1, "ground_crs": "EPSG:32632",
+    "pixel_convention": "rpc00b-center",
+    "normalization": {"line_off": 199.5, "samp_off": 299.5, "lat_off": 4984896.17,
+      "lon_off": 342369.36, "height_off": 500, "line_scale": 200, "samp_scale": 300,
+      "lat_scale": 400, "lon_scale": 600, "height_scale": 500},
+    "line_num_coeff": )") +
+         zeros({0, 0, -1, 0.05}) + R"(, "line_den_coeff": )" + zeros({1}) +
+         R"(, "samp_num_coeff": )" + zeros({0, 1, 0, 0.15}) + R"(, "samp_den_coeff": )" +
+         zeros({1}) + "}";
+}
+
+TEST(RfmTransformer, ModelInAProjectedGroundCrs) {
+  GDALAllRegister();
+  const RfmModel m = parse_json_model(utm_model_json(), "utm.json");
+  ASSERT_EQ(m.ground_crs, "EPSG:32632");
+  EXPECT_EQ(parse_json_model(format_json_model(m), "again").ground_crs, "EPSG:32632");
+  RfmTransformerOptions o;
+  o.heights.constant = 600.0;
+  const RfmTransformer t(m, o);
+  // Independent UTM coordinates through OGR.
+  OGRSpatialReferenceH wgs = OSRNewSpatialReference(nullptr), utm = OSRNewSpatialReference(nullptr);
+  OSRSetFromUserInput(wgs, "EPSG:4326");
+  OSRSetFromUserInput(utm, "EPSG:32632");
+  OSRSetAxisMappingStrategy(wgs, OAMS_TRADITIONAL_GIS_ORDER);
+  OSRSetAxisMappingStrategy(utm, OAMS_TRADITIONAL_GIS_ORDER);
+  OGRCoordinateTransformationH ct = OCTNewCoordinateTransformation(wgs, utm);
+  for (double lon : {6.997, 7.0, 7.004})
+    for (double lat : {44.998, 45.0, 45.002}) {
+      double e = lon, n = lat, h = 600.0;
+      ASSERT_TRUE(OCTTransform(ct, 1, &e, &n, &h));
+      const double H = (600.0 - 500.0) / 500.0;
+      const double col = 299.5 + 300 * ((e - kE0) / 600 + 0.15 * H) + 0.5;
+      const double row = 199.5 + 200 * (-(n - kN0) / 400 + 0.05 * H) + 0.5;
+      double p = 0, l = 0;
+      ASSERT_TRUE(t.ground_to_image(lon, lat, 0.0, p, l));
+      EXPECT_NEAR(p, col, 1e-6);
+      EXPECT_NEAR(l, row, 1e-6);
+      GroundPoint g;
+      ASSERT_TRUE(t.image_to_ground(p, l, 0.0, g));
+      EXPECT_NEAR(g.lon, lon, 1e-10);
+      EXPECT_NEAR(g.lat, lat, 1e-10);
+    }
+  OCTDestroyCoordinateTransformation(ct);
+  OSRDestroySpatialReference(wgs);
+  OSRDestroySpatialReference(utm);
+  const GroundBox d = t.lonlat_domain();
+  EXPECT_LT(d.min_lon, 6.993);
+  EXPECT_GT(d.max_lon, 7.007);
+  EXPECT_LT(d.min_lat, 44.997);
+  EXPECT_GT(d.max_lat, 45.003);
+  // On the DEM: the line of sight meets the terrain (fixed-point iteration).
+  const RfmTransformer td(m, with_dem());
+  GroundPoint g;
+  ASSERT_TRUE(td.image_to_ground(250.0, 150.0, 0.0, g));
+  EXPECT_NEAR(g.height, td.dem()->sample(g.lon, g.lat).height, 1e-5);
+  double p = 0, l = 0;
+  ASSERT_TRUE(td.ground_to_image(g.lon, g.lat, 0.0, p, l));
+  EXPECT_NEAR(p, 250.0, 1e-5);
+  EXPECT_NEAR(l, 150.0, 1e-5);
+  // RPB cannot hold it.
+  test::TempDir dir;
+  try {
+    write_model(m, dir.file("m.RPB"), false);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ground CRS"), std::string::npos) << e.what();
+  }
+  // A vertical CRS is not a ground CRS.
+  std::string bad = utm_model_json();
+  bad.replace(bad.find("EPSG:32632"), 10, "EPSG:5773");
+  try {
+    parse_json_model(bad, "bad.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json, key ground_crs"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

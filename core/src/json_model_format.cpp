@@ -1,6 +1,8 @@
 // The project's own JSON model format, version 1 (docs/model-json.md).
 #include "rfm/json_model_format.hpp"
 
+#include <proj.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -113,6 +115,26 @@ class Reader {
   const std::string& where_;
 };
 
+/// "" when PROJ knows `crs` as a horizontal geographic or projected CRS,
+/// otherwise what is wrong with it.
+std::string check_ground_crs(const std::string& crs) {
+  PJ_CONTEXT* ctx = proj_context_create();
+  proj_log_level(ctx, PJ_LOG_NONE);
+  PJ* pj = proj_create(ctx, crs.c_str());
+  std::string problem;
+  if (!pj) {
+    problem = "is not a CRS PROJ knows";
+  } else {
+    const PJ_TYPE t = proj_get_type(pj);
+    if (t != PJ_TYPE_GEOGRAPHIC_2D_CRS && t != PJ_TYPE_GEOGRAPHIC_3D_CRS &&
+        t != PJ_TYPE_PROJECTED_CRS)
+      problem = "is not a horizontal geographic or projected CRS";
+    proj_destroy(pj);
+  }
+  proj_context_destroy(ctx);
+  return problem;
+}
+
 /// The last object key that starts before byte `pos` of `text` ("" if
 /// none): names the key a syntax error is in, e.g. "lat_scale": NaN.
 std::string last_key_before(const std::string& text, std::size_t pos) {
@@ -180,13 +202,20 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
   if (doc.contains("comment") && !doc["comment"].is_string())
     r.fail("comment", std::string("expected a string, found ") + type_name(doc["comment"]));
 
+  std::string ground_crs;
   if (doc.contains("ground_crs")) {
     const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
-    if (crs != kGroundCrs)
-      r.fail("ground_crs",
-             "only \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) is supported, "
-             "found \"" +
-                 Reader::excerpt(crs) + "\"");
+    // Another CRS is allowed when PROJ knows it as a horizontal geographic or
+    // projected CRS (RfmTransformer converts; docs/plugin.md).
+    if (crs != kGroundCrs) {
+      const std::string problem = check_ground_crs(crs);
+      if (!problem.empty())
+        r.fail("ground_crs",
+               "expected \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) or a "
+               "horizontal geographic or projected CRS PROJ knows; \"" +
+                   Reader::excerpt(crs) + "\" " + problem);
+      ground_crs = crs;
+    }
   }
   const std::string pixels =
       r.string(doc, "", "pixel_convention", "\"rpc00b-center\": (0,0) is the first pixel's centre");
@@ -197,6 +226,7 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
                Reader::excerpt(pixels) + "\"");
 
   RfmModel m;
+  m.ground_crs = ground_crs;
   const json& n = r.object(doc, "", "normalization");
   r.only_keys(n, "normalization",
               {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
@@ -315,7 +345,7 @@ std::string format_json_model(const RfmModel& m) {
   ordered_json doc;
   doc["format"] = kFormatTag;
   doc["version"] = kFormatVersion;
-  doc["ground_crs"] = kGroundCrs;
+  doc["ground_crs"] = m.ground_crs.empty() ? std::string(kGroundCrs) : m.ground_crs;
   doc["pixel_convention"] = kPixelConvention;
   ordered_json n;
   n["line_off"] = m.norm.line_off;

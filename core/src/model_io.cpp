@@ -209,6 +209,9 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
   const ModelFormat f = format_for_destination(dest);
   // Only the JSON format has a place for the affine correction; dropping it
   // would silently move the image by the correction.
+  if (!model.ground_crs.empty() && f != ModelFormat::Json)
+    throw Error(dest, "this model's ground CRS is " + model.ground_crs +
+                          ", which only the JSON format can store; write a .json file");
   if (model.affine_correction && f != ModelFormat::Json)
     throw Error(dest, std::string("this model has an affine correction, which only the JSON format "
                                   "can store; write a .json file"));

@@ -324,7 +324,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
         la0 = std::min(la0, oy[i]);
         la1 = std::max(la1, oy[i]);
       }
-    const GroundBox d = model.ground_domain();
+    const GroundBox d = transformer.lonlat_domain();
     auto text = [](double a, double b, double c, double e) {
       return "lon " + std::to_string(a) + " .. " + std::to_string(b) + ", lat " +
              std::to_string(c) + " .. " + std::to_string(e);

@@ -2,8 +2,12 @@
 // and the overview ratios in one image <-> ground mapping.
 #include "rfm/rfm_transformer.hpp"
 
+#include <proj.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "rfm/error.hpp"
@@ -12,6 +16,104 @@ namespace rfm {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+struct RfmTransformer::GroundCrs {
+  PJ_CONTEXT* ctx = nullptr;
+  PJ* pj = nullptr;  // EPSG:4979 (lon, lat, h) -> ground CRS (x, y, h)
+  std::mutex mutex;
+  GroundCrs() : ctx(proj_context_create()) { proj_log_level(ctx, PJ_LOG_NONE); }
+  ~GroundCrs() {
+    if (pj) proj_destroy(pj);
+    proj_context_destroy(ctx);
+  }
+};
+
+void RfmTransformer::set_up_ground_crs() {
+  if (model_->ground_crs.empty()) return;
+  ground_ = std::make_unique<GroundCrs>();
+  PJ* raw = proj_create_crs_to_crs(ground_->ctx, "EPSG:4979", model_->ground_crs.c_str(), nullptr);
+  PJ* norm = raw ? proj_normalize_for_visualization(ground_->ctx, raw) : nullptr;
+  if (raw) proj_destroy(raw);
+  if (!norm)
+    throw Error(model_->source_path + ", ground_crs",
+                "PROJ cannot transform EPSG:4979 to '" + model_->ground_crs + "'");
+  ground_->pj = norm;
+  eval_ = *model_;
+  x_off_ = model_->norm.lon_off;
+  x_div_ = std::fabs(model_->norm.lon_scale);
+  eval_.norm.lon_off = 0.0;
+  eval_.norm.lon_scale = model_->norm.lon_scale / x_div_;
+  if (eval_.ground_validity) {
+    eval_.ground_validity->min_lon = (eval_.ground_validity->min_lon - x_off_) / x_div_;
+    eval_.ground_validity->max_lon = (eval_.ground_validity->max_lon - x_off_) / x_div_;
+  }
+}
+
+bool RfmTransformer::to_model(double lon, double lat, double h, GroundPoint& m) const {
+  if (!ground_) {
+    m = {lon, lat, h};
+    return true;
+  }
+  PJ_COORD c;
+  {
+    std::lock_guard<std::mutex> lock(ground_->mutex);
+    c = proj_trans(ground_->pj, PJ_FWD, proj_coord(lon, lat, h, 0));
+  }
+  if (!std::isfinite(c.xyz.x) || !std::isfinite(c.xyz.y) || c.xyz.x == HUGE_VAL) return false;
+  m = {(c.xyz.x - x_off_) / x_div_, c.xyz.y, std::isfinite(c.xyz.z) ? c.xyz.z : h};
+  return true;
+}
+
+bool RfmTransformer::from_model(const GroundPoint& m, GroundPoint& out) const {
+  if (!ground_) {
+    out = m;
+    return true;
+  }
+  PJ_COORD c;
+  {
+    std::lock_guard<std::mutex> lock(ground_->mutex);
+    c = proj_trans(ground_->pj, PJ_INV, proj_coord(m.lon * x_div_ + x_off_, m.lat, m.height, 0));
+  }
+  if (!std::isfinite(c.xyz.x) || !std::isfinite(c.xyz.y) || c.xyz.x == HUGE_VAL) return false;
+  out = {c.lpz.lam, c.lpz.phi, std::isfinite(c.xyz.z) ? c.xyz.z : m.height};
+  return true;
+}
+
+GroundBox RfmTransformer::lonlat_domain() const {
+  const GroundBox d = model_->ground_domain();
+  if (!ground_) return d;
+  GroundBox b{1e300, -1e300, 1e300, -1e300, d.min_height, d.max_height};
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j) {
+      if (i != 0 && i != 4 && j != 0 && j != 4) continue;  // the border
+      const double x = d.min_lon + (d.max_lon - d.min_lon) * i / 4.0;
+      const double y = d.min_lat + (d.max_lat - d.min_lat) * j / 4.0;
+      GroundPoint g;
+      if (!from_model({(x - x_off_) / x_div_, y, 0.5 * (d.min_height + d.max_height)}, g)) continue;
+      b.min_lon = std::min(b.min_lon, g.lon);
+      b.max_lon = std::max(b.max_lon, g.lon);
+      b.min_lat = std::min(b.min_lat, g.lat);
+      b.max_lat = std::max(b.max_lat, g.lat);
+    }
+  return b;
+}
+
+bool RfmTransformer::intersect_by_iteration(double col, double row, GroundPoint& out) const {
+  double h = 0.5 * (dem_->min_height() + dem_->max_height());
+  for (int it = 0; it < 100; ++it) {
+    const InverseResult r = inverse_->solve({col, row}, h);
+    GroundPoint g;
+    if (!r.ok() || !from_model(r.ground, g)) return false;
+    const DemSample s = dem_->sample(g.lon, g.lat);
+    if (!s.ok()) return false;
+    if (std::fabs(s.height - h) <= options_.intersection.height_tolerance_m) {
+      out = {g.lon, g.lat, h};
+      return true;
+    }
+    h = s.height;
+  }
+  return false;
 }
 
 RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
@@ -25,10 +127,12 @@ RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
   if (!std::isfinite(options_.heights.constant))
     throw Error("RfmTransformer", "the constant height must be finite");
   model_ = std::make_shared<const RfmModel>(std::move(model));
-  inverse_ = std::make_shared<const ImageToGround>(*model_, options_.inverse);
+  set_up_ground_crs();
+  inverse_ = std::make_shared<const ImageToGround>(eval(), options_.inverse);
   if (!options_.heights.dem_path.empty()) {
     dem_ = std::make_unique<Dem>(options_.heights.dem_path, options_.heights.dem);
-    intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+    if (!ground_)
+      intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
   }
 }
 
@@ -36,9 +140,11 @@ RfmTransformer::RfmTransformer(const RfmTransformer& from, double ratio_x, doubl
     : model_(from.model_), options_(from.options_), inverse_(from.inverse_) {
   options_.ratio_x *= ratio_x;
   options_.ratio_y *= ratio_y;
+  set_up_ground_crs();
   if (from.dem_) {
     dem_ = from.dem_->clone();
-    intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+    if (!ground_)
+      intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
   }
 }
 
@@ -85,7 +191,9 @@ bool RfmTransformer::ground_to_image_at(double lon, double lat, double height, d
                                         double& line) const {
   pixel = line = kNaN;
   if (!std::isfinite(lon) || !std::isfinite(lat) || !std::isfinite(height)) return false;
-  const ImagePoint p = rfm::ground_to_image(*model_, {lon, lat, height});
+  GroundPoint m;
+  if (!to_model(lon, lat, height, m)) return false;
+  const ImagePoint p = rfm::ground_to_image(eval(), m);
   if (!std::isfinite(p.col) || !std::isfinite(p.row)) return false;
   if (!from_rfm_pixel(p.col, p.row, pixel, line)) {
     pixel = line = kNaN;
@@ -119,10 +227,13 @@ bool RfmTransformer::image_to_ground(double pixel, double line, double z, Ground
     out = r.ground;
     return true;
   }
+  if (dem_) return intersect_by_iteration(col, row, out);
   const double h = options_.heights.constant + (std::isfinite(z) ? z : 0.0);
   const InverseResult r = inverse_->solve({col, row}, h);
   if (!r.ok()) return false;
-  out = r.ground;
+  GroundPoint g;
+  if (!from_model(r.ground, g)) return false;
+  out = g;
   return true;
 }
 
@@ -150,15 +261,17 @@ void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double
         height = s.height;
       }
       const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
-      lon.push_back(x[i]);
-      lat.push_back(y[i]);
-      h.push_back(height + zi);
+      GroundPoint m;
+      if (!to_model(x[i], y[i], height + zi, m)) continue;
+      lon.push_back(m.lon);
+      lat.push_back(m.lat);
+      h.push_back(m.height);
       index.push_back(i);
     }
     col.resize(index.size());
     row.resize(index.size());
     if (!index.empty())
-      rfm::ground_to_image(*model_, index.size(), lon.data(), lat.data(), h.data(), col.data(),
+      rfm::ground_to_image(eval(), index.size(), lon.data(), lat.data(), h.data(), col.data(),
                            row.data());
     for (std::size_t i = 0; i < n; ++i) x[i] = y[i] = HUGE_VAL;
     for (std::size_t k = 0; k < index.size(); ++k) {

@@ -70,6 +70,14 @@ struct RfmModel {
   /// applies it. Only the JSON format can store it.
   std::optional<AffineCorrection> affine_correction;
 
+  /// The CRS of the ground coordinates (JSON "ground_crs"), when not WGS 84
+  /// lon/lat/ellipsoidal height (empty): a geographic or projected CRS,
+  /// horizontal only (heights stay ellipsoidal), in its east/north order, the
+  /// RFM's "lon" being x (easting). The plain evaluators take coordinates in
+  /// this CRS; RfmTransformer converts from and to WGS 84. Only the JSON
+  /// format can store it.
+  std::string ground_crs;
+
   /// Where the model was read from (path) and in which format ("RPB", ...).
   std::string source_path;
   std::string source_format;

@@ -14,6 +14,12 @@
 // (image_to_ground.hpp) at the constant height + z, or the line of sight
 // intersected with the DEM (dem_intersection.hpp; z is not used there).
 //
+// Ground CRS: a model whose JSON "ground_crs" is another horizontal CRS
+// (e.g. UTM) is evaluated in it; lon/lat/h (WGS 84, ellipsoidal) are
+// converted with PROJ, heights pass through. Image -> ground on a DEM then
+// iterates h = DEM(ground(image, h)) (a fixed point; it converges when the
+// terrain slope times the viewing angle's tangent is below 1).
+//
 // Thread safety: every const method may run concurrently; clone() gives a
 // copy with its own DEM PROJ objects for throughput (the heights and the
 // inverse's starting fit are shared).
@@ -79,6 +85,9 @@ class RfmTransformer {
   /// The DEM, or nullptr for a constant height.
   const Dem* dem() const { return dem_.get(); }
   const ImageToGround& inverse() const { return *inverse_; }
+  /// The model's ground domain in WGS 84 lon/lat (converted from the ground
+  /// CRS when there is one).
+  GroundBox lonlat_domain() const;
 
  private:
   RfmTransformer(const RfmTransformer& from, double ratio_x, double ratio_y);
@@ -86,7 +95,21 @@ class RfmTransformer {
   bool to_rfm_pixel(double pixel, double line, double& col, double& row) const;
   bool from_rfm_pixel(double col, double row, double& pixel, double& line) const;
 
+  struct GroundCrs;
+  void set_up_ground_crs();
+  /// WGS 84 lon/lat/h <-> the evaluation model's coordinates.
+  bool to_model(double lon, double lat, double h, GroundPoint& m) const;
+  bool from_model(const GroundPoint& m, GroundPoint& out) const;
+  bool intersect_by_iteration(double col, double row, GroundPoint& out) const;
+  const RfmModel& eval() const { return ground_ ? eval_ : *model_; }
+
   std::shared_ptr<const RfmModel> model_;
+  // With a ground CRS: PROJ objects of this instance, and the model with its
+  // x offset taken out (x' = (x - x_off) / x_div) so that the longitude
+  // wrap of the evaluators never applies to eastings.
+  std::unique_ptr<GroundCrs> ground_;
+  RfmModel eval_;
+  double x_off_ = 0.0, x_div_ = 1.0;
   RfmTransformerOptions options_;
   std::shared_ptr<const ImageToGround> inverse_;
   std::unique_ptr<Dem> dem_;
