@@ -10,8 +10,10 @@
 #include <ogr_srs_api.h>
 
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
+#include "rfm/attach_model.hpp"
 #include "rfm/error.hpp"
 #include "rfm/gdal_rfm_transformer.hpp"
 #include "rfm/json_model_format.hpp"
@@ -318,6 +320,15 @@ TEST(RfmTransformer, ModelInAProjectedGroundCrs) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("ground CRS"), std::string::npos) << e.what();
   }
+  // Nor can GDAL's RPC: attach refuses.
+  test::write_blank_geotiff(dir.file("img.tif"), 20, 10);
+  try {
+    attach_model(m, dir.file("img.tif"), AttachAs::Rpb, false);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ground CRS"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("img.RPB")));
   // A vertical CRS is not a ground CRS.
   std::string bad = utm_model_json();
   bad.replace(bad.find("EPSG:32632"), 10, "EPSG:5773");

@@ -301,6 +301,13 @@ std::string attached_model_path(const std::string& image_path, AttachAs as) {
 AttachResult attach_model(const RfmModel& model, const std::string& image_path, AttachAs as,
                           bool overwrite) {
   model.validate(model.source_path.empty() ? "model" : model.source_path);
+  // GDAL's RPC transformer would silently ignore these (docs/plugin.md).
+  if (model.affine_correction || !model.ground_crs.empty())
+    throw Error(model.source_path.empty() ? "model" : model.source_path,
+                std::string("GDAL's RPC cannot hold ") +
+                    (model.affine_correction ? "an affine correction"
+                                             : "a ground CRS other than EPSG:4979") +
+                    "; use rfm ortho or a warped VRT of it (rfm ortho -of VRT) instead");
   const OpenedState before = open_state(image_path, false);
   const OpenedState before_no_pam = open_state(image_path, true);
 
