@@ -342,3 +342,85 @@ TEST(RfmTransformer, ModelInAProjectedGroundCrs) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace rfm;
+
+// The linear part of the sample model inverted: a fitted inverse RFM that is
+// close but not exact (the model has quadratic terms and denominators).
+InverseRfm linear_inverse(const RfmModel& m) {
+  const double a0 = m.samp_num[0], a1 = m.samp_num[1], a2 = m.samp_num[2], a3 = m.samp_num[3];
+  const double b0 = m.line_num[0], b1 = m.line_num[1], b2 = m.line_num[2], b3 = m.line_num[3];
+  const double det = a1 * b2 - a2 * b1;
+  // [L P] = A^-1 ([u v] - [a0 b0] - [a3 b3] h); terms 0: 1, 1: u, 2: v, 3: h.
+  InverseRfm inv;
+  inv.lon_num = {(-b2 * a0 + a2 * b0) / det, b2 / det, -a2 / det, (-b2 * a3 + a2 * b3) / det};
+  inv.lat_num = {(b1 * a0 - a1 * b0) / det, -b1 / det, a1 / det, (b1 * a3 - a1 * b3) / det};
+  inv.lon_den = {1.0};
+  inv.lat_den = {1.0};
+  return inv;
+}
+
+TEST(RfmTransformer, FittedInverseRfmIsTheNewtonStart) {
+  GDALAllRegister();
+  RfmModel plain = read_model(sample("ortho_image.RPB"));
+  RfmModel with = plain;
+  with.inverse = linear_inverse(plain);
+  // JSON keeps it.
+  const RfmModel back = parse_json_model(format_json_model(with), "inv.json");
+  ASSERT_TRUE(back.inverse.has_value());
+  EXPECT_EQ(back.inverse->lat_num, with.inverse->lat_num);
+  RfmTransformerOptions o;
+  o.heights.constant = 700.0;
+  const RfmTransformer t0(plain, o), t1(back, o);
+  // Far off (50 domain widths): the same solution, after more Newton steps,
+  // which shows the start is used.
+  RfmModel far = plain;
+  far.inverse = linear_inverse(plain);
+  far.inverse->lon_num[0] += 50.0;
+  const RfmTransformer t2(far, o);
+  int away_converged = 0;
+  for (double line : {10.0, 200.0, 390.0})
+    for (double pixel : {15.0, 300.0, 590.0}) {
+      GroundPoint g0, g1;
+      ASSERT_TRUE(t0.image_to_ground(pixel, line, 0.0, g0));
+      ASSERT_TRUE(t1.image_to_ground(pixel, line, 0.0, g1));
+      // The same exact solution from another start.
+      EXPECT_NEAR(g1.lon, g0.lon, 1e-11);
+      EXPECT_NEAR(g1.lat, g0.lat, 1e-11);
+      const InverseResult near = t1.solve_inverse(pixel, line, 700.0);
+      const InverseResult away = t2.solve_inverse(pixel, line, 700.0);
+      ASSERT_TRUE(near.ok());
+      if (away.ok()) {
+        ++away_converged;
+        EXPECT_NEAR(away.ground.lon, g0.lon, 1e-11);
+        EXPECT_GT(away.iterations, near.iterations);
+      }
+    }
+  EXPECT_GT(away_converged, 0);
+  // A start within the domain but poor (shifted by half the domain) still
+  // converges to the exact solution.
+  RfmModel poor = plain;
+  poor.inverse = linear_inverse(plain);
+  poor.inverse->lat_num[0] += 0.5;
+  const RfmTransformer t3(poor, o);
+  GroundPoint g0, g3;
+  ASSERT_TRUE(t0.image_to_ground(123.0, 321.0, 0.0, g0));
+  ASSERT_TRUE(t3.image_to_ground(123.0, 321.0, 0.0, g3));
+  EXPECT_NEAR(g3.lat, g0.lat, 1e-11);
+  // Bad JSON names the key.
+  std::string bad = format_json_model(with);
+  const std::size_t at = bad.find("\"lon_num_coeff\": [");
+  ASSERT_NE(at, std::string::npos);
+  bad.insert(at + 18, "\"x\", ");
+  try {
+    parse_json_model(bad, "x.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json, key inverse.lon_num_coeff"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace

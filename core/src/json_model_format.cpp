@@ -95,15 +95,19 @@ class Reader {
   }
 
   Coefficients coefficients(const json& obj, const char* key) const {
-    const json& v = member(obj, "", key, "an array of 20 numbers is required");
+    return coefficients(obj, "", key);
+  }
+
+  Coefficients coefficients(const json& obj, const std::string& path, const char* key) const {
+    const std::string name = join(path, key);
+    const json& v = member(obj, path, key, "an array of 20 numbers is required");
     if (!v.is_array())
-      fail(key, std::string("expected an array of 20 numbers, found ") + type_name(v));
+      fail(name, std::string("expected an array of 20 numbers, found ") + type_name(v));
     if (v.size() != static_cast<std::size_t>(kTermCount))
-      fail(key, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
+      fail(name, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
     Coefficients c{};
     for (int i = 0; i < kTermCount; ++i)
-      c[i] =
-          number(v[static_cast<std::size_t>(i)], std::string(key) + "[" + std::to_string(i) + "]");
+      c[i] = number(v[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]");
     return c;
   }
 
@@ -325,8 +329,22 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
                                       std::to_string(c.determinant()) + ")");
     m.affine_correction = c;
   }
-  // "inverse" and "fit_report" are reserved for later versions of this
-  // reader and ignored here.
+  // The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
+  // coefficients; an empty object is accepted as "none".
+  if (doc.contains("inverse")) {
+    const json& v = r.object(doc, "", "inverse");
+    if (!v.empty()) {
+      r.only_keys(v, "inverse",
+                  {"lon_num_coeff", "lon_den_coeff", "lat_num_coeff", "lat_den_coeff"});
+      InverseRfm inv;
+      inv.lon_num = r.coefficients(v, "inverse", "lon_num_coeff");
+      inv.lon_den = r.coefficients(v, "inverse", "lon_den_coeff");
+      inv.lat_num = r.coefficients(v, "inverse", "lat_num_coeff");
+      inv.lat_den = r.coefficients(v, "inverse", "lat_den_coeff");
+      m.inverse = inv;
+    }
+  }
+  // "fit_report" is reserved for later versions of this reader and ignored.
 
   m.validate(where);
   m.source_path = where;
@@ -383,6 +401,12 @@ std::string format_json_model(const RfmModel& m) {
                              {"max_col", b.max_col - kRpcToGdalPixelShift},
                              {"min_row", b.min_row - kRpcToGdalPixelShift},
                              {"max_row", b.max_row - kRpcToGdalPixelShift}};
+  }
+  if (m.inverse) {
+    doc["inverse"] = {{"lon_num_coeff", array(m.inverse->lon_num)},
+                      {"lon_den_coeff", array(m.inverse->lon_den)},
+                      {"lat_num_coeff", array(m.inverse->lat_num)},
+                      {"lat_den_coeff", array(m.inverse->lat_den)}};
   }
   if (m.affine_correction) {
     const AffineCorrection& c = *m.affine_correction;

@@ -99,10 +99,30 @@ GroundBox RfmTransformer::lonlat_domain() const {
   return b;
 }
 
+InverseResult RfmTransformer::solve_inverse(double col, double row, double height) const {
+  if (model_->inverse) {
+    const Normalization& n = model_->norm;
+    const InverseRfm& inv = *model_->inverse;
+    // RPC00B (centre based) normalized image coordinates and height.
+    const Terms t = rpc00b_terms((col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
+                                 (row - kRpcToGdalPixelShift - n.line_off) / n.line_scale,
+                                 (height - n.height_off) / n.height_scale);
+    const double lon =
+        n.lon_off + n.lon_scale * dot_terms(inv.lon_num, t) / dot_terms(inv.lon_den, t);
+    const double lat =
+        n.lat_off + n.lat_scale * dot_terms(inv.lat_num, t) / dot_terms(inv.lat_den, t);
+    if (std::isfinite(lon) && std::isfinite(lat)) {
+      const double x = ground_ ? (lon - x_off_) / x_div_ : lon;
+      return inverse_->solve_from({col, row}, height, {x, lat, height});
+    }
+  }
+  return inverse_->solve({col, row}, height);
+}
+
 bool RfmTransformer::intersect_by_iteration(double col, double row, GroundPoint& out) const {
   double h = 0.5 * (dem_->min_height() + dem_->max_height());
   for (int it = 0; it < 100; ++it) {
-    const InverseResult r = inverse_->solve({col, row}, h);
+    const InverseResult r = solve_inverse(col, row, h);
     GroundPoint g;
     if (!r.ok() || !from_model(r.ground, g)) return false;
     const DemSample s = dem_->sample(g.lon, g.lat);
@@ -229,7 +249,7 @@ bool RfmTransformer::image_to_ground(double pixel, double line, double z, Ground
   }
   if (dem_) return intersect_by_iteration(col, row, out);
   const double h = options_.heights.constant + (std::isfinite(z) ? z : 0.0);
-  const InverseResult r = inverse_->solve({col, row}, h);
+  const InverseResult r = solve_inverse(col, row, h);
   if (!r.ok()) return false;
   GroundPoint g;
   if (!from_model(r.ground, g)) return false;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "rfm/affine_correction.hpp"
+#include "rfm/inverse_rfm.hpp"
 #include "rfm/polynomial_terms.hpp"
 
 namespace rfm {
@@ -77,6 +78,10 @@ struct RfmModel {
   /// this CRS; RfmTransformer converts from and to WGS 84. Only the JSON
   /// format can store it.
   std::string ground_crs;
+
+  /// A fitted inverse RFM (inverse_rfm.hpp, JSON "inverse"): RfmTransformer
+  /// starts the exact Newton inverse from it.
+  std::optional<InverseRfm> inverse;
 
   /// Where the model was read from (path) and in which format ("RPB", ...).
   std::string source_path;

@@ -11,7 +11,8 @@
 // Ground -> image (GDAL's bDstToSrc = TRUE): height = heights(lon, lat) + z,
 // then the RFM (eq. 1-3), then the inverse of the affine correction.
 // Image -> ground: the affine correction, then the exact Newton inverse
-// (image_to_ground.hpp) at the constant height + z, or the line of sight
+// (image_to_ground.hpp; started from the model's fitted inverse RFM when it
+// has one, inverse_rfm.hpp) at the constant height + z, or the line of sight
 // intersected with the DEM (dem_intersection.hpp; z is not used there).
 //
 // Ground CRS: a model whose JSON "ground_crs" is another horizontal CRS
@@ -88,6 +89,11 @@ class RfmTransformer {
   /// The model's ground domain in WGS 84 lon/lat (converted from the ground
   /// CRS when there is one).
   GroundBox lonlat_domain() const;
+  /// The exact Newton inverse at an ellipsoidal height for RFM pixel
+  /// coordinates (GDAL convention, after the affine correction), started
+  /// from the model's fitted inverse RFM when it has one. The ground point is
+  /// in the model's coordinates (x shifted when it has a ground CRS).
+  InverseResult solve_inverse(double col, double row, double height) const;
 
  private:
   RfmTransformer(const RfmTransformer& from, double ratio_x, double ratio_y);
@@ -101,6 +107,7 @@ class RfmTransformer {
   bool to_model(double lon, double lat, double h, GroundPoint& m) const;
   bool from_model(const GroundPoint& m, GroundPoint& out) const;
   bool intersect_by_iteration(double col, double row, GroundPoint& out) const;
+
   const RfmModel& eval() const { return ground_ ? eval_ : *model_; }
 
   std::shared_ptr<const RfmModel> model_;
