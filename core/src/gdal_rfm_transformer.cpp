@@ -31,6 +31,10 @@ struct ApproxArg {
   GDALTransformerFunc base;
   void* base_arg;
   ApproxOptions options;
+  // Terrain mode (when the base is GenImgProj with an RFM source): the same
+  // GenImgProj with an identity source (output pixel -> lon/lat) and the RFM.
+  void* ground_arg;
+  RfmTransformer* rfm;
 };
 
 constexpr const char* kRfmClass = "RFMTransformer";
@@ -90,6 +94,8 @@ void* rfm_deserialize(CPLXMLNode* node) {
 void approx_cleanup(void* arg) {
   auto* a = static_cast<ApproxArg*>(arg);
   if (a->base_arg) GDALDestroyTransformer(a->base_arg);
+  if (a->ground_arg) GDALDestroyTransformer(a->ground_arg);
+  delete a->rfm;
   delete a;
 }
 
@@ -100,6 +106,7 @@ CPLXMLNode* approx_serialize(void* arg) {
   CPLXMLNode* node = CPLCreateXMLNode(nullptr, CXT_Element, kApproxElement);
   add_value(node, "MaxError", number(a->options.max_error));
   add_value(node, "KnotSpacing", std::to_string(a->options.knot_spacing));
+  if (a->options.terrain) add_value(node, "TerrainMode", "1");
   CPLXMLNode* container = CPLCreateXMLNode(node, CXT_Element, "BaseTransformer");
   CPLAddXMLChild(container, base);
   return node;
@@ -121,6 +128,9 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   // ApproxTransformer (or a bare GenImgProj): so an overview gets GDAL's
   // approximation of the similar base, at the same error threshold.
   // approx_transform() forwards to it (the overview keeps this function).
+  // Ratio 1 is a clone (GDALCloneTransformer for a multi-threaded warp): the
+  // same approximation, so that every thread computes the same values.
+  if (ratio_x == 1.0 && ratio_y == 1.0) return create_approx_transformer(a->base, base, a->options);
   if (a->options.max_error <= 0.0) return base;
   void* approx = GDALCreateApproxTransformer(a->base, base, a->options.max_error);
   if (!approx) {
@@ -147,6 +157,7 @@ void* approx_deserialize(CPLXMLNode* node) {
     o.max_error = parse_number(node, "MaxError", kApproxElement);
     if (CPLGetXMLValue(node, "KnotSpacing", nullptr))
       o.knot_spacing = static_cast<int>(parse_number(node, "KnotSpacing", kApproxElement));
+    o.terrain = CPLTestBool(CPLGetXMLValue(node, "TerrainMode", "NO"));
     if (!(o.max_error >= 0.0) || o.knot_spacing < 1)
       throw Error(std::string(kApproxElement),
                   "MaxError must be >= 0 and KnotSpacing a positive integer");
@@ -175,6 +186,197 @@ bool unit_row(int n, const double* x, const double* y, const double* z) {
   for (int i = 0; i < n; ++i)
     if (y[i] != y[0] || (z && z[i] != z[0]) || x[i] != x[0] + i) return false;
   return true;
+}
+
+// Terrain mode set-up: from the base's XML, the RFM source and a copy of the
+// GenImgProj with an identity source geotransform. Leaves the mode off when
+// the base is anything else.
+void attach_terrain(ApproxArg* a) {
+  CPLXMLNode* tree = GDALSerializeTransformer(a->base, a->base_arg);
+  if (!tree) return;
+  CPLXMLNode* src = nullptr;
+  if (EQUAL(tree->pszValue, "GenImgProjTransformer"))
+    for (CPLXMLNode* c = tree->psChild; c; c = c->psNext)
+      if (c->eType == CXT_Element && STARTS_WITH_CI(c->pszValue, "Src") && c->psChild &&
+          EQUAL(c->psChild->pszValue, kTransformerElement))
+        src = c;
+  if (src) {
+    try {
+      std::unique_ptr<RfmTransformer> rfm = deserialize(src->psChild);
+      CPLRemoveXMLChild(tree, src);
+      CPLDestroyXMLNode(src);
+      CPLCreateXMLElementAndValue(tree, "SrcGeoTransform", "0,1,0,0,0,1");
+      CPLCreateXMLElementAndValue(tree, "SrcInvGeoTransform", "0,1,0,0,0,1");
+      GDALTransformerFunc f = nullptr;
+      void* ground = nullptr;
+      if (GDALDeserializeTransformer(tree, &f, &ground) == CE_None && ground) {
+        a->ground_arg = ground;
+        a->rfm = rfm.release();
+      }
+    } catch (const std::exception&) {
+      // terrain mode stays off; the generic approximation is still right
+    }
+  }
+  CPLDestroyXMLNode(tree);
+}
+
+// Terrain mode, output -> image along a unit row (see approx_transform): the
+// DEM cell edges put kinks into the mapping, so instead of interpolating the
+// image position, interpolate the RFM's value F at the interpolated height
+// and its height derivative F_h between knots, and take each pixel's height
+// from the DEM:  F(i) ~ lerp(F) + lerp(F_h) * (h(i) - lerp(h)).
+// lon/lat are interpolated too (the output grid -> lon/lat map is smooth).
+// Every interval is checked at its midpoint against the exact mapping.
+int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
+  const RfmTransformer& t = *a->rfm;
+  const double first = std::floor(x[0]);
+  const double frac = x[0] - first;
+  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
+  const long long k = a->options.knot_spacing;
+  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const long long ka = floor_div(j0, k) * k;
+  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
+  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
+  const double y0 = y[0];
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
+  // Scratch per thread, bound once (a thread_local in a shared library costs
+  // a call per access).
+  struct Scratch {
+    std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next, accepted;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;
+  auto &lon = sc.lon, &lat = sc.lat, &dpx = sc.dpx, &dpy = sc.dpy, &hh = sc.hh, &fx = sc.fx,
+       &fy = sc.fy, &fhx = sc.fhx, &fhy = sc.fhy, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next, &accepted = sc.accepted;
+  for (auto* v : {&lon, &lat, &dpx, &dpy, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
+  const Dem* dem = t.dem();
+  const double constant = t.options().heights.constant;
+  // Heights at DEM pixel positions; the positions are exact at evaluated
+  // columns and interpolated in between (lon/lat -> DEM pixel is smooth).
+  auto height = [&](double px, double py, double& h) {
+    if (!dem) {
+      h = constant;
+      return true;
+    }
+    const DemSample d = dem->sample_pixel(px, py);
+    h = d.height;
+    return d.ok();
+  };
+  // Exact lon/lat (one ground-transformer call), height, F and F_h.
+  auto evaluate = [&](const std::vector<long long>& c) -> bool {
+    if (c.empty()) return true;
+    const std::size_t q = c.size();
+    bx.resize(q);
+    by.assign(q, y0);
+    bz.assign(q, 0.0);
+    bs.assign(q, 0);
+    for (std::size_t i = 0; i < q; ++i) bx[i] = frac + static_cast<double>(ka + c[i]);
+    g_exact += q;
+    if (!GDALGenImgProjTransform(a->ground_arg, TRUE, static_cast<int>(q), bx.data(), by.data(),
+                                 bz.data(), bs.data()))
+      return false;
+    for (std::size_t i = 0; i < q; ++i) {
+      const auto o = static_cast<std::size_t>(c[i]);
+      known[o] = 1;
+      lon[o] = bx[i];
+      lat[o] = by[i];
+      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
+      const bool at = !dem || dem->to_pixel(bx[i], by[i], dx, dy);
+      dpx[o] = dx;
+      dpy[o] = dy;
+      ok[o] = bs[i] && at && height(dx, dy, h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
+              t.ground_to_image_at(bx[i], by[i], h + 1.0, px1, py1);
+      hh[o] = h;
+      fx[o] = px;
+      fy[o] = py;
+      fhx[o] = px1 - px;
+      fhy[o] = py1 - py;
+    }
+    return true;
+  };
+  // The approximation at column o inside the interval (lo, hi).
+  auto approximate = [&](std::size_t lo, std::size_t hi, std::size_t o, double& px,
+                         double& py) -> bool {
+    const double s = static_cast<double>(o - lo) / static_cast<double>(hi - lo);
+    double h = 0;
+    if (!height(dpx[lo] + s * (dpx[hi] - dpx[lo]), dpy[lo] + s * (dpy[hi] - dpy[lo]), h))
+      return false;
+    const double dh = h - (hh[lo] + s * (hh[hi] - hh[lo]));
+    px = fx[lo] + s * (fx[hi] - fx[lo]) + (fhx[lo] + s * (fhx[hi] - fhx[lo])) * dh;
+    py = fy[lo] + s * (fy[hi] - fy[lo]) + (fhy[lo] + s * (fhy[hi] - fhy[lo])) * dh;
+    return true;
+  };
+  cols.clear();
+  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
+  if (!evaluate(cols)) return FALSE;
+  pending.clear();
+  accepted.clear();
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
+  while (!pending.empty()) {
+    cols.clear();
+    for (const auto& [lo, hi] : pending)
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return FALSE;
+    next.clear();
+    for (const auto& [lo, hi] : pending) {
+      if (hi - lo < 2) continue;  // both ends exact
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      bool split = !ok[l] || !ok[h] || !ok[md];
+      if (!split) {
+        double px = 0, py = 0;
+        split = !approximate(l, h, md, px, py);
+        if (!split) {
+          const double dx = fx[md] - px, dy = fy[md] - py;
+          split = dx * dx + dy * dy > half2;
+        }
+      }
+      if (split) {
+        next.emplace_back(lo, mid);
+        next.emplace_back(mid, hi);
+      } else {
+        accepted.emplace_back(lo, hi);
+      }
+    }
+    pending.swap(next);
+  }
+  for (int i = 0; i < n; ++i) success[i] = 0;
+  // Exact columns first, then the inside of every accepted interval.
+  for (std::size_t o = 0; o < m; ++o) {
+    const long long col = ka + static_cast<long long>(o);
+    if (!known[o] || col < j0 || col > j1) continue;
+    const auto out = static_cast<std::size_t>(col - j0);
+    x[out] = ok[o] ? fx[o] : HUGE_VAL;
+    y[out] = ok[o] ? fy[o] : HUGE_VAL;
+    success[out] = ok[o];
+  }
+  for (const auto& [lo, hi] : accepted) {
+    const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+    for (long long c = from; c <= to; ++c) {
+      const auto o = static_cast<std::size_t>(c);
+      if (known[o]) continue;
+      const auto out = static_cast<std::size_t>(ka + c - j0);
+      double px = 0, py = 0;
+      const bool good =
+          approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
+      x[out] = good ? px : HUGE_VAL;
+      y[out] = good ? py : HUGE_VAL;
+      success[out] = good;
+    }
+  }
+  return TRUE;
 }
 
 }  // namespace
@@ -280,6 +482,7 @@ void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, Approx
   a->base_arg = base_arg;
   a->options = options;
   if (a->options.knot_spacing < 1) a->options.knot_spacing = 1;
+  if (a->options.terrain) attach_terrain(a);
   return a;
 }
 
@@ -294,6 +497,7 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     g_exact += static_cast<unsigned long long>(n > 0 ? n : 0);
     return a->base(a->base_arg, dst_to_src, n, x, y, z, success);
   }
+  if (a->rfm && dst_to_src && (!z || z[0] == 0.0)) return approx_terrain(a, n, x, y, success);
   // Knots and midpoints sit at absolute columns (multiples of knot_spacing,
   // then halves), whatever part of the row is asked for, so that every
   // chunking of a warp (blocks, threads, VRT tiles) gives the same values.
@@ -306,27 +510,41 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
   const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
   const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
   const double y0 = y[0], z0 = z ? z[0] : 0.0;
-  const double half = 0.5 * a->options.max_error;
-  std::vector<double> ex(m), ey(m);
-  std::vector<int> ok(m, 0);
-  std::vector<char> known(m, 0);
-  std::vector<double> bx, by, bz;
-  std::vector<int> bs;
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Scratch per thread (a warp calls this for every row).
+  struct Scratch {
+    std::vector<double> ex, ey, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+  auto &ex = sc.ex, &ey = sc.ey, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next;
+  ex.resize(m);
+  ey.resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
   // Exact values at the listed columns (offsets from ka), one base call.
-  auto evaluate = [&](const std::vector<long long>& cols) -> bool {
-    if (cols.empty()) return true;
-    const std::size_t c = cols.size();
+  auto evaluate = [&](const std::vector<long long>& at) -> bool {
+    if (at.empty()) return true;
+    const std::size_t c = at.size();
     bx.resize(c);
     by.assign(c, y0);
     bz.assign(c, z0);
     bs.assign(c, 0);
-    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + cols[q]);
+    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + at[q]);
     g_exact += c;
     if (!a->base(a->base_arg, dst_to_src, static_cast<int>(c), bx.data(), by.data(), bz.data(),
                  bs.data()))
       return false;
     for (std::size_t q = 0; q < c; ++q) {
-      const std::size_t i = static_cast<std::size_t>(cols[q]);
+      const std::size_t i = static_cast<std::size_t>(at[q]);
       ex[i] = bx[q];
       ey[i] = by[q];
       ok[i] = bs[q] && std::isfinite(bx[q]) && std::isfinite(by[q]);
@@ -334,10 +552,10 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     }
     return true;
   };
-  std::vector<long long> cols;
+  cols.clear();
   for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
   if (!evaluate(cols)) return FALSE;
-  std::vector<std::pair<long long, long long>> pending, next;
+  pending.clear();
   for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
   while (!pending.empty()) {
     cols.clear();
@@ -354,7 +572,8 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
       if (!split) {
         const double t = static_cast<double>(mid - lo) / static_cast<double>(hi - lo);
         const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
-        split = std::hypot(ex[md] - ix, ey[md] - iy) > half;
+        const double dx = ex[md] - ix, dy = ey[md] - iy;
+        split = dx * dx + dy * dy > half2;
       }
       if (split) {
         next.emplace_back(lo, mid);
@@ -364,7 +583,7 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     pending.swap(next);
   }
   // Every other column lies between two known ones of an accepted interval.
-  std::size_t prev = 0;
+  std::size_t prev = 0, nxt = 0;
   for (std::size_t i = 0; i < m; ++i) {
     if (known[i]) prev = i;
     const long long col = ka + static_cast<long long>(i);
@@ -376,8 +595,8 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
       success[out] = ok[i];
       continue;
     }
-    std::size_t nxt = i + 1;
-    while (!known[nxt]) ++nxt;
+    if (nxt <= i)  // the next known column, found once per segment
+      for (nxt = i + 1; !known[nxt];) ++nxt;
     const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
     x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
     y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);

@@ -1,6 +1,8 @@
 // The project's own JSON model format, version 1 (docs/model-json.md).
 #include "rfm/json_model_format.hpp"
 
+#include <proj.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -93,15 +95,19 @@ class Reader {
   }
 
   Coefficients coefficients(const json& obj, const char* key) const {
-    const json& v = member(obj, "", key, "an array of 20 numbers is required");
+    return coefficients(obj, "", key);
+  }
+
+  Coefficients coefficients(const json& obj, const std::string& path, const char* key) const {
+    const std::string name = join(path, key);
+    const json& v = member(obj, path, key, "an array of 20 numbers is required");
     if (!v.is_array())
-      fail(key, std::string("expected an array of 20 numbers, found ") + type_name(v));
+      fail(name, std::string("expected an array of 20 numbers, found ") + type_name(v));
     if (v.size() != static_cast<std::size_t>(kTermCount))
-      fail(key, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
+      fail(name, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
     Coefficients c{};
     for (int i = 0; i < kTermCount; ++i)
-      c[i] =
-          number(v[static_cast<std::size_t>(i)], std::string(key) + "[" + std::to_string(i) + "]");
+      c[i] = number(v[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]");
     return c;
   }
 
@@ -112,6 +118,26 @@ class Reader {
  private:
   const std::string& where_;
 };
+
+/// "" when PROJ knows `crs` as a horizontal geographic or projected CRS,
+/// otherwise what is wrong with it.
+std::string check_ground_crs(const std::string& crs) {
+  PJ_CONTEXT* ctx = proj_context_create();
+  proj_log_level(ctx, PJ_LOG_NONE);
+  PJ* pj = proj_create(ctx, crs.c_str());
+  std::string problem;
+  if (!pj) {
+    problem = "is not a CRS PROJ knows";
+  } else {
+    const PJ_TYPE t = proj_get_type(pj);
+    if (t != PJ_TYPE_GEOGRAPHIC_2D_CRS && t != PJ_TYPE_GEOGRAPHIC_3D_CRS &&
+        t != PJ_TYPE_PROJECTED_CRS)
+      problem = "is not a horizontal geographic or projected CRS";
+    proj_destroy(pj);
+  }
+  proj_context_destroy(ctx);
+  return problem;
+}
 
 /// The last object key that starts before byte `pos` of `text` ("" if
 /// none): names the key a syntax error is in, e.g. "lat_scale": NaN.
@@ -180,13 +206,20 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
   if (doc.contains("comment") && !doc["comment"].is_string())
     r.fail("comment", std::string("expected a string, found ") + type_name(doc["comment"]));
 
+  std::string ground_crs;
   if (doc.contains("ground_crs")) {
     const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
-    if (crs != kGroundCrs)
-      r.fail("ground_crs",
-             "only \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) is supported, "
-             "found \"" +
-                 Reader::excerpt(crs) + "\"");
+    // Another CRS is allowed when PROJ knows it as a horizontal geographic or
+    // projected CRS (RfmTransformer converts; docs/plugin.md).
+    if (crs != kGroundCrs) {
+      const std::string problem = check_ground_crs(crs);
+      if (!problem.empty())
+        r.fail("ground_crs",
+               "expected \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) or a "
+               "horizontal geographic or projected CRS PROJ knows; \"" +
+                   Reader::excerpt(crs) + "\" " + problem);
+      ground_crs = crs;
+    }
   }
   const std::string pixels =
       r.string(doc, "", "pixel_convention", "\"rpc00b-center\": (0,0) is the first pixel's centre");
@@ -197,6 +230,7 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
                Reader::excerpt(pixels) + "\"");
 
   RfmModel m;
+  m.ground_crs = ground_crs;
   const json& n = r.object(doc, "", "normalization");
   r.only_keys(n, "normalization",
               {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
@@ -295,8 +329,22 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
                                       std::to_string(c.determinant()) + ")");
     m.affine_correction = c;
   }
-  // "inverse" and "fit_report" are reserved for later versions of this
-  // reader and ignored here.
+  // The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
+  // coefficients; an empty object is accepted as "none".
+  if (doc.contains("inverse")) {
+    const json& v = r.object(doc, "", "inverse");
+    if (!v.empty()) {
+      r.only_keys(v, "inverse",
+                  {"lon_num_coeff", "lon_den_coeff", "lat_num_coeff", "lat_den_coeff"});
+      InverseRfm inv;
+      inv.lon_num = r.coefficients(v, "inverse", "lon_num_coeff");
+      inv.lon_den = r.coefficients(v, "inverse", "lon_den_coeff");
+      inv.lat_num = r.coefficients(v, "inverse", "lat_num_coeff");
+      inv.lat_den = r.coefficients(v, "inverse", "lat_den_coeff");
+      m.inverse = inv;
+    }
+  }
+  // "fit_report" is reserved for later versions of this reader and ignored.
 
   m.validate(where);
   m.source_path = where;
@@ -315,7 +363,7 @@ std::string format_json_model(const RfmModel& m) {
   ordered_json doc;
   doc["format"] = kFormatTag;
   doc["version"] = kFormatVersion;
-  doc["ground_crs"] = kGroundCrs;
+  doc["ground_crs"] = m.ground_crs.empty() ? std::string(kGroundCrs) : m.ground_crs;
   doc["pixel_convention"] = kPixelConvention;
   ordered_json n;
   n["line_off"] = m.norm.line_off;
@@ -353,6 +401,12 @@ std::string format_json_model(const RfmModel& m) {
                              {"max_col", b.max_col - kRpcToGdalPixelShift},
                              {"min_row", b.min_row - kRpcToGdalPixelShift},
                              {"max_row", b.max_row - kRpcToGdalPixelShift}};
+  }
+  if (m.inverse) {
+    doc["inverse"] = {{"lon_num_coeff", array(m.inverse->lon_num)},
+                      {"lon_den_coeff", array(m.inverse->lon_den)},
+                      {"lat_num_coeff", array(m.inverse->lat_num)},
+                      {"lat_den_coeff", array(m.inverse->lat_den)}};
   }
   if (m.affine_correction) {
     const AffineCorrection& c = *m.affine_correction;

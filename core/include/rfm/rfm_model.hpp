@@ -16,6 +16,7 @@
 #include <string>
 
 #include "rfm/affine_correction.hpp"
+#include "rfm/inverse_rfm.hpp"
 #include "rfm/polynomial_terms.hpp"
 
 namespace rfm {
@@ -69,6 +70,18 @@ struct RfmModel {
   /// evaluators (ground_to_image, ImageToGround) ignore it; RfmTransformer
   /// applies it. Only the JSON format can store it.
   std::optional<AffineCorrection> affine_correction;
+
+  /// The CRS of the ground coordinates (JSON "ground_crs"), when not WGS 84
+  /// lon/lat/ellipsoidal height (empty): a geographic or projected CRS,
+  /// horizontal only (heights stay ellipsoidal), in its east/north order, the
+  /// RFM's "lon" being x (easting). The plain evaluators take coordinates in
+  /// this CRS; RfmTransformer converts from and to WGS 84. Only the JSON
+  /// format can store it.
+  std::string ground_crs;
+
+  /// A fitted inverse RFM (inverse_rfm.hpp, JSON "inverse"): RfmTransformer
+  /// starts the exact Newton inverse from it.
+  std::optional<InverseRfm> inverse;
 
   /// Where the model was read from (path) and in which format ("RPB", ...).
   std::string source_path;
