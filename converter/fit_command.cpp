@@ -4,6 +4,7 @@
 // all nine for the accuracy tables), the model written to every -o.
 #include <cpl_progress.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "rfm/frame_camera.hpp"
 #include "rfm/frame_camera_readers.hpp"
 #include "rfm/linear_pushbroom.hpp"
+#include "rfm/metres_per_degree.hpp"
 #include "rfm/model_io.hpp"
 #include "rfm/number_text.hpp"
 #include "rfm/rfm_fit.hpp"
@@ -35,7 +37,7 @@ const char* const kUsage =
     "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
     "               [--check-grid 18x18] [--check-dem DEM]\n"
     "               [--order 1|2|3] [--denominator separate|common|none]\n"
-    "               [--regularization none|auto|VALUE] [--all-variants]\n"
+    "               [--regularization none|auto|VALUE] [--all-variants] [--inverse]\n"
     "               [--pixel-size-mm MM] [--report FILE.json] [--json] [--quiet] [--overwrite]\n"
     "       rfm fit --gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)\n"
     "\n"
@@ -69,6 +71,8 @@ const char* const kUsage =
     "  --regularization R   none, auto (default: lambda by GCV, raised if a denominator\n"
     "                       would change sign) or a fixed lambda >= 0\n"
     "  --all-variants       also fit the other eight variants for the report (Tables 2-5)\n"
+    "  --inverse            also fit the image -> ground form (eq. 4); stored in .json\n"
+    "                       outputs as the start of the exact inverse\n"
     "  --pixel-size-mm MM   pixel size for the report in mm (default: from the model)\n"
     "  --report FILE.json   write the accuracy report as JSON\n"
     "  --json               print the report as JSON instead of text\n"
@@ -181,7 +185,28 @@ struct FitJob {
   std::optional<std::string> dem, check_dem;
   std::optional<double> pixel_size;
   bool all_variants = false, json = false, overwrite = false;
+  bool inverse = false;  ///< also fit the image -> ground form (eq. 4)
 };
+
+/// The inverse RFM's accuracy at check points: metres east and north, from
+/// the WGS84 radii at each point.
+struct InverseAccuracy {
+  double rms_m = 0.0, max_m = 0.0;
+};
+InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pts) {
+  InverseAccuracy a;
+  double sum = 0.0;
+  for (const FitPoint& p : pts) {
+    const GroundPoint g = image_to_ground_direct(inv, {p.col, p.row}, p.height);
+    const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
+    const double dx = wrapped_longitude_difference(g.lon, p.lon) * mpd.east;
+    const double dy = (g.lat - p.lat) * mpd.north;
+    sum += dx * dx + dy * dy;
+    a.max_m = std::max({a.max_m, std::fabs(dx), std::fabs(dy)});
+  }
+  if (!pts.empty()) a.rms_m = std::sqrt(sum / (2.0 * static_cast<double>(pts.size())));
+  return a;
+}
 
 /// Fits one sensor model and writes its outputs; returns the JSON summary.
 std::string fit_one(const SensorModel& sensor, const std::string& title, const FitJob& job,
@@ -226,6 +251,16 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
 
   if (chosen.check && chosen.check->object_failures < chosen.check->points)
     model.err_rand = chosen.check->horizontal_rms_per_axis_m();
+  std::optional<InverseAccuracy> inverse_check;
+  if (job.inverse) {
+    // eq. 4, fitted on the same control points: the same normalization, so
+    // it is stored as the model's "inverse" (the start of the exact Newton
+    // inverse; JSON only, RPB and _RPC.TXT have no place for it).
+    const InverseFitResult inv = fit_inverse_rfm(points.control, fit);
+    model.inverse = static_cast<const InverseRfm&>(inv.model);
+    inverse_check =
+        inverse_accuracy(inv.model, points.check.empty() ? points.control : points.check);
+  }
   model.ground_validity = control_box(points.control, model.norm);
   model.image_validity =
       ImageBox{0.0, static_cast<double>(sensor.width()), 0.0, static_cast<double>(sensor.height())};
@@ -241,12 +276,21 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
       os << (i ? ", " : "") << json_string(outputs[i]);
     os << "],\n\"order\": " << fit.order << ",\n\"denominator\": \"" << to_string(fit.denominator)
        << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
+       << ",\n\"inverse_check_m\": "
+       << (inverse_check ? "{\"rms\": " + format_double(inverse_check->rms_m) +
+                               ", \"max\": " + format_double(inverse_check->max_m) + "}"
+                         : std::string("null"))
        << ",\n\"report\": " << report_json << "}";
     // The text report lists the warnings; with --json they also go to stderr.
     for (const std::string& w : chosen.diagnostics.warnings)
       std::fprintf(stderr, "rfm fit: warning: %s: %s\n", title.c_str(), w.c_str());
   } else {
     std::fputs(format_fit_report_text(report).c_str(), stdout);
+    if (inverse_check)
+      std::printf(
+          "\nInverse RFM (eq. 4, image + height -> ground), %s points: RMS %.3g m per "
+          "axis, max %.3g m\n",
+          points.check.empty() ? "control" : "check", inverse_check->rms_m, inverse_check->max_m);
     for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
   }
   return os.str();
@@ -276,6 +320,7 @@ int run_fit(const std::vector<std::string>& raw) {
   const std::optional<std::string> denominator = a.value({"--denominator"});
   const std::optional<std::string> regularization = a.value({"--regularization"});
   job.all_variants = a.flag({"--all-variants"});
+  job.inverse = a.flag({"--inverse"});
   job.pixel_size = a.number({"--pixel-size-mm"});
   const std::optional<std::string> report_path = a.value({"--report"});
   job.json = a.flag({"--json"});

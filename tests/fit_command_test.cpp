@@ -8,6 +8,7 @@
 
 #include "rfm/atomic_file.hpp"
 #include "rfm/model_io.hpp"
+#include "rfm/normalized_inverse_rfm.hpp"
 #include "rfm/rigorous_model_json.hpp"
 #include "rfm/rpc_metadata.hpp"
 #include "rfm/terrain_independent_points.hpp"
@@ -246,6 +247,40 @@ TEST(FitCommand, BadRigorousModelsAndHeightRangesAreClearErrors) {
             2);
   EXPECT_NE(out.find("MIN <= MAX"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.RPB")));
+}
+
+}  // namespace
+}  // namespace rfm
+
+namespace rfm {
+namespace {
+
+// --inverse fits eq. 4 and stores it in the JSON model; evaluated directly
+// it lands within millimetres of the rigorous ground points, and the RPB
+// written beside it is unaffected.
+TEST(FitCommand, InverseFormIsStoredInJson) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::run_command(rfm_fit("--model " + sample("spot_pushbroom.json") + " --dem " +
+                                      sample("spot_dem.tif") + " --inverse --quiet -o " +
+                                      dir.file("m.json") + " -o " + dir.file("m.RPB")),
+                              &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("Inverse RFM (eq. 4"), std::string::npos) << out;
+  const RfmModel m = read_model(dir.file("m.json"));
+  ASSERT_TRUE(m.inverse.has_value());
+  EXPECT_FALSE(read_model(dir.file("m.RPB")).inverse.has_value());
+  const auto sensor = read_rigorous_model(sample("spot_pushbroom.json"));
+  TerrainPointOptions tp;
+  tp.dem_path = sample("spot_dem.tif");
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*sensor, tp);
+  double worst_deg = 0.0;
+  for (const FitPoint& p : pts.check) {
+    const GroundPoint g = evaluate_inverse_rfm(*m.inverse, m.norm, {p.col, p.row}, p.height);
+    worst_deg = std::max({worst_deg, std::fabs(g.lon - p.lon), std::fabs(g.lat - p.lat)});
+  }
+  EXPECT_LT(worst_deg, 1e-6);  // about 0.1 m
 }
 
 }  // namespace

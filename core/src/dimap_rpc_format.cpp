@@ -301,16 +301,7 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
 
 GroundPoint direct_model_image_to_ground(const DimapDirectModel& d, const ImagePoint& image,
                                          double height) {
-  const Normalization& n = d.norm;
-  const double x = (image.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale;
-  const double y = (image.row - kRpcToGdalPixelShift - n.line_off) / n.line_scale;
-  const double z = (height - n.height_off) / n.height_scale;
-  const Terms t = rpc00b_terms(x, y, z);
-  GroundPoint g;
-  g.lon = dot_terms(d.lon_num, t) / dot_terms(d.lon_den, t) * n.lon_scale + n.lon_off;
-  g.lat = dot_terms(d.lat_num, t) / dot_terms(d.lat_den, t) * n.lat_scale + n.lat_off;
-  g.height = height;
-  return g;
+  return evaluate_inverse_rfm(d, d.norm, image, height);
 }
 
 DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where) {

@@ -7,14 +7,11 @@
 
 #include "rfm/error.hpp"
 #include "rfm/image_to_ground.hpp"
+#include "rfm/metres_per_degree.hpp"
 
 namespace rfm {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kWgs84A = 6378137.0;
-constexpr double kWgs84E2 = 6.69437999014e-3;
 
 // Accumulates RMS and max |v|.
 struct Accumulator {
@@ -27,17 +24,6 @@ struct Accumulator {
   }
   ErrorStats stats() const { return {n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0, max}; }
 };
-
-// Metres per degree east and north at a latitude (WGS84 radii of curvature
-// N and M: a local ellipsoid approximation, exact to first order).
-void metres_per_degree(double lat_deg, double height, double& east, double& north) {
-  const double phi = lat_deg * kPi / 180.0;
-  const double w = 1.0 - kWgs84E2 * std::sin(phi) * std::sin(phi);
-  const double prime = kWgs84A / std::sqrt(w);
-  const double meridian = kWgs84A * (1.0 - kWgs84E2) / (w * std::sqrt(w));
-  east = (prime + height) * std::cos(phi) * kPi / 180.0;
-  north = (meridian + height) * kPi / 180.0;
-}
 
 std::string number(double v) {
   char buf[32];
@@ -105,7 +91,9 @@ AccuracyStats evaluate_accuracy(const RfmModel& model, const FitPoints& points) 
       continue;
     }
     double east = 0.0, north = 0.0;
-    metres_per_degree(p.lat, p.height, east, north);
+    const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
+    east = mpd.east;
+    north = mpd.north;
     x.add(wrapped_longitude_difference(g.ground.lon, p.lon) * east);
     y.add((g.ground.lat - p.lat) * north);
   }

@@ -8,6 +8,7 @@
 
 #include "rational_fit.hpp"
 #include "rfm/error.hpp"
+#include "rfm/metres_per_degree.hpp"
 #include "rfm/number_text.hpp"
 
 namespace rfm {
@@ -35,10 +36,6 @@ double wrap180(double d) {
   while (d <= -180.0) d += 360.0;
   return d;
 }
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kWgs84A = 6378137.0;
-constexpr double kWgs84E2 = 6.69437999014e-3;
 
 detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
   detail::RationalFitInput in;
@@ -75,12 +72,9 @@ detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization
     in.target[q].resize(m);
     in.weight[q].resize(m);
   }
-  const double phi = n.lat_off * kPi / 180.0;
-  const double w = 1.0 - kWgs84E2 * std::sin(phi) * std::sin(phi);
-  const double prime = kWgs84A / std::sqrt(w);                              // N
-  const double meridian = kWgs84A * (1.0 - kWgs84E2) / (w * std::sqrt(w));  // M
-  const double m_per_lon = std::fabs(n.lon_scale) * kPi / 180.0 * prime * std::cos(phi);
-  const double m_per_lat = std::fabs(n.lat_scale) * kPi / 180.0 * meridian;
+  const MetresPerDegree mpd = metres_per_degree(n.lat_off);
+  const double m_per_lon = std::fabs(n.lon_scale) * mpd.east;
+  const double m_per_lat = std::fabs(n.lat_scale) * mpd.north;
   for (Eigen::Index i = 0; i < m; ++i) {
     const FitPoint& p = pts[i];
     const Terms t = rpc00b_terms((p.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
@@ -217,15 +211,8 @@ FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
 
 GroundPoint image_to_ground_direct(const InverseRfmModel& model, const ImagePoint& image,
                                    double height) {
-  const Normalization& n = model.norm;
-  const Terms t = rpc00b_terms((image.col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
-                               (image.row - kRpcToGdalPixelShift - n.line_off) / n.line_scale,
-                               (height - n.height_off) / n.height_scale);
-  GroundPoint g;
-  g.lon =
-      wrap180(n.lon_off + n.lon_scale * dot_terms(model.lon_num, t) / dot_terms(model.lon_den, t));
-  g.lat = n.lat_off + n.lat_scale * dot_terms(model.lat_num, t) / dot_terms(model.lat_den, t);
-  g.height = height;
+  GroundPoint g = evaluate_inverse_rfm(model, model.norm, image, height);
+  g.lon = wrap180(g.lon);
   return g;
 }
 

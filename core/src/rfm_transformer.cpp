@@ -2,6 +2,8 @@
 // and the overview ratios in one image <-> ground mapping.
 #include "rfm/rfm_transformer.hpp"
 
+#include "rfm/normalized_inverse_rfm.hpp"
+
 #include <proj.h>
 
 #include <algorithm>
@@ -101,16 +103,9 @@ GroundBox RfmTransformer::lonlat_domain() const {
 
 InverseResult RfmTransformer::solve_inverse(double col, double row, double height) const {
   if (model_->inverse) {
-    const Normalization& n = model_->norm;
-    const InverseRfm& inv = *model_->inverse;
-    // RPC00B (centre based) normalized image coordinates and height.
-    const Terms t = rpc00b_terms((col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale,
-                                 (row - kRpcToGdalPixelShift - n.line_off) / n.line_scale,
-                                 (height - n.height_off) / n.height_scale);
-    const double lon =
-        n.lon_off + n.lon_scale * dot_terms(inv.lon_num, t) / dot_terms(inv.lon_den, t);
-    const double lat =
-        n.lat_off + n.lat_scale * dot_terms(inv.lat_num, t) / dot_terms(inv.lat_den, t);
+    const GroundPoint start =
+        evaluate_inverse_rfm(*model_->inverse, model_->norm, {col, row}, height);
+    const double lon = start.lon, lat = start.lat;
     if (std::isfinite(lon) && std::isfinite(lat)) {
       const double x = ground_ ? (lon - x_off_) / x_div_ : lon;
       return inverse_->solve_from({col, row}, height, {x, lat, height});

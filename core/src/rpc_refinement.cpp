@@ -11,14 +11,13 @@
 
 #include "rfm/error.hpp"
 #include "rfm/ground_to_image.hpp"
+#include "rfm/metres_per_degree.hpp"
 #include "rfm/number_text.hpp"
 #include "rfm/outlier_rejection.hpp"
 #include "rfm/rfm_fit.hpp"
 
 namespace rfm {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A point in RPC00B pixels: measured (true) and predicted by the source RPC.
 struct Obs {
@@ -227,11 +226,8 @@ double ground_sample_distance_m(const RfmModel& model) {
   const Normalization& n = model.norm;
   ImageJacobian j;
   ground_to_image(model, GroundPoint{n.lon_off, n.lat_off, n.height_off}, j);
-  const double phi = n.lat_off * kPi / 180.0;
-  const double a = 6378137.0, e2 = 6.69437999014e-3;
-  const double w = 1.0 - e2 * std::sin(phi) * std::sin(phi);
-  const double east = a / std::sqrt(w) * std::cos(phi) * kPi / 180.0;
-  const double north = a * (1.0 - e2) / (w * std::sqrt(w)) * kPi / 180.0;
+  const MetresPerDegree mpd = metres_per_degree(n.lat_off);
+  const double east = mpd.east, north = mpd.north;
   // Pixels per metre, then the area of a pixel on the ground.
   const double det =
       (j.dcol_dlon / east) * (j.drow_dlat / north) - (j.dcol_dlat / north) * (j.drow_dlon / east);

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "rfm/ground_to_image.hpp"
+#include "rfm/normalized_inverse_rfm.hpp"
 #include "rfm/rfm_model.hpp"
 
 namespace rfm {
@@ -28,10 +29,7 @@ const char* to_string(DimapFlavour f);
 /// in RPC00B term order with (L, P, H) replaced by (samp, line, height).
 /// `norm` is the same normalisation as the ground->image model (offsets
 /// already converted to RPC00B's 0-based pixel centre).
-struct DimapDirectModel {
-  Normalization norm;
-  Coefficients lon_num{}, lon_den{}, lat_num{}, lat_den{};
-};
+using DimapDirectModel = NormalizedInverseRfm;
 
 /// Image (GDAL pixel convention) + height -> ground through the direct model.
 GroundPoint direct_model_image_to_ground(const DimapDirectModel& direct, const ImagePoint& image,

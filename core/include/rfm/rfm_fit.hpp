@@ -22,6 +22,7 @@
 #include "rfm/fit_point.hpp"
 #include "rfm/fit_requirements.hpp"
 #include "rfm/ground_to_image.hpp"
+#include "rfm/normalized_inverse_rfm.hpp"
 #include "rfm/rfm_model.hpp"
 #include "rfm/tikhonov_regularization.hpp"
 
@@ -94,10 +95,7 @@ FitResult fit_rfm(const FitPoints& control, const FitOptions& options);
 /// the places of (L, P, H) in RPC00B term order (as DIMAP's inverse models
 /// do). Same normalization fields as the forward model: samp_off/line_off are
 /// RPC00B (centre-based) values.
-struct InverseRfmModel {
-  Normalization norm;
-  Coefficients lon_num{}, lon_den{}, lat_num{}, lat_den{};
-};
+using InverseRfmModel = NormalizedInverseRfm;
 
 /// Evaluates the inverse model at an image point (GDAL convention) and a
 /// height.
