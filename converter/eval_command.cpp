@@ -15,6 +15,7 @@
 #include "rfm/image_to_ground.hpp"
 #include "rfm/model_io.hpp"
 #include "rfm/number_text.hpp"
+#include "rfm/rfm_transformer.hpp"
 
 namespace {
 
@@ -58,6 +59,55 @@ void print_ground(bool ok, const char* why, const rfm::GroundPoint& g) {
                 rfm::format_double(g.height).c_str());
 }
 
+/// Models GDAL's RPC cannot hold (an affine correction, another ground CRS)
+/// go through rfm::RfmTransformer, which applies them; failures have no
+/// finer reason there.
+int eval_extended(const rfm::RfmModel& model, bool inverse, std::optional<double> height,
+                  const std::optional<std::string>& dem_path) {
+  rfm::RfmTransformerOptions fixed_options;
+  const rfm::RfmTransformer fixed(model, fixed_options);
+  std::unique_ptr<rfm::RfmTransformer> on_dem;
+  if (dem_path) {
+    rfm::RfmTransformerOptions o;
+    o.heights.dem_path = *dem_path;
+    on_dem = std::make_unique<rfm::RfmTransformer>(model, o);
+  }
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    const std::vector<double> v = parse_numbers(line, line_no);
+    if (v.empty()) {
+      std::printf("\n");
+      continue;
+    }
+    if (v.size() < 2 || v.size() > 3)
+      throw rfm::Error("standard input, line " + std::to_string(line_no),
+                       std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
+                           ", found " + std::to_string(v.size()) + " numbers");
+    const std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
+    if (!h && !on_dem) {
+      std::printf("failed: no height (give it on the line, --height or --dem)\n");
+      continue;
+    }
+    if (!inverse) {
+      double col = 0.0, row = 0.0;
+      const bool ok = h ? fixed.ground_to_image_at(v[0], v[1], *h, col, row)
+                        : on_dem->ground_to_image(v[0], v[1], 0.0, col, row);
+      if (!ok)
+        std::printf("failed: no image position (outside the DEM or the model)\n");
+      else
+        std::printf("%s %s\n", rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
+    } else {
+      rfm::GroundPoint g;
+      const bool ok = h ? fixed.image_to_ground(v[0], v[1], *h, g)
+                        : on_dem->image_to_ground(v[0], v[1], 0.0, g);
+      print_ground(ok, "no ground position (outside the DEM or the model)", g);
+    }
+  }
+  return 0;
+}
+
 int run_eval(const std::vector<std::string>& argv) {
   rfm::cli::Arguments args(argv);
   if (args.flag({"--help", "-h"})) {
@@ -71,6 +121,8 @@ int run_eval(const std::vector<std::string>& argv) {
   if (pos.size() != 1) throw rfm::cli::UsageError("expected exactly one MODEL");
   if (height && dem_path) throw rfm::cli::UsageError("give --height or --dem, not both");
   const rfm::RfmModel model = rfm::read_model(pos[0]);
+  if (model.affine_correction || !model.ground_crs.empty())
+    return eval_extended(model, inverse, height, dem_path);
   std::unique_ptr<rfm::ImageToGround> solver;
   if (inverse) solver = std::make_unique<rfm::ImageToGround>(model);
   std::unique_ptr<rfm::Dem> dem;

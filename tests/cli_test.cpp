@@ -392,3 +392,46 @@ TEST(CliFit, SeveralImagesWithoutNamePlaceholderIsRefused) {
 
 }  // namespace
 }  // namespace rfm
+
+namespace rfm {
+namespace {
+
+// An affine-corrected model: rfm eval applies the correction (true image =
+// the affine map inverted at the RFM's output), both ways.
+TEST(Cli, EvalAppliesTheAffineCorrection) {
+  const std::string json = std::string(RFM_SOURCE_DIR) + "/samples/ortho/ortho_affine.json";
+  const RfmModel m = read_model(json);
+  ASSERT_TRUE(m.affine_correction.has_value());
+  TempDir dir;
+  write_all(dir.file("in.txt"), "7.0 45.0 500\n7.001 44.9995 650\n");
+  std::string out;
+  ASSERT_EQ(run_command(kCli + " eval " + json + " < " + dir.file("in.txt"), &out), 0) << out;
+  const auto got = parse_lines(out);
+  ASSERT_EQ(got.size(), 2u);
+  const GroundPoint pts[2] = {{7.0, 45.0, 500.0}, {7.001, 44.9995, 650.0}};
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(got[i].size(), 2u) << out;
+    const ImagePoint plain = ground_to_image(m, pts[i]);  // the RFM's own output
+    double r = 0.0, c = 0.0;
+    ASSERT_TRUE(m.affine_correction->to_image(plain.row - 0.5, plain.col - 0.5, r, c));
+    EXPECT_NEAR(got[i][0], c + 0.5, 1e-9);
+    EXPECT_NEAR(got[i][1], r + 0.5, 1e-9);
+    EXPECT_GT(std::hypot(got[i][0] - plain.col, got[i][1] - plain.row), 1.0);
+  }
+  // And back: image -> ground at the same heights returns the points.
+  std::ostringstream in;
+  in.precision(17);
+  for (int i = 0; i < 2; ++i) in << got[i][0] << " " << got[i][1] << " " << pts[i].height << "\n";
+  write_all(dir.file("img.txt"), in.str());
+  ASSERT_EQ(run_command(kCli + " eval --inverse " + json + " < " + dir.file("img.txt"), &out), 0);
+  const auto back = parse_lines(out);
+  ASSERT_EQ(back.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(back[i].size(), 3u) << out;
+    EXPECT_NEAR(back[i][0], pts[i].lon, 1e-10);
+    EXPECT_NEAR(back[i][1], pts[i].lat, 1e-10);
+  }
+}
+
+}  // namespace
+}  // namespace rfm

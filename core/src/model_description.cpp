@@ -54,6 +54,13 @@ ModelDescription describe_model(const RfmModel& m) {
   d.err_rand = m.err_rand;
   d.source_path = m.source_path;
   d.source_format = m.source_format;
+  d.affine_correction = m.affine_correction;
+  d.ground_crs = m.ground_crs;
+  d.has_inverse = m.inverse.has_value();
+  if (m.affine_correction || !m.ground_crs.empty())
+    d.warnings.push_back(
+        "the footprint is that of the plain RFM, in its own ground coordinates: the affine "
+        "correction and the ground CRS are applied by rfm eval, rfm ortho and the GDAL plugin");
 
   const ImageToGround inverse(m);
   const ImageBox& ib = d.image_domain;
@@ -95,6 +102,15 @@ std::string description_to_text(const ModelDescription& d) {
   o << "Source: " << d.source_path << " (" << d.source_format << ")\n";
   o << "Variant: order " << d.order << ", " << to_string(d.denominator) << " denominator"
     << (d.denominator == Denominator::None ? "s (plain polynomial)\n" : "\n");
+  if (!d.ground_crs.empty()) o << "Ground CRS: " << d.ground_crs << "\n";
+  if (d.affine_correction) {
+    const AffineCorrection& a = *d.affine_correction;
+    o << "Affine correction (RPC00B pixels): RFM row = " << format_double(a.row[0]) << " r + "
+      << format_double(a.row[1]) << " c + " << format_double(a.row[2])
+      << ", RFM col = " << format_double(a.col[0]) << " r + " << format_double(a.col[1]) << " c + "
+      << format_double(a.col[2]) << "\n";
+  }
+  if (d.has_inverse) o << "Fitted inverse RFM (eq. 4): present\n";
   o << "Normalization (offset, scale):\n";
   o << "  line    " << format_double(n.line_off) << ", " << format_double(n.line_scale)
     << "  (RPC convention: 0 = centre of the first pixel)\n";
@@ -163,6 +179,12 @@ std::string description_to_json(const ModelDescription& d) {
   j["err_bias"] = d.err_bias < 0 ? json(nullptr) : json(d.err_bias);
   j["err_rand"] = d.err_rand < 0 ? json(nullptr) : json(d.err_rand);
   j["denominator_min_ratio"] = {{"line", d.line_den_min_ratio}, {"sample", d.samp_den_min_ratio}};
+  j["ground_crs"] = d.ground_crs.empty() ? json("EPSG:4979") : json(d.ground_crs);
+  if (d.affine_correction)
+    j["affine_correction"] = {{"row", d.affine_correction->row}, {"col", d.affine_correction->col}};
+  else
+    j["affine_correction"] = nullptr;
+  j["has_inverse"] = d.has_inverse;
   j["warnings"] = d.warnings;
   return j.dump(2) + "\n";
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct ModelDescription {
   std::array<bool, 4> footprint_low_ok{}, footprint_high_ok{};
   double err_bias = -1.0, err_rand = -1.0;
   std::string source_path, source_format;
+  /// What GDAL's RPC cannot hold (JSON models only): shown, and the
+  /// footprint is computed with the plain RFM (a note says so).
+  std::optional<AffineCorrection> affine_correction;
+  std::string ground_crs;
+  bool has_inverse = false;
   /// Smallest |denominator| relative to its value at the centre, over a
   /// dense grid of the domain; negative when a denominator changes sign.
   double line_den_min_ratio = 1.0, samp_den_min_ratio = 1.0;
