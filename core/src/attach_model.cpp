@@ -15,6 +15,7 @@
 
 #include "rfm/atomic_file.hpp"
 #include "rfm/error.hpp"
+#include "text_compare.hpp"
 #include "rfm/gdal_rpc_source.hpp"
 #include "rfm/rpb_format.hpp"
 #include "rfm/rpc_metadata.hpp"
@@ -54,14 +55,7 @@ std::string path_without_extension(const std::string& image_path) {
   return (p.parent_path() / p.stem()).string();
 }
 
-bool iequals(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::toupper(static_cast<unsigned char>(a[i])) !=
-        std::toupper(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
+using detail::iequals;
 
 // GDAL matches sidecar names case-insensitively against the directory
 // listing (CPLCheckForFile), so "scene.rpb" counts for "scene.RPB".

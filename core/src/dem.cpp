@@ -14,6 +14,7 @@
 #include <set>
 #include <vector>
 
+#include "proj_handles.hpp"
 #include "rfm/error.hpp"
 
 namespace rfm {
@@ -40,11 +41,8 @@ struct GdalInit {
   GdalInit() { GDALAllRegister(); }
 };
 
-// Owns a PJ; PROJ objects are released with proj_destroy.
-struct PjDeleter {
-  void operator()(PJ* p) const { proj_destroy(p); }
-};
-using PjPtr = std::unique_ptr<PJ, PjDeleter>;
+using detail::PjPtr;
+using detail::proj_error;
 
 }  // namespace
 
@@ -76,11 +74,6 @@ struct Dem::Projection {
 };
 
 namespace {
-
-std::string proj_error(PJ_CONTEXT* ctx) {
-  const int err = proj_context_errno(ctx);
-  return err ? proj_context_errno_string(ctx, err) : "unknown PROJ error";
-}
 
 // The vertical conversion (DEM compound CRS -> WGS84 ellipsoidal heights)
 // that does not rely on a missing grid; throws naming the missing grids.

@@ -4,20 +4,14 @@
 #include <sstream>
 
 #include "rfm/error.hpp"
+#include "text_compare.hpp"
 #include "rfm/number_text.hpp"
 
 namespace rfm {
 
 namespace {
 
-bool iequals(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::toupper(static_cast<unsigned char>(a[i])) !=
-        std::toupper(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
+using detail::iequals;
 
 std::string excerpt(const std::string& s) {
   std::string e = s.size() > 40 ? s.substr(0, 40) + "..." : s;

@@ -31,14 +31,6 @@ std::string to_upper(std::string s) {
   return s;
 }
 
-bool iequals(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::toupper(static_cast<unsigned char>(a[i])) !=
-        std::toupper(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
 
 RfmModel model_from_items(const KeyValues& items, const std::string& where,
                           const KeyLocator& locate) {

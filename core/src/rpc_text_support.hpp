@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "text_compare.hpp"
+
 #include "rfm/rfm_model.hpp"
 #include "rfm/rpc_metadata.hpp"
 
@@ -31,8 +33,7 @@ using KeyLocator = std::function<std::string(const std::string& rpc_key)>;
 RfmModel model_from_items(const KeyValues& items, const std::string& where,
                           const KeyLocator& locate);
 
-/// Lower-case/upper-case helpers for ASCII keys.
+/// Upper-case copy of an ASCII key (iequals is in text_compare.hpp).
 std::string to_upper(std::string s);
-bool iequals(const std::string& a, const std::string& b);
 
 }  // namespace rfm::detail

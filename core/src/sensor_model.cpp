@@ -7,26 +7,16 @@
 #include <memory>
 #include <utility>
 
+#include "proj_handles.hpp"
 #include "rfm/error.hpp"
 
 namespace rfm {
 
 namespace {
 
-struct ContextDeleter {
-  void operator()(PJ_CONTEXT* c) const { proj_context_destroy(c); }
-};
-struct PjDeleter {
-  void operator()(PJ* p) const { proj_destroy(p); }
-};
-using ContextPtr = std::unique_ptr<PJ_CONTEXT, ContextDeleter>;
-using PjPtr = std::unique_ptr<PJ, PjDeleter>;
-
-std::string proj_error(PJ_CONTEXT* ctx) {
-  const int err = proj_context_errno(ctx);
-  const char* s = err ? proj_context_errno_string(ctx, err) : nullptr;
-  return s ? std::string(s) : std::string("unknown PROJ error");
-}
+using ContextPtr = detail::ProjContextPtr;
+using detail::PjPtr;
+using detail::proj_error;
 
 double dot(const CartesianPoint& a, const CartesianPoint& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
