@@ -50,6 +50,28 @@ std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) 
   return v;
 }
 
+/// Reads the next input line into `v` (2 or 3 numbers); an empty line is
+/// echoed as an empty output line and skipped. False at the end of input.
+/// Standard input is read once per process, so the line count lives here.
+std::size_t line_no = 0;
+bool next_point(bool inverse, std::vector<double>& v) {
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    v = parse_numbers(line, line_no);
+    if (v.empty()) {
+      std::printf("\n");
+      continue;
+    }
+    if (v.size() < 2 || v.size() > 3)
+      throw rfm::Error("standard input, line " + std::to_string(line_no),
+                       std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
+                           ", found " + std::to_string(v.size()) + " numbers");
+    return true;
+  }
+  return false;
+}
+
 /// One output line of the inverse: "lon lat h", or the failure marker.
 void print_ground(bool ok, const char* why, const rfm::GroundPoint& g) {
   if (!ok)
@@ -72,19 +94,8 @@ int eval_extended(const rfm::RfmModel& model, bool inverse, std::optional<double
     o.heights.dem_path = *dem_path;
     on_dem = std::make_unique<rfm::RfmTransformer>(model, o);
   }
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(std::cin, line)) {
-    ++line_no;
-    const std::vector<double> v = parse_numbers(line, line_no);
-    if (v.empty()) {
-      std::printf("\n");
-      continue;
-    }
-    if (v.size() < 2 || v.size() > 3)
-      throw rfm::Error("standard input, line " + std::to_string(line_no),
-                       std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
-                           ", found " + std::to_string(v.size()) + " numbers");
+  std::vector<double> v;
+  while (next_point(inverse, v)) {
     const std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
     if (!h && !on_dem) {
       std::printf("failed: no height (give it on the line, --height or --dem)\n");
@@ -132,19 +143,8 @@ int run_eval(const std::vector<std::string>& argv) {
     if (inverse) intersector = std::make_unique<rfm::DemIntersector>(*solver, *dem);
   }
 
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(std::cin, line)) {
-    ++line_no;
-    const std::vector<double> v = parse_numbers(line, line_no);
-    if (v.empty()) {
-      std::printf("\n");
-      continue;
-    }
-    if (v.size() < 2 || v.size() > 3)
-      throw rfm::Error("standard input, line " + std::to_string(line_no),
-                       std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
-                           ", found " + std::to_string(v.size()) + " numbers");
+  std::vector<double> v;
+  while (next_point(inverse, v)) {
     std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
     if (!h && dem && !inverse) {
       const rfm::DemSample s = dem->sample(v[0], v[1]);
