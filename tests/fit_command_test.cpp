@@ -285,3 +285,36 @@ TEST(FitCommand, InverseFormIsStoredInJson) {
 
 }  // namespace
 }  // namespace rfm
+
+namespace rfm {
+namespace {
+
+// The paper's aerial case without distortion: every rational variant of
+// order >= 2 reproduces the camera to <= 1e-5 px RMS at check points at DEM
+// heights; the plain polynomials cannot (the paper's finding: a central
+// projection is a ratio), and all nine variants report.
+TEST(FitCommand, AerialFrameEveryRationalVariantOfOrderTwoOrMore) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::run_command("{ " +
+                                  rfm_fit("--model " + sample("aerial_frame.json") + " --dem " +
+                                          sample("aerial_dem.tif") + " --all-variants --json -o " +
+                                          dir.file("a.RPB")) +
+                                  " 2>/dev/null; }",
+                              &out),
+            0)
+      << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  ASSERT_EQ(j["report"]["variants"].size(), 9u);
+  for (const nlohmann::json& v : j["report"]["variants"]) {
+    ASSERT_TRUE(v["fitted"].get<bool>()) << v.dump();
+    const double rms = std::max(v["check"]["image_px"]["row"]["rms"].get<double>(),
+                                v["check"]["image_px"]["col"]["rms"].get<double>());
+    if (v["order"].get<int>() >= 2 && v["denominator"] != "none")
+      EXPECT_LE(rms, 1e-5) << v["order"] << " " << v["denominator"];
+    if (v["denominator"] == "none") EXPECT_GT(rms, 1.0) << v["order"];
+  }
+}
+
+}  // namespace
+}  // namespace rfm
