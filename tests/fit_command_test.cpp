@@ -310,9 +310,12 @@ TEST(FitCommand, AerialFrameEveryRationalVariantOfOrderTwoOrMore) {
     ASSERT_TRUE(v["fitted"].get<bool>()) << v.dump();
     const double rms = std::max(v["check"]["image_px"]["row"]["rms"].get<double>(),
                                 v["check"]["image_px"]["col"]["rms"].get<double>());
-    if (v["order"].get<int>() >= 2 && v["denominator"] != "none")
+    if (v["order"].get<int>() >= 2 && v["denominator"] != "none") {
       EXPECT_LE(rms, 1e-5) << v["order"] << " " << v["denominator"];
-    if (v["denominator"] == "none") EXPECT_GT(rms, 1.0) << v["order"];
+    }
+    if (v["denominator"] == "none") {
+      EXPECT_GT(rms, 1.0) << v["order"];
+    }
   }
 }
 
