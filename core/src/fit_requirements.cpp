@@ -3,7 +3,11 @@
 namespace rfm {
 
 FitRequirements fit_requirements(int order, Denominator denominator) {
-  const int k = term_count_for_order(order);
+  return fit_requirements_for_terms(term_count_for_order(order), denominator);
+}
+
+FitRequirements fit_requirements_for_terms(int terms, Denominator denominator) {
+  const int k = terms;
   switch (denominator) {
     case Denominator::Separate:
       return {2 * (2 * k - 1), 2 * k - 1};

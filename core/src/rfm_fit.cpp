@@ -93,19 +93,6 @@ detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization
 }
 
 // Normalized variables and targets of the forward model.
-// Unknowns of the systems and points needed once some terms are dropped.
-FitRequirements requirements_for(int active_terms, Denominator d) {
-  const int k = active_terms;
-  switch (d) {
-    case Denominator::Separate:
-      return {2 * (2 * k - 1), 2 * k - 1};
-    case Denominator::Common:
-      return {3 * k - 1, (3 * k - 1 + 1) / 2};
-    case Denominator::None:
-      return {2 * k, k};
-  }
-  return {};
-}
 
 std::string variant_name(int order, Denominator d) {
   return "order " + std::to_string(order) + " " + to_string(d);
@@ -140,7 +127,7 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
       diag.dropped_terms.push_back(term_name(j));
     }
   }
-  const FitRequirements need = requirements_for(active, opt.denominator);
+  const FitRequirements need = fit_requirements_for_terms(active, opt.denominator);
   if (static_cast<long long>(points) < need.minimum_points) {
     // The nearest variant these points can fit: the shared denominator
     // first (fewer unknowns, same order), then one order lower, then none.
@@ -158,7 +145,8 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
       std::array<int, 3> dd{};
       const std::array<bool, kTermCount> act = active_for(order, dd);
       const int k = static_cast<int>(std::count(act.begin(), act.end(), true));
-      if (static_cast<long long>(points) < requirements_for(k, d).minimum_points) continue;
+      if (static_cast<long long>(points) < fit_requirements_for_terms(k, d).minimum_points)
+        continue;
       std::string alt = order != opt.order ? "--order " + std::to_string(order) : "";
       if (d != opt.denominator)
         alt += std::string(alt.empty() ? "" : " ") + "--denominator " + to_string(d);
@@ -191,6 +179,15 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
 
 }  // namespace
 
+namespace {
+// What the solution adds to the diagnostics prepare() filled.
+void take_solution_diagnostics(const detail::RationalFitOutput& out, FitDiagnostics& d) {
+  d.systems = out.systems;
+  d.min_denominator = out.min_denominator;
+  d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+}
+}  // namespace
+
 FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   FitResult result;
   RfmModel& m = result.model;
@@ -202,10 +199,7 @@ FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   m.line_den = out.den[0];
   m.samp_num = out.num[1];
   m.samp_den = out.den[1];
-  FitDiagnostics& d = result.diagnostics;
-  d.systems = out.systems;
-  d.min_denominator = out.min_denominator;
-  d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  take_solution_diagnostics(out, result.diagnostics);
   return result;
 }
 
@@ -227,10 +221,7 @@ InverseFitResult fit_inverse_rfm(const FitPoints& control, const FitOptions& opt
   m.lon_den = out.den[0];
   m.lat_num = out.num[1];
   m.lat_den = out.den[1];
-  FitDiagnostics& d = result.diagnostics;
-  d.systems = out.systems;
-  d.min_denominator = out.min_denominator;
-  d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  take_solution_diagnostics(out, result.diagnostics);
   return result;
 }
 

@@ -18,6 +18,10 @@ struct FitRequirements {
 };
 FitRequirements fit_requirements(int order, Denominator denominator);
 
+/// The same for polynomials of `terms` terms each (fewer than the order's
+/// when some terms are dropped).
+FitRequirements fit_requirements_for_terms(int terms, Denominator denominator);
+
 /// Name of an RPC00B term: "1", "L", "P", "H", "LP", ..., "L^2", ..., "H^3".
 std::string term_name(int term);
 
