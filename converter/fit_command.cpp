@@ -402,6 +402,9 @@ int run_fit(const std::vector<std::string>& raw) {
   for (const NamedSensorModel& m : models) {
     for (const std::string& out : outputs_of(m.name)) {
       format_for_destination(out);
+      const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+      if (!folder.empty() && !std::filesystem::is_directory(folder))
+        throw Error(out, "the folder " + folder.string() + " does not exist; create it first");
       if (!job.overwrite && std::filesystem::exists(out))
         throw Error(out, "the output exists; use --overwrite to replace it");
     }

@@ -435,3 +435,21 @@ TEST(Cli, EvalAppliesTheAffineCorrection) {
 
 }  // namespace
 }  // namespace rfm
+
+namespace rfm {
+namespace {
+
+TEST(CliFit, AMissingOutputFolderIsRefusedBeforeTheWork) {
+  TempDir dir;
+  std::string out;
+  EXPECT_EQ(run_command(kCli + " fit --model " + std::string(RFM_SOURCE_DIR) +
+                            "/samples/aerial_frame.json --height-range 650 950 -o " +
+                            dir.file("nowhere/a.RPB"),
+                        &out),
+            1);
+  EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+  EXPECT_NE(out.find("does not exist"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace rfm
