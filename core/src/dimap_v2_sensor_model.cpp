@@ -33,12 +33,6 @@ std::vector<double> coefficients(const CPLXMLNode* node, const std::string& pref
   return c;
 }
 
-double evaluate(const std::vector<double>& c, double x) {
-  double v = 0.0;
-  for (std::size_t i = c.size(); i-- > 0;) v = v * x + c[i];
-  return v;
-}
-
 }  // namespace
 
 bool is_dimap_v2_physical(const std::string& text) {
@@ -135,7 +129,8 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
   // index, the SPOT 6 Dataset_Extent corners are off by 6 m or 1.5 m.
   for (double c = first; c <= last; c += 1.0) {
     const double idx = c - first;
-    d.look_directions.push_back({evaluate(ylos, idx), -evaluate(xlos, idx), 1.0});
+    d.look_directions.push_back(
+        {detail::evaluate_polynomial(ylos, idx), -detail::evaluate_polynomial(xlos, idx), 1.0});
   }
   d.first_detector_col = first - 0.5;
   d.velocity_aberration = false;

@@ -35,12 +35,6 @@ std::vector<double> polynomial(const CPLXMLNode* node, const std::string& where,
   return c;
 }
 
-double evaluate(const std::vector<double>& c, double x) {
-  double v = 0.0;
-  for (std::size_t i = c.size(); i-- > 0;) v = v * x + c[i];
-  return v;
-}
-
 }  // namespace
 
 bool is_phr_dimap_root_element(const std::string& name) {
@@ -125,7 +119,8 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
   for (int i = 0; i < samples; ++i) {
     const double t = -margin + i * step;
     const double x = (start_of_day + t - offset) / scale;
-    Quaternion qq{evaluate(q[0], x), evaluate(q[1], x), evaluate(q[2], x), evaluate(q[3], x)};
+    Quaternion qq{detail::evaluate_polynomial(q[0], x), detail::evaluate_polynomial(q[1], x),
+                  detail::evaluate_polynomial(q[2], x), detail::evaluate_polynomial(q[3], x)};
     d.attitude.push_back({t, qq});
   }
 
@@ -160,7 +155,8 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
   // shift, against the vendor RFM and the CNES grid.
   for (double c = first; c <= last; c += 1.0) {
     const double index = c - 1.0;
-    d.look_directions.push_back({evaluate(psi_y, index), -evaluate(psi_x, index), 1.0});
+    d.look_directions.push_back({detail::evaluate_polynomial(psi_y, index),
+                                 -detail::evaluate_polynomial(psi_x, index), 1.0});
   }
   d.first_detector_col = first - 0.5;
   // The CNES model applies neither (the corrected attitudes absorb the

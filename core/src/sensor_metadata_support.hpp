@@ -47,4 +47,12 @@ std::vector<const CPLXMLNode*> children_named(const CPLXMLNode* node, const char
 /// The direct text of an element (its first text child), "" when none.
 std::string node_text(const CPLXMLNode* node);
 
+/// The polynomial c[0] + c[1] x + c[2] x^2 + ... at x (Horner), as the
+/// DIMAP look-angle and attitude polynomials are given.
+inline double evaluate_polynomial(const std::vector<double>& c, double x) {
+  double v = 0.0;
+  for (std::size_t i = c.size(); i-- > 0;) v = v * x + c[i];
+  return v;
+}
+
 }  // namespace rfm::detail
