@@ -12,10 +12,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "rfm/error.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/rigorous_model_json.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/util/error.hpp"
 
 namespace {
 

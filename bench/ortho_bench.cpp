@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "rfm/model_io.hpp"
-#include "rfm/orthorectify.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/gdal/orthorectify.hpp"
 
 namespace fs = std::filesystem;
 using namespace rfm;

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "rfm/ground_to_image.hpp"
-#include "rfm/image_to_ground.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/image_to_ground.hpp"
 
 namespace {
 

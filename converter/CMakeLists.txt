@@ -3,6 +3,5 @@
 file(GLOB RFM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rfm ${RFM_CLI_SOURCES})
 target_link_libraries(rfm PRIVATE rfmcore rfm_warnings)
-target_compile_definitions(rfm PRIVATE RFM_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(rfm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS rfm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "arguments.hpp"
-#include "rfm/attach_model.hpp"
-#include "rfm/model_io.hpp"
+#include "rfm/formats/attach_model.hpp"
+#include "rfm/formats/model_io.hpp"
 
 namespace {
 

@@ -8,14 +8,14 @@
 #include <sstream>
 
 #include "arguments.hpp"
-#include "rfm/dem.hpp"
-#include "rfm/dem_intersection.hpp"
-#include "rfm/error.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/image_to_ground.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/number_text.hpp"
-#include "rfm/rfm_transformer.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/image_to_ground.hpp"
+#include "rfm/terrain/dem.hpp"
+#include "rfm/terrain/dem_intersection.hpp"
+#include "rfm/transform/rfm_transformer.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace {
 

@@ -8,11 +8,11 @@
 
 #include "arguments.hpp"
 #include "gcp_options.hpp"
-#include "rfm/atomic_file.hpp"
-#include "rfm/error.hpp"
-#include "rfm/gcp_fit.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/number_text.hpp"
+#include "rfm/fit/gcp_fit.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace rfm::cli {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <mutex>
 
-#include "rfm/error.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm::cli {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "arguments.hpp"
-#include "rfm/gcp_io.hpp"
+#include "rfm/gcps/gcp_io.hpp"
 
 namespace rfm::cli {
 

@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "arguments.hpp"
-#include "rfm/model_description.hpp"
-#include "rfm/model_io.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/model/model_description.hpp"
 
 namespace {
 

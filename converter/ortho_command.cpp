@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "arguments.hpp"
-#include "rfm/error.hpp"
-#include "rfm/number_text.hpp"
-#include "rfm/orthorectify.hpp"
+#include "rfm/gdal/orthorectify.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace {
 

@@ -8,11 +8,11 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 #include "gcp_options.hpp"
-#include "rfm/atomic_file.hpp"
-#include "rfm/attach_model.hpp"
-#include "rfm/error.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rpc_refinement.hpp"
+#include "rfm/fit/rpc_refinement.hpp"
+#include "rfm/formats/attach_model.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm::cli {
 namespace {

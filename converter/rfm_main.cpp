@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "rfm/error.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/version.hpp"
 
 namespace {
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 1 : 0;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::printf("rfm %s\n", RFM_VERSION_STRING);
+    std::printf("rfm %s\n", rfm::library_version());
     return 0;
   }
   const std::string name = argv[1];

@@ -7,7 +7,7 @@
 #include <gdal.h>
 #include <gdal_priv.h>
 
-#include "rfm/gdal_rfm_transformer.hpp"
+#include "rfm/gdal/gdal_rfm_transformer.hpp"
 
 extern "C" void CPL_DLL GDALRegister_RFM();
 

@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB RFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(rfm_tests ${RFM_TEST_SOURCES})
-target_include_directories(rfm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# White-box tests may include the library's private headers.
+target_include_directories(rfm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${RFM_CORE_PRIVATE_INCLUDE_DIR})
 target_link_libraries(rfm_tests PRIVATE rfmcore GTest::gtest GTest::gtest_main PROJ::proj
                       Eigen3::Eigen nlohmann_json::nlohmann_json rfm_warnings)
 # The real data lives beside the clone (../shared/data), as in CI.
@@ -23,3 +24,9 @@ gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
 add_test(NAME InstallPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
                  ${RFM_SHARED_DATA_DIR}/rpc/gdal_autotest/md_dg.RPB)
+
+# The core's layers (core/layers.txt): no include points up a layer, and the
+# check itself fails on a planted upward include.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME LayeringCheck
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})

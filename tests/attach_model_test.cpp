@@ -1,7 +1,7 @@
 // attach_model: after attaching, GDAL 3.6.2 itself (the gdaltransform tool
 // and the RPC transformer on the reopened dataset) must use our model, and
 // attach_model must refuse to write files GDAL would ignore.
-#include "rfm/attach_model.hpp"
+#include "rfm/formats/attach_model.hpp"
 
 #include <cpl_string.h>
 #include <gdal.h>
@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "rfm/error.hpp"
-#include "rfm/gdal_rpc_source.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "formats/gdal_rpc_source.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace fs = std::filesystem;

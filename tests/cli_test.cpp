@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "rfm/ground_to_image.hpp"
-#include "rfm/image_to_ground.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/image_to_ground.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

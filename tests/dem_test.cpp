@@ -2,7 +2,7 @@
 // vertical datums) and line-of-sight intersection: closed-form planes and
 // slopes, the first surface from above, failures, and GDAL's RPC transformer
 // with RPC_DEM as the oracle.
-#include "rfm/dem.hpp"
+#include "rfm/terrain/dem.hpp"
 
 #include <gdal.h>
 #include <gtest/gtest.h>
@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "rfm/dem_intersection.hpp"
-#include "rfm/error.hpp"
-#include "rfm/image_to_ground.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/image_to_ground.hpp"
+#include "rfm/terrain/dem_intersection.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

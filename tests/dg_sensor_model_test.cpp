@@ -12,12 +12,12 @@
 #include <functional>
 #include <string>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/dg_xml_rpc_format.hpp"
-#include "rfm/dg_xml_sensor_model.hpp"
-#include "rfm/error.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "formats/dg_xml_rpc_format.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "sensors/readers/dg_xml_sensor_model.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
 

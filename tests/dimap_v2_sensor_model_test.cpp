@@ -1,7 +1,7 @@
 // The DIMAP v2 physical model (dimap_v2_sensor_model.hpp) on COSI-Corr's
 // SPOT 6 DIM (non-commercial licence, read in place): the Dataset_Extent
 // corners and centre, closure, and an RFM fitted by the paper's scheme.
-#include "rfm/dimap_v2_sensor_model.hpp"
+#include "sensors/readers/dimap_v2_sensor_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <string>
 
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
 

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/normalized_inverse_rfm.hpp"
-#include "rfm/rigorous_model_json.hpp"
-#include "rfm/rpc_metadata.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/util/atomic_file.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

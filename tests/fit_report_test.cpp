@@ -1,15 +1,15 @@
 // The fit accuracy report: closed-form image and object errors, the nine
 // variants of the paper's tables on a real RPC, text and JSON layout.
-#include "rfm/fit_report.hpp"
+#include "rfm/fit/fit_report.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "rfm/rpc_metadata.hpp"
-#include "rfm/sensor_model_io.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/sensors/readers/sensor_model_io.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

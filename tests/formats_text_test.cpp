@@ -11,14 +11,14 @@
 #include <random>
 #include <sstream>
 
-#include "rfm/alos_rpc_format.hpp"
-#include "rfm/atomic_file.hpp"
-#include "rfm/error.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/json_model_format.hpp"
-#include "rfm/rpb_format.hpp"
-#include "rfm/rpc_metadata.hpp"
-#include "rfm/rpc_txt_format.hpp"
+#include "formats/alos_rpc_format.hpp"
+#include "formats/json_model_format.hpp"
+#include "formats/rpb_format.hpp"
+#include "formats/rpc_txt_format.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

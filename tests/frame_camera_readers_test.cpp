@@ -5,7 +5,7 @@
 // own projection (orthority's K [R|t], OpenSfM's Brown camera in its
 // topocentric frame), then an RFM fitted to it is checked at independent
 // check points (<= 0.01 px).
-#include "rfm/frame_camera_readers.hpp"
+#include "rfm/sensors/readers/frame_camera_readers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,10 +16,10 @@
 #include <functional>
 #include <string>
 
-#include "rfm/error.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

@@ -2,7 +2,7 @@
 // SPOT-like rigorous pushbroom sample: noise-free, 0.3 px noise at 4, 2 and 1
 // heights, gross outliers. Accuracy is always measured against the rigorous
 // model at independent points.
-#include "rfm/gcp_fit.hpp"
+#include "rfm/fit/gcp_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <random>
 #include <set>
 
-#include "rfm/error.hpp"
-#include "rfm/rigorous_model_json.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/util/error.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // GCP readers (gcp_io.hpp) and the `rfm fit --gcps` / `rfm refine` commands:
 // every format read back to known values, bad files refused with the file,
 // line and column in the message and exit code 1.
-#include "rfm/gcp_io.hpp"
+#include "rfm/gcps/gcp_io.hpp"
 
 #include <gdal.h>
 #include <gtest/gtest.h>
@@ -14,10 +14,10 @@
 #include <random>
 #include <sstream>
 
-#include "rfm/error.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rpc_refinement.hpp"
+#include "rfm/fit/rpc_refinement.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace {

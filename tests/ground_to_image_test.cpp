@@ -1,11 +1,12 @@
 // Ground -> image: closed-form cases, analytic derivatives against finite
 // differences, and GDAL's own RPC transformer as the oracle.
+#include "rfm/model/ground_to_image.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "rfm/ground_to_image.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

@@ -1,7 +1,7 @@
 // Image + height -> ground: closed-form affine inverses, round trips over the
 // domain of real RPCs read by GDAL, GDAL's own inverse as the oracle, and the
 // per-point failure reasons.
-#include "rfm/image_to_ground.hpp"
+#include "rfm/model/image_to_ground.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "rfm/error.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

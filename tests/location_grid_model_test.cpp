@@ -3,17 +3,17 @@
 // (Global_RFM of the PHRDIMAP file, read by rfm's DIMAP reader): the grid
 // model itself, and an RFM fitted to it by the terrain-independent scheme,
 // compared inside the RFM's height range (575 +- 85 m).
-#include "rfm/location_grid_model.hpp"
+#include "sensors/location_grid_model.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 
-#include "rfm/dimap_rpc_format.hpp"
-#include "rfm/error.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "formats/dimap_rpc_format.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
 
@@ -69,7 +69,7 @@ TEST(LocationGridModel, GridAndFittedRpcAgainstVendorRfm) {
   }
   std::printf("fitted RPC vs vendor RFM: max %.4f px\n", worst);
   EXPECT_LT(fit_vs_grid.max, 0.001);  // measured 4e-5 px
-  EXPECT_LT(worst, 0.003);  // measured 0.0014 px
+  EXPECT_LT(worst, 0.003);            // measured 0.0014 px
 }
 
 TEST(LocationGridModel, BadGridsAreErrors) {

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "rfm/gdal_rfm_transformer.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/orthorectify.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/gdal/gdal_rfm_transformer.hpp"
+#include "rfm/gdal/orthorectify.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace {

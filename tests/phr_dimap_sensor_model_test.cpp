@@ -1,6 +1,6 @@
 // The Pleiades PHR DIMAP v1 physical model (phr_dimap_sensor_model.hpp)
 // against the CNES location grid and the vendor RFM of the same scene.
-#include "rfm/phr_dimap_sensor_model.hpp"
+#include "sensors/readers/phr_dimap_sensor_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <string>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/dimap_rpc_format.hpp"
-#include "rfm/location_grid_model.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "formats/dimap_rpc_format.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "sensors/location_grid_model.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
 

@@ -2,7 +2,7 @@
 // oracle), of a projective mapping by the joint common-denominator solve, of
 // every variant from points of that variant; refusals and dropped terms;
 // Tikhonov regularization on noisy points; the inverse form.
-#include "rfm/rfm_fit.hpp"
+#include "rfm/fit/rfm_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 #include <functional>
 #include <random>
 
-#include "rfm/error.hpp"
-#include "rfm/number_text.hpp"
-#include "rfm/rigorous_model_json.hpp"
-#include "rfm/rpc_metadata.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

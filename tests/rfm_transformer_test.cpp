@@ -2,7 +2,7 @@
 // closed form, overview ratios, XML round trips, GDALTransformerFunc
 // per-point failures, and the checked approximation (error bound, chunking
 // independence).
-#include "rfm/rfm_transformer.hpp"
+#include "rfm/transform/rfm_transformer.hpp"
 
 #include <cpl_conv.h>
 #include <gdal.h>
@@ -13,12 +13,12 @@
 #include <filesystem>
 #include <vector>
 
-#include "rfm/attach_model.hpp"
-#include "rfm/error.hpp"
-#include "rfm/gdal_rfm_transformer.hpp"
-#include "rfm/json_model_format.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "formats/json_model_format.hpp"
+#include "rfm/formats/attach_model.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/gdal/gdal_rfm_transformer.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace {

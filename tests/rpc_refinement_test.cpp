@@ -2,17 +2,17 @@
 // distortion of the image, GCPs simulated from it, the refined standard RPC
 // written as .RPB and read back by GDAL's own RPC transformer, compared with
 // the truth over the whole domain. And the real QuickBird crop with its GCPs.
-#include "rfm/rpc_refinement.hpp"
+#include "rfm/fit/rpc_refinement.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "rfm/error.hpp"
-#include "rfm/gcp_io.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/model_io.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/gcps/gcp_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace {

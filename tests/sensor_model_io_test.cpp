@@ -1,6 +1,6 @@
 // read_sensor_model: format detection by content, named formats, and
 // truncated or inconsistent metadata reported with the file and element.
-#include "rfm/sensor_model_io.hpp"
+#include "rfm/sensors/readers/sensor_model_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <functional>
 #include <string>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/error.hpp"
-#include "rfm/orbital_pushbroom.hpp"
+#include "rfm/sensors/orbital_pushbroom.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

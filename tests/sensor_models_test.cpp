@@ -8,13 +8,13 @@
 #include <memory>
 #include <string>
 
-#include "rfm/dlt_camera.hpp"
-#include "rfm/error.hpp"
-#include "rfm/frame_camera.hpp"
-#include "rfm/linear_pushbroom.hpp"
-#include "rfm/rigorous_model_json.hpp"
-#include "rfm/sensor_model.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/sensors/dlt_camera.hpp"
+#include "rfm/sensors/frame_camera.hpp"
+#include "rfm/sensors/linear_pushbroom.hpp"
+#include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/sensors/sensor_model.hpp"
+#include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace rfm {

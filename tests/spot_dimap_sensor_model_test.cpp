@@ -4,7 +4,7 @@
 // points the vendor computed at h = 0, the closure ground -> image ->
 // ground, and an RFM fitted by the paper's terrain-independent scheme at its
 // check points.
-#include "rfm/spot_dimap_sensor_model.hpp"
+#include "sensors/readers/spot_dimap_sensor_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <cstdio>
 #include <string>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/rfm_fit.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/util/atomic_file.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
 

@@ -1,12 +1,12 @@
 // UTC time stamps of sensor metadata (utc_time.hpp): exact differences,
 // calendar arithmetic across leap days, the accepted spellings and errors.
-#include "rfm/utc_time.hpp"
+#include "util/utc_time.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "rfm/error.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 namespace {

@@ -9,14 +9,14 @@
 #include <functional>
 #include <string>
 
-#include "rfm/atomic_file.hpp"
-#include "rfm/dg_xml_rpc_format.hpp"
-#include "rfm/dimap_rpc_format.hpp"
-#include "rfm/error.hpp"
-#include "rfm/gdal_rpc_source.hpp"
-#include "rfm/ground_to_image.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/number_text.hpp"
+#include "formats/dg_xml_rpc_format.hpp"
+#include "formats/dimap_rpc_format.hpp"
+#include "formats/gdal_rpc_source.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 #include "support/gdal_oracle.hpp"
 
 namespace fs = std::filesystem;

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "rfm/error.hpp"
-#include "rfm/model_io.hpp"
-#include "rfm/rfm_model.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/model/rfm_model.hpp"
+#include "rfm/util/error.hpp"
 
 namespace {
 

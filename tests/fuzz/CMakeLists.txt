@@ -12,9 +12,9 @@ set(RFM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-rec
 
 # The core sources again, instrumented for coverage, as a static library so
 # that the fuzzers see every branch of the parsers.
-file(GLOB RFM_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/src/*.cpp)
-add_library(rfmcore_fuzz STATIC ${RFM_FUZZ_CORE_SOURCES})
-target_include_directories(rfmcore_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+add_library(rfmcore_fuzz STATIC ${RFM_CORE_SOURCES})
+target_include_directories(rfmcore_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/core/include
+                           ${RFM_CORE_PRIVATE_INCLUDE_DIR} ${RFM_CORE_GENERATED_INCLUDE_DIR})
 target_compile_options(rfmcore_fuzz PRIVATE ${RFM_FUZZ_FLAGS})
 target_link_libraries(rfmcore_fuzz PUBLIC GDAL::GDAL PROJ::proj Eigen3::Eigen
                       nlohmann_json::nlohmann_json PRIVATE rfm_warnings)

@@ -1,6 +1,6 @@
+#include "formats/alos_rpc_format.hpp"
+#include "formats/rpc_txt_format.hpp"
 #include "fuzz_support.hpp"
-#include "rfm/alos_rpc_format.hpp"
-#include "rfm/rpc_txt_format.hpp"
 
 // ALOS has no writer: a parsed model is checked through the RPC text writer
 // and reader instead, which must accept whatever the ALOS reader accepts.

@@ -1,5 +1,5 @@
+#include "formats/json_model_format.hpp"
 #include "fuzz_support.hpp"
-#include "rfm/json_model_format.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   rfm::fuzz::check(

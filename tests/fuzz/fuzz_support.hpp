@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "rfm/error.hpp"
-#include "rfm/rfm_model.hpp"
+#include "rfm/model/rfm_model.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm::fuzz {
 
@@ -17,10 +17,9 @@ inline bool same_numbers(const RfmModel& a, const RfmModel& b) {
   const Normalization &x = a.norm, &y = b.norm;
   return x.line_off == y.line_off && x.samp_off == y.samp_off && x.lat_off == y.lat_off &&
          x.lon_off == y.lon_off && x.height_off == y.height_off && x.line_scale == y.line_scale &&
-         x.samp_scale == y.samp_scale && x.lat_scale == y.lat_scale &&
-         x.lon_scale == y.lon_scale && x.height_scale == y.height_scale &&
-         a.line_num == b.line_num && a.line_den == b.line_den && a.samp_num == b.samp_num &&
-         a.samp_den == b.samp_den;
+         x.samp_scale == y.samp_scale && x.lat_scale == y.lat_scale && x.lon_scale == y.lon_scale &&
+         x.height_scale == y.height_scale && a.line_num == b.line_num && a.line_den == b.line_den &&
+         a.samp_num == b.samp_num && a.samp_den == b.samp_den;
 }
 
 /// Runs parse(text); when it succeeds, checks write(model) parses back to the

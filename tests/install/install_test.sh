@@ -12,5 +12,9 @@ got=$(LD_LIBRARY_PATH="$tmp/prefix/lib" "$tmp/consumer/c" "$rpb")
 want=$(echo "12.5798 41.8791 95" | "$tmp/prefix/bin/rfm" eval "$rpb" | awk '{printf "%.6f %.6f", $1, $2}')
 [ "$got" = "$want" ] || { echo "consumer printed '$got', installed rfm '$want'"; exit 1; }
 [ "$got" = "848.263922 806.702140" ] || { echo "unexpected '$got'"; exit 1; }
-test -f "$tmp/prefix/include/rfm/rfm_model.hpp"
+test -f "$tmp/prefix/include/rfm/model/rfm_model.hpp"
+test -f "$tmp/prefix/include/rfm/version.hpp"
+# Private headers stay inside the library.
+! test -e "$tmp/prefix/include/rfm/formats/rpb_format.hpp"
+! test -e "$tmp/prefix/include/rfm/util/proj_handles.hpp"
 echo "install ok: $got"

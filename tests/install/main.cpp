@@ -1,8 +1,9 @@
 // A program outside the project that uses the installed rfm package: reads a
 // model and prints the image position of its normalization centre.
 #include <cstdio>
-#include <rfm/ground_to_image.hpp>
-#include <rfm/model_io.hpp>
+
+// The umbrella header: every installed header must compile on its own.
+#include "rfm/rfm.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

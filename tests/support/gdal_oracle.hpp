@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "rfm/ground_to_image.hpp"
-#include "rfm/rpc_metadata.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/ground_to_image.hpp"
 
 namespace rfm::test {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "rfm/ground_to_image.hpp"
-#include "rfm/terrain_independent_points.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
 
 namespace rfm::test {
 

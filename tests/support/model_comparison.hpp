@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "rfm/rfm_model.hpp"
-#include "rfm/sensor_model.hpp"
+#include "rfm/model/rfm_model.hpp"
+#include "rfm/sensors/sensor_model.hpp"
 
 namespace rfm::test {
 

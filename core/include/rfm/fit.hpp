@@ -1,0 +1,12 @@
+// rfm/fit.hpp: the front door of the fit layer. Fitting RFMs (Gong & Zhang 2003):
+// terrain-independent points, the least-squares solver, GCP fits, refinement, reports.
+#pragma once
+
+#include "rfm/fit/fit_normalization.hpp"
+#include "rfm/fit/fit_report.hpp"
+#include "rfm/fit/fit_requirements.hpp"
+#include "rfm/fit/gcp_fit.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/rpc_refinement.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/fit/tikhonov_regularization.hpp"

@@ -1,0 +1,112 @@
+// Refining an existing RPC with GCPs: the affine-corrected RFM of Gong &
+// Zhang (2003, section 5.2),
+//   u1*r + v1*c + w1 = p1/p2,   u2*r + v2*c + w2 = p3/p4,
+// i.e. RPC bias compensation (Grodecki & Dial 2003; Fraser & Hanley 2003),
+// with r, c the true image coordinates. Three corrections: a shift (2
+// parameters, >= 1 GCP), shift and drift along the lines (4, >= 2) and the
+// full affine (6, >= 3). Least squares, the same iterative outlier test as
+// the GCP fit, residuals before and after at the control, check and (by
+// leave-one-out) held-out points.
+//
+// Two results: the exact affine-corrected model (RfmModel::affine_correction,
+// JSON only) and a standard RPC that every RPC reader uses directly, with the
+// correction folded into the coefficients when that is exact (a shift into
+// LINE_OFF/SAMP_OFF; a correction without cross terms into the offsets and
+// scales; any affine when line and sample share the denominator: the new
+// numerators are linear combinations of the old numerators and the
+// denominator), otherwise refitted over the RPC's domain with fit_rfm and
+// its approximation error measured on a denser grid.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rfm/fit/gcp_fit.hpp"
+#include "rfm/model/affine_correction.hpp"
+#include "rfm/model/fit_point.hpp"
+#include "rfm/model/rfm_model.hpp"
+
+namespace rfm {
+
+enum class CorrectionKind { Shift, ShiftDrift, Affine };
+const char* to_string(CorrectionKind k);
+/// "shift", "shift-drift" or "affine"; throws rfm::Error otherwise.
+CorrectionKind correction_from_string(const std::string& s);
+/// Parameters and minimum number of GCPs: shift 2/1, shift-drift 4/2, affine 6/3.
+int correction_parameters(CorrectionKind k);
+int correction_minimum_points(CorrectionKind k);
+
+struct RefineOptions {
+  CorrectionKind kind = CorrectionKind::Affine;
+  /// Worst-first residual test (Euclidean px); <= 0 disables it.
+  double outlier_threshold_px = 3.0;
+  double max_outlier_fraction = 0.2;
+};
+
+/// RMS per axis and the largest Euclidean residual of a set of points.
+struct ResidualSummary {
+  std::size_t points = 0;
+  double rms_px = 0.0;  ///< sqrt(mean(dr^2 + dc^2) / 2)
+  double max_px = 0.0;  ///< max sqrt(dr^2 + dc^2)
+  double mean_row_px = 0.0, mean_col_px = 0.0;
+  double std_row_px = 0.0, std_col_px = 0.0;
+};
+
+struct RefinedPoint {
+  std::string id;
+  bool check = false;
+  bool outlier = false;
+  double before_row = 0.0, before_col = 0.0;  ///< source RPC - measured, px
+  double after_row = 0.0, after_col = 0.0;    ///< corrected model - measured, px
+  /// Control points: leave-one-out residual (the correction fitted without
+  /// this point); NaN when the others are too few.
+  double loo_row = 0.0, loo_col = 0.0;
+};
+
+/// How the standard RPC was obtained.
+enum class FoldMethod { Offsets, OffsetsAndScales, CommonDenominator, Refit };
+const char* to_string(FoldMethod m);
+
+struct FoldedModel {
+  RfmModel model;
+  FoldMethod method = FoldMethod::Offsets;
+  /// Largest |standard - corrected| (Euclidean px) over a dense 3D grid of
+  /// the domain (also measured for exact folds: rounding only).
+  double max_error_px = 0.0;
+};
+
+/// The plain RPC equal (or closest) to SOURCE with CORRECTION applied.
+FoldedModel fold_affine_correction(const RfmModel& source, const AffineCorrection& correction);
+
+/// Ground sample distance (metres per pixel, geometric mean of the axes) at
+/// the centre of the model's domain.
+double ground_sample_distance_m(const RfmModel& model);
+
+/// The image position of the affine-corrected model (GDAL convention).
+ImagePoint corrected_ground_to_image(const RfmModel& model, const AffineCorrection& c,
+                                     const GroundPoint& g);
+
+struct RefineResult {
+  CorrectionKind kind = CorrectionKind::Affine;
+  AffineCorrection correction;
+  RfmModel corrected;  ///< SOURCE + affine_correction (write as JSON)
+  FoldedModel standard;
+  std::vector<RefinedPoint> points;
+  std::vector<GcpOutlier> outliers;
+  ResidualSummary control_before, control_after;
+  ResidualSummary check_before, check_after;
+  ResidualSummary loo_before, loo_after;  ///< control points, held out one at a time
+  double gsd_m = 0.0;
+  std::string error_source;  ///< which residuals gave ERR_BIAS/ERR_RAND
+  std::vector<std::string> notes;
+};
+
+/// Estimates the correction from CONTROL (GDAL convention image points),
+/// evaluates it on CHECK, folds it. Throws rfm::Error for too few points.
+RefineResult refine_rpc(const RfmModel& source, const FitPoints& control, const FitPoints& check,
+                        const RefineOptions& options);
+
+std::string format_refine_text(const RefineResult& r);
+std::string format_refine_json(const RefineResult& r);
+
+}  // namespace rfm

@@ -1,0 +1,341 @@
+#include "fit/rational_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fit/regularized_least_squares.hpp"
+
+namespace rfm::detail {
+
+namespace {
+
+int count_distinct(const Eigen::VectorXd& v, int cap) {
+  std::vector<double> seen;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    bool found = false;
+    for (double s : seen)
+      if (std::fabs(s - v[i]) <= 1e-9 * (1.0 + std::fabs(s))) found = true;
+    if (!found) {
+      seen.push_back(v[i]);
+      if (static_cast<int>(seen.size()) >= cap) break;
+    }
+  }
+  return static_cast<int>(seen.size());
+}
+
+// Below this (1 at the domain centre) a denominator magnifies errors 20x.
+constexpr double kNearZero = 0.05;
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
+// One least-squares system: the numerators of `axes` (one axis, or both when
+// they share the denominator) and, when rational, their denominator.
+class System {
+ public:
+  System(const RationalFitInput& in, std::vector<int> axes, bool rational)
+      : in_(in), axes_(std::move(axes)), rational_(rational) {
+    for (int j = 0; j < kTermCount; ++j) {
+      if (!in.active[j]) continue;
+      num_terms_.push_back(j);
+      if (j != 0 && rational_) den_terms_.push_back(j);
+    }
+    n_ = in.terms.rows();
+    const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
+    cols_ =
+        k * static_cast<Eigen::Index>(axes_.size()) + static_cast<Eigen::Index>(den_terms_.size());
+    den_ = Eigen::VectorXd::Ones(n_);
+    for (std::size_t q = 0; q < axes_.size(); ++q) model_.push_back(Eigen::VectorXd::Zero(n_));
+  }
+
+  Eigen::Index unknowns() const { return cols_; }
+  Eigen::Index equations() const { return n_ * static_cast<Eigen::Index>(axes_.size()); }
+
+  // The paper's reweighting (eq. 12-13): solve the error equations
+  // linearized with the previous denominator B and weights W = 1/B^2, until
+  // the predictions stop changing.
+  FitSystem solve(const FitOptions& opt, std::vector<std::string>& warnings) {
+    FitSystem fs;
+    fs.name = in_.axis_name[axes_[0]];
+    if (axes_.size() == 2) fs.name += "+" + in_.axis_name[axes_[1]];
+    fs.unknowns = static_cast<int>(cols_);
+    fs.equations = static_cast<int>(equations());
+    fs.converged = false;
+    const int max_it = rational_ ? std::max(1, opt.max_iterations) : 1;
+    // Noisy points can make the reweighting oscillate: then the iterate with
+    // the smallest true residual (and a positive denominator) is kept.
+    Eigen::VectorXd best_x;
+    FitSystem best_fs;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < max_it; ++it) {
+      build(false);
+      const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
+      fs.rank = s.rank;
+      fs.condition_number = s.condition_number;
+      fs.lambda = s.lambda;
+      fs.iterations = it + 1;
+      const double change = update(s.x);
+      const double cost = true_cost();
+      if (cost < best_cost && (den_.array() > 0.0).all()) {
+        best_cost = cost;
+        best_x = x_;
+        best_fs = fs;
+      }
+      // Converged when the predictions stop moving, to round-off of their
+      // magnitude.
+      if (!rational_ || change < std::max(1e-10, 1e-12 * max_prediction())) {
+        fs.converged = true;
+        break;
+      }
+    }
+    if (!fs.converged) {
+      if (best_x.size()) {
+        update(best_x);
+        const int iterations = fs.iterations;
+        fs = best_fs;
+        fs.iterations = iterations;
+        fs.converged = false;
+      }
+      warnings.push_back(fs.name + ": the reweighting did not converge in " +
+                         std::to_string(max_it) +
+                         " iterations (noisy points, or points that leave a combination of terms "
+                         "undetermined); the iterate with the smallest residual was kept");
+    }
+    if (fs.rank < fs.unknowns)
+      warnings.push_back(
+          fs.name + ": the design is rank deficient (rank " + std::to_string(fs.rank) + " of " +
+          std::to_string(fs.unknowns) + "); " +
+          (fs.lambda > 0.0 ? "the regularization (lambda " + format_number(fs.lambda) +
+                                 ") fixes the undetermined combinations"
+                           : std::string("the minimum-norm solution was taken: use a lower "
+                                         "order, a common denominator or --regularization auto")));
+    // Gauss-Newton on the true residuals y - N/D (the reweighting's fixed
+    // point is not the least-squares minimum in general). Only without
+    // regularization: the regularized objective is defined by the last
+    // reweighting step.
+    if (rational_ && opt.regularization.mode == Regularization::Mode::None) {
+      double cost = true_cost();
+      for (int k = 0; k < opt.max_refinements; ++k) {
+        const Eigen::VectorXd saved_x = x_;
+        build(true);
+        const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
+        update(s.x);
+        const double new_cost = true_cost();
+        if (!(new_cost <= cost) || (den_.array() <= 0.0).any()) {
+          update(saved_x);
+          break;
+        }
+        ++fs.refinements;
+        const bool done = cost - new_cost <= 1e-12 * cost;
+        cost = new_cost;
+        if (done) break;
+      }
+    }
+    if (rational_ && (den_.array() <= 0.0).any())
+      warnings.push_back(fs.name + ": the denominator is <= 0 at some control points");
+    return fs;
+  }
+
+  void coefficients(std::array<Coefficients, 2>& num, std::array<Coefficients, 2>& den) const {
+    const std::size_t k = num_terms_.size();
+    for (std::size_t q = 0; q < axes_.size(); ++q) {
+      Coefficients& c = num[axes_[q]];
+      c.fill(0.0);
+      for (std::size_t j = 0; j < k; ++j) c[num_terms_[j]] = x_[q * k + j];
+      Coefficients& d = den[axes_[q]];
+      d.fill(0.0);
+      d[0] = 1.0;
+      for (std::size_t j = 0; j < den_terms_.size(); ++j)
+        d[den_terms_[j]] = x_[axes_.size() * k + j];
+    }
+  }
+
+ private:
+  // Rows of the error equations, weighted by w / B with B the denominator of
+  // the previous solution. Reweighting (eq. 10-13): v = (N - y (D - 1)) / B -
+  // y / B, linear in the numerator and denominator coefficients (the
+  // denominator's constant term is 1). Gauss-Newton: the Jacobian of N / D at
+  // the current model r0 = N0 / B (the same rows with r0 in place of y) and
+  // the target y - r0 + r0 / B.
+  void build(bool gauss_newton) {
+    const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
+    const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
+    a_.setZero(equations(), cols_);
+    b_.resize(equations());
+    for (Eigen::Index q = 0; q < na; ++q) {
+      const int ax = axes_[q];
+      const Eigen::VectorXd& y = in_.target[ax];
+      const Eigen::VectorXd& w = in_.weight[ax];
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        const Eigen::Index row = q * n_ + i;
+        const double wd = w[i] / den_[i];
+        for (Eigen::Index j = 0; j < k; ++j) a_(row, q * k + j) = wd * in_.terms(i, num_terms_[j]);
+        const double yd = gauss_newton ? model_[q][i] : y[i];
+        for (std::size_t j = 0; j < den_terms_.size(); ++j)
+          a_(row, na * k + static_cast<Eigen::Index>(j)) = -wd * yd * in_.terms(i, den_terms_[j]);
+        b_[row] = gauss_newton ? w[i] * (y[i] - model_[q][i] + model_[q][i] / den_[i]) : wd * y[i];
+      }
+    }
+  }
+
+  // Takes new unknowns; returns the largest change of a prediction (in
+  // pixels or metres).
+  double update(const Eigen::VectorXd& x) {
+    x_ = x;
+    const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
+    const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
+    den_.setOnes();
+    for (std::size_t j = 0; j < den_terms_.size(); ++j)
+      den_ += x_[na * k + static_cast<Eigen::Index>(j)] * in_.terms.col(den_terms_[j]);
+    double change = 0.0;
+    for (Eigen::Index q = 0; q < na; ++q) {
+      Eigen::VectorXd num = Eigen::VectorXd::Zero(n_);
+      for (Eigen::Index j = 0; j < k; ++j) num += x_[q * k + j] * in_.terms.col(num_terms_[j]);
+      const Eigen::VectorXd m = num.cwiseQuotient(den_);
+      const double c = (m - model_[q]).cwiseAbs().maxCoeff() * in_.unit[axes_[q]];
+      change = std::max(change, std::isfinite(c) ? c : 1e300);
+      model_[q] = m;
+    }
+    return change;
+  }
+
+  double max_prediction() const {
+    double m = 0.0;
+    for (std::size_t q = 0; q < axes_.size(); ++q)
+      m = std::max(m, model_[q].cwiseAbs().maxCoeff() * in_.unit[axes_[q]]);
+    return m;
+  }
+
+  double true_cost() const {
+    double c = 0.0;
+    for (std::size_t q = 0; q < axes_.size(); ++q)
+      c += (in_.weight[axes_[q]].cwiseProduct(in_.target[axes_[q]] - model_[q])).squaredNorm();
+    return c;
+  }
+
+  const RationalFitInput& in_;
+  std::vector<int> axes_;
+  bool rational_;
+  std::vector<int> num_terms_, den_terms_;
+  Eigen::Index n_ = 0, cols_ = 0;
+  Eigen::MatrixXd a_;
+  Eigen::VectorXd b_, x_, den_;
+  std::vector<Eigen::VectorXd> model_;
+};
+
+// The smallest denominator on a grid over the normalized cube (the
+// constant term is 1 at the centre, so <= 0 is a sign change).
+double min_on_grid(const Coefficients& den, int edge) {
+  edge = std::max(edge, 2);
+  double lowest = 1.0;
+  for (int a = 0; a < edge; ++a)
+    for (int b = 0; b < edge; ++b)
+      for (int c = 0; c < edge; ++c) {
+        const double l = -1.0 + 2.0 * a / (edge - 1), p = -1.0 + 2.0 * b / (edge - 1),
+                     h = -1.0 + 2.0 * c / (edge - 1);
+        lowest = std::min(lowest, dot_terms(den, rpc00b_terms(l, p, h)));
+      }
+  return lowest;
+}
+
+}  // namespace
+
+std::array<bool, kTermCount> determinable_terms(const Eigen::MatrixXd& terms, int order,
+                                                std::array<int, 3>& distinct) {
+  for (int v = 0; v < 3; ++v) distinct[v] = count_distinct(terms.col(1 + v), 4);
+  std::array<bool, kTermCount> active{};
+  for (int j = 0; j < kTermCount; ++j) {
+    const TermExponents e = kTermExponents[j];
+    active[j] =
+        kTermDegree[j] <= order && e.l < distinct[0] && e.p < distinct[1] && e.h < distinct[2];
+  }
+  return active;
+}
+
+namespace {
+
+RationalFitOutput fit_with(const RationalFitInput& in, const FitOptions& opt) {
+  RationalFitOutput out;
+  const bool rational = opt.denominator != Denominator::None;
+  std::vector<std::vector<int>> groups;
+  if (opt.denominator == Denominator::Common)
+    groups = {{0, 1}};
+  else
+    groups = {{0}, {1}};
+  for (const std::vector<int>& g : groups) {
+    System sys(in, g, rational);
+    out.systems.push_back(sys.solve(opt, out.warnings));
+    sys.coefficients(out.num, out.den);
+  }
+  if (rational) {
+    const int nden = opt.denominator == Denominator::Common ? 1 : 2;
+    for (int q = 0; q < nden; ++q)
+      out.min_denominator =
+          std::min(out.min_denominator, min_on_grid(out.den[q], opt.denominator_check_grid));
+  }
+  return out;
+}
+
+void warn_about_denominators(const RationalFitInput& in, const FitOptions& opt,
+                             RationalFitOutput& out) {
+  if (opt.denominator == Denominator::None) return;
+  const int nden = opt.denominator == Denominator::Common ? 1 : 2;
+  for (int q = 0; q < nden; ++q) {
+    const double lowest = min_on_grid(out.den[q], opt.denominator_check_grid);
+    const std::string who =
+        opt.denominator == Denominator::Common ? "the common" : "the " + in.axis_name[q];
+    if (lowest <= 0.0)
+      out.warnings.push_back(who + " denominator changes sign inside the domain (minimum " +
+                             format_number(lowest) +
+                             " on the check grid, 1 at the centre): the model has a pole "
+                             "there; use a common denominator, a lower order or "
+                             "--regularization auto");
+    else if (lowest < kNearZero)
+      out.warnings.push_back(who + " denominator comes near zero inside the domain (minimum " +
+                             format_number(lowest) + ", 1 at the centre)");
+  }
+}
+
+}  // namespace
+
+RationalFitOutput fit_rational(const RationalFitInput& in, const FitOptions& opt) {
+  RationalFitOutput out = fit_with(in, opt);
+  // Points that a lower-degree rational function fits exactly (a frame
+  // camera is nearly projective) leave a common factor of numerator and
+  // denominator undetermined: its zeros put cancelling poles inside the
+  // domain. With --regularization auto, lambda is then raised (decades above
+  // the GCV choice) until the denominators keep away from zero.
+  if (opt.regularization.mode == Regularization::Mode::Auto && out.min_denominator <= 0.0) {
+    double start = 0.0;
+    for (const FitSystem& s : out.systems) start = std::max(start, s.lambda);
+    const double gcv_lambda = start;
+    start = std::max(start * 10.0, 1e-14);
+    RationalFitOutput best = out;
+    bool found = false;
+    for (double lambda = start; lambda <= 0.1 && !found; lambda *= 10.0) {
+      FitOptions o = opt;
+      o.regularization = Regularization::fixed(lambda);
+      RationalFitOutput trial = fit_with(in, o);
+      if (trial.min_denominator > best.min_denominator) best = trial;
+      found = trial.min_denominator >= kNearZero;
+    }
+    out = best;
+    double used = 0.0;
+    for (const FitSystem& s : out.systems) used = std::max(used, s.lambda);
+    out.warnings.push_back("lambda raised from " + format_number(gcv_lambda) + " (GCV) to " +
+                           format_number(used) +
+                           " to keep the denominators away from zero inside the domain (the "
+                           "points leave a common factor of numerator and denominator "
+                           "undetermined)");
+  }
+  warn_about_denominators(in, opt, out);
+  return out;
+}
+
+}  // namespace rfm::detail

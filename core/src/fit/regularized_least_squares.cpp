@@ -1,0 +1,150 @@
+#include "fit/regularized_least_squares.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "rfm/util/error.hpp"
+
+namespace rfm::detail {
+
+namespace {
+
+// Everything the choice of lambda needs from the factorization A = Q U S V^T:
+// singular values s, the projections beta = U^T Q^T b and the part of b
+// outside the range of A.
+struct Spectrum {
+  Eigen::VectorXd s, beta;
+  double outside2 = 0.0;
+  double rows = 0.0;
+};
+
+// Residual ||A x_lambda - b||^2 for Tikhonov filter factors s^2/(s^2+l^2).
+double residual2(const Spectrum& sp, double lambda, double tol) {
+  double r = sp.outside2;
+  const double l2 = lambda * lambda;
+  for (Eigen::Index i = 0; i < sp.s.size(); ++i) {
+    const double s2 = sp.s[i] * sp.s[i];
+    const double g = sp.s[i] > tol ? l2 / (s2 + l2) : 1.0;  // 1 - filter factor
+    r += g * g * sp.beta[i] * sp.beta[i];
+  }
+  return r;
+}
+
+// Generalized cross-validation (Golub, Heath & Wahba 1979):
+// G(lambda) = ||r||^2 / (m - trace(H))^2, H the influence matrix.
+double gcv(const Spectrum& sp, double lambda, double tol) {
+  double trace = 0.0;
+  const double l2 = lambda * lambda;
+  for (Eigen::Index i = 0; i < sp.s.size(); ++i) {
+    const double s2 = sp.s[i] * sp.s[i];
+    if (sp.s[i] > tol) trace += s2 / (s2 + l2);
+  }
+  const double dof = sp.rows - trace;
+  if (dof <= 0.0) return std::numeric_limits<double>::infinity();
+  return residual2(sp, lambda, tol) / (dof * dof);
+}
+
+double choose_lambda_gcv(const Spectrum& sp, double tol) {
+  const double smax = sp.s.size() ? sp.s[0] : 1.0;
+  // A log grid from round-off level to the largest singular value, then a
+  // golden-section search in the best bracket.
+  const double lo = std::log10(smax) - 15.0, hi = std::log10(smax);
+  constexpr int kSteps = 151;
+  int best = 0;
+  double best_g = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kSteps; ++k) {
+    const double e = lo + (hi - lo) * k / (kSteps - 1);
+    const double g = gcv(sp, std::pow(10.0, e), tol);
+    if (g < best_g) {
+      best_g = g;
+      best = k;
+    }
+  }
+  const double step = (hi - lo) / (kSteps - 1);
+  double a = lo + step * std::max(0, best - 1), b = lo + step * std::min(kSteps - 1, best + 1);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - phi * (b - a), d = a + phi * (b - a);
+  double gc = gcv(sp, std::pow(10.0, c), tol), gd = gcv(sp, std::pow(10.0, d), tol);
+  for (int it = 0; it < 40; ++it) {
+    if (gc < gd) {
+      b = d;
+      d = c;
+      gd = gc;
+      c = b - phi * (b - a);
+      gc = gcv(sp, std::pow(10.0, c), tol);
+    } else {
+      a = c;
+      c = d;
+      gc = gd;
+      d = a + phi * (b - a);
+      gd = gcv(sp, std::pow(10.0, d), tol);
+    }
+  }
+  const double e = 0.5 * (a + b);
+  // The smallest lambda of the grid means "no regularization needed".
+  return best == 0 ? 0.0 : std::pow(10.0, e);
+}
+
+}  // namespace
+
+LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                         const Regularization& regularization) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  LeastSquaresSolution out;
+  out.x = Eigen::VectorXd::Zero(n);
+  if (n == 0) return out;
+  if (m < n)
+    throw Error("least squares",
+                std::to_string(m) + " equations for " + std::to_string(n) + " unknowns");
+
+  Eigen::VectorXd scale = a.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!(scale[j] > 0.0)) scale[j] = 1.0;  // an all-zero column: rank deficiency below
+  // Scaled and factorized in place: the tall design is the large object.
+  a *= scale.cwiseInverse().asDiagonal();
+  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(a);
+  const Eigen::VectorXd qtb = qr.householderQ().adjoint() * b;
+  const Eigen::MatrixXd r = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+
+  Spectrum sp;
+  sp.s = svd.singularValues();
+  sp.beta = svd.matrixU().adjoint() * qtb.head(n);
+  sp.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
+  sp.rows = static_cast<double>(m);
+
+  const double smax = sp.s[0];
+  const double tol =
+      smax * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
+  out.rank = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (sp.s[i] > tol) ++out.rank;
+  const double smin = sp.s[n - 1];
+  out.condition_number = smin > 0.0 ? smax / smin : std::numeric_limits<double>::infinity();
+
+  switch (regularization.mode) {
+    case Regularization::Mode::None:
+      out.lambda = 0.0;
+      break;
+    case Regularization::Mode::Fixed:
+      out.lambda = regularization.lambda;
+      break;
+    case Regularization::Mode::Auto:
+      out.lambda = choose_lambda_gcv(sp, tol);
+      break;
+  }
+
+  Eigen::VectorXd coef(n);
+  const double l2 = out.lambda * out.lambda;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double s = sp.s[i];
+    coef[i] = s > tol ? s / (s * s + l2) * sp.beta[i] : 0.0;
+  }
+  out.x = (svd.matrixV() * coef).cwiseQuotient(scale);
+  out.residual_norm2 = residual2(sp, out.lambda, tol);
+  return out;
+}
+
+}  // namespace rfm::detail

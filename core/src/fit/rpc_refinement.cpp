@@ -1,0 +1,502 @@
+// RPC refinement with the affine-corrected RFM (rpc_refinement.hpp).
+#include "rfm/fit/rpc_refinement.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fit/outlier_rejection.hpp"
+#include "rfm/fit/rfm_fit.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/metres_per_degree.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm {
+namespace {
+
+// A point in RPC00B pixels: measured (true) and predicted by the source RPC.
+struct Obs {
+  double r = 0.0, c = 0.0;    // true, RPC00B
+  double rr = 0.0, rc = 0.0;  // RFM, RPC00B
+  double w = 1.0;             // 1 / sigma^2
+};
+
+Obs observe(const RfmModel& m, const FitPoint& p) {
+  const ImagePoint q = ground_to_image(m, GroundPoint{p.lon, p.lat, p.height});
+  Obs o;
+  o.r = p.row - kRpcToGdalPixelShift;
+  o.c = p.col - kRpcToGdalPixelShift;
+  o.rr = q.row - kRpcToGdalPixelShift;
+  o.rc = q.col - kRpcToGdalPixelShift;
+  o.w = 1.0 / (p.sigma_px * p.sigma_px);
+  return o;
+}
+
+// Weighted least squares of the correction (true -> RFM). The design is
+// centred on the points' mean for conditioning.
+AffineCorrection estimate(const std::vector<Obs>& obs, CorrectionKind kind) {
+  double sw = 0.0, mr = 0.0, mc = 0.0;
+  for (const Obs& o : obs) {
+    sw += o.w;
+    mr += o.w * o.r;
+    mc += o.w * o.c;
+  }
+  mr /= sw;
+  mc /= sw;
+  AffineCorrection a;
+  const auto n = static_cast<Eigen::Index>(obs.size());
+  auto solve = [&](int cols, auto design, auto target) {
+    Eigen::MatrixXd A(n, cols);
+    Eigen::VectorXd b(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Obs& o = obs[static_cast<std::size_t>(i)];
+      const double sq = std::sqrt(o.w);
+      design(o, A.row(i));
+      A.row(i) *= sq;
+      b(i) = sq * target(o);
+    }
+    return Eigen::VectorXd(A.colPivHouseholderQr().solve(b));
+  };
+  switch (kind) {
+    case CorrectionKind::Shift: {
+      double dr = 0.0, dc = 0.0;
+      for (const Obs& o : obs) {
+        dr += o.w * (o.rr - o.r);
+        dc += o.w * (o.rc - o.c);
+      }
+      a.row = {1.0, 0.0, dr / sw};
+      a.col = {0.0, 1.0, dc / sw};
+      break;
+    }
+    case CorrectionKind::ShiftDrift: {
+      // RFM row - row = a + b (row - mr); RFM col - col = d + e (row - mr).
+      auto design = [&](const Obs& o, auto row) {
+        row(0) = 1.0;
+        row(1) = o.r - mr;
+      };
+      const Eigen::VectorXd x = solve(2, design, [](const Obs& o) { return o.rr - o.r; });
+      const Eigen::VectorXd y = solve(2, design, [](const Obs& o) { return o.rc - o.c; });
+      a.row = {1.0 + x(1), 0.0, x(0) - x(1) * mr};
+      a.col = {y(1), 1.0, y(0) - y(1) * mr};
+      break;
+    }
+    case CorrectionKind::Affine: {
+      auto design = [&](const Obs& o, auto row) {
+        row(0) = o.r - mr;
+        row(1) = o.c - mc;
+        row(2) = 1.0;
+      };
+      const Eigen::VectorXd x = solve(3, design, [](const Obs& o) { return o.rr; });
+      const Eigen::VectorXd y = solve(3, design, [](const Obs& o) { return o.rc; });
+      a.row = {x(0), x(1), x(2) - x(0) * mr - x(1) * mc};
+      a.col = {y(0), y(1), y(2) - y(0) * mr - y(1) * mc};
+      break;
+    }
+  }
+  return a;
+}
+
+// Corrected - measured (px) of one observation.
+void after(const AffineCorrection& a, const Obs& o, double& dr, double& dc) {
+  double r = 0.0, c = 0.0;
+  a.to_image(o.rr, o.rc, r, c);
+  dr = r - o.r;
+  dc = c - o.c;
+}
+
+struct SummaryBuilder {
+  std::vector<double> r, c;
+  void add(double dr, double dc) {
+    if (!std::isfinite(dr) || !std::isfinite(dc)) return;
+    r.push_back(dr);
+    c.push_back(dc);
+  }
+  ResidualSummary get() const {
+    ResidualSummary s;
+    s.points = r.size();
+    if (r.empty()) return s;
+    double s2 = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      s2 += r[i] * r[i] + c[i] * c[i];
+      s.max_px = std::max(s.max_px, std::hypot(r[i], c[i]));
+      s.mean_row_px += r[i];
+      s.mean_col_px += c[i];
+    }
+    const double n = static_cast<double>(r.size());
+    s.rms_px = std::sqrt(s2 / (2.0 * n));
+    s.mean_row_px /= n;
+    s.mean_col_px /= n;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      s.std_row_px += (r[i] - s.mean_row_px) * (r[i] - s.mean_row_px);
+      s.std_col_px += (c[i] - s.mean_col_px) * (c[i] - s.mean_col_px);
+    }
+    s.std_row_px = std::sqrt(s.std_row_px / n);
+    s.std_col_px = std::sqrt(s.std_col_px / n);
+    return s;
+  }
+};
+
+// The inverse of the correction: true = M (rfm) + t, RPC00B pixels.
+void inverse(const AffineCorrection& a, double m[2][2], double t[2]) {
+  const double det = a.determinant();
+  m[0][0] = a.col[1] / det;
+  m[0][1] = -a.row[1] / det;
+  m[1][0] = -a.col[0] / det;
+  m[1][1] = a.row[0] / det;
+  t[0] = -(m[0][0] * a.row[2] + m[0][1] * a.col[2]);
+  t[1] = -(m[1][0] * a.row[2] + m[1][1] * a.col[2]);
+}
+
+// Largest |standard - corrected| over a grid offset from any fitting grid.
+double max_error(const RfmModel& standard, const RfmModel& source, const AffineCorrection& a) {
+  const GroundBox b = source.ground_domain();
+  const int n = 37, layers = 9;
+  double worst = 0.0;
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const GroundPoint g{b.min_lon + (b.max_lon - b.min_lon) * (j + 0.5) / n,
+                            b.min_lat + (b.max_lat - b.min_lat) * (i + 0.5) / n,
+                            b.min_height + (b.max_height - b.min_height) * (k + 0.5) / layers};
+        const ImagePoint p = ground_to_image(standard, g);
+        const ImagePoint q = corrected_ground_to_image(source, a, g);
+        const double e = std::hypot(p.col - q.col, p.row - q.row);
+        if (std::isfinite(e)) worst = std::max(worst, e);
+      }
+  return worst;
+}
+
+}  // namespace
+
+const char* to_string(CorrectionKind k) {
+  switch (k) {
+    case CorrectionKind::Shift:
+      return "shift";
+    case CorrectionKind::ShiftDrift:
+      return "shift-drift";
+    case CorrectionKind::Affine:
+      return "affine";
+  }
+  return "?";
+}
+
+CorrectionKind correction_from_string(const std::string& s) {
+  if (s == "shift") return CorrectionKind::Shift;
+  if (s == "shift-drift" || s == "shift_drift") return CorrectionKind::ShiftDrift;
+  if (s == "affine") return CorrectionKind::Affine;
+  throw Error("--correction", "expected shift, shift-drift or affine, found '" + s + "'");
+}
+
+int correction_parameters(CorrectionKind k) {
+  return k == CorrectionKind::Shift ? 2 : k == CorrectionKind::ShiftDrift ? 4 : 6;
+}
+int correction_minimum_points(CorrectionKind k) {
+  return correction_parameters(k) / 2;
+}
+
+const char* to_string(FoldMethod m) {
+  switch (m) {
+    case FoldMethod::Offsets:
+      return "exact: shift folded into LINE_OFF/SAMP_OFF";
+    case FoldMethod::OffsetsAndScales:
+      return "exact: folded into the offsets and scales";
+    case FoldMethod::CommonDenominator:
+      return "exact: numerators recombined over the shared denominator";
+    case FoldMethod::Refit:
+      return "refitted (separate denominators): order 3 fit over the domain";
+  }
+  return "?";
+}
+
+ImagePoint corrected_ground_to_image(const RfmModel& model, const AffineCorrection& c,
+                                     const GroundPoint& g) {
+  const ImagePoint q = ground_to_image(model, g);
+  double r = 0.0, col = 0.0;
+  if (!c.to_image(q.row - kRpcToGdalPixelShift, q.col - kRpcToGdalPixelShift, r, col))
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  return {col + kRpcToGdalPixelShift, r + kRpcToGdalPixelShift};
+}
+
+double ground_sample_distance_m(const RfmModel& model) {
+  const Normalization& n = model.norm;
+  ImageJacobian j;
+  ground_to_image(model, GroundPoint{n.lon_off, n.lat_off, n.height_off}, j);
+  const MetresPerDegree mpd = metres_per_degree(n.lat_off);
+  const double east = mpd.east, north = mpd.north;
+  // Pixels per metre, then the area of a pixel on the ground.
+  const double det =
+      (j.dcol_dlon / east) * (j.drow_dlat / north) - (j.dcol_dlat / north) * (j.drow_dlon / east);
+  return 1.0 / std::sqrt(std::fabs(det));
+}
+
+FoldedModel fold_affine_correction(const RfmModel& source, const AffineCorrection& a) {
+  FoldedModel out;
+  double m[2][2], t[2];
+  inverse(a, m, t);
+  RfmModel s = source;
+  s.affine_correction.reset();
+  Normalization& n = s.norm;
+  const bool no_cross = m[0][1] == 0.0 && m[1][0] == 0.0;
+  if (no_cross) {
+    // true row = m00 (LINE_OFF + LINE_SCALE p1/p2) + t0: offsets and scales.
+    n.line_off = m[0][0] * source.norm.line_off + t[0];
+    n.samp_off = m[1][1] * source.norm.samp_off + t[1];
+    n.line_scale = m[0][0] * source.norm.line_scale;
+    n.samp_scale = m[1][1] * source.norm.samp_scale;
+    out.method =
+        m[0][0] == 1.0 && m[1][1] == 1.0 ? FoldMethod::Offsets : FoldMethod::OffsetsAndScales;
+  } else if (source.line_den == source.samp_den) {
+    // true row = m00 r' + m01 c' + t0 with r' = LO + LS Nl/D, c' = SO + SS Ns/D:
+    // (row - LO) / LS = [k D + m00 Nl + m01 SS/LS Ns] / D, k the constant part.
+    const Normalization& o = source.norm;
+    const double kr =
+        (m[0][0] * o.line_off + m[0][1] * o.samp_off + t[0] - o.line_off) / o.line_scale;
+    const double kc =
+        (m[1][0] * o.line_off + m[1][1] * o.samp_off + t[1] - o.samp_off) / o.samp_scale;
+    for (int i = 0; i < kTermCount; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double d = source.line_den[k], nl = source.line_num[k], ns = source.samp_num[k];
+      s.line_num[k] = kr * d + m[0][0] * nl + m[0][1] * o.samp_scale / o.line_scale * ns;
+      s.samp_num[k] = kc * d + m[1][0] * o.line_scale / o.samp_scale * nl + m[1][1] * ns;
+    }
+    out.method = FoldMethod::CommonDenominator;
+  } else {
+    // No exact form: fit an order-3 RFM with separate denominators to the
+    // corrected model on a dense grid of its domain.
+    const GroundBox b = source.ground_domain();
+    FitPoints pts;
+    const int g = 21, layers = 11;
+    for (int k = 0; k < layers; ++k)
+      for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+          FitPoint p;
+          p.lon = b.min_lon + (b.max_lon - b.min_lon) * j / (g - 1);
+          p.lat = b.min_lat + (b.max_lat - b.min_lat) * i / (g - 1);
+          p.height = b.min_height + (b.max_height - b.min_height) * k / (layers - 1);
+          const ImagePoint q = corrected_ground_to_image(source, a, {p.lon, p.lat, p.height});
+          p.col = q.col;
+          p.row = q.row;
+          if (std::isfinite(p.col) && std::isfinite(p.row)) pts.push_back(p);
+        }
+    FitOptions fo;
+    fo.order = 3;
+    fo.denominator = Denominator::Separate;
+    fo.regularization = Regularization::none();
+    FitResult r = fit_rfm(pts, fo);
+    RfmModel fitted = r.model;
+    fitted.err_bias = source.err_bias;
+    fitted.err_rand = source.err_rand;
+    fitted.ground_validity = source.ground_validity;
+    fitted.image_validity = source.image_validity;
+    s = fitted;
+    out.method = FoldMethod::Refit;
+  }
+  s.source_path.clear();
+  s.source_format.clear();
+  out.model = s;
+  out.max_error_px = max_error(s, source, a);
+  return out;
+}
+
+RefineResult refine_rpc(const RfmModel& source, const FitPoints& control_in, const FitPoints& check,
+                        const RefineOptions& opt) {
+  RefineResult res;
+  res.kind = opt.kind;
+  const int need = correction_minimum_points(opt.kind);
+  if (static_cast<int>(control_in.size()) < need)
+    throw Error("GCPs", std::string("the ") + to_string(opt.kind) + " correction (" +
+                            std::to_string(correction_parameters(opt.kind)) +
+                            " parameters) needs >= " + std::to_string(need) +
+                            " control points, got " + std::to_string(control_in.size()) +
+                            (control_in.size() >= 1 ? "; use --correction shift" : ""));
+  FitPoints control = control_in;
+  std::vector<Obs> obs;
+  for (const FitPoint& p : control) obs.push_back(observe(source, p));
+
+  // Iterative residual test (outlier_rejection.hpp).
+  OutlierTestOptions test;
+  test.threshold_px = opt.outlier_threshold_px;
+  test.max_outliers =
+      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
+  test.min_kept = static_cast<std::size_t>(need);
+  AffineCorrection a;
+  const std::vector<bool> outlier = reject_outliers(
+      obs.size(), test,
+      [&](const std::vector<bool>& keep) {
+        std::vector<Obs> subset;
+        for (std::size_t i = 0; i < obs.size(); ++i)
+          if (keep[i]) subset.push_back(obs[i]);
+        a = estimate(subset, opt.kind);
+      },
+      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); });
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (outlier[i]) {
+      double dr = 0.0, dc = 0.0;
+      after(a, obs[i], dr, dc);
+      res.outliers.push_back({control[i].id, dr, dc});
+    }
+  res.correction = a;
+  std::vector<Obs> kept;
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (!outlier[i]) kept.push_back(obs[i]);
+
+  SummaryBuilder cb, ca, lb, la, kb, ka;
+  for (std::size_t i = 0; i < control.size(); ++i) {
+    RefinedPoint rp;
+    rp.id = control[i].id;
+    rp.outlier = outlier[i];
+    const Obs& o = obs[i];
+    rp.before_row = o.rr - o.r;
+    rp.before_col = o.rc - o.c;
+    after(a, o, rp.after_row, rp.after_col);
+    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
+    if (!outlier[i]) {
+      cb.add(rp.before_row, rp.before_col);
+      ca.add(rp.after_row, rp.after_col);
+      std::vector<Obs> others;
+      for (std::size_t j = 0; j < obs.size(); ++j)
+        if (j != i && !outlier[j]) others.push_back(obs[j]);
+      if (static_cast<int>(others.size()) >= need) {
+        after(estimate(others, opt.kind), o, rp.loo_row, rp.loo_col);
+        lb.add(rp.before_row, rp.before_col);
+        la.add(rp.loo_row, rp.loo_col);
+      }
+    }
+    res.points.push_back(rp);
+  }
+  for (const FitPoint& p : check) {
+    const Obs o = observe(source, p);
+    RefinedPoint rp;
+    rp.id = p.id;
+    rp.check = true;
+    rp.before_row = o.rr - o.r;
+    rp.before_col = o.rc - o.c;
+    after(a, o, rp.after_row, rp.after_col);
+    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
+    kb.add(rp.before_row, rp.before_col);
+    ka.add(rp.after_row, rp.after_col);
+    res.points.push_back(rp);
+  }
+  res.control_before = cb.get();
+  res.control_after = ca.get();
+  res.loo_before = lb.get();
+  res.loo_after = la.get();
+  res.check_before = kb.get();
+  res.check_after = ka.get();
+
+  // ERR_BIAS / ERR_RAND (RPC00B: metres per horizontal axis) from the
+  // independent residuals: check points, else leave-one-out, else control.
+  res.gsd_m = ground_sample_distance_m(source);
+  const ResidualSummary& e = res.check_after.points > 0 ? res.check_after
+                             : res.loo_after.points > 0 ? res.loo_after
+                                                        : res.control_after;
+  res.error_source = res.check_after.points > 0 ? "check points"
+                     : res.loo_after.points > 0 ? "leave-one-out residuals of the control points"
+                                                : "control points (no independent points)";
+  const double bias_px =
+      std::sqrt((e.mean_row_px * e.mean_row_px + e.mean_col_px * e.mean_col_px) / 2.0);
+  const double rand_px =
+      std::sqrt((e.std_row_px * e.std_row_px + e.std_col_px * e.std_col_px) / 2.0);
+
+  res.corrected = source;
+  res.corrected.affine_correction = a;
+  res.corrected.err_bias = bias_px * res.gsd_m;
+  res.corrected.err_rand = rand_px * res.gsd_m;
+  res.corrected.source_path.clear();
+  res.corrected.source_format.clear();
+  res.standard = fold_affine_correction(source, a);
+  res.standard.model.err_bias = res.corrected.err_bias;
+  res.standard.model.err_rand = res.corrected.err_rand;
+  if (res.standard.method == FoldMethod::Refit)
+    res.notes.push_back(
+        "the RPC has separate line and sample denominators, so the affine "
+        "correction has no exact RPC form; the standard RPC is a refit over "
+        "the domain, max approximation error " +
+        format_double(res.standard.max_error_px) + " px");
+  return res;
+}
+
+std::string format_refine_text(const RefineResult& r) {
+  std::ostringstream os;
+  char buf[256];
+  const AffineCorrection& a = r.correction;
+  os << "Correction: " << to_string(r.kind) << " (RFM = u*row + v*col + w, RPC00B pixels)\n";
+  std::snprintf(buf, sizeof buf,
+                "  row: u1 %.10g  v1 %.10g  w1 %.6f\n  col: u2 %.10g  v2 %.10g  w2 %.6f\n",
+                a.row[0], a.row[1], a.row[2], a.col[0], a.col[1], a.col[2]);
+  os << buf;
+  auto line = [&](const char* name, const ResidualSummary& b, const ResidualSummary& f) {
+    if (b.points == 0) return;
+    std::snprintf(buf, sizeof buf, "  %-14s %4zu  %10.4f %10.4f  %10.4f %10.4f\n", name, b.points,
+                  b.rms_px, b.max_px, f.rms_px, f.max_px);
+    os << buf;
+  };
+  os << "Residuals (px; RMS per axis, max Euclidean):\n"
+     << "  points            n  before RMS   before max  after RMS   after max\n";
+  line("control", r.control_before, r.control_after);
+  line("leave-one-out", r.loo_before, r.loo_after);
+  line("check", r.check_before, r.check_after);
+  if (!r.outliers.empty()) {
+    os << "Outliers removed (corrected - measured, px):\n";
+    for (const GcpOutlier& o : r.outliers) {
+      std::snprintf(buf, sizeof buf, "  %-20s row %9.3f  col %9.3f  |%.3f|\n", o.id.c_str(),
+                    o.row_px, o.col_px, o.norm_px());
+      os << buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf,
+                "Standard RPC: %s; max |standard - corrected| %.3g px over the domain\n",
+                to_string(r.standard.method), r.standard.max_error_px);
+  os << buf;
+  std::snprintf(buf, sizeof buf, "ERR_BIAS %.4g m, ERR_RAND %.4g m (GSD %.4g m, from the %s)\n",
+                r.corrected.err_bias, r.corrected.err_rand, r.gsd_m, r.error_source.c_str());
+  os << buf;
+  for (const std::string& n : r.notes) os << "Note: " << n << "\n";
+  return os.str();
+}
+
+std::string format_refine_json(const RefineResult& r) {
+  using nlohmann::json;
+  auto summary = [](const ResidualSummary& s) {
+    return json{{"points", s.points},
+                {"rms_px", s.rms_px},
+                {"max_px", s.max_px},
+                {"mean_row_px", s.mean_row_px},
+                {"mean_col_px", s.mean_col_px}};
+  };
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(); };
+  json j;
+  j["correction"] = {{"kind", to_string(r.kind)},
+                     {"row", {r.correction.row[0], r.correction.row[1], r.correction.row[2]}},
+                     {"col", {r.correction.col[0], r.correction.col[1], r.correction.col[2]}}};
+  j["residuals"] = {
+      {"control_before", summary(r.control_before)}, {"control_after", summary(r.control_after)},
+      {"loo_before", summary(r.loo_before)},         {"loo_after", summary(r.loo_after)},
+      {"check_before", summary(r.check_before)},     {"check_after", summary(r.check_after)}};
+  j["points"] = json::array();
+  for (const RefinedPoint& p : r.points)
+    j["points"].push_back({{"id", p.id},
+                           {"check", p.check},
+                           {"outlier", p.outlier},
+                           {"before", {p.before_row, p.before_col}},
+                           {"after", {p.after_row, p.after_col}},
+                           {"leave_one_out", {num(p.loo_row), num(p.loo_col)}}});
+  j["outliers"] = json::array();
+  for (const GcpOutlier& o : r.outliers)
+    j["outliers"].push_back({{"id", o.id}, {"row_px", o.row_px}, {"col_px", o.col_px}});
+  j["standard_rpc"] = {{"method", to_string(r.standard.method)},
+                       {"max_error_px", r.standard.max_error_px}};
+  j["err_bias_m"] = r.corrected.err_bias;
+  j["err_rand_m"] = r.corrected.err_rand;
+  j["gsd_m"] = r.gsd_m;
+  j["error_source"] = r.error_source;
+  j["notes"] = r.notes;
+  return j.dump(2);
+}
+
+}  // namespace rfm

@@ -1,0 +1,99 @@
+#include "formats/alos_rpc_format.hpp"
+
+#include <map>
+
+#include "formats/rpc_text_support.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm {
+
+namespace {
+
+const char* const kAlosExpected =
+    "an ALOS RPC file (one line of 1026 characters of fixed-width RPC00B fields)";
+
+struct Field {
+  const char* key;
+  int width;
+};
+
+constexpr Field kScalarFields[] = {
+    {"LINE_OFF", 6},   {"SAMP_OFF", 5},   {"LAT_OFF", 8},   {"LONG_OFF", 9},   {"HEIGHT_OFF", 5},
+    {"LINE_SCALE", 6}, {"SAMP_SCALE", 5}, {"LAT_SCALE", 8}, {"LONG_SCALE", 9}, {"HEIGHT_SCALE", 5}};
+const char* const kListKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF",
+                                 "SAMP_DEN_COEFF"};
+constexpr int kCoefficientWidth = 12;
+
+constexpr int required_length() {
+  int n = 0;
+  for (const Field& f : kScalarFields) n += f.width;
+  return n + 4 * kTermCount * kCoefficientWidth;
+}
+constexpr int kRequiredLength = required_length();  // 1026
+
+std::string columns(std::size_t first, int width) {
+  return "columns " + std::to_string(first + 1) + "-" + std::to_string(first + width);
+}
+
+}  // namespace
+
+RfmModel parse_alos_rpc(const std::string& text, const std::string& where) {
+  detail::require_text(text, where, kAlosExpected);
+  // GDAL reads the first line only.
+  std::size_t end = text.find_first_of("\r\n");
+  if (end == std::string::npos) end = text.size();
+  std::string line = text.substr(0, end);
+  while (!line.empty() && (line.back() == ' ' || line.back() == '\t')) line.pop_back();
+  if (line.size() != static_cast<std::size_t>(kRequiredLength))
+    throw Error(
+        where + ", line 1",
+        "expected " + std::to_string(kRequiredLength) +
+            " characters (10 offsets/scales and 80 coefficients of 12 characters), "
+            "found " +
+            std::to_string(line.size()) +
+            (line.size() < static_cast<std::size_t>(kRequiredLength) ? " (truncated?)" : ""));
+
+  KeyValues items;
+  std::map<std::string, std::string> located;
+  std::size_t offset = 0;
+  auto take = [&](const std::string& key, int width, bool allow_unit) {
+    const std::string value = line.substr(offset, static_cast<std::size_t>(width));
+    const std::string location = columns(offset, width) + ", field " + key;
+    if (!parse_double(value, allow_unit))
+      throw Error(where + ", " + location,
+                  "expected a finite number, found '" + detail::excerpt(value) + "'");
+    located[key] = location;
+    offset += static_cast<std::size_t>(width);
+    return value;
+  };
+  for (const Field& f : kScalarFields) items.emplace_back(f.key, take(f.key, f.width, false));
+  for (const char* list : kListKeys) {
+    std::string joined;
+    const std::size_t list_start = offset;
+    for (int i = 1; i <= kTermCount; ++i) {
+      if (!joined.empty()) joined += ' ';
+      joined += take(std::string(list) + "_" + std::to_string(i), kCoefficientWidth, false);
+    }
+    located[list] = columns(list_start, kTermCount * kCoefficientWidth) + ", field " + list;
+    items.emplace_back(list, joined);
+  }
+
+  RfmModel model = detail::model_from_items(items, where, [&](const std::string& rpc_key) {
+    const auto it = located.find(rpc_key);
+    return it == located.end() ? std::string() : it->second;
+  });
+  model.source_path = where;
+  model.source_format = "ALOS_RPC";
+  return model;
+}
+
+RfmModel read_alos_rpc(const std::string& path) {
+  RfmModel model = parse_alos_rpc(read_text_file(path), path);
+  model.source_path = path;
+  return model;
+}
+
+}  // namespace rfm

@@ -1,0 +1,108 @@
+#include "formats/gdal_rpc_source.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal.h>
+
+#include <mutex>
+
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "util/cpl_xml_document.hpp"
+
+namespace rfm {
+
+void ensure_gdal_registered() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+namespace {
+
+// Owns an open dataset; GDAL's own messages are captured, not printed.
+class ReadOnlyDataset {
+ public:
+  explicit ReadOnlyDataset(const std::string& path) {
+    ensure_gdal_registered();
+    CPLErrorReset();
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    ds_ = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
+    CPLPopErrorHandler();
+    if (!ds_) {
+      std::string msg = CPLGetLastErrorMsg();
+      throw Error(path, "GDAL cannot open this file as a raster dataset" +
+                            (msg.empty() ? std::string() : " (" + msg + ")"));
+    }
+  }
+  ~ReadOnlyDataset() { GDALClose(ds_); }
+  ReadOnlyDataset(const ReadOnlyDataset&) = delete;
+  ReadOnlyDataset& operator=(const ReadOnlyDataset&) = delete;
+  GDALDatasetH get() const { return ds_; }
+
+ private:
+  GDALDatasetH ds_ = nullptr;
+};
+
+KeyValues rpc_domain_of(GDALDatasetH ds) {
+  KeyValues kv;
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  char** md = GDALGetMetadata(ds, "RPC");
+  CPLPopErrorHandler();
+  for (char** it = md; it && *it; ++it) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(*it, &key);
+    if (key && value) kv.emplace_back(key, value);
+    CPLFree(key);
+  }
+  return kv;
+}
+
+}  // namespace
+
+KeyValues read_gdal_rpc_domain(const std::string& path) {
+  const ReadOnlyDataset ds(path);
+  return rpc_domain_of(ds.get());
+}
+
+RfmModel read_gdal_rpc_model(const std::string& path) {
+  const ReadOnlyDataset ds(path);
+  const KeyValues kv = rpc_domain_of(ds.get());
+  const char* driver = GDALGetDriverShortName(GDALGetDatasetDriver(ds.get()));
+  if (kv.empty())
+    throw Error(path, std::string("GDAL opens this file (driver ") + driver +
+                          ") but finds no RPC in it: no RPC metadata domain (looked at what GDAL "
+                          "reads: GeoTIFF RPC tag, NITF RPC00B, .RPB, _RPC.TXT, RPC_*.XML, "
+                          ".aux.xml, VRT metadata)");
+  RfmModel m = model_from_rpc_metadata(kv, path + " (GDAL RPC metadata domain)");
+  m.source_path = path;
+  m.source_format = std::string("GDAL_") + driver;
+  return m;
+}
+
+RfmModel read_pam_rpc_model(const std::string& path) {
+  const detail::XmlDocument doc(read_text_file(path), path);
+  const CPLXMLNode* root = doc.root();
+  if (!root || !EQUAL(root->pszValue, "PAMDataset"))
+    throw Error(path, std::string("root element is <") + (root ? root->pszValue : "") +
+                          ">, expected <PAMDataset> (a GDAL .aux.xml)");
+  const CPLXMLNode* rpc = nullptr;
+  for (const CPLXMLNode* c = root->psChild; c && !rpc; c = c->psNext)
+    if (c->eType == CXT_Element && EQUAL(c->pszValue, "Metadata") &&
+        EQUAL(CPLGetXMLValue(const_cast<CPLXMLNode*>(c), "domain", ""), "RPC"))
+      rpc = c;
+  if (!rpc) throw Error(path, "this PAM file has no <Metadata domain=\"RPC\"> element");
+  KeyValues kv;
+  for (const CPLXMLNode* c = rpc->psChild; c; c = c->psNext)
+    if (c->eType == CXT_Element && EQUAL(c->pszValue, "MDI")) {
+      const char* key = CPLGetXMLValue(const_cast<CPLXMLNode*>(c), "key", nullptr);
+      const char* value = CPLGetXMLValue(const_cast<CPLXMLNode*>(c), nullptr, "");
+      if (key) kv.emplace_back(key, value ? value : "");
+    }
+  RfmModel m = model_from_rpc_metadata(kv, path + ", Metadata domain RPC");
+  m.source_path = path;
+  m.source_format = "PAM_AUX_XML";
+  return m;
+}
+
+}  // namespace rfm

@@ -1,0 +1,419 @@
+// The project's own JSON model format, version 1 (docs/model-json.md).
+#include "formats/json_model_format.hpp"
+
+#include <proj.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "formats/rpc_text_support.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+namespace {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+constexpr const char* kFormatTag = "rfm-model";
+constexpr int kFormatVersion = 1;
+constexpr const char* kGroundCrs = "EPSG:4979";
+/// The only image convention of version 1: (0,0) is the centre of the first
+/// (top-left) pixel, as in NITF RPC00B. It applies to every image coordinate
+/// in the file (line_off, samp_off and image_validity).
+constexpr const char* kPixelConvention = "rpc00b-center";
+
+const char* type_name(const json& v) {
+  return v.type_name();
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::string& where) : where_(where) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw Error(key.empty() ? where_ : where_ + ", key " + key, what);
+  }
+
+  /// Rejects keys of `obj` that are not in `allowed` (catches typos).
+  void only_keys(const json& obj, const std::string& path,
+                 std::initializer_list<const char*> allowed) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(join(path, it.key()), "unknown key; expected one of: " + list);
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  const json& member(const json& obj, const std::string& path, const char* key,
+                     const char* expected) const {
+    const auto it = obj.find(key);
+    if (it == obj.end())
+      fail(path, std::string("missing key ") + join(path, key) + " (" + expected + ")");
+    return *it;
+  }
+
+  const json& object(const json& obj, const std::string& path, const char* key) const {
+    const json& v = member(obj, path, key, "an object is required");
+    if (!v.is_object())
+      fail(join(path, key), std::string("expected an object, found ") + type_name(v));
+    return v;
+  }
+
+  double number(const json& v, const std::string& key) const {
+    if (!v.is_number())
+      fail(key, std::string("expected a finite number, found ") + type_name(v) + " " +
+                    excerpt(v.dump()));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(key, "expected a finite number, found " + excerpt(v.dump()));
+    return d;
+  }
+
+  double number(const json& obj, const std::string& path, const char* key) const {
+    return number(member(obj, path, key, "a number is required"), join(path, key));
+  }
+
+  std::string string(const json& obj, const std::string& path, const char* key,
+                     const char* expected) const {
+    const json& v = member(obj, path, key, expected);
+    if (!v.is_string())
+      fail(join(path, key), std::string("expected a string (") + expected + "), found " +
+                                type_name(v) + " " + excerpt(v.dump()));
+    return v.get<std::string>();
+  }
+
+  Coefficients coefficients(const json& obj, const char* key) const {
+    return coefficients(obj, "", key);
+  }
+
+  Coefficients coefficients(const json& obj, const std::string& path, const char* key) const {
+    const std::string name = join(path, key);
+    const json& v = member(obj, path, key, "an array of 20 numbers is required");
+    if (!v.is_array())
+      fail(name, std::string("expected an array of 20 numbers, found ") + type_name(v));
+    if (v.size() != static_cast<std::size_t>(kTermCount))
+      fail(name, "expected 20 coefficients (RPC00B term order), found " + std::to_string(v.size()));
+    Coefficients c{};
+    for (int i = 0; i < kTermCount; ++i)
+      c[i] = number(v[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]");
+    return c;
+  }
+
+  static std::string excerpt(const std::string& s) {
+    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+  }
+
+ private:
+  const std::string& where_;
+};
+
+/// "" when PROJ knows `crs` as a horizontal geographic or projected CRS,
+/// otherwise what is wrong with it.
+std::string check_ground_crs(const std::string& crs) {
+  PJ_CONTEXT* ctx = proj_context_create();
+  proj_log_level(ctx, PJ_LOG_NONE);
+  PJ* pj = proj_create(ctx, crs.c_str());
+  std::string problem;
+  if (!pj) {
+    problem = "is not a CRS PROJ knows";
+  } else {
+    const PJ_TYPE t = proj_get_type(pj);
+    if (t != PJ_TYPE_GEOGRAPHIC_2D_CRS && t != PJ_TYPE_GEOGRAPHIC_3D_CRS &&
+        t != PJ_TYPE_PROJECTED_CRS)
+      problem = "is not a horizontal geographic or projected CRS";
+    proj_destroy(pj);
+  }
+  proj_context_destroy(ctx);
+  return problem;
+}
+
+/// The last object key that starts before byte `pos` of `text` ("" if
+/// none): names the key a syntax error is in, e.g. "lat_scale": NaN.
+std::string last_key_before(const std::string& text, std::size_t pos) {
+  pos = std::min(pos, text.size());
+  std::size_t colon = text.rfind(':', pos);
+  while (colon != std::string::npos) {
+    std::size_t q = colon;
+    while (q > 0 && std::isspace(static_cast<unsigned char>(text[q - 1]))) --q;
+    if (q >= 2 && text[q - 1] == '"') {
+      const std::size_t open = text.rfind('"', q - 2);
+      if (open != std::string::npos) return text.substr(open + 1, q - 2 - open);
+    }
+    if (colon == 0) break;
+    colon = text.rfind(':', colon - 1);
+  }
+  return "";
+}
+
+}  // namespace
+
+RfmModel parse_json_model(const std::string& text, const std::string& where) {
+  detail::require_text(text, where, "an rfm-model JSON document");
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    // nlohmann's message says where (line, column) and what it expected; a
+    // number overflow (1e999) says neither, so find the literal.
+    std::string what = e.what();
+    const std::size_t p = what.find("] ");
+    if (p != std::string::npos) what = what.substr(p + 2);
+    std::size_t byte = std::string::npos;
+    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e)) byte = pe->byte;
+    const std::size_t quote = what.find("parsing '");
+    if (byte == std::string::npos && quote != std::string::npos) {
+      const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
+      byte = text.find(literal);
+    }
+    std::string at = where;
+    if (byte != std::string::npos) {
+      const std::string key = last_key_before(text, byte);
+      if (!key.empty()) at += ", key " + Reader::excerpt(key);
+    }
+    throw Error(at, "not valid JSON (expected an rfm-model JSON document): " + what);
+  }
+  const Reader r(where);
+  if (!doc.is_object())
+    r.fail("",
+           std::string("expected a JSON object (an rfm-model document), found ") + type_name(doc));
+  r.only_keys(doc, "",
+              {"format", "version", "comment", "ground_crs", "pixel_convention", "normalization",
+               "variant", "line_num_coeff", "line_den_coeff", "samp_num_coeff", "samp_den_coeff",
+               "err_bias", "err_rand", "ground_validity", "image_validity", "affine_correction",
+               "inverse", "fit_report"});
+
+  const std::string format = r.string(doc, "", "format", "\"rfm-model\"");
+  if (format != kFormatTag)
+    r.fail("format", "expected \"rfm-model\", found \"" + Reader::excerpt(format) + "\"");
+  const json& version = r.member(doc, "", "version", "the integer 1");
+  if (!version.is_number_integer() && !version.is_number_unsigned())
+    r.fail("version", "expected the integer 1, found " + Reader::excerpt(version.dump()));
+  if (version.get<long long>() != kFormatVersion)
+    r.fail("version", "this reader knows version 1 only, found " + version.dump());
+
+  if (doc.contains("comment") && !doc["comment"].is_string())
+    r.fail("comment", std::string("expected a string, found ") + type_name(doc["comment"]));
+
+  std::string ground_crs;
+  if (doc.contains("ground_crs")) {
+    const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
+    // Another CRS is allowed when PROJ knows it as a horizontal geographic or
+    // projected CRS (RfmTransformer converts; docs/plugin.md).
+    if (crs != kGroundCrs) {
+      const std::string problem = check_ground_crs(crs);
+      if (!problem.empty())
+        r.fail("ground_crs",
+               "expected \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) or a "
+               "horizontal geographic or projected CRS PROJ knows; \"" +
+                   Reader::excerpt(crs) + "\" " + problem);
+      ground_crs = crs;
+    }
+  }
+  const std::string pixels =
+      r.string(doc, "", "pixel_convention", "\"rpc00b-center\": (0,0) is the first pixel's centre");
+  if (pixels != kPixelConvention)
+    r.fail("pixel_convention",
+           "expected \"rpc00b-center\" ((0,0) is the centre of the first pixel, as in NITF "
+           "RPC00B), found \"" +
+               Reader::excerpt(pixels) + "\"");
+
+  RfmModel m;
+  m.ground_crs = ground_crs;
+  const json& n = r.object(doc, "", "normalization");
+  r.only_keys(n, "normalization",
+              {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
+               "samp_scale", "lat_scale", "lon_scale", "height_scale"});
+  m.norm.line_off = r.number(n, "normalization", "line_off");
+  m.norm.samp_off = r.number(n, "normalization", "samp_off");
+  m.norm.lat_off = r.number(n, "normalization", "lat_off");
+  m.norm.lon_off = r.number(n, "normalization", "lon_off");
+  m.norm.height_off = r.number(n, "normalization", "height_off");
+  m.norm.line_scale = r.number(n, "normalization", "line_scale");
+  m.norm.samp_scale = r.number(n, "normalization", "samp_scale");
+  m.norm.lat_scale = r.number(n, "normalization", "lat_scale");
+  m.norm.lon_scale = r.number(n, "normalization", "lon_scale");
+  m.norm.height_scale = r.number(n, "normalization", "height_scale");
+  for (const auto& [key, value] :
+       {std::pair{"line_scale", m.norm.line_scale}, std::pair{"samp_scale", m.norm.samp_scale},
+        std::pair{"lat_scale", m.norm.lat_scale}, std::pair{"lon_scale", m.norm.lon_scale},
+        std::pair{"height_scale", m.norm.height_scale}})
+    if (value == 0.0) r.fail(std::string("normalization.") + key, "a scale must not be zero");
+
+  m.line_num = r.coefficients(doc, "line_num_coeff");
+  m.line_den = r.coefficients(doc, "line_den_coeff");
+  m.samp_num = r.coefficients(doc, "samp_num_coeff");
+  m.samp_den = r.coefficients(doc, "samp_den_coeff");
+
+  if (doc.contains("err_bias")) m.err_bias = r.number(doc, "", "err_bias");
+  if (doc.contains("err_rand")) m.err_rand = r.number(doc, "", "err_rand");
+
+  if (doc.contains("ground_validity")) {
+    const json& g = r.object(doc, "", "ground_validity");
+    const char* p = "ground_validity";
+    r.only_keys(g, p, {"min_lon", "max_lon", "min_lat", "max_lat", "min_height", "max_height"});
+    GroundBox b;
+    b.min_lon = r.number(g, p, "min_lon");
+    b.max_lon = r.number(g, p, "max_lon");
+    b.min_lat = r.number(g, p, "min_lat");
+    b.max_lat = r.number(g, p, "max_lat");
+    b.min_height = r.number(g, p, "min_height");
+    b.max_height = r.number(g, p, "max_height");
+    m.ground_validity = b;
+  }
+  if (doc.contains("image_validity")) {
+    const json& g = r.object(doc, "", "image_validity");
+    const char* p = "image_validity";
+    r.only_keys(g, p, {"min_col", "max_col", "min_row", "max_row"});
+    // The file is centre based; RfmModel's box uses GDAL's corner convention.
+    ImageBox b;
+    b.min_col = r.number(g, p, "min_col") + kRpcToGdalPixelShift;
+    b.max_col = r.number(g, p, "max_col") + kRpcToGdalPixelShift;
+    b.min_row = r.number(g, p, "min_row") + kRpcToGdalPixelShift;
+    b.max_row = r.number(g, p, "max_row") + kRpcToGdalPixelShift;
+    m.image_validity = b;
+  }
+
+  // The variant is informational, but it must agree with the coefficients.
+  if (doc.contains("variant")) {
+    const json& v = r.object(doc, "", "variant");
+    r.only_keys(v, "variant", {"order", "denominator"});
+    if (v.contains("order")) {
+      const json& o = v["order"];
+      if (!o.is_number_integer() && !o.is_number_unsigned())
+        r.fail("variant.order",
+               "expected an integer 1, 2 or 3, found " + Reader::excerpt(o.dump()));
+      if (o.get<long long>() != m.order())
+        r.fail("variant.order", "says " + o.dump() + " but the coefficients are of order " +
+                                    std::to_string(m.order()));
+    }
+    if (v.contains("denominator")) {
+      const std::string d =
+          r.string(v, "variant", "denominator", "\"separate\", \"common\" or \"none\"");
+      if (d != "separate" && d != "common" && d != "none")
+        r.fail("variant.denominator", "expected \"separate\", \"common\" or \"none\", found \"" +
+                                          Reader::excerpt(d) + "\"");
+      if (d != to_string(m.denominator()))
+        r.fail("variant.denominator", "says \"" + d + "\" but the coefficients give \"" +
+                                          to_string(m.denominator()) + "\"");
+    }
+  }
+  // The affine-corrected RFM (affine_correction.hpp, docs/plugin.md):
+  // {"row": [u1, v1, w1], "col": [u2, v2, w2]}, RPC00B pixels.
+  if (doc.contains("affine_correction")) {
+    const json& a = r.object(doc, "", "affine_correction");
+    r.only_keys(a, "affine_correction", {"row", "col"});
+    AffineCorrection c;
+    for (const auto& [key, target] : {std::pair{"row", &c.row}, std::pair{"col", &c.col}}) {
+      const std::string path = std::string("affine_correction.") + key;
+      const json& v = r.member(a, "affine_correction", key, "an array of 3 numbers");
+      if (!v.is_array() || v.size() != 3)
+        r.fail(path, "expected an array of 3 numbers [u, v, w] (RFM = u*row + v*col + w), found " +
+                         Reader::excerpt(v.dump()));
+      for (std::size_t i = 0; i < 3; ++i)
+        (*target)[i] = r.number(v[i], path + "[" + std::to_string(i) + "]");
+    }
+    if (!(std::fabs(c.determinant()) > 1e-12))
+      r.fail("affine_correction", "the 2x2 part [[u1, v1], [u2, v2]] is singular (determinant " +
+                                      std::to_string(c.determinant()) + ")");
+    m.affine_correction = c;
+  }
+  // The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
+  // coefficients; an empty object is accepted as "none".
+  if (doc.contains("inverse")) {
+    const json& v = r.object(doc, "", "inverse");
+    if (!v.empty()) {
+      r.only_keys(v, "inverse",
+                  {"lon_num_coeff", "lon_den_coeff", "lat_num_coeff", "lat_den_coeff"});
+      InverseRfm inv;
+      inv.lon_num = r.coefficients(v, "inverse", "lon_num_coeff");
+      inv.lon_den = r.coefficients(v, "inverse", "lon_den_coeff");
+      inv.lat_num = r.coefficients(v, "inverse", "lat_num_coeff");
+      inv.lat_den = r.coefficients(v, "inverse", "lat_den_coeff");
+      m.inverse = inv;
+    }
+  }
+  // "fit_report" is reserved for later versions of this reader and ignored.
+
+  m.validate(where);
+  m.source_path = where;
+  m.source_format = "JSON";
+  return m;
+}
+
+RfmModel read_json_model(const std::string& path) {
+  RfmModel model = parse_json_model(read_text_file(path), path);
+  model.source_path = path;
+  return model;
+}
+
+std::string format_json_model(const RfmModel& m) {
+  m.validate("JSON output");
+  ordered_json doc;
+  doc["format"] = kFormatTag;
+  doc["version"] = kFormatVersion;
+  doc["ground_crs"] = m.ground_crs.empty() ? std::string(kGroundCrs) : m.ground_crs;
+  doc["pixel_convention"] = kPixelConvention;
+  ordered_json n;
+  n["line_off"] = m.norm.line_off;
+  n["samp_off"] = m.norm.samp_off;
+  n["lat_off"] = m.norm.lat_off;
+  n["lon_off"] = m.norm.lon_off;
+  n["height_off"] = m.norm.height_off;
+  n["line_scale"] = m.norm.line_scale;
+  n["samp_scale"] = m.norm.samp_scale;
+  n["lat_scale"] = m.norm.lat_scale;
+  n["lon_scale"] = m.norm.lon_scale;
+  n["height_scale"] = m.norm.height_scale;
+  doc["normalization"] = n;
+  doc["variant"] = {{"order", m.order()}, {"denominator", to_string(m.denominator())}};
+  auto array = [](const Coefficients& c) {
+    ordered_json a = ordered_json::array();
+    for (double v : c) a.push_back(v);
+    return a;
+  };
+  doc["line_num_coeff"] = array(m.line_num);
+  doc["line_den_coeff"] = array(m.line_den);
+  doc["samp_num_coeff"] = array(m.samp_num);
+  doc["samp_den_coeff"] = array(m.samp_den);
+  if (m.err_bias >= 0.0) doc["err_bias"] = m.err_bias;
+  if (m.err_rand >= 0.0) doc["err_rand"] = m.err_rand;
+  if (m.ground_validity) {
+    const GroundBox& b = *m.ground_validity;
+    doc["ground_validity"] = {{"min_lon", b.min_lon},       {"max_lon", b.max_lon},
+                              {"min_lat", b.min_lat},       {"max_lat", b.max_lat},
+                              {"min_height", b.min_height}, {"max_height", b.max_height}};
+  }
+  if (m.image_validity) {
+    const ImageBox& b = *m.image_validity;
+    doc["image_validity"] = {{"min_col", b.min_col - kRpcToGdalPixelShift},
+                             {"max_col", b.max_col - kRpcToGdalPixelShift},
+                             {"min_row", b.min_row - kRpcToGdalPixelShift},
+                             {"max_row", b.max_row - kRpcToGdalPixelShift}};
+  }
+  if (m.inverse) {
+    doc["inverse"] = {{"lon_num_coeff", array(m.inverse->lon_num)},
+                      {"lon_den_coeff", array(m.inverse->lon_den)},
+                      {"lat_num_coeff", array(m.inverse->lat_num)},
+                      {"lat_den_coeff", array(m.inverse->lat_den)}};
+  }
+  if (m.affine_correction) {
+    const AffineCorrection& c = *m.affine_correction;
+    doc["affine_correction"] = {{"row", {c.row[0], c.row[1], c.row[2]}},
+                                {"col", {c.col[0], c.col[1], c.col[2]}}};
+  }
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace rfm

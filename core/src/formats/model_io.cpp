@@ -1,0 +1,238 @@
+#include "rfm/formats/model_io.hpp"
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <string_view>
+
+#include "formats/alos_rpc_format.hpp"
+#include "formats/dg_xml_rpc_format.hpp"
+#include "formats/dimap_rpc_format.hpp"
+#include "formats/gdal_rpc_source.hpp"
+#include "formats/json_model_format.hpp"
+#include "formats/rpb_format.hpp"
+#include "formats/rpc_txt_format.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "util/cpl_xml_document.hpp"
+
+namespace fs = std::filesystem;
+
+namespace rfm {
+
+const char* to_string(ModelFormat f) {
+  switch (f) {
+    case ModelFormat::Auto:
+      return "auto";
+    case ModelFormat::Rpb:
+      return "RPB";
+    case ModelFormat::RpcTxt:
+      return "RPC TXT";
+    case ModelFormat::Json:
+      return "JSON";
+    case ModelFormat::DimapXml:
+      return "DIMAP XML";
+    case ModelFormat::DigitalGlobeXml:
+      return "DigitalGlobe XML";
+    case ModelFormat::AlosTxt:
+      return "ALOS RPC";
+    case ModelFormat::GdalDataset:
+      return "GDAL dataset";
+  }
+  return "auto";
+}
+
+namespace {
+
+constexpr const char* kSupportedSources =
+    "supported sources: DigitalGlobe .RPB; _RPC.TXT/_rpc.txt, KOMPSAT/EROS .rpc (KEY: value "
+    "text); ALOS RPC-*.txt; Pleiades/SPOT/Pleiades Neo DIMAP RPC_*.XML and CNES PHRDIMAP_*.XML; "
+    "DigitalGlobe .XML with an RPB block; rfm JSON; any GDAL raster with RPC metadata (GeoTIFF "
+    "RPC tag, NITF RPC00B, VRT, .aux.xml, sidecars); a GDAL .aux.xml with an RPC domain";
+
+constexpr const char* kSupportedDestinations =
+    "supported destinations: NAME.RPB (DigitalGlobe RPB), NAME_RPC.TXT or NAME_rpc.txt (GDAL's "
+    "RPC text), NAME.json (rfm JSON)";
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The first bytes of a regular file (enough to sniff every text format).
+std::string file_head(const std::string& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(n, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(n));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
+}
+
+bool looks_binary(std::string_view head) {
+  return head.find('\0') != std::string_view::npos;
+}
+
+// "BEGIN_GROUP = IMAGE" with any spacing.
+bool has_rpb_group(std::string_view head) {
+  std::size_t pos = 0;
+  while ((pos = head.find("BEGIN_GROUP", pos)) != std::string_view::npos) {
+    std::size_t i = pos + 11;
+    while (i < head.size() && (head[i] == ' ' || head[i] == '\t')) ++i;
+    if (i < head.size() && head[i] == '=') {
+      ++i;
+      while (i < head.size() && (head[i] == ' ' || head[i] == '\t')) ++i;
+      if (head.substr(i, 5) == "IMAGE") return true;
+    }
+    pos += 11;
+  }
+  return false;
+}
+
+// ALOS RPC-*.txt: one fixed-width line of the NITF RPC00B fields (about
+// 1000 characters of digits, signs, '.' and 'E', no blanks).
+bool looks_like_alos(std::string_view head) {
+  std::size_t b = 0, e = head.size();
+  while (e > b && (head[e - 1] == '\n' || head[e - 1] == '\r' || head[e - 1] == ' ')) --e;
+  if (e - b < 900) return false;
+  for (std::size_t i = b; i < e; ++i) {
+    const char c = head[i];
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' ||
+          c == 'E' || c == 'e'))
+      return false;
+  }
+  return true;
+}
+
+ModelFormat sniff_content(std::string_view head) {
+  if (looks_binary(head)) return ModelFormat::GdalDataset;
+  std::size_t i = 0;
+  if (head.substr(0, 3) == "\xEF\xBB\xBF") i = 3;
+  while (i < head.size() && std::isspace(static_cast<unsigned char>(head[i]))) ++i;
+  if (i < head.size() && head[i] == '<') {
+    const std::string root = detail::xml_root_element(head);
+    if (is_dimap_root_element(root)) return ModelFormat::DimapXml;
+    if (is_dg_xml_root_element(root)) return ModelFormat::DigitalGlobeXml;
+    return ModelFormat::GdalDataset;  // VRT, PAM, other XML GDAL may read
+  }
+  if (i < head.size() && head[i] == '{') return ModelFormat::Json;
+  if (has_rpb_group(head) || head.find("lineOffset") != std::string_view::npos)
+    return ModelFormat::Rpb;
+  if (head.find("LINE_OFF:") != std::string_view::npos ||
+      head.find("LINE_OFF :") != std::string_view::npos)
+    return ModelFormat::RpcTxt;
+  if (looks_like_alos(head)) return ModelFormat::AlosTxt;
+  return ModelFormat::Auto;
+}
+
+ModelFormat guess_from_name(const std::string& path) {
+  const std::string name = lower(fs::path(path).filename().string());
+  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (ends_with(name, "_rpc.txt") || ends_with(name, ".rpc")) return ModelFormat::RpcTxt;
+  if (name.rfind("rpc-", 0) == 0 && ends_with(name, ".txt")) return ModelFormat::AlosTxt;
+  if (ends_with(name, ".json")) return ModelFormat::Json;
+  if (name.rfind("rpc_", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
+  if (name.rfind("phrdimap", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
+  return ModelFormat::Auto;
+}
+
+RfmModel read_as(const std::string& source, ModelFormat format) {
+  RfmModel m;
+  switch (format) {
+    case ModelFormat::Rpb:
+      m = parse_rpb(read_text_file(source), source);
+      break;
+    case ModelFormat::RpcTxt:
+      m = parse_rpc_txt(read_text_file(source), source);
+      break;
+    case ModelFormat::Json:
+      m = parse_json_model(read_text_file(source), source);
+      break;
+    case ModelFormat::AlosTxt:
+      m = parse_alos_rpc(read_text_file(source), source);
+      break;
+    case ModelFormat::DimapXml:
+      m = parse_dimap_rpc(read_text_file(source), source).model;
+      break;
+    case ModelFormat::DigitalGlobeXml:
+      m = parse_dg_xml_rpc(read_text_file(source), source);
+      break;
+    case ModelFormat::GdalDataset:
+    case ModelFormat::Auto:
+      return read_gdal_rpc_model(source);
+  }
+  m.source_path = source;
+  if (m.source_format.empty()) m.source_format = to_string(format);
+  return m;
+}
+
+}  // namespace
+
+RfmModel read_model(const std::string& source, ModelFormat format) {
+  if (format != ModelFormat::Auto) return read_as(source, format);
+  std::error_code ec;
+  // Not a local file: a GDAL connection string (/vsicurl/..., NITF_IM:...).
+  if (!fs::is_regular_file(source, ec)) {
+    if (!fs::exists(source, ec) && source.find(':') == std::string::npos &&
+        source.rfind("/vsi", 0) != 0)
+      throw Error(source, "no such file");
+    return read_gdal_rpc_model(source);
+  }
+  const std::string head = file_head(source, 64 * 1024);
+  // A GDAL .aux.xml on its own: GDAL cannot open it, its RPC domain is read.
+  if (detail::xml_root_element(head) == "PAMDataset") return read_pam_rpc_model(source);
+  ModelFormat f = sniff_content(head);
+  if (f == ModelFormat::Auto) f = guess_from_name(source);
+  if (f != ModelFormat::Auto && f != ModelFormat::GdalDataset) return read_as(source, f);
+  try {
+    return read_gdal_rpc_model(source);
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    if (msg.find("GDAL cannot open") == std::string::npos) throw;  // opened, but no RPC
+    throw Error(source, std::string("unknown format: not an RPC file this tool recognises, and "
+                                    "GDAL cannot open it; ") +
+                            kSupportedSources);
+  }
+}
+
+ModelFormat format_for_destination(const std::string& dest) {
+  const std::string name = lower(fs::path(dest).filename().string());
+  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (ends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
+  if (ends_with(name, ".json")) return ModelFormat::Json;
+  throw Error(
+      dest, std::string("cannot tell the output format from this name; ") + kSupportedDestinations);
+}
+
+void write_model(const RfmModel& model, const std::string& dest, bool overwrite) {
+  const ModelFormat f = format_for_destination(dest);
+  // Only the JSON format has a place for the affine correction; dropping it
+  // would silently move the image by the correction.
+  if (!model.ground_crs.empty() && f != ModelFormat::Json)
+    throw Error(dest, "this model's ground CRS is " + model.ground_crs +
+                          ", which only the JSON format can store; write a .json file");
+  if (model.affine_correction && f != ModelFormat::Json)
+    throw Error(dest, std::string("this model has an affine correction, which only the JSON format "
+                                  "can store; write a .json file"));
+  std::string content;
+  switch (f) {
+    case ModelFormat::Rpb:
+      content = format_rpb(model);
+      break;
+    case ModelFormat::RpcTxt:
+      content = format_rpc_txt(model);
+      break;
+    case ModelFormat::Json:
+      content = format_json_model(model);
+      break;
+    default:
+      throw Error(dest, std::string("no writer for this format; ") + kSupportedDestinations);
+  }
+  write_file_atomically(dest, content, overwrite);
+}
+
+}  // namespace rfm

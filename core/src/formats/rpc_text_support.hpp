@@ -1,0 +1,38 @@
+// Private helpers shared by the text RPC readers (RPB, `KEY: value`, ALOS):
+// refusing text that is not text, and building the model through
+// model_from_rpc_metadata (so validation lives in one place) while making its
+// errors name the key and line of the file the user actually has.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/rfm_model.hpp"
+#include "util/text_compare.hpp"
+
+namespace rfm::detail {
+
+/// Throws rfm::Error(where, ...) when `text` is empty or blank, or holds
+/// binary data (NUL or other control bytes); `what_format` names the format
+/// that was expected, e.g. "an RPB file (name = value; ...)".
+void require_text(const std::string& text, const std::string& where,
+                  const std::string& what_format);
+
+/// A short, printable excerpt of `s` for error messages.
+std::string excerpt(const std::string& s, std::size_t max_chars = 40);
+
+/// Where a GDAL RPC key (LINE_OFF, LINE_NUM_COEFF, LINE_NUM_COEFF_5 ...)
+/// comes from in the source, e.g. "line 7, key lineOffset"; empty when
+/// unknown.
+using KeyLocator = std::function<std::string(const std::string& rpc_key)>;
+
+/// model_from_rpc_metadata(items, where), with any error about an RPC key
+/// re-addressed to `where + ", " + locate(key)`.
+RfmModel model_from_items(const KeyValues& items, const std::string& where,
+                          const KeyLocator& locate);
+
+/// Upper-case copy of an ASCII key (iequals is in text_compare.hpp).
+std::string to_upper(std::string s);
+
+}  // namespace rfm::detail

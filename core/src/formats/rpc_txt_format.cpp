@@ -1,0 +1,184 @@
+// `KEY: value` RPC text files, one key a line, as GDAL 3.6.2 reads them
+// (gcore/gdal_mdreader.cpp, GDALLoadRPCFile, used by the GeoEye, OrbView,
+// KOMPSAT and EROS readers): the ten offsets and scales, optional ERR_BIAS and
+// ERR_RAND, and LINE_NUM_COEFF_1 ... SAMP_DEN_COEFF_20. Values may carry a
+// unit word ("+003754.00 pixels") and be zero padded; lines may end in CR LF;
+// KOMPSAT separates key and value by a tab. Keys are case-insensitive and
+// GDAL also accepts '=' as the separator.
+#include "formats/rpc_txt_format.hpp"
+
+#include <map>
+#include <vector>
+
+#include "formats/rpc_text_support.hpp"
+#include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm {
+
+namespace {
+
+const char* const kTxtExpected = "an RPC text file ('KEY: value' lines such as 'LINE_OFF: 1234')";
+
+const char* const kSingleKeys[] = {"ERR_BIAS",   "ERR_RAND",  "LINE_OFF",   "SAMP_OFF",
+                                   "LAT_OFF",    "LONG_OFF",  "HEIGHT_OFF", "LINE_SCALE",
+                                   "SAMP_SCALE", "LAT_SCALE", "LONG_SCALE", "HEIGHT_SCALE",
+                                   "MIN_LONG",   "MIN_LAT",   "MAX_LONG",   "MAX_LAT"};
+const char* const kListKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF",
+                                 "SAMP_DEN_COEFF"};
+
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
+
+std::string trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && is_blank(s[b])) ++b;
+  while (e > b && is_blank(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+struct Entry {
+  std::string key;  // as written
+  std::string value;
+  int line = 0;
+};
+
+/// The coefficient index (1-based) when `upper_key` is LIST_<n>, else 0;
+/// -1 when it is LIST_<something that is not a number>.
+int coefficient_index(const std::string& upper_key, const std::string& list) {
+  if (upper_key.size() <= list.size() + 1 || upper_key.compare(0, list.size(), list) != 0 ||
+      upper_key[list.size()] != '_')
+    return 0;
+  const std::string n = upper_key.substr(list.size() + 1);
+  if (n.size() > 6) return -1;
+  int v = 0;
+  for (char c : n) {
+    if (c < '0' || c > '9') return -1;
+    v = v * 10 + (c - '0');
+  }
+  return v;
+}
+
+}  // namespace
+
+RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
+  detail::require_text(text, where, kTxtExpected);
+
+  // Every `KEY: value` line; keys upper-cased.
+  std::map<std::string, Entry> entries;
+  int line_no = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    const std::string t = trim(line);
+    if (t.empty()) continue;
+    const std::size_t sep = t.find_first_of(":=");
+    const std::string at = where + ", line " + std::to_string(line_no);
+    if (sep == std::string::npos || sep == 0)
+      throw Error(at, "expected 'KEY: value', found '" + detail::excerpt(t) + "'; expected " +
+                          kTxtExpected);
+    Entry e{trim(t.substr(0, sep)), trim(t.substr(sep + 1)), line_no};
+    for (char c : e.key)
+      if (is_blank(c))
+        throw Error(at, "expected 'KEY: value' with a key without spaces, found '" +
+                            detail::excerpt(e.key) + "'");
+    const std::string upper = detail::to_upper(e.key);
+    const auto [it, inserted] = entries.emplace(upper, e);
+    if (!inserted)
+      throw Error(at + ", key " + e.key, "the key appears twice (first on line " +
+                                             std::to_string(it->second.line) +
+                                             "); expected each key once");
+  }
+
+  // Coefficient keys outside 1..20 (LINE_NUM_COEFF_21, _0, _x) are mistakes,
+  // not vendor extensions: say so instead of ignoring them.
+  for (const auto& [upper, e] : entries) {
+    for (const char* list : kListKeys) {
+      const int n = coefficient_index(upper, list);
+      if (n == 0) continue;
+      if (n < 0 || n > kTermCount)
+        throw Error(where + ", line " + std::to_string(e.line) + ", key " + e.key,
+                    std::string("unexpected coefficient key; a list has exactly 20 terms, ") +
+                        list + "_1 ... " + list + "_20");
+    }
+  }
+
+  KeyValues items;
+  std::map<std::string, std::string> located;  // RPC key -> "line N, key K"
+  auto location = [](const Entry& e) {
+    return "line " + std::to_string(e.line) + ", key " + e.key;
+  };
+  for (const char* key : kSingleKeys) {
+    const auto it = entries.find(key);
+    if (it == entries.end()) continue;  // model_from_rpc_metadata names missing ones
+    items.emplace_back(key, it->second.value);
+    located[key] = location(it->second);
+  }
+  for (const char* list : kListKeys) {
+    std::string joined;
+    for (int i = 1; i <= kTermCount; ++i) {
+      const std::string key = std::string(list) + "_" + std::to_string(i);
+      const auto it = entries.find(key);
+      if (it == entries.end())
+        throw Error(where, "missing key " + key + " (a number is required; " + list + "_1 ... " +
+                               list + "_20 must all be present)");
+      const Entry& e = it->second;
+      // One number per key: a space inside would shift the terms that follow.
+      if (!parse_double(e.value, false))
+        throw Error(where + ", " + location(e),
+                    "expected a finite number, found '" + detail::excerpt(e.value) + "'");
+      if (!joined.empty()) joined += ' ';
+      joined += e.value;
+      located[key] = location(e);
+    }
+    items.emplace_back(list, joined);
+  }
+
+  RfmModel model = detail::model_from_items(items, where, [&](const std::string& rpc_key) {
+    const auto it = located.find(rpc_key);
+    return it == located.end() ? std::string() : it->second;
+  });
+  model.source_path = where;
+  model.source_format = "RPC_TXT";
+  return model;
+}
+
+RfmModel read_rpc_txt(const std::string& path) {
+  RfmModel model = parse_rpc_txt(read_text_file(path), path);
+  model.source_path = path;
+  return model;
+}
+
+std::string format_rpc_txt(const RfmModel& model) {
+  model.validate("RPC text output");
+  const KeyValues items = rpc_metadata_from_model(model);
+  std::string out;
+  // GDALWriteRPCTXTFile's order: ERR_BIAS, ERR_RAND, offsets, scales, then
+  // the four lists one coefficient a line.
+  for (const char* key : kSingleKeys) {
+    const std::string k = key;
+    if (k.rfind("MIN_", 0) == 0 || k.rfind("MAX_", 0) == 0) continue;  // not part of the layout
+    if (const std::string* v = find_key(items, key)) out += k + ": " + *v + "\n";
+  }
+  for (const char* list : kListKeys) {
+    const std::string* v = find_key(items, list);
+    std::size_t start = 0;
+    for (int i = 1; i <= kTermCount; ++i) {
+      std::size_t end = v->find(' ', start);
+      if (end == std::string::npos) end = v->size();
+      out +=
+          std::string(list) + "_" + std::to_string(i) + ": " + v->substr(start, end - start) + "\n";
+      start = end + 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace rfm

@@ -1,0 +1,100 @@
+// GCPs from orthority's GeoJSON (a FeatureCollection of Points with
+// properties "ji" = [column, row] centre based, geometry in EPSG:4979: lon,
+// lat, ellipsoidal height) and from the GCP list of a GDAL dataset (its GCP
+// CRS; pixel/line corner based, GDAL's convention).
+#include <cpl_error.h>
+#include <gdal.h>
+
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "gcps/gcp_readers.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm::detail {
+
+RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& options) {
+  using nlohmann::json;
+  json doc;
+  try {
+    doc = json::parse(read_text_file(path));
+  } catch (const json::parse_error& e) {
+    throw Error(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object() || !doc.contains("features") || !doc["features"].is_array())
+    throw Error(path, "expected a GeoJSON FeatureCollection with a \"features\" array");
+  RawGcpFile out;
+  out.convention = PixelConvention::Center;  // orthority: (0,0) = centre of the first pixel
+  out.srs = options.srs;
+  std::size_t i = 0;
+  for (const json& f : doc["features"]) {
+    const std::string where = path + ", feature " + std::to_string(i++);
+    auto fail = [&](const std::string& key, const std::string& what) {
+      throw Error(where + ", key " + key, what);
+    };
+    if (!f.is_object() || !f.contains("properties") || !f["properties"].is_object())
+      fail("properties", "expected an object with \"ji\": [column, row]");
+    const json& p = f["properties"];
+    if (!p.contains("ji") || !p["ji"].is_array() || p["ji"].size() != 2 ||
+        !p["ji"][0].is_number() || !p["ji"][1].is_number())
+      fail("properties.ji", "expected [column, row], two numbers (pixel centre convention)");
+    if (!f.contains("geometry") || !f["geometry"].is_object() ||
+        !f["geometry"].contains("coordinates") || !f["geometry"]["coordinates"].is_array())
+      fail("geometry", "expected a Point geometry with coordinates [lon, lat, height]");
+    const json& c = f["geometry"]["coordinates"];
+    if (c.size() < 2 || c.size() > 3)
+      fail("geometry.coordinates", "expected [lon, lat] or [lon, lat, height]");
+    for (const json& v : c)
+      if (!v.is_number()) fail("geometry.coordinates", "expected numbers, found " + v.dump());
+    RawGcp g;
+    g.location = where;
+    g.col = p["ji"][0].get<double>();
+    g.row = p["ji"][1].get<double>();
+    g.x = c[0].get<double>();
+    g.y = c[1].get<double>();
+    if (c.size() == 3) g.z = c[2].get<double>();
+    if (p.contains("id") && p["id"].is_string()) g.id = p["id"].get<std::string>();
+    if (p.contains("id") && p["id"].is_number()) g.id = p["id"].dump();
+    if (g.id.empty()) g.id = "feature " + std::to_string(i - 1);
+    out.points.push_back(std::move(g));
+  }
+  return out;
+}
+
+RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  CPLPopErrorHandler();
+  if (!ds)
+    throw Error(path,
+                "cannot open it: not a CSV (.csv), QGIS (.points), GeoJSON (.geojson) "
+                "file, nor a dataset GDAL can read");
+  RawGcpFile out;
+  out.convention = PixelConvention::Corner;
+  const int n = GDALGetGCPCount(ds);
+  const GDAL_GCP* gcps = GDALGetGCPs(ds);
+  const char* wkt = GDALGetGCPProjection(ds);
+  out.srs = options.srs.empty() && wkt ? wkt : options.srs;
+  bool all_zero = true;
+  for (int i = 0; i < n; ++i) all_zero = all_zero && gcps[i].dfGCPZ == 0.0;
+  for (int i = 0; i < n; ++i) {
+    RawGcp g;
+    g.location = path + ", GCP " + std::to_string(i);
+    g.id = gcps[i].pszId && *gcps[i].pszId ? gcps[i].pszId : std::to_string(i);
+    g.col = gcps[i].dfGCPPixel;
+    g.row = gcps[i].dfGCPLine;
+    g.x = gcps[i].dfGCPX;
+    g.y = gcps[i].dfGCPY;
+    if (!all_zero) g.z = gcps[i].dfGCPZ;
+    out.points.push_back(std::move(g));
+  }
+  GDALClose(ds);
+  if (n == 0) throw Error(path, "the dataset has no GCPs");
+  if (out.srs.empty()) throw Error(path, "the dataset's GCPs have no CRS: give it with --gcp-srs");
+  return out;
+}
+
+}  // namespace rfm::detail

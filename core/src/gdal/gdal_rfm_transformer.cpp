@@ -1,0 +1,620 @@
+// The GDAL glue of RfmTransformer: C callbacks, XML, the checked
+// approximation and the deserializer registration (gdal_rfm_transformer.hpp).
+#include "rfm/gdal/gdal_rfm_transformer.hpp"
+
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal_alg_priv.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <vector>
+
+#include "formats/json_model_format.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm::gdal {
+
+namespace {
+
+// Every GDAL transformer handle starts with GDALTransformerInfo.
+struct RfmArg {
+  GDALTransformerInfo info;
+  RfmTransformer* transformer;
+};
+
+struct ApproxArg {
+  GDALTransformerInfo info;
+  GDALTransformerFunc base;
+  void* base_arg;
+  ApproxOptions options;
+  // Terrain mode (when the base is GenImgProj with an RFM source): the same
+  // GenImgProj with an identity source (output pixel -> lon/lat) and the RFM.
+  void* ground_arg;
+  RfmTransformer* rfm;
+};
+
+constexpr const char* kRfmClass = "RFMTransformer";
+constexpr const char* kApproxClass = "RFMApproxTransformer";
+
+std::atomic<unsigned long long> g_points{0}, g_exact{0};
+
+void report(const std::exception& e) {
+  CPLError(CE_Failure, CPLE_AppDefined, "%s", e.what());
+}
+
+std::string number(double v) {
+  return CPLSPrintf("%.17g", v);
+}
+
+void add_value(CPLXMLNode* parent, const char* name, const std::string& value) {
+  CPLCreateXMLElementAndValue(parent, name, value.c_str());
+}
+
+// ---- RFMTransformer callbacks ----------------------------------------------
+
+void rfm_cleanup(void* arg) {
+  auto* a = static_cast<RfmArg*>(arg);
+  delete a->transformer;
+  delete a;
+}
+
+CPLXMLNode* rfm_serialize(void* arg) {
+  try {
+    return serialize(*static_cast<RfmArg*>(arg)->transformer);
+  } catch (const std::exception& e) {
+    report(e);
+    return nullptr;
+  }
+}
+
+void* rfm_create_similar(void* arg, double ratio_x, double ratio_y) {
+  try {
+    return create_transformer(static_cast<RfmArg*>(arg)->transformer->similar(ratio_x, ratio_y));
+  } catch (const std::exception& e) {
+    report(e);
+    return nullptr;
+  }
+}
+
+void* rfm_deserialize(CPLXMLNode* node) {
+  try {
+    return create_transformer(deserialize(node));
+  } catch (const std::exception& e) {
+    report(e);
+    return nullptr;
+  }
+}
+
+// ---- RFMApproxTransformer callbacks ----------------------------------------
+
+void approx_cleanup(void* arg) {
+  auto* a = static_cast<ApproxArg*>(arg);
+  if (a->base_arg) GDALDestroyTransformer(a->base_arg);
+  if (a->ground_arg) GDALDestroyTransformer(a->ground_arg);
+  delete a->rfm;
+  delete a;
+}
+
+CPLXMLNode* approx_serialize(void* arg) {
+  auto* a = static_cast<ApproxArg*>(arg);
+  CPLXMLNode* base = GDALSerializeTransformer(a->base, a->base_arg);
+  if (!base) return nullptr;
+  CPLXMLNode* node = CPLCreateXMLNode(nullptr, CXT_Element, kApproxElement);
+  add_value(node, "MaxError", number(a->options.max_error));
+  add_value(node, "KnotSpacing", std::to_string(a->options.knot_spacing));
+  if (a->options.terrain) add_value(node, "TerrainMode", "1");
+  CPLXMLNode* container = CPLCreateXMLNode(node, CXT_Element, "BaseTransformer");
+  CPLAddXMLChild(container, base);
+  return node;
+}
+
+void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
+  auto* a = static_cast<ApproxArg*>(arg);
+  // GDALCreateSimilarTransformer is not exported; do what it does.
+  auto* info = static_cast<GDALTransformerInfo*>(a->base_arg);
+  if (std::memcmp(info->abySignature, GDAL_GTI2_SIGNATURE, 4) != 0 || !info->pfnCreateSimilar) {
+    CPLError(CE_Failure, CPLE_NotSupported, "%s: the base transformer cannot create a similar one",
+             kApproxClass);
+    return nullptr;
+  }
+  void* base = info->pfnCreateSimilar(a->base_arg, ratio_x, ratio_y);
+  if (!base) return nullptr;
+  // A warped VRT's overview calls GDALSetTransformerDstGeoTransform on what
+  // this returns, and that function only looks inside GDAL's own
+  // ApproxTransformer (or a bare GenImgProj): so an overview gets GDAL's
+  // approximation of the similar base, at the same error threshold.
+  // approx_transform() forwards to it (the overview keeps this function).
+  // Ratio 1 is a clone (GDALCloneTransformer for a multi-threaded warp): the
+  // same approximation, so that every thread computes the same values.
+  if (ratio_x == 1.0 && ratio_y == 1.0) return create_approx_transformer(a->base, base, a->options);
+  if (a->options.max_error <= 0.0) return base;
+  void* approx = GDALCreateApproxTransformer(a->base, base, a->options.max_error);
+  if (!approx) {
+    GDALDestroyTransformer(base);
+    return nullptr;
+  }
+  GDALApproxTransformerOwnsSubtransformer(approx, TRUE);
+  return approx;
+}
+
+double parse_number(const CPLXMLNode* node, const char* element, const char* where) {
+  const char* text = CPLGetXMLValue(node, element, nullptr);
+  const std::optional<double> v = text ? parse_double(text) : std::nullopt;
+  if (!v)
+    throw Error(std::string(where) + ", element " + element,
+                text ? std::string("expected a finite number, found '") + text + "'"
+                     : std::string("missing"));
+  return *v;
+}
+
+void* approx_deserialize(CPLXMLNode* node) {
+  try {
+    ApproxOptions o;
+    o.max_error = parse_number(node, "MaxError", kApproxElement);
+    if (CPLGetXMLValue(node, "KnotSpacing", nullptr))
+      o.knot_spacing = static_cast<int>(parse_number(node, "KnotSpacing", kApproxElement));
+    o.terrain = CPLTestBool(CPLGetXMLValue(node, "TerrainMode", "NO"));
+    if (!(o.max_error >= 0.0) || o.knot_spacing < 1)
+      throw Error(std::string(kApproxElement),
+                  "MaxError must be >= 0 and KnotSpacing a positive integer");
+    const CPLXMLNode* container = CPLGetXMLNode(node, "BaseTransformer");
+    const CPLXMLNode* child = container ? container->psChild : nullptr;
+    while (child && child->eType != CXT_Element) child = child->psNext;
+    if (!child)
+      throw Error(std::string(kApproxElement) + ", element BaseTransformer",
+                  "missing the base transformer");
+    GDALTransformerFunc func = nullptr;
+    void* base = nullptr;
+    if (GDALDeserializeTransformer(const_cast<CPLXMLNode*>(child), &func, &base) != CE_None ||
+        !base)
+      return nullptr;  // GDAL reported why
+    return create_approx_transformer(func, base, o);
+  } catch (const std::exception& e) {
+    report(e);
+    return nullptr;
+  }
+}
+
+// Is (x, y, z) a run of consecutive pixel centres of one row (x = x0 + i,
+// one y, one z)? That is what GDAL's warp kernel asks for, row by row.
+bool unit_row(int n, const double* x, const double* y, const double* z) {
+  if (n < 1 || !std::isfinite(x[0]) || !std::isfinite(y[0]) || std::fabs(x[0]) > 1e9) return false;
+  for (int i = 0; i < n; ++i)
+    if (y[i] != y[0] || (z && z[i] != z[0]) || x[i] != x[0] + i) return false;
+  return true;
+}
+
+// Terrain mode set-up: from the base's XML, the RFM source and a copy of the
+// GenImgProj with an identity source geotransform. Leaves the mode off when
+// the base is anything else.
+void attach_terrain(ApproxArg* a) {
+  CPLXMLNode* tree = GDALSerializeTransformer(a->base, a->base_arg);
+  if (!tree) return;
+  CPLXMLNode* src = nullptr;
+  if (EQUAL(tree->pszValue, "GenImgProjTransformer"))
+    for (CPLXMLNode* c = tree->psChild; c; c = c->psNext)
+      if (c->eType == CXT_Element && STARTS_WITH_CI(c->pszValue, "Src") && c->psChild &&
+          EQUAL(c->psChild->pszValue, kTransformerElement))
+        src = c;
+  if (src) {
+    try {
+      std::unique_ptr<RfmTransformer> rfm = deserialize(src->psChild);
+      CPLRemoveXMLChild(tree, src);
+      CPLDestroyXMLNode(src);
+      CPLCreateXMLElementAndValue(tree, "SrcGeoTransform", "0,1,0,0,0,1");
+      CPLCreateXMLElementAndValue(tree, "SrcInvGeoTransform", "0,1,0,0,0,1");
+      GDALTransformerFunc f = nullptr;
+      void* ground = nullptr;
+      if (GDALDeserializeTransformer(tree, &f, &ground) == CE_None && ground) {
+        a->ground_arg = ground;
+        a->rfm = rfm.release();
+      }
+    } catch (const std::exception&) {
+      // terrain mode stays off; the generic approximation is still right
+    }
+  }
+  CPLDestroyXMLNode(tree);
+}
+
+// Terrain mode, output -> image along a unit row (see approx_transform): the
+// DEM cell edges put kinks into the mapping, so instead of interpolating the
+// image position, interpolate the RFM's value F at the interpolated height
+// and its height derivative F_h between knots, and take each pixel's height
+// from the DEM:  F(i) ~ lerp(F) + lerp(F_h) * (h(i) - lerp(h)).
+// lon/lat are interpolated too (the output grid -> lon/lat map is smooth).
+// Every interval is checked at its midpoint against the exact mapping.
+int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
+  const RfmTransformer& t = *a->rfm;
+  const double first = std::floor(x[0]);
+  const double frac = x[0] - first;
+  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
+  const long long k = a->options.knot_spacing;
+  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const long long ka = floor_div(j0, k) * k;
+  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
+  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
+  const double y0 = y[0];
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
+  // Scratch per thread, bound once (a thread_local in a shared library costs
+  // a call per access).
+  struct Scratch {
+    std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next, accepted;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;
+  auto &lon = sc.lon, &lat = sc.lat, &dpx = sc.dpx, &dpy = sc.dpy, &hh = sc.hh, &fx = sc.fx,
+       &fy = sc.fy, &fhx = sc.fhx, &fhy = sc.fhy, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next, &accepted = sc.accepted;
+  for (auto* v : {&lon, &lat, &dpx, &dpy, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
+  const Dem* dem = t.dem();
+  const double constant = t.options().heights.constant;
+  // Heights at DEM pixel positions; the positions are exact at evaluated
+  // columns and interpolated in between (lon/lat -> DEM pixel is smooth).
+  auto height = [&](double px, double py, double& h) {
+    if (!dem) {
+      h = constant;
+      return true;
+    }
+    const DemSample d = dem->sample_pixel(px, py);
+    h = d.height;
+    return d.ok();
+  };
+  // Exact lon/lat (one ground-transformer call), height, F and F_h.
+  auto evaluate = [&](const std::vector<long long>& c) -> bool {
+    if (c.empty()) return true;
+    const std::size_t q = c.size();
+    bx.resize(q);
+    by.assign(q, y0);
+    bz.assign(q, 0.0);
+    bs.assign(q, 0);
+    for (std::size_t i = 0; i < q; ++i) bx[i] = frac + static_cast<double>(ka + c[i]);
+    g_exact += q;
+    if (!GDALGenImgProjTransform(a->ground_arg, TRUE, static_cast<int>(q), bx.data(), by.data(),
+                                 bz.data(), bs.data()))
+      return false;
+    for (std::size_t i = 0; i < q; ++i) {
+      const auto o = static_cast<std::size_t>(c[i]);
+      known[o] = 1;
+      lon[o] = bx[i];
+      lat[o] = by[i];
+      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
+      const bool at = !dem || dem->to_pixel(bx[i], by[i], dx, dy);
+      dpx[o] = dx;
+      dpy[o] = dy;
+      ok[o] = bs[i] && at && height(dx, dy, h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
+              t.ground_to_image_at(bx[i], by[i], h + 1.0, px1, py1);
+      hh[o] = h;
+      fx[o] = px;
+      fy[o] = py;
+      fhx[o] = px1 - px;
+      fhy[o] = py1 - py;
+    }
+    return true;
+  };
+  // The approximation at column o inside the interval (lo, hi).
+  auto approximate = [&](std::size_t lo, std::size_t hi, std::size_t o, double& px,
+                         double& py) -> bool {
+    const double s = static_cast<double>(o - lo) / static_cast<double>(hi - lo);
+    double h = 0;
+    if (!height(dpx[lo] + s * (dpx[hi] - dpx[lo]), dpy[lo] + s * (dpy[hi] - dpy[lo]), h))
+      return false;
+    const double dh = h - (hh[lo] + s * (hh[hi] - hh[lo]));
+    px = fx[lo] + s * (fx[hi] - fx[lo]) + (fhx[lo] + s * (fhx[hi] - fhx[lo])) * dh;
+    py = fy[lo] + s * (fy[hi] - fy[lo]) + (fhy[lo] + s * (fhy[hi] - fhy[lo])) * dh;
+    return true;
+  };
+  cols.clear();
+  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
+  if (!evaluate(cols)) return FALSE;
+  pending.clear();
+  accepted.clear();
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
+  while (!pending.empty()) {
+    cols.clear();
+    for (const auto& [lo, hi] : pending)
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return FALSE;
+    next.clear();
+    for (const auto& [lo, hi] : pending) {
+      if (hi - lo < 2) continue;  // both ends exact
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      bool split = !ok[l] || !ok[h] || !ok[md];
+      if (!split) {
+        double px = 0, py = 0;
+        split = !approximate(l, h, md, px, py);
+        if (!split) {
+          const double dx = fx[md] - px, dy = fy[md] - py;
+          split = dx * dx + dy * dy > half2;
+        }
+      }
+      if (split) {
+        next.emplace_back(lo, mid);
+        next.emplace_back(mid, hi);
+      } else {
+        accepted.emplace_back(lo, hi);
+      }
+    }
+    pending.swap(next);
+  }
+  for (int i = 0; i < n; ++i) success[i] = 0;
+  // Exact columns first, then the inside of every accepted interval.
+  for (std::size_t o = 0; o < m; ++o) {
+    const long long col = ka + static_cast<long long>(o);
+    if (!known[o] || col < j0 || col > j1) continue;
+    const auto out = static_cast<std::size_t>(col - j0);
+    x[out] = ok[o] ? fx[o] : HUGE_VAL;
+    y[out] = ok[o] ? fy[o] : HUGE_VAL;
+    success[out] = ok[o];
+  }
+  for (const auto& [lo, hi] : accepted) {
+    const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+    for (long long c = from; c <= to; ++c) {
+      const auto o = static_cast<std::size_t>(c);
+      if (known[o]) continue;
+      const auto out = static_cast<std::size_t>(ka + c - j0);
+      double px = 0, py = 0;
+      const bool good =
+          approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
+      x[out] = good ? px : HUGE_VAL;
+      y[out] = good ? py : HUGE_VAL;
+      success[out] = good;
+    }
+  }
+  return TRUE;
+}
+
+}  // namespace
+
+void* create_transformer(std::unique_ptr<RfmTransformer> t) {
+  auto* a = new RfmArg{};
+  std::memcpy(a->info.abySignature, GDAL_GTI2_SIGNATURE, strlen(GDAL_GTI2_SIGNATURE));
+  a->info.pszClassName = kRfmClass;
+  a->info.pfnTransform = transform;
+  a->info.pfnCleanup = rfm_cleanup;
+  a->info.pfnSerialize = rfm_serialize;
+  a->info.pfnCreateSimilar = rfm_create_similar;
+  a->transformer = t.release();
+  return a;
+}
+
+const RfmTransformer* transformer_of(void* arg) {
+  auto* info = static_cast<GDALTransformerInfo*>(arg);
+  if (!info || std::memcmp(info->abySignature, GDAL_GTI2_SIGNATURE, 4) != 0 ||
+      info->pszClassName != kRfmClass)
+    return nullptr;
+  return static_cast<RfmArg*>(arg)->transformer;
+}
+
+int transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z, int* success) {
+  try {
+    static_cast<RfmArg*>(arg)->transformer->transform(
+        dst_to_src != 0, static_cast<std::size_t>(n < 0 ? 0 : n), x, y, z, success);
+    return TRUE;
+  } catch (const std::exception& e) {
+    report(e);
+    for (int i = 0; i < n; ++i) success[i] = 0;
+    return FALSE;
+  }
+}
+
+CPLXMLNode* serialize(const RfmTransformer& t) {
+  const RfmTransformerOptions& o = t.options();
+  CPLXMLNode* node = CPLCreateXMLNode(nullptr, CXT_Element, kTransformerElement);
+  add_value(node, "Model", format_json_model(t.model()));
+  add_value(node, "Height", number(o.heights.constant));
+  if (!o.heights.dem_path.empty()) {
+    const DemOptions& d = o.heights.dem;
+    add_value(node, "DEM", o.heights.dem_path);
+    add_value(node, "DEMInterpolation",
+              d.interpolation == DemInterpolation::Cubic ? "cubic" : "bilinear");
+    add_value(node, "DEMBand", std::to_string(d.band));
+    if (d.fallback_height) add_value(node, "DEMFallbackHeight", number(*d.fallback_height));
+    if (d.nodata) add_value(node, "DEMNoData", number(*d.nodata));
+    if (!d.vertical_crs.empty()) add_value(node, "DEMVerticalCRS", d.vertical_crs);
+    if (d.assume_ellipsoidal) add_value(node, "DEMAssumeEllipsoidal", "1");
+  }
+  add_value(node, "RatioX", number(o.ratio_x));
+  add_value(node, "RatioY", number(o.ratio_y));
+  add_value(node, "PixelTolerance", number(o.inverse.pixel_tolerance));
+  return node;
+}
+
+std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
+  const std::string where = kTransformerElement;
+  const char* json = CPLGetXMLValue(node, "Model", nullptr);
+  if (!json) throw Error(where + ", element Model", "missing (the model as rfm-model JSON)");
+  RfmModel model = parse_json_model(json, where + ", element Model");
+  RfmTransformerOptions o;
+  if (CPLGetXMLValue(node, "Height", nullptr))
+    o.heights.constant = parse_number(node, "Height", kTransformerElement);
+  if (const char* dem = CPLGetXMLValue(node, "DEM", nullptr)) {
+    o.heights.dem_path = dem;
+    DemOptions& d = o.heights.dem;
+    const std::string interp = CPLGetXMLValue(node, "DEMInterpolation", "bilinear");
+    if (EQUAL(interp.c_str(), "cubic"))
+      d.interpolation = DemInterpolation::Cubic;
+    else if (!EQUAL(interp.c_str(), "bilinear"))
+      throw Error(where + ", element DEMInterpolation",
+                  "expected bilinear or cubic, found '" + interp + "'");
+    if (CPLGetXMLValue(node, "DEMBand", nullptr))
+      d.band = static_cast<int>(parse_number(node, "DEMBand", kTransformerElement));
+    if (CPLGetXMLValue(node, "DEMFallbackHeight", nullptr))
+      d.fallback_height = parse_number(node, "DEMFallbackHeight", kTransformerElement);
+    if (CPLGetXMLValue(node, "DEMNoData", nullptr))
+      d.nodata = parse_number(node, "DEMNoData", kTransformerElement);
+    d.vertical_crs = CPLGetXMLValue(node, "DEMVerticalCRS", "");
+    d.assume_ellipsoidal = CPLTestBool(CPLGetXMLValue(node, "DEMAssumeEllipsoidal", "NO"));
+  }
+  if (CPLGetXMLValue(node, "RatioX", nullptr))
+    o.ratio_x = parse_number(node, "RatioX", kTransformerElement);
+  if (CPLGetXMLValue(node, "RatioY", nullptr))
+    o.ratio_y = parse_number(node, "RatioY", kTransformerElement);
+  if (CPLGetXMLValue(node, "PixelTolerance", nullptr))
+    o.inverse.pixel_tolerance = parse_number(node, "PixelTolerance", kTransformerElement);
+  return std::make_unique<RfmTransformer>(std::move(model), std::move(o));
+}
+
+void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, ApproxOptions options) {
+  auto* a = new ApproxArg{};
+  std::memcpy(a->info.abySignature, GDAL_GTI2_SIGNATURE, strlen(GDAL_GTI2_SIGNATURE));
+  a->info.pszClassName = kApproxClass;
+  a->info.pfnTransform = approx_transform;
+  a->info.pfnCleanup = approx_cleanup;
+  a->info.pfnSerialize = approx_serialize;
+  a->info.pfnCreateSimilar = approx_create_similar;
+  a->base = base;
+  a->base_arg = base_arg;
+  a->options = options;
+  if (a->options.knot_spacing < 1) a->options.knot_spacing = 1;
+  if (a->options.terrain) attach_terrain(a);
+  return a;
+}
+
+int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
+                     int* success) {
+  auto* info = static_cast<GDALTransformerInfo*>(arg);
+  if (info->pszClassName != kApproxClass)  // an overview's transformer (approx_create_similar)
+    return info->pfnTransform(arg, dst_to_src, n, x, y, z, success);
+  auto* a = static_cast<ApproxArg*>(arg);
+  g_points += static_cast<unsigned long long>(n > 0 ? n : 0);
+  if (a->options.max_error <= 0.0 || !unit_row(n, x, y, z)) {
+    g_exact += static_cast<unsigned long long>(n > 0 ? n : 0);
+    return a->base(a->base_arg, dst_to_src, n, x, y, z, success);
+  }
+  if (a->rfm && dst_to_src && (!z || z[0] == 0.0)) return approx_terrain(a, n, x, y, success);
+  // Knots and midpoints sit at absolute columns (multiples of knot_spacing,
+  // then halves), whatever part of the row is asked for, so that every
+  // chunking of a warp (blocks, threads, VRT tiles) gives the same values.
+  const double first = std::floor(x[0]);
+  const double frac = x[0] - first;
+  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
+  const long long k = a->options.knot_spacing;
+  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const long long ka = floor_div(j0, k) * k;
+  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
+  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
+  const double y0 = y[0], z0 = z ? z[0] : 0.0;
+  const double half = 0.5 * a->options.max_error, half2 = half * half;
+  // Scratch per thread (a warp calls this for every row).
+  struct Scratch {
+    std::vector<double> ex, ey, bx, by, bz;
+    std::vector<int> ok, bs;
+    std::vector<char> known;
+    std::vector<long long> cols;
+    std::vector<std::pair<long long, long long>> pending, next;
+  };
+  thread_local Scratch scratch;
+  Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+  auto &ex = sc.ex, &ey = sc.ey, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
+  auto &ok = sc.ok, &bs = sc.bs;
+  auto& known = sc.known;
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next;
+  ex.resize(m);
+  ey.resize(m);
+  ok.assign(m, 0);
+  known.assign(m, 0);
+  // Exact values at the listed columns (offsets from ka), one base call.
+  auto evaluate = [&](const std::vector<long long>& at) -> bool {
+    if (at.empty()) return true;
+    const std::size_t c = at.size();
+    bx.resize(c);
+    by.assign(c, y0);
+    bz.assign(c, z0);
+    bs.assign(c, 0);
+    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + at[q]);
+    g_exact += c;
+    if (!a->base(a->base_arg, dst_to_src, static_cast<int>(c), bx.data(), by.data(), bz.data(),
+                 bs.data()))
+      return false;
+    for (std::size_t q = 0; q < c; ++q) {
+      const std::size_t i = static_cast<std::size_t>(at[q]);
+      ex[i] = bx[q];
+      ey[i] = by[q];
+      ok[i] = bs[q] && std::isfinite(bx[q]) && std::isfinite(by[q]);
+      known[i] = 1;
+    }
+    return true;
+  };
+  cols.clear();
+  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
+  if (!evaluate(cols)) return FALSE;
+  pending.clear();
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
+  while (!pending.empty()) {
+    cols.clear();
+    for (const auto& [lo, hi] : pending)
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return FALSE;
+    next.clear();
+    for (const auto& [lo, hi] : pending) {
+      if (hi - lo < 2) continue;  // both ends exact
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      bool split = !ok[l] || !ok[h] || !ok[md];
+      if (!split) {
+        const double t = static_cast<double>(mid - lo) / static_cast<double>(hi - lo);
+        const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
+        const double dx = ex[md] - ix, dy = ey[md] - iy;
+        split = dx * dx + dy * dy > half2;
+      }
+      if (split) {
+        next.emplace_back(lo, mid);
+        next.emplace_back(mid, hi);
+      }
+    }
+    pending.swap(next);
+  }
+  // Every other column lies between two known ones of an accepted interval.
+  std::size_t prev = 0, nxt = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (known[i]) prev = i;
+    const long long col = ka + static_cast<long long>(i);
+    if (col < j0 || col > j1) continue;
+    const std::size_t out = static_cast<std::size_t>(col - j0);
+    if (known[i]) {
+      x[out] = ok[i] ? ex[i] : HUGE_VAL;
+      y[out] = ok[i] ? ey[i] : HUGE_VAL;
+      success[out] = ok[i];
+      continue;
+    }
+    if (nxt <= i)  // the next known column, found once per segment
+      for (nxt = i + 1; !known[nxt];) ++nxt;
+    const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
+    x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
+    y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);
+    success[out] = 1;
+  }
+  return TRUE;
+}
+
+ApproxCounters approx_counters() {
+  return {g_points.load(), g_exact.load()};
+}
+
+void register_deserializers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    GDALRegisterTransformDeserializer(kTransformerElement, transform, rfm_deserialize);
+    GDALRegisterTransformDeserializer(kApproxElement, approx_transform, approx_deserialize);
+  });
+}
+
+}  // namespace rfm::gdal

@@ -1,0 +1,14 @@
+# gdal: explicit lists; a file is part of the library only when it is named here.
+set(RFM_GDAL_SOURCES
+  src/gdal/gdal_rfm_transformer.cpp
+  src/gdal/orthorectify.cpp
+)
+# Headers of the library's own use: not installed.
+set(RFM_GDAL_PRIVATE_HEADERS
+)
+# The public API of gdal: installed.
+set(RFM_GDAL_HEADERS
+  include/rfm/gdal.hpp
+  include/rfm/gdal/gdal_rfm_transformer.hpp
+  include/rfm/gdal/orthorectify.hpp
+)

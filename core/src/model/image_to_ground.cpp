@@ -1,0 +1,574 @@
+#include "rfm/model/image_to_ground.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "model/simd.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+const char* to_string(InverseStatus status) {
+  switch (status) {
+    case InverseStatus::Converged:
+      return "converged";
+    case InverseStatus::InvalidInput:
+      return "non-finite input coordinate or height";
+    case InverseStatus::ZeroDenominator:
+      return "a denominator of the model is zero (no finite image position)";
+    case InverseStatus::SingularJacobian:
+      return "singular Jacobian d(col,row)/d(lon,lat)";
+    case InverseStatus::LeftDomain:
+      return "the iteration left the model's domain far away";
+    case InverseStatus::Diverged:
+      return "diverged: no step reduced the image residual";
+    case InverseStatus::MaxIterations:
+      return "tolerance not reached within the maximum number of iterations";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Image coordinates (GDAL convention) -> RPC-normalized sample and line.
+inline double norm_u(const Normalization& n, double col) {
+  return (col - kRpcToGdalPixelShift - n.samp_off) / n.samp_scale;
+}
+inline double norm_v(const Normalization& n, double row) {
+  return (row - kRpcToGdalPixelShift - n.line_off) / n.line_scale;
+}
+
+// Longitude into [-180, 180] when an iterate wandered across the antimeridian.
+inline double wrap_longitude(double lon) {
+  if (lon > 180.0) return lon - 360.0;
+  if (lon < -180.0) return lon + 360.0;
+  return lon;
+}
+
+// The RFM and its partial derivatives at normalized (l, p, h): u, v are the
+// normalized sample and line. False when a denominator is zero or a value is
+// not finite.
+struct NormalizedEval {
+  double u, v, du_dl, du_dp, dv_dl, dv_dp;
+};
+
+bool evaluate_normalized(const RfmModel& m, double l, double p, double h, NormalizedEval& e) {
+  const Terms t = rpc00b_terms(l, p, h);
+  Terms tl, tp, th;
+  rpc00b_term_derivatives(l, p, h, tl, tp, th);
+  const double sd = dot_terms(m.samp_den, t), ld = dot_terms(m.line_den, t);
+  if (sd == 0.0 || ld == 0.0) return false;
+  // Quotient rule for num/den.
+  e.u = dot_terms(m.samp_num, t) / sd;
+  e.v = dot_terms(m.line_num, t) / ld;
+  e.du_dl = (dot_terms(m.samp_num, tl) - e.u * dot_terms(m.samp_den, tl)) / sd;
+  e.du_dp = (dot_terms(m.samp_num, tp) - e.u * dot_terms(m.samp_den, tp)) / sd;
+  e.dv_dl = (dot_terms(m.line_num, tl) - e.v * dot_terms(m.line_den, tl)) / ld;
+  e.dv_dp = (dot_terms(m.line_num, tp) - e.v * dot_terms(m.line_den, tp)) / ld;
+  return std::isfinite(e.u) && std::isfinite(e.v) && std::isfinite(e.du_dl) &&
+         std::isfinite(e.du_dp) && std::isfinite(e.dv_dl) && std::isfinite(e.dv_dp);
+}
+
+}  // namespace
+
+ImageToGround::ImageToGround(const RfmModel& model, InverseOptions options)
+    : model_(model), options_(options) {
+  if (!(options_.pixel_tolerance > 0.0) || options_.max_iterations < 1)
+    throw Error("InverseOptions", "pixel_tolerance must be > 0 and max_iterations >= 1 (found " +
+                                      std::to_string(options_.pixel_tolerance) + ", " +
+                                      std::to_string(options_.max_iterations) + ")");
+  const Normalization& n = model_.norm;
+  const GroundBox dom = model_.ground_domain();
+  // A cubic least-squares fit of the inverse (u, v, h) -> (l, p) on a grid over
+  // the ground domain: it is the starting point of Newton's iteration. RFMs are
+  // close to affine over a scene, so the cubic fit is typically within a
+  // small fraction of a pixel and Newton needs one or two steps.
+  const int nl = 21, np = 21, nh = 5;
+  const double l0 = (dom.min_lon - n.lon_off) / n.lon_scale;
+  const double l1 = (dom.max_lon - n.lon_off) / n.lon_scale;
+  const double p0 = (dom.min_lat - n.lat_off) / n.lat_scale;
+  const double p1 = (dom.max_lat - n.lat_off) / n.lat_scale;
+  const double h0 = (dom.min_height - n.height_off) / n.height_scale;
+  const double h1 = (dom.max_height - n.height_off) / n.height_scale;
+  std::vector<std::array<double, 5>> samples;  // u, v, h, l, p
+  samples.reserve(nl * np * nh);
+  for (int i = 0; i < nl; ++i)
+    for (int j = 0; j < np; ++j)
+      for (int k = 0; k < nh; ++k) {
+        const double l = l0 + (l1 - l0) * i / (nl - 1);
+        const double p = p0 + (p1 - p0) * j / (np - 1);
+        const double h = h0 + (h1 - h0) * k / (nh - 1);
+        const ImagePoint ip =
+            ground_to_image(model_, {n.lon_off + l * n.lon_scale, n.lat_off + p * n.lat_scale,
+                                     n.height_off + h * n.height_scale});
+        if (!std::isfinite(ip.col) || !std::isfinite(ip.row)) continue;
+        samples.push_back({norm_u(n, ip.col), norm_v(n, ip.row), h, l, p});
+      }
+  // Fewer samples than terms leaves the fit undetermined: fall back to the
+  // domain centre (Newton still works from there for tame models).
+  if (samples.size() < 2 * kTermCount) {
+    fit_l_[0] = 0.5 * (l0 + l1);
+    fit_p_[0] = 0.5 * (p0 + p1);
+    fit_residual_px_ = kNaN;
+    return;
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(samples.size()), kTermCount);
+  Eigen::VectorXd bl(a.rows()), bp(a.rows());
+  for (Eigen::Index r = 0; r < a.rows(); ++r) {
+    const auto& s = samples[static_cast<std::size_t>(r)];
+    const Terms t = rpc00b_terms(s[0], s[1], s[2]);
+    for (int c = 0; c < kTermCount; ++c) a(r, c) = t[c];
+    bl(r) = s[3];
+    bp(r) = s[4];
+  }
+  // Rank-revealing QR: a degenerate grid (e.g. an image axis that does not
+  // depend on height) simply drops the unused terms.
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+  const Eigen::VectorXd cl = qr.solve(bl), cp = qr.solve(bp);
+  for (int c = 0; c < kTermCount; ++c) {
+    fit_l_[c] = std::isfinite(cl(c)) ? cl(c) : 0.0;
+    fit_p_[c] = std::isfinite(cp(c)) ? cp(c) : 0.0;
+  }
+  double worst = 0.0;
+  for (const auto& s : samples) {
+    const Terms t = rpc00b_terms(s[0], s[1], s[2]);
+    const double dl = dot_terms(fit_l_, t) - s[3], dp = dot_terms(fit_p_, t) - s[4];
+    // Pixels per normalized unit, through the domain-scale Jacobian estimate.
+    ImageJacobian j;
+    ground_to_image(model_,
+                    {n.lon_off + s[3] * n.lon_scale, n.lat_off + s[4] * n.lat_scale,
+                     n.height_off + s[2] * n.height_scale},
+                    j);
+    const double dc = j.dcol_dlon * dl * n.lon_scale + j.dcol_dlat * dp * n.lat_scale;
+    const double dr = j.drow_dlon * dl * n.lon_scale + j.drow_dlat * dp * n.lat_scale;
+    worst = std::max(worst, std::hypot(dc, dr));
+  }
+  fit_residual_px_ = worst;
+}
+
+GroundPoint ImageToGround::initial_guess(const ImagePoint& image, double height) const {
+  const Normalization& n = model_.norm;
+  const Terms t = rpc00b_terms(norm_u(n, image.col), norm_v(n, image.row),
+                               (height - n.height_off) / n.height_scale);
+  return {n.lon_off + dot_terms(fit_l_, t) * n.lon_scale,
+          n.lat_off + dot_terms(fit_p_, t) * n.lat_scale, height};
+}
+
+InverseResult ImageToGround::solve(const ImagePoint& image, double height) const {
+  return solve_from(image, height, initial_guess(image, height));
+}
+
+InverseResult ImageToGround::solve_from(const ImagePoint& image, double height,
+                                        const GroundPoint& guess) const {
+  InverseResult res;
+  res.ground = {kNaN, kNaN, height};
+  if (!std::isfinite(image.col) || !std::isfinite(image.row) || !std::isfinite(height)) {
+    res.status = InverseStatus::InvalidInput;
+    return res;
+  }
+  const Normalization& n = model_.norm;
+  // Iterate on the normalized (l, p): offset-relative, so the iterate keeps
+  // ~1e-16 of the domain instead of one ulp of an absolute longitude (which
+  // near 125 deg is 1.4e-14 deg, 2e-9 px at 0.5 m GSD).
+  const double tu = norm_u(n, image.col), tv = norm_v(n, image.row);
+  const double h = (height - n.height_off) / n.height_scale;
+  const double max_x = options_.max_domain_excursion;
+  auto outside = [&](double l, double p) {
+    return !(std::fabs(l) <= max_x) || !(std::fabs(p) <= max_x);
+  };
+  double l = wrapped_longitude_difference(guess.lon, n.lon_off) / n.lon_scale;
+  double p = (guess.lat - n.lat_off) / n.lat_scale;
+  if (!std::isfinite(l) || !std::isfinite(p) || outside(l, p)) l = p = 0.0;
+
+  NormalizedEval e;
+  if (!evaluate_normalized(model_, l, p, h, e)) {
+    res.status = InverseStatus::ZeroDenominator;
+    return res;
+  }
+  // Residual and Jacobian in pixels (per normalized unit).
+  const double ss = n.samp_scale, ls = n.line_scale;
+  double rc = (e.u - tu) * ss, rr = (e.v - tv) * ls;
+  double err = std::hypot(rc, rr);
+  const double tol = options_.pixel_tolerance;
+  int it = 0;
+  for (;; ++it) {
+    if (err <= tol) {
+      res.status = InverseStatus::Converged;
+      break;
+    }
+    if (it >= options_.max_iterations) {
+      res.status = InverseStatus::MaxIterations;
+      break;
+    }
+    // Newton step: solve J d = -r for the 2x2 Jacobian.
+    const double a = e.du_dl * ss, b = e.du_dp * ss, c = e.dv_dl * ls, d = e.dv_dp * ls;
+    const double det = a * d - b * c;
+    if (!(std::fabs(det) > 1e-14 * (std::fabs(a * d) + std::fabs(b * c)))) {
+      res.status = InverseStatus::SingularJacobian;
+      break;
+    }
+    const double dl = -(d * rc - b * rr) / det;
+    const double dp = -(a * rr - c * rc) / det;
+    // Damped: halve the step until the residual decreases (Newton's full step
+    // is accepted at once near the solution).
+    bool accepted = false, left = false, zero_den = false;
+    double lambda = 1.0;
+    for (int halving = 0; halving < 30; ++halving, lambda *= 0.5) {
+      const double ln = l + lambda * dl, pn = p + lambda * dp;
+      if (outside(ln, pn)) {
+        left = true;
+        continue;
+      }
+      NormalizedEval en;
+      if (!evaluate_normalized(model_, ln, pn, h, en)) {
+        zero_den = true;
+        continue;
+      }
+      const double rcn = (en.u - tu) * ss, rrn = (en.v - tv) * ls;
+      const double errn = std::hypot(rcn, rrn);
+      if (errn < err) {
+        l = ln;
+        p = pn;
+        e = en;
+        rc = rcn;
+        rr = rrn;
+        err = errn;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      res.status = left       ? InverseStatus::LeftDomain
+                   : zero_den ? InverseStatus::ZeroDenominator
+                              : InverseStatus::Diverged;
+      break;
+    }
+  }
+  res.iterations = it;
+  res.residual_px = err;
+  if (res.status != InverseStatus::Converged) return res;
+
+  GroundPoint g{wrap_longitude(n.lon_off + l * n.lon_scale), n.lat_off + p * n.lat_scale, height};
+  res.residual_px = polish(image, g);
+  res.ground = g;
+  return res;
+}
+
+double ImageToGround::polish(const ImagePoint& image, GroundPoint& g) const {
+  // Degrees: rounding to the nearest double may cost up to half an ulp of
+  // lon/lat; when that exceeds the tolerance, pick the best of the 3x3
+  // neighbouring doubles by the public forward model.
+  auto forward_px = [&](const GroundPoint& q) {
+    const ImagePoint f = ground_to_image(model_, q);
+    return std::hypot(f.col - image.col, f.row - image.row);
+  };
+  double best = forward_px(g);
+  if (best > options_.pixel_tolerance) {
+    const GroundPoint centre = g;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j) {
+        if (i == 0 && j == 0) continue;
+        GroundPoint q = centre;
+        if (i) q.lon = std::nextafter(q.lon, i > 0 ? INFINITY : -INFINITY);
+        if (j) q.lat = std::nextafter(q.lat, j > 0 ? INFINITY : -INFINITY);
+        const double r = forward_px(q);
+        if (r < best) {
+          best = r;
+          g = q;
+        }
+      }
+  }
+  return best;
+}
+
+namespace {
+
+// ---- Batch inverse: Newton in SIMD lanes --------------------------------
+// W points per block, one native SIMD register each (simd.hpp): W = 8 with
+// AVX-512, 4 with AVX2 + FMA, 2 on baseline x86-64, chosen at run time.
+
+using simd::Mask;
+using simd::Vec;
+
+template <int W>
+RFM_INLINE Vec<W> vabs(Vec<W> x) {
+  return reinterpret_cast<Vec<W>>(reinterpret_cast<Mask<W>>(x) & 0x7fffffffffffffffLL);
+}
+template <int W>
+RFM_INLINE bool any_lane(Mask<W> m) {
+  long long r = 0;
+  for (int k = 0; k < W; ++k) r |= m[k];
+  return r != 0;
+}
+
+// At a fixed height an RPC00B cubic is a cubic in (l, p) with ten
+// coefficients; collapsing the height once per point makes each Newton
+// iteration (value and both derivatives of four polynomials) cheap.
+template <int W>
+struct Bivariate {
+  Vec<W> c0, cl, cp, clp, cll, cpp;
+  double cllp, clpp, clll, cppp;  // the pure cubic terms do not depend on h
+};
+
+template <int W>
+RFM_INLINE Bivariate<W> collapse(const Coefficients& c, Vec<W> h) {
+  const Vec<W> hh = h * h;
+  Bivariate<W> b;
+  b.c0 = c[0] + c[3] * h + c[9] * hh + c[19] * hh * h;
+  b.cl = c[1] + c[5] * h + c[13] * hh;
+  b.cp = c[2] + c[6] * h + c[16] * hh;
+  b.clp = c[4] + c[10] * h;
+  b.cll = c[7] + c[17] * h;
+  b.cpp = c[8] + c[18] * h;
+  b.cllp = c[14];
+  b.clpp = c[12];
+  b.clll = c[11];
+  b.cppp = c[15];
+  return b;
+}
+
+template <int W>
+RFM_INLINE void evaluate(const Bivariate<W>& b, Vec<W> l, Vec<W> p, Vec<W>& v, Vec<W>& dl,
+                         Vec<W>& dp) {
+  const Vec<W> lp = l * p;
+  v = b.c0 + l * (b.cl + l * (b.cll + l * b.clll)) + p * (b.cp + p * (b.cpp + p * b.cppp)) +
+      lp * (b.clp + l * b.cllp + p * b.clpp);
+  dl =
+      b.cl + l * (2.0 * b.cll + (3.0 * b.clll) * l) + p * (b.clp + (2.0 * b.cllp) * l + b.clpp * p);
+  dp =
+      b.cp + p * (2.0 * b.cpp + (3.0 * b.cppp) * p) + l * (b.clp + b.cllp * l + (2.0 * b.clpp) * p);
+}
+
+// Lane outcome of the fast path.
+enum : std::uint8_t { kLaneDone = 0, kLanePolish = 1, kLaneScalar = 2 };
+
+struct FastInverse {
+  const RfmModel* model;
+  const double* fit_l;
+  const double* fit_p;
+  double tol, max_x;
+  int max_iterations;
+  double ulp_l, ulp_p;  // bounds of one ulp of lon/lat, in normalized units
+};
+
+// The forward model on degrees, as ground_to_image's batch evaluates it, for
+// the rounding check.
+template <int W>
+RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const double* lat,
+                                const double* height, Vec<W>& col, Vec<W>& row) {
+  const Normalization& nm = m.norm;
+  const Vec<W> l = simd::wrap_difference<W>(simd::load<W>(lon) - nm.lon_off) * (1.0 / nm.lon_scale);
+  const Vec<W> p = (simd::load<W>(lat) - nm.lat_off) * (1.0 / nm.lat_scale);
+  const Vec<W> h = (simd::load<W>(height) - nm.height_off) * (1.0 / nm.height_scale);
+  const Vec<W> lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
+  const Vec<W> t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
+                                ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
+                                ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
+  col =
+      simd::dot20<W>(m.samp_num.data(), t) / simd::dot20<W>(m.samp_den.data(), t) * nm.samp_scale +
+      nm.samp_off + kRpcToGdalPixelShift;
+  row =
+      simd::dot20<W>(m.line_num.data(), t) / simd::dot20<W>(m.line_den.data(), t) * nm.line_scale +
+      nm.line_off + kRpcToGdalPixelShift;
+}
+
+// W points: Newton steps on all pending lanes until every lane meets the
+// tolerance (or max_iterations). A lane that ends unconverged, non-finite or
+// outside the domain is handed to the scalar solver, which has the damping
+// and the diagnostics; a converged lane is a root of the same equations.
+template <int W>
+RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const double* row,
+                              const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  const RfmModel& m = *f.model;
+  const Normalization& n = m.norm;
+  const double ss = n.samp_scale, ls = n.line_scale;
+  const Vec<W> tu = (simd::load<W>(col) - kRpcToGdalPixelShift - n.samp_off) * (1.0 / ss);
+  const Vec<W> tv = (simd::load<W>(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
+  const Vec<W> h = (simd::load<W>(height) - n.height_off) * (1.0 / n.height_scale);
+  // Start: the fitted inverse polynomial in (u, v, h).
+  Vec<W> l, p;
+  {
+    const Vec<W> uv = tu * tv, uh = tu * h, vh = tv * h, uu = tu * tu, vv = tv * tv, hh = h * h;
+    const Vec<W> t[kTermCount] = {h - h + 1.0, tu,      tv,      h,      uv,      uh,      vh,
+                                  uu,          vv,      hh,      uv * h, uu * tu, tu * vv, tu * hh,
+                                  uu * tv,     vv * tv, tv * hh, uu * h, vv * h,  hh * h};
+    l = simd::dot20<W>(f.fit_l, t);
+    p = simd::dot20<W>(f.fit_p, t);
+  }
+  const Bivariate<W> sn = collapse<W>(m.samp_num, h), sd = collapse<W>(m.samp_den, h);
+  const Bivariate<W> ln = collapse<W>(m.line_num, h), ld = collapse<W>(m.line_den, h);
+  const double tol2 = f.tol * f.tol;
+  Vec<W> e2, bound;
+  for (int it = 0;; ++it) {
+    Vec<W> vsn, sn_l, sn_p, vsd, sd_l, sd_p, vln, ln_l, ln_p, vld, ld_l, ld_p;
+    evaluate<W>(sn, l, p, vsn, sn_l, sn_p);
+    evaluate<W>(sd, l, p, vsd, sd_l, sd_p);
+    evaluate<W>(ln, l, p, vln, ln_l, ln_p);
+    evaluate<W>(ld, l, p, vld, ld_l, ld_p);
+    const Vec<W> isd = 1.0 / vsd, ild = 1.0 / vld;
+    const Vec<W> u = vsn * isd, v = vln * ild;
+    // Residual and Jacobian in pixels per normalized unit (quotient rule).
+    const Vec<W> rc = (u - tu) * ss, rr = (v - tv) * ls;
+    const Vec<W> a = (sn_l - u * sd_l) * (isd * ss), b = (sn_p - u * sd_p) * (isd * ss);
+    const Vec<W> c = (ln_l - v * ld_l) * (ild * ls), d = (ln_p - v * ld_p) * (ild * ls);
+    e2 = rc * rc + rr * rr;
+    const Mask<W> pending = ~(e2 <= tol2);  // NaN stays pending
+    if (!any_lane<W>(pending) || it >= f.max_iterations) {
+      // Half an ulp of lon/lat mapped to pixels: what rounding to degrees
+      // may add to the residual.
+      bound = 0.5 * ((vabs<W>(a) + vabs<W>(c)) * f.ulp_l + (vabs<W>(b) + vabs<W>(d)) * f.ulp_p);
+      break;
+    }
+    // Newton step on the pending lanes (a singular Jacobian gives non-finite
+    // values, which end in the scalar path).
+    const Vec<W> idet = 1.0 / (a * d - b * c);
+    l = simd::select<W>(pending, l + (b * rr - d * rc) * idet, l);
+    p = simd::select<W>(pending, p + (c * rc - a * rr) * idet, p);
+  }
+  Vec<W> glon = n.lon_off + l * n.lon_scale;
+  glon = simd::select<W>(glon > 180.0, glon - 360.0, glon);
+  glon = simd::select<W>(glon < -180.0, glon + 360.0, glon);
+  simd::store<W>(lon, glon);
+  simd::store<W>(lat, n.lat_off + p * n.lat_scale);
+  // Rounding to degrees could push the residual over the tolerance: for those
+  // lanes the forward model on the rounded degrees decides, and the scalar
+  // 3x3 search runs only where it is still over.
+  const Mask<W> ok = (e2 <= tol2) & (vabs<W>(l) <= f.max_x) & (vabs<W>(p) <= f.max_x);
+  const Vec<W> room = f.tol - 1.01 * bound;
+  Mask<W> risky = ok & ((room <= 0.0) | (e2 > room * room));
+  if (any_lane<W>(risky)) {
+    Vec<W> fc, fr;
+    forward_degrees<W>(m, lon, lat, height, fc, fr);
+    const Vec<W> dc = fc - simd::load<W>(col), dr = fr - simd::load<W>(row);
+    risky &= ~(dc * dc + dr * dr <= tol2);
+  }
+  for (int k = 0; k < W; ++k) lane[k] = !ok[k] ? kLaneScalar : risky[k] ? kLanePolish : kLaneDone;
+}
+
+template <int W>
+RFM_INLINE void inverse_loop(const FastInverse& f, std::size_t n, const double* col,
+                             const double* row, const double* height, double* lon, double* lat,
+                             std::uint8_t* lane) {
+  std::size_t start = 0;
+  for (; start + W <= n; start += W)
+    inverse_block<W>(f, col + start, row + start, height + start, lon + start, lat + start,
+                     lane + start);
+  if (start < n) {
+    double bc[W], br[W], bh[W], bl[W], bp[W];
+    std::uint8_t bf[W];
+    for (std::size_t k = 0; k < W; ++k) {
+      const std::size_t i = std::min(start + k, n - 1);
+      bc[k] = col[i];
+      br[k] = row[i];
+      bh[k] = height[i];
+    }
+    inverse_block<W>(f, bc, br, bh, bl, bp, bf);
+    for (std::size_t k = 0; start + k < n; ++k) {
+      lon[start + k] = bl[k];
+      lat[start + k] = bp[k];
+      lane[start + k] = bf[k];
+    }
+  }
+}
+
+RFM_TARGET_AVX512 void inverse_avx512(const FastInverse& f, std::size_t n, const double* col,
+                                      const double* row, const double* height, double* lon,
+                                      double* lat, std::uint8_t* lane) {
+  inverse_loop<8>(f, n, col, row, height, lon, lat, lane);
+}
+RFM_TARGET_AVX2 void inverse_avx2(const FastInverse& f, std::size_t n, const double* col,
+                                  const double* row, const double* height, double* lon, double* lat,
+                                  std::uint8_t* lane) {
+  inverse_loop<4>(f, n, col, row, height, lon, lat, lane);
+}
+void inverse_baseline(const FastInverse& f, std::size_t n, const double* col, const double* row,
+                      const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  inverse_loop<2>(f, n, col, row, height, lon, lat, lane);
+}
+
+void inverse_batch(const FastInverse& f, std::size_t n, const double* col, const double* row,
+                   const double* height, double* lon, double* lat, std::uint8_t* lane) {
+  switch (simd::level()) {
+    case simd::Level::Avx512:
+      return inverse_avx512(f, n, col, row, height, lon, lat, lane);
+    case simd::Level::Avx2:
+      return inverse_avx2(f, n, col, row, height, lon, lat, lane);
+    case simd::Level::Baseline:
+      break;
+  }
+  inverse_baseline(f, n, col, row, height, lon, lat, lane);
+}
+
+// One ulp of the largest |x| within `reach` of `centre`.
+double ulp_bound(double centre, double reach) {
+  const double x = std::fabs(centre) + std::fabs(reach);
+  return std::nextafter(x, INFINITY) - x;
+}
+
+}  // namespace
+
+void ImageToGround::solve(std::size_t count, const double* col, const double* row,
+                          const double* height, double* lon, double* lat,
+                          InverseStatus* status) const {
+  const Normalization& n = model_.norm;
+  FastInverse f;
+  f.model = &model_;
+  f.fit_l = fit_l_.data();
+  f.fit_p = fit_p_.data();
+  f.tol = options_.pixel_tolerance;
+  f.max_x = options_.max_domain_excursion;
+  f.max_iterations = options_.max_iterations;
+  const double lon_reach = std::min(180.0, std::fabs(n.lon_scale) * f.max_x);
+  f.ulp_l =
+      ulp_bound(std::min(180.0, std::fabs(n.lon_off) + lon_reach), 0.0) / std::fabs(n.lon_scale);
+  f.ulp_p =
+      ulp_bound(std::min(90.0, std::fabs(n.lat_off) + std::fabs(n.lat_scale) * f.max_x), 0.0) /
+      std::fabs(n.lat_scale);
+  // Chunks keep the lane flags on the stack.
+  constexpr std::size_t kChunk = 256;
+  std::uint8_t lane[kChunk];
+  for (std::size_t start = 0; start < count; start += kChunk) {
+    const std::size_t m = std::min(kChunk, count - start);
+    inverse_batch(f, m, col + start, row + start, height + start, lon + start, lat + start, lane);
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = start + k;
+      if (lane[k] == kLaneDone) {
+        if (status) status[i] = InverseStatus::Converged;
+      } else if (lane[k] == kLanePolish) {
+        GroundPoint g{lon[i], lat[i], height[i]};
+        polish({col[i], row[i]}, g);
+        lon[i] = g.lon;
+        lat[i] = g.lat;
+        if (status) status[i] = InverseStatus::Converged;
+      } else {
+        const InverseResult r = solve({col[i], row[i]}, height[i]);
+        lon[i] = r.ground.lon;
+        lat[i] = r.ground.lat;
+        if (status) status[i] = r.status;
+      }
+    }
+  }
+}
+
+double degree_rounding_limit_px(const RfmModel& model, const GroundPoint& ground) {
+  ImageJacobian j;
+  ground_to_image(model, ground, j);
+  const double ulp_lon = std::nextafter(std::fabs(ground.lon), INFINITY) - std::fabs(ground.lon);
+  const double ulp_lat = std::nextafter(std::fabs(ground.lat), INFINITY) - std::fabs(ground.lat);
+  const double ac = j.dcol_dlon * ulp_lon, ar = j.drow_dlon * ulp_lon;
+  const double bc = j.dcol_dlat * ulp_lat, br = j.drow_dlat * ulp_lat;
+  return 0.5 * std::max(std::hypot(ac + bc, ar + br), std::hypot(ac - bc, ar - br));
+}
+
+InverseResult image_to_ground(const RfmModel& model, const ImagePoint& image, double height,
+                              const InverseOptions& options) {
+  return ImageToGround(model, options).solve(image, height);
+}
+
+}  // namespace rfm

@@ -1,0 +1,192 @@
+#include "rfm/model/model_description.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rfm/model/image_to_ground.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm {
+
+namespace {
+
+// Smallest denominator over a dense grid of the domain, relative to its
+// value at the centre: below 0 the denominator changes sign (the model has a
+// pole inside its own domain), near 0 it comes close to one.
+void denominator_ratios(const RfmModel& m, double& line_ratio, double& samp_ratio) {
+  const GroundBox b = m.ground_domain();
+  double line_c = 0.0, samp_c = 0.0;
+  denominators_at(m, {m.norm.lon_off, m.norm.lat_off, m.norm.height_off}, line_c, samp_c);
+  line_ratio = samp_ratio = 1.0;
+  constexpr int kN = 21, kNh = 11;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j)
+      for (int k = 0; k < kNh; ++k) {
+        const GroundPoint g{b.min_lon + (b.max_lon - b.min_lon) * i / (kN - 1),
+                            b.min_lat + (b.max_lat - b.min_lat) * j / (kN - 1),
+                            b.min_height + (b.max_height - b.min_height) * k / (kNh - 1)};
+        double ld = 0.0, sd = 0.0;
+        denominators_at(m, g, ld, sd);
+        line_ratio = std::min(line_ratio, ld / line_c);
+        samp_ratio = std::min(samp_ratio, sd / samp_c);
+      }
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+ModelDescription describe_model(const RfmModel& m) {
+  ModelDescription d;
+  d.order = m.order();
+  d.denominator = m.denominator();
+  d.norm = m.norm;
+  d.ground_domain = m.ground_domain();
+  d.image_domain = m.image_domain();
+  d.err_bias = m.err_bias;
+  d.err_rand = m.err_rand;
+  d.source_path = m.source_path;
+  d.source_format = m.source_format;
+  d.affine_correction = m.affine_correction;
+  d.ground_crs = m.ground_crs;
+  d.has_inverse = m.inverse.has_value();
+  if (m.affine_correction || !m.ground_crs.empty())
+    d.warnings.push_back(
+        "the footprint is that of the plain RFM, in its own ground coordinates: the affine "
+        "correction and the ground CRS are applied by rfm eval, rfm ortho and the GDAL plugin");
+
+  const ImageToGround inverse(m);
+  const ImageBox& ib = d.image_domain;
+  const std::array<ImagePoint, 4> corners = {
+      ImagePoint{ib.min_col, ib.min_row}, ImagePoint{ib.max_col, ib.min_row},
+      ImagePoint{ib.max_col, ib.max_row}, ImagePoint{ib.min_col, ib.max_row}};
+  for (int c = 0; c < 4; ++c) {
+    const InverseResult lo = inverse.solve(corners[c], d.ground_domain.min_height);
+    const InverseResult hi = inverse.solve(corners[c], d.ground_domain.max_height);
+    d.footprint_low[c] = lo.ground;
+    d.footprint_low_ok[c] = lo.ok();
+    d.footprint_high[c] = hi.ground;
+    d.footprint_high_ok[c] = hi.ok();
+    if (!lo.ok() || !hi.ok())
+      d.warnings.push_back("image corner " + std::to_string(c + 1) +
+                           " has no ground position at the domain's lowest or highest height (" +
+                           to_string(lo.ok() ? hi.status : lo.status) + ")");
+  }
+
+  denominator_ratios(m, d.line_den_min_ratio, d.samp_den_min_ratio);
+  for (const auto& [name, ratio] :
+       {std::pair{"line", d.line_den_min_ratio}, std::pair{"sample", d.samp_den_min_ratio}}) {
+    if (ratio <= 0.0)
+      d.warnings.push_back(std::string("the ") + name +
+                           " denominator changes sign inside the validity domain: the model has "
+                           "a pole there and is unusable near it");
+    else if (ratio < 0.05)
+      d.warnings.push_back(std::string("the ") + name +
+                           " denominator comes within 5% of zero inside the validity domain "
+                           "(min/centre = " +
+                           fixed(ratio, 4) + "): expect unstable results near it");
+  }
+  return d;
+}
+
+std::string description_to_text(const ModelDescription& d) {
+  std::ostringstream o;
+  const Normalization& n = d.norm;
+  o << "Source: " << d.source_path << " (" << d.source_format << ")\n";
+  o << "Variant: order " << d.order << ", " << to_string(d.denominator) << " denominator"
+    << (d.denominator == Denominator::None ? "s (plain polynomial)\n" : "\n");
+  if (!d.ground_crs.empty()) o << "Ground CRS: " << d.ground_crs << "\n";
+  if (d.affine_correction) {
+    const AffineCorrection& a = *d.affine_correction;
+    o << "Affine correction (RPC00B pixels): RFM row = " << format_double(a.row[0]) << " r + "
+      << format_double(a.row[1]) << " c + " << format_double(a.row[2])
+      << ", RFM col = " << format_double(a.col[0]) << " r + " << format_double(a.col[1]) << " c + "
+      << format_double(a.col[2]) << "\n";
+  }
+  if (d.has_inverse) o << "Fitted inverse RFM (eq. 4): present\n";
+  o << "Normalization (offset, scale):\n";
+  o << "  line    " << format_double(n.line_off) << ", " << format_double(n.line_scale)
+    << "  (RPC convention: 0 = centre of the first pixel)\n";
+  o << "  sample  " << format_double(n.samp_off) << ", " << format_double(n.samp_scale) << "\n";
+  o << "  lat     " << format_double(n.lat_off) << ", " << format_double(n.lat_scale) << "\n";
+  o << "  lon     " << format_double(n.lon_off) << ", " << format_double(n.lon_scale) << "\n";
+  o << "  height  " << format_double(n.height_off) << ", " << format_double(n.height_scale) << "\n";
+  const GroundBox& g = d.ground_domain;
+  o << "Ground domain: lon " << fixed(g.min_lon, 6) << " .. " << fixed(g.max_lon, 6) << ", lat "
+    << fixed(g.min_lat, 6) << " .. " << fixed(g.max_lat, 6) << ", height " << fixed(g.min_height, 2)
+    << " .. " << fixed(g.max_height, 2) << " m\n";
+  const ImageBox& i = d.image_domain;
+  o << "Image domain (GDAL pixel convention): col " << fixed(i.min_col, 3) << " .. "
+    << fixed(i.max_col, 3) << ", row " << fixed(i.min_row, 3) << " .. " << fixed(i.max_row, 3)
+    << "\n";
+  static const char* const kCorner[4] = {"top-left", "top-right", "bottom-right", "bottom-left"};
+  for (int level = 0; level < 2; ++level) {
+    const auto& fp = level == 0 ? d.footprint_low : d.footprint_high;
+    const auto& ok = level == 0 ? d.footprint_low_ok : d.footprint_high_ok;
+    o << "Footprint at " << fixed(level == 0 ? g.min_height : g.max_height, 2) << " m:\n";
+    for (int c = 0; c < 4; ++c) {
+      o << "  " << kCorner[c] << ": ";
+      if (ok[c])
+        o << fixed(fp[c].lon, 8) << " " << fixed(fp[c].lat, 8) << "\n";
+      else
+        o << "(no solution)\n";
+    }
+  }
+  o << "ERR_BIAS: " << (d.err_bias < 0 ? std::string("unknown") : format_double(d.err_bias) + " m")
+    << ", ERR_RAND: "
+    << (d.err_rand < 0 ? std::string("unknown") : format_double(d.err_rand) + " m") << "\n";
+  for (const std::string& w : d.warnings) o << "Warning: " << w << "\n";
+  return o.str();
+}
+
+std::string description_to_json(const ModelDescription& d) {
+  using nlohmann::json;
+  const Normalization& n = d.norm;
+  json j;
+  j["source"] = {{"path", d.source_path}, {"format", d.source_format}};
+  j["variant"] = {{"order", d.order}, {"denominator", to_string(d.denominator)}};
+  j["normalization"] = {{"line_off", n.line_off},     {"samp_off", n.samp_off},
+                        {"lat_off", n.lat_off},       {"long_off", n.lon_off},
+                        {"height_off", n.height_off}, {"line_scale", n.line_scale},
+                        {"samp_scale", n.samp_scale}, {"lat_scale", n.lat_scale},
+                        {"long_scale", n.lon_scale},  {"height_scale", n.height_scale}};
+  const GroundBox& g = d.ground_domain;
+  j["ground_domain"] = {{"min_lon", g.min_lon},       {"max_lon", g.max_lon},
+                        {"min_lat", g.min_lat},       {"max_lat", g.max_lat},
+                        {"min_height", g.min_height}, {"max_height", g.max_height}};
+  const ImageBox& i = d.image_domain;
+  j["image_domain"] = {{"min_col", i.min_col},
+                       {"max_col", i.max_col},
+                       {"min_row", i.min_row},
+                       {"max_row", i.max_row},
+                       {"pixel_convention", "gdal (0,0 = top-left corner)"}};
+  for (int level = 0; level < 2; ++level) {
+    const auto& fp = level == 0 ? d.footprint_low : d.footprint_high;
+    const auto& ok = level == 0 ? d.footprint_low_ok : d.footprint_high_ok;
+    json corners = json::array();
+    for (int c = 0; c < 4; ++c)
+      corners.push_back(ok[c] ? json::array({fp[c].lon, fp[c].lat}) : json(nullptr));
+    j["footprint"][level == 0 ? "low" : "high"] = {
+        {"height", level == 0 ? g.min_height : g.max_height}, {"corners", corners}};
+  }
+  j["err_bias"] = d.err_bias < 0 ? json(nullptr) : json(d.err_bias);
+  j["err_rand"] = d.err_rand < 0 ? json(nullptr) : json(d.err_rand);
+  j["denominator_min_ratio"] = {{"line", d.line_den_min_ratio}, {"sample", d.samp_den_min_ratio}};
+  j["ground_crs"] = d.ground_crs.empty() ? json("EPSG:4979") : json(d.ground_crs);
+  if (d.affine_correction)
+    j["affine_correction"] = {{"row", d.affine_correction->row}, {"col", d.affine_correction->col}};
+  else
+    j["affine_correction"] = nullptr;
+  j["has_inverse"] = d.has_inverse;
+  j["warnings"] = d.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace rfm

@@ -1,0 +1,128 @@
+#include "rfm/model/rfm_model.hpp"
+
+#include <cmath>
+
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+const char* to_string(Denominator d) {
+  switch (d) {
+    case Denominator::Separate:
+      return "separate";
+    case Denominator::Common:
+      return "common";
+    case Denominator::None:
+      return "none";
+  }
+  return "separate";
+}
+
+Denominator denominator_from_string(const std::string& s) {
+  if (s == "separate") return Denominator::Separate;
+  if (s == "common") return Denominator::Common;
+  if (s == "none") return Denominator::None;
+  throw Error("denominator", "expected 'separate', 'common' or 'none', found '" + s + "'");
+}
+
+namespace {
+
+int polynomial_order(const Coefficients& c) {
+  int order = 0;
+  for (int i = 0; i < kTermCount; ++i)
+    if (c[i] != 0.0 && kTermDegree[i] > order) order = kTermDegree[i];
+  return order;
+}
+
+bool is_unit_polynomial(const Coefficients& c) {
+  if (c[0] == 0.0) return false;
+  for (int i = 1; i < kTermCount; ++i)
+    if (c[i] != 0.0) return false;
+  return true;
+}
+
+void require_finite(const std::string& where, const char* key, double v) {
+  if (!std::isfinite(v))
+    throw Error(where + ", key " + key, "expected a finite number, found " + std::to_string(v));
+}
+
+void require_scale(const std::string& where, const char* key, double v) {
+  require_finite(where, key, v);
+  if (v == 0.0) throw Error(where + ", key " + key, "a scale must not be zero");
+}
+
+}  // namespace
+
+int RfmModel::order() const {
+  int o = 1;
+  for (const Coefficients* c : {&line_num, &line_den, &samp_num, &samp_den}) {
+    const int oc = polynomial_order(*c);
+    if (oc > o) o = oc;
+  }
+  return o;
+}
+
+Denominator RfmModel::denominator() const {
+  // A denominator that is a constant c (not only 1) is still "none": the
+  // constant divides the numerator out.
+  if (is_unit_polynomial(line_den) && is_unit_polynomial(samp_den)) return Denominator::None;
+  if (line_den == samp_den) return Denominator::Common;
+  return Denominator::Separate;
+}
+
+GroundBox RfmModel::ground_domain() const {
+  if (ground_validity) return *ground_validity;
+  GroundBox b;
+  b.min_lon = norm.lon_off - std::fabs(norm.lon_scale);
+  b.max_lon = norm.lon_off + std::fabs(norm.lon_scale);
+  b.min_lat = norm.lat_off - std::fabs(norm.lat_scale);
+  b.max_lat = norm.lat_off + std::fabs(norm.lat_scale);
+  b.min_height = norm.height_off - std::fabs(norm.height_scale);
+  b.max_height = norm.height_off + std::fabs(norm.height_scale);
+  return b;
+}
+
+ImageBox RfmModel::image_domain() const {
+  if (image_validity) return *image_validity;
+  ImageBox b;
+  b.min_col = norm.samp_off - std::fabs(norm.samp_scale) + kRpcToGdalPixelShift;
+  b.max_col = norm.samp_off + std::fabs(norm.samp_scale) + kRpcToGdalPixelShift;
+  b.min_row = norm.line_off - std::fabs(norm.line_scale) + kRpcToGdalPixelShift;
+  b.max_row = norm.line_off + std::fabs(norm.line_scale) + kRpcToGdalPixelShift;
+  return b;
+}
+
+void RfmModel::validate(const std::string& where) const {
+  require_finite(where, "LINE_OFF", norm.line_off);
+  require_finite(where, "SAMP_OFF", norm.samp_off);
+  require_finite(where, "LAT_OFF", norm.lat_off);
+  require_finite(where, "LONG_OFF", norm.lon_off);
+  require_finite(where, "HEIGHT_OFF", norm.height_off);
+  require_scale(where, "LINE_SCALE", norm.line_scale);
+  require_scale(where, "SAMP_SCALE", norm.samp_scale);
+  require_scale(where, "LAT_SCALE", norm.lat_scale);
+  require_scale(where, "LONG_SCALE", norm.lon_scale);
+  require_scale(where, "HEIGHT_SCALE", norm.height_scale);
+  const std::pair<const char*, const Coefficients*> polys[] = {{"LINE_NUM_COEFF", &line_num},
+                                                               {"LINE_DEN_COEFF", &line_den},
+                                                               {"SAMP_NUM_COEFF", &samp_num},
+                                                               {"SAMP_DEN_COEFF", &samp_den}};
+  for (const auto& [key, c] : polys) {
+    for (int i = 0; i < kTermCount; ++i) {
+      if (!std::isfinite((*c)[i]))
+        throw Error(where + ", key " + key + "_" + std::to_string(i + 1),
+                    "expected a finite number, found " + std::to_string((*c)[i]));
+    }
+  }
+  double line_d = 0.0, samp_d = 0.0;
+  denominators_at(*this, {norm.lon_off, norm.lat_off, norm.height_off}, line_d, samp_d);
+  if (line_d == 0.0)
+    throw Error(where + ", key LINE_DEN_COEFF",
+                "the line denominator is zero at the domain centre");
+  if (samp_d == 0.0)
+    throw Error(where + ", key SAMP_DEN_COEFF",
+                "the sample denominator is zero at the domain centre");
+}
+
+}  // namespace rfm

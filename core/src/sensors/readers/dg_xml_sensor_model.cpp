@@ -1,0 +1,230 @@
+#include "sensors/readers/dg_xml_sensor_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "formats/dg_xml_rpc_format.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "sensors/readers/sensor_metadata_support.hpp"
+#include "util/cpl_xml_document.hpp"
+#include "util/utc_time.hpp"
+
+namespace rfm {
+
+namespace {
+
+using detail::children_named;
+using detail::element_where;
+using detail::node_text;
+using detail::parse_numbers;
+using detail::required_node;
+using detail::required_number;
+using detail::required_text;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct TimedList {
+  UtcTime start;
+  double interval = 0.0;
+  std::vector<std::vector<double>> rows;  // each starts with the 1-based index
+};
+
+// EPH or ATT: STARTTIME, TIMEINTERVAL, NUMPOINTS and the list of records.
+TimedList read_timed_list(const CPLXMLNode* isd, const char* block, const char* list,
+                          const char* item, std::size_t min_values, const std::string& where) {
+  const std::string b(block);
+  const CPLXMLNode* node = required_node(isd, block, where, b);
+  TimedList out;
+  out.start = parse_utc_time(required_text(node, "STARTTIME", where, b + ".STARTTIME"),
+                             element_where(where, b + ".STARTTIME"));
+  out.interval = required_number(node, "TIMEINTERVAL", where, b + ".TIMEINTERVAL");
+  if (!(out.interval > 0.0))
+    throw Error(element_where(where, b + ".TIMEINTERVAL"), "expected a positive interval");
+  const double declared = required_number(node, "NUMPOINTS", where, b + ".NUMPOINTS");
+  const std::string list_label = b + "." + list;
+  const CPLXMLNode* lst = required_node(node, list, where, list_label);
+  const auto items = children_named(lst, item);
+  const std::string item_label = list_label + "." + item;
+  double previous = 0.0;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string label = item_label + "[" + std::to_string(i + 1) + "]";
+    std::vector<double> v = parse_numbers(node_text(items[i]), where, label);
+    if (v.size() < min_values)
+      throw Error(element_where(where, label), "expected at least " + std::to_string(min_values) +
+                                                   " numbers, found " + std::to_string(v.size()));
+    if (i > 0 && !(v[0] > previous))
+      throw Error(element_where(where, label),
+                  "times out of order: point index " + std::to_string(v[0]) +
+                      " does not follow index " + std::to_string(previous));
+    previous = v[0];
+    out.rows.push_back(std::move(v));
+  }
+  if (static_cast<double>(out.rows.size()) != declared)
+    throw Error(element_where(where, list_label),
+                "NUMPOINTS says " + std::to_string(static_cast<long long>(declared)) +
+                    " points, the list has " + std::to_string(out.rows.size()) +
+                    " (truncated metadata?)");
+  return out;
+}
+
+Quaternion attitude_near(const std::vector<AttitudeSample>& att, double t) {
+  std::size_t k = 0;
+  while (k + 2 < att.size() && att[k + 1].time < t) ++k;
+  const double s = (t - att[k].time) / (att[k + 1].time - att[k].time);
+  return slerp(att[k].body_to_ecef, att[k + 1].body_to_ecef, std::clamp(s, 0.0, 1.0));
+}
+
+}  // namespace
+
+OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std::string& where) {
+  const detail::XmlDocument doc(text, where);
+  const CPLXMLNode* isd = doc.root();
+  if (!isd || !is_dg_xml_root_element(isd->pszValue))
+    throw Error(where, std::string("expected a DigitalGlobe <isd> document, found <") +
+                           (isd ? isd->pszValue : "") + ">");
+  OrbitalPushbroomData d;
+  d.where = where;
+  d.ephemeris_element = "EPH.EPHEMLISTList";
+  d.attitude_element = "ATT.ATTLISTList";
+  d.line_time_element = "IMD.IMAGE.TLCLISTList";
+  d.look_element = "GEO.DETECTOR_MOUNTING";
+
+  // Image size and line dating.
+  const CPLXMLNode* imd = required_node(isd, "IMD", where, "IMD");
+  d.width = static_cast<int>(required_number(imd, "NUMCOLUMNS", where, "IMD.NUMCOLUMNS"));
+  d.height = static_cast<int>(required_number(imd, "NUMROWS", where, "IMD.NUMROWS"));
+  const CPLXMLNode* image = required_node(imd, "IMAGE", where, "IMD.IMAGE");
+  const TimedList eph = read_timed_list(isd, "EPH", "EPHEMLISTList", "EPHEMLIST", 7, where);
+  const TimedList att = read_timed_list(isd, "ATT", "ATTLISTList", "ATTLIST", 5, where);
+  const UtcTime epoch = eph.start;
+
+  const double line_rate = required_number(image, "AVGLINERATE", where, "IMD.IMAGE.AVGLINERATE");
+  if (!(line_rate > 0.0))
+    throw Error(element_where(where, "IMD.IMAGE.AVGLINERATE"), "expected a positive line rate");
+  if (const char* tlc_time = detail::xml_text(image, "TLCTIME")) {
+    const double t0 =
+        seconds_between(epoch, parse_utc_time(tlc_time, element_where(where, "IMD.IMAGE.TLCTIME")));
+    const auto entries = children_named(detail::xml_child(image, "TLCLISTList"), "TLCLIST");
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const std::string label = "IMD.IMAGE.TLCLISTList.TLCLIST[" + std::to_string(i + 1) + "]";
+      const auto v = parse_numbers(node_text(entries[i]), where, label);
+      if (v.size() != 2)
+        throw Error(element_where(where, label), "expected 'line seconds', two numbers");
+      // TLC line numbers count row centres: line 0 is GDAL row 0.5.
+      d.line_times.push_back({v[0] + 0.5, t0 + v[1]});
+    }
+    if (d.line_times.size() == 1)
+      d.line_times.push_back({d.line_times[0].row + line_rate, d.line_times[0].time + 1.0});
+  }
+  if (d.line_times.empty()) {
+    const double t0 = seconds_between(
+        epoch,
+        parse_utc_time(required_text(image, "FIRSTLINETIME", where, "IMD.IMAGE.FIRSTLINETIME"),
+                       element_where(where, "IMD.IMAGE.FIRSTLINETIME")));
+    d.line_times = {{0.5, t0}, {0.5 + line_rate, t0 + 1.0}};
+    d.line_time_element = "IMD.IMAGE.FIRSTLINETIME";
+  }
+
+  // Attitude: body -> ECEF, q4 the scalar.
+  const double att_t0 = seconds_between(epoch, att.start);
+  for (const auto& r : att.rows)
+    d.attitude.push_back({att_t0 + (r[0] - 1.0) * att.interval, {r[4], r[1], r[2], r[3]}});
+
+  // Camera geometry.
+  const CPLXMLNode* geo = required_node(isd, "GEO", where, "GEO");
+  const double pd =
+      required_number(geo, "PRINCIPAL_DISTANCE.PD", where, "GEO.PRINCIPAL_DISTANCE.PD");
+  if (!(pd > 0.0))
+    throw Error(element_where(where, "GEO.PRINCIPAL_DISTANCE.PD"),
+                "expected a positive principal distance (mm)");
+  if (const CPLXMLNode* dist = detail::xml_child(geo, "OPTICAL_DISTORTION")) {
+    const double order =
+        detail::optional_number(dist, "POLYORDER", -1.0, where, "GEO.OPTICAL_DISTORTION.POLYORDER");
+    if (order > 0.0) {
+      for (const char* list : {"ALISTList", "BLISTList", "ALIST", "BLIST"}) {
+        const CPLXMLNode* l = detail::xml_child(dist, list);
+        for (const CPLXMLNode* c = l ? l->psChild : nullptr; c; c = c->psNext) {
+          if (c->eType != CXT_Element && c->eType != CXT_Text) continue;
+          const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
+          for (double v : parse_numbers(t, where, "GEO.OPTICAL_DISTORTION"))
+            if (v != 0.0)
+              throw Error(element_where(where, "GEO.OPTICAL_DISTORTION"),
+                          "non-zero optical distortion is not supported");
+        }
+      }
+    }
+  }
+  const double cx = detail::optional_number(geo, "PERSPECTIVE_CENTER.CX", 0.0, where,
+                                            "GEO.PERSPECTIVE_CENTER.CX");
+  const double cy = detail::optional_number(geo, "PERSPECTIVE_CENTER.CY", 0.0, where,
+                                            "GEO.PERSPECTIVE_CENTER.CY");
+  const double cz = detail::optional_number(geo, "PERSPECTIVE_CENTER.CZ", 0.0, where,
+                                            "GEO.PERSPECTIVE_CENTER.CZ");
+  Quaternion qcs{1, 0, 0, 0};
+  if (const CPLXMLNode* ca = detail::xml_child(geo, "CAMERA_ATTITUDE"))
+    qcs = {required_number(ca, "QCS4", where, "GEO.CAMERA_ATTITUDE.QCS4"),
+           required_number(ca, "QCS1", where, "GEO.CAMERA_ATTITUDE.QCS1"),
+           required_number(ca, "QCS2", where, "GEO.CAMERA_ATTITUDE.QCS2"),
+           required_number(ca, "QCS3", where, "GEO.CAMERA_ATTITUDE.QCS3")};
+  const Matrix3 camera_to_body = rotation_matrix(qcs);
+
+  const std::string band = required_text(imd, "BANDID", where, "IMD.BANDID");
+  const std::string mounting_label = "GEO.DETECTOR_MOUNTING.BAND_" + band;
+  const CPLXMLNode* mounting =
+      required_node(geo, ("DETECTOR_MOUNTING.BAND_" + band).c_str(), where, mounting_label);
+  const auto arrays = children_named(mounting, "DETECTOR_ARRAY");
+  if (arrays.size() != 1)
+    throw Error(element_where(where, mounting_label + ".DETECTOR_ARRAY"),
+                "expected exactly one detector array, found " + std::to_string(arrays.size()));
+  const std::string al = mounting_label + ".DETECTOR_ARRAY";
+  const double ox = required_number(arrays[0], "DETORIGINX", where, al + ".DETORIGINX");
+  const double oy = required_number(arrays[0], "DETORIGINY", where, al + ".DETORIGINY");
+  const double rot =
+      required_number(arrays[0], "DETROTANGLE", where, al + ".DETROTANGLE") * kPi / 180.0;
+  const double pitch = required_number(arrays[0], "DETPITCH", where, al + ".DETPITCH");
+  if (!(pitch > 0.0))
+    throw Error(element_where(where, al + ".DETPITCH"), "expected a positive pitch (mm)");
+  d.look_element = al;
+  d.first_detector_col = 0.5;
+  d.look_directions.reserve(static_cast<std::size_t>(std::max(d.width, 0)));
+  for (int c = 0; c < d.width; ++c) {
+    const CartesianPoint cam{ox + c * pitch * std::sin(rot), oy - c * pitch * std::cos(rot), pd};
+    const auto& m = camera_to_body;
+    d.look_directions.push_back({m[0][0] * cam.x + m[0][1] * cam.y + m[0][2] * cam.z,
+                                 m[1][0] * cam.x + m[1][1] * cam.y + m[1][2] * cam.z,
+                                 m[2][0] * cam.x + m[2][1] * cam.y + m[2][2] * cam.z});
+  }
+
+  // Ephemeris, moved to the perspective centre.
+  const double eph_t0 = 0.0;
+  for (const auto& r : eph.rows) {
+    EphemerisSample e;
+    e.time = eph_t0 + (r[0] - 1.0) * eph.interval;
+    e.position = {r[1], r[2], r[3]};
+    e.velocity = {r[4], r[5], r[6]};
+    if ((cx != 0.0 || cy != 0.0 || cz != 0.0) && d.attitude.size() >= 2) {
+      const Matrix3 m = rotation_matrix(attitude_near(d.attitude, e.time));
+      e.position.x += m[0][0] * cx + m[0][1] * cy + m[0][2] * cz;
+      e.position.y += m[1][0] * cx + m[1][1] * cy + m[1][2] * cz;
+      e.position.z += m[2][0] * cx + m[2][1] * cy + m[2][2] * cz;
+    }
+    d.ephemeris.push_back(e);
+  }
+  d.velocity_aberration = true;
+  d.atmospheric_refraction = true;
+  return d;
+}
+
+std::unique_ptr<OrbitalPushbroom> parse_dg_xml_sensor_model(const std::string& text,
+                                                            const std::string& where) {
+  return std::make_unique<OrbitalPushbroom>(parse_dg_xml_sensor_data(text, where));
+}
+
+std::unique_ptr<OrbitalPushbroom> read_dg_xml_sensor_model(const std::string& path) {
+  return parse_dg_xml_sensor_model(read_text_file(path), path);
+}
+
+}  // namespace rfm

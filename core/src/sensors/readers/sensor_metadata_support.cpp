@@ -1,0 +1,82 @@
+#include "sensors/readers/sensor_metadata_support.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+namespace rfm::detail {
+
+const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path, const std::string& where,
+                                const std::string& label) {
+  const CPLXMLNode* n = xml_child(node, path);
+  if (!n) throw Error(element_where(where, label), "missing");
+  return n;
+}
+
+std::string required_text(const CPLXMLNode* node, const char* path, const std::string& where,
+                          const std::string& label) {
+  const char* v = xml_text(node, path);
+  if (!v) throw Error(element_where(where, label), "missing");
+  std::string s(v);
+  if (s.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw Error(element_where(where, label), "empty; expected a value");
+  return s;
+}
+
+double parse_number(const std::string& text, const std::string& where, const std::string& label) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  while (end && *end && std::strchr(" \t\r\n", *end)) ++end;
+  if (end == s || (end && *end) || !std::isfinite(v))
+    throw Error(element_where(where, label), "expected a finite number, found '" + text + "'");
+  return v;
+}
+
+double required_number(const CPLXMLNode* node, const char* path, const std::string& where,
+                       const std::string& label) {
+  return parse_number(required_text(node, path, where, label), where, label);
+}
+
+double optional_number(const CPLXMLNode* node, const char* path, double fallback,
+                       const std::string& where, const std::string& label) {
+  const char* v = xml_text(node, path);
+  if (!v) return fallback;
+  return parse_number(v, where, label);
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& where,
+                                  const std::string& label) {
+  std::vector<double> out;
+  const char* s = text.c_str();
+  for (;;) {
+    while (*s && std::strchr(" \t\r\n", *s)) ++s;
+    if (!*s) break;
+    char* end = nullptr;
+    const double v = std::strtod(s, &end);
+    if (end == s || !std::isfinite(v) || (*end && !std::strchr(" \t\r\n", *end)))
+      throw Error(element_where(where, label),
+                  "expected numbers separated by spaces, found '" +
+                      text.substr(0, std::min<std::size_t>(text.size(), 80)) + "'");
+    out.push_back(v);
+    s = end;
+  }
+  return out;
+}
+
+std::vector<const CPLXMLNode*> children_named(const CPLXMLNode* node, const char* name) {
+  std::vector<const CPLXMLNode*> out;
+  if (!node) return out;
+  for (const CPLXMLNode* c = node->psChild; c; c = c->psNext)
+    if (c->eType == CXT_Element && std::strcmp(c->pszValue, name) == 0) out.push_back(c);
+  return out;
+}
+
+std::string node_text(const CPLXMLNode* node) {
+  if (!node) return "";
+  for (const CPLXMLNode* c = node->psChild; c; c = c->psNext)
+    if (c->eType == CXT_Text) return c->pszValue;
+  return "";
+}
+
+}  // namespace rfm::detail

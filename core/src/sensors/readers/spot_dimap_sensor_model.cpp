@@ -1,0 +1,174 @@
+#include "sensors/readers/spot_dimap_sensor_model.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "sensors/readers/sensor_metadata_support.hpp"
+#include "util/cpl_xml_document.hpp"
+#include "util/utc_time.hpp"
+
+namespace rfm {
+
+namespace {
+
+using detail::children_named;
+using detail::element_where;
+using detail::required_node;
+using detail::required_number;
+using detail::required_text;
+
+CartesianPoint cross(const CartesianPoint& a, const CartesianPoint& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+CartesianPoint unit(const CartesianPoint& a) {
+  const double n = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+  return {a.x / n, a.y / n, a.z / n};
+}
+
+Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
+  Matrix3 m{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) m[i][j] += a[i][k] * b[k][j];
+  return m;
+}
+
+}  // namespace
+
+bool is_spot5_dimap(const std::string& text) {
+  return text.find("<Dimap_Document") != std::string::npos &&
+         text.find("<MISSION>SPOT</MISSION>") != std::string::npos &&
+         text.find("<Data_Strip>") != std::string::npos;
+}
+
+OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
+                                                   const std::string& where) {
+  const detail::XmlDocument doc(text, where);
+  const CPLXMLNode* root = doc.root();
+  if (!root || std::string(root->pszValue) != "Dimap_Document")
+    throw Error(where, std::string("expected a <Dimap_Document>, found <") +
+                           (root ? root->pszValue : "") + ">");
+  OrbitalPushbroomData d;
+  d.where = where;
+  d.ephemeris_element = "Data_Strip.Ephemeris.Points";
+  d.attitude_element = "Data_Strip.Satellite_Attitudes.Corrected_Attitudes";
+  d.line_time_element = "Data_Strip.Sensor_Configuration.Time_Stamp";
+  d.look_element = "Data_Strip.Sensor_Configuration.Instrument_Look_Angles_List";
+  d.width = static_cast<int>(
+      required_number(root, "Raster_Dimensions.NCOLS", where, "Raster_Dimensions.NCOLS"));
+  d.height = static_cast<int>(
+      required_number(root, "Raster_Dimensions.NROWS", where, "Raster_Dimensions.NROWS"));
+  const CPLXMLNode* strip = required_node(root, "Data_Strip", where, "Data_Strip");
+
+  // Line dating; the epoch is the scene centre time.
+  const std::string ts = d.line_time_element;
+  const CPLXMLNode* stamp =
+      required_node(strip, "Sensor_Configuration.Time_Stamp", where, d.line_time_element);
+  const UtcTime epoch =
+      parse_utc_time(required_text(stamp, "SCENE_CENTER_TIME", where, ts + ".SCENE_CENTER_TIME"),
+                     element_where(where, ts + ".SCENE_CENTER_TIME"));
+  const double centre_line =
+      required_number(stamp, "SCENE_CENTER_LINE", where, ts + ".SCENE_CENTER_LINE");
+  const double period = required_number(stamp, "LINE_PERIOD", where, ts + ".LINE_PERIOD");
+  if (!(period > 0.0))
+    throw Error(element_where(where, ts + ".LINE_PERIOD"), "expected a positive line period (s)");
+  const double row_centre = centre_line - 0.5;
+  d.line_times = {{row_centre, 0.0}, {row_centre + 1000.0, 1000.0 * period}};
+
+  // Ephemeris.
+  const CPLXMLNode* points = required_node(strip, "Ephemeris.Points", where, d.ephemeris_element);
+  const auto list = children_named(points, "Point");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string l = d.ephemeris_element + ".Point[" + std::to_string(i + 1) + "]";
+    EphemerisSample e;
+    e.position = {required_number(list[i], "Location.X", where, l + ".Location.X"),
+                  required_number(list[i], "Location.Y", where, l + ".Location.Y"),
+                  required_number(list[i], "Location.Z", where, l + ".Location.Z")};
+    e.velocity = {required_number(list[i], "Velocity.X", where, l + ".Velocity.X"),
+                  required_number(list[i], "Velocity.Y", where, l + ".Velocity.Y"),
+                  required_number(list[i], "Velocity.Z", where, l + ".Velocity.Z")};
+    e.time =
+        seconds_between(epoch, parse_utc_time(required_text(list[i], "TIME", where, l + ".TIME"),
+                                              element_where(where, l + ".TIME")));
+    if (i > 0 && !(e.time > d.ephemeris.back().time))
+      throw Error(element_where(where, l + ".TIME"),
+                  "times out of order: this point is not after the previous one");
+    d.ephemeris.push_back(e);
+  }
+  if (d.ephemeris.size() < 2)
+    throw Error(
+        element_where(where, d.ephemeris_element),
+        "expected at least 2 ephemeris points, found " + std::to_string(d.ephemeris.size()));
+  d.ephemeris_interpolation =
+      d.ephemeris.size() >= 8 ? EphemerisInterpolation::Lagrange : EphemerisInterpolation::Hermite;
+  d.lagrange_points = 8;
+
+  // Attitudes: navigation frame -> orbital frame -> ECEF.
+  const CPLXMLNode* corrected =
+      required_node(strip, "Satellite_Attitudes.Corrected_Attitudes.Corrected_Attitude", where,
+                    d.attitude_element + ".Corrected_Attitude");
+  const auto angles = children_named(corrected, "Angles");
+  for (std::size_t i = 0; i < angles.size(); ++i) {
+    const std::string l =
+        d.attitude_element + ".Corrected_Attitude.Angles[" + std::to_string(i + 1) + "]";
+    const double t =
+        seconds_between(epoch, parse_utc_time(required_text(angles[i], "TIME", where, l + ".TIME"),
+                                              element_where(where, l + ".TIME")));
+    const double yaw = required_number(angles[i], "YAW", where, l + ".YAW");
+    const double pitch = required_number(angles[i], "PITCH", where, l + ".PITCH");
+    const double roll = required_number(angles[i], "ROLL", where, l + ".ROLL");
+    if (!d.attitude.empty() && !(t > d.attitude.back().time))
+      throw Error(element_where(where, l + ".TIME"),
+                  "times out of order: this sample is not after the previous one");
+    const double cp = std::cos(pitch), sp = std::sin(pitch), cr = std::cos(roll),
+                 sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
+    const Matrix3 nav_to_orbital{{{cr * cy, -cr * sy, -sr},
+                                  {cp * sy + sp * sr * cy, cp * cy - sp * sr * sy, sp * cr},
+                                  {-sp * sy + cp * sr * cy, -sp * cy - cp * sr * sy, cp * cr}}};
+    if (t < d.ephemeris.front().time || t > d.ephemeris.back().time) continue;
+    const CartesianPoint p =
+        interpolate_position(d.ephemeris, t, d.ephemeris_interpolation, d.lagrange_points);
+    const CartesianPoint v = interpolate_velocity(d.ephemeris, t);
+    const CartesianPoint z = unit(p);
+    const CartesianPoint x = unit(cross(v, z));
+    const CartesianPoint y = cross(z, x);
+    const Matrix3 orbital_to_ecef{{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
+    d.attitude.push_back({t, quaternion_from_matrix(multiply(orbital_to_ecef, nav_to_orbital))});
+  }
+
+  // Look angles of the first band.
+  const CPLXMLNode* looks_list = required_node(
+      strip,
+      "Sensor_Configuration.Instrument_Look_Angles_List.Instrument_Look_Angles.Look_Angles_List",
+      where, d.look_element + ".Instrument_Look_Angles.Look_Angles_List");
+  const auto looks = children_named(looks_list, "Look_Angles");
+  const std::string ll = d.look_element + ".Instrument_Look_Angles.Look_Angles_List.Look_Angles";
+  for (std::size_t i = 0; i < looks.size(); ++i) {
+    const std::string l = ll + "[" + std::to_string(i + 1) + "]";
+    const double id = required_number(looks[i], "DETECTOR_ID", where, l + ".DETECTOR_ID");
+    if (id != static_cast<double>(i + 1))
+      throw Error(element_where(where, l + ".DETECTOR_ID"),
+                  "expected detector " + std::to_string(i + 1) + " (detectors in order)");
+    const double px = required_number(looks[i], "PSI_X", where, l + ".PSI_X");
+    const double py = required_number(looks[i], "PSI_Y", where, l + ".PSI_Y");
+    d.look_directions.push_back({-std::tan(py), std::tan(px), -1.0});
+  }
+  if (static_cast<int>(d.look_directions.size()) != d.width)
+    throw Error(element_where(where, ll), std::to_string(d.look_directions.size()) +
+                                              " look angles for " + std::to_string(d.width) +
+                                              " columns (NCOLS)");
+  d.first_detector_col = 0.5;
+  // The corner tie points agree to 0.5 m without aberration, 20 m with it.
+  d.velocity_aberration = false;
+  d.atmospheric_refraction = false;
+  return d;
+}
+
+std::unique_ptr<OrbitalPushbroom> read_spot5_dimap_sensor_model(const std::string& path) {
+  return std::make_unique<OrbitalPushbroom>(
+      parse_spot5_dimap_sensor_data(read_text_file(path), path));
+}
+
+}  // namespace rfm

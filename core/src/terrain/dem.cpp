@@ -1,0 +1,452 @@
+#include "rfm/terrain/dem.hpp"
+
+#include <cpl_conv.h>
+#include <gdal.h>
+#include <ogr_srs_api.h>
+#include <proj.h>
+#include <proj_experimental.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <vector>
+
+#include "rfm/util/error.hpp"
+#include "util/proj_handles.hpp"
+
+namespace rfm {
+
+const char* to_string(DemStatus status) {
+  switch (status) {
+    case DemStatus::Ok:
+      return "ok";
+    case DemStatus::Fallback:
+      return "fallback height (no DEM data)";
+    case DemStatus::NoData:
+      return "the DEM has no data there";
+    case DemStatus::Outside:
+      return "outside the DEM";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct GdalInit {
+  GdalInit() { GDALAllRegister(); }
+};
+
+using detail::PjPtr;
+using detail::proj_error;
+
+}  // namespace
+
+// The heights and georeferencing, read once; shared by clones.
+struct Dem::Raster {
+  int width = 0, height = 0;
+  double gt[6] = {0, 1, 0, 0, 0, 1};
+  double inv_gt[6] = {0, 1, 0, 0, 0, 1};
+  std::vector<double> values;  // row-major, NaN where there is no data
+  std::string crs_wkt;         // the DEM's CRS (WKT2)
+  double valid_min = kNaN, valid_max = kNaN;
+
+  double at(int i, int j) const { return values[static_cast<std::size_t>(j) * width + i]; }
+};
+
+// PROJ objects of one Dem; one context each, so clones are independent.
+struct Dem::Projection {
+  PJ_CONTEXT* ctx = nullptr;
+  PjPtr horizontal;  // EPSG:4326 (lon, lat) -> DEM horizontal CRS (east, north order)
+  PjPtr vertical;    // DEM CRS (x, y, H) -> EPSG:4979 (lon, lat, h); null when none
+  std::mutex mutex;
+
+  Projection() : ctx(proj_context_create()) { proj_log_level(ctx, PJ_LOG_NONE); }
+  ~Projection() {
+    horizontal.reset();
+    vertical.reset();
+    proj_context_destroy(ctx);
+  }
+};
+
+namespace {
+
+// The vertical conversion (DEM compound CRS -> WGS84 ellipsoidal heights)
+// that does not rely on a missing grid; throws naming the missing grids.
+PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const std::string& where,
+                              const double area[4]) {
+  PjPtr target(proj_create(ctx, "EPSG:4979"));
+  if (!target) throw Error(where, "PROJ cannot create EPSG:4979: " + proj_error(ctx));
+  PJ_OPERATION_FACTORY_CONTEXT* fctx = proj_create_operation_factory_context(ctx, nullptr);
+  proj_operation_factory_context_set_grid_availability_use(ctx, fctx,
+                                                           PROJ_GRID_AVAILABILITY_USED_FOR_SORTING);
+  proj_operation_factory_context_set_spatial_criterion(ctx, fctx,
+                                                       PROJ_SPATIAL_CRITERION_PARTIAL_INTERSECTION);
+  if (std::isfinite(area[0]))
+    proj_operation_factory_context_set_area_of_interest(ctx, fctx, area[0], area[1], area[2],
+                                                        area[3]);
+  PJ_OBJ_LIST* ops = proj_create_operations(ctx, source, target.get(), fctx);
+  proj_operation_factory_context_destroy(fctx);
+  PjPtr chosen;
+  std::set<std::string> missing;
+  const int count = ops ? proj_list_get_count(ops) : 0;
+  for (int i = 0; i < count && !chosen; ++i) {
+    PjPtr op(proj_list_get(ctx, ops, i));
+    if (!op) continue;
+    // A "ballpark" vertical transformation ignores the geoid: exactly the
+    // silent error this check exists to prevent.
+    if (proj_coordoperation_has_ballpark_transformation(ctx, op.get())) continue;
+    if (proj_coordoperation_is_instantiable(ctx, op.get())) {
+      chosen = std::move(op);
+      break;
+    }
+    const int grids = proj_coordoperation_get_grid_used_count(ctx, op.get());
+    for (int g = 0; g < grids; ++g) {
+      const char *short_name = nullptr, *full = nullptr, *package = nullptr, *url = nullptr;
+      int direct = 0, open = 0, available = 0;
+      if (proj_coordoperation_get_grid_used(ctx, op.get(), g, &short_name, &full, &package, &url,
+                                            &direct, &open, &available) &&
+          !available && short_name)
+        missing.insert(std::string(short_name) +
+                       (url && *url ? " (" + std::string(url) + ")" : ""));
+    }
+  }
+  if (ops) proj_list_destroy(ops);
+  if (!chosen) {
+    std::string what = "the DEM's heights refer to a vertical datum ('" +
+                       std::string(proj_get_name(source) ? proj_get_name(source) : "?") +
+                       "') and PROJ has no usable transformation to WGS84 ellipsoidal heights";
+    if (!missing.empty()) {
+      what += "; missing PROJ grid(s):";
+      for (const std::string& m : missing) what += " " + m;
+    }
+    const PJ_INFO info = proj_info();
+    what += ". PROJ searches: ";
+    what += info.searchpath ? info.searchpath : "?";
+    what += proj_context_is_network_enabled(ctx)
+                ? ""
+                : ". Network access is off (PROJ_NETWORK=ON would fetch grids from cdn.proj.org)";
+    what +=
+        ". Install the grid (Debian: apt install proj-data; or projsync --file <grid>; or "
+        "download it into a directory on PROJ_DATA), or set assume_ellipsoidal if the heights "
+        "are above the WGS84 ellipsoid";
+    throw Error(where, what);
+  }
+  PjPtr normalized(proj_normalize_for_visualization(ctx, chosen.get()));
+  if (!normalized) throw Error(where, "PROJ: " + proj_error(ctx));
+  return normalized;
+}
+
+}  // namespace
+
+Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
+  static const GdalInit gdal_init;
+  auto raster = std::make_shared<Raster>();
+  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  if (!ds) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+  struct Closer {
+    GDALDatasetH h;
+    ~Closer() { GDALClose(h); }
+  } closer{ds};
+  if (options_.band < 1 || options_.band > GDALGetRasterCount(ds))
+    throw Error(path, "no band " + std::to_string(options_.band) + " (the DEM has " +
+                          std::to_string(GDALGetRasterCount(ds)) + ")");
+  if (GDALGetGeoTransform(ds, raster->gt) != CE_None)
+    throw Error(path, "the DEM has no geotransform (a georeferenced raster is expected)");
+  if (!GDALInvGeoTransform(raster->gt, raster->inv_gt))
+    throw Error(path, "the DEM's geotransform is not invertible");
+  OGRSpatialReferenceH srs = GDALGetSpatialRef(ds);
+  if (!srs) throw Error(path, "the DEM has no CRS (expected e.g. EPSG:4326 or a UTM zone)");
+  char* wkt = nullptr;
+  const char* wkt_options[] = {"FORMAT=WKT2_2019", nullptr};
+  if (OSRExportToWktEx(srs, &wkt, wkt_options) != OGRERR_NONE || !wkt)
+    throw Error(path, "cannot export the DEM's CRS as WKT");
+  raster->crs_wkt = wkt;
+  CPLFree(wkt);
+
+  raster->width = GDALGetRasterXSize(ds);
+  raster->height = GDALGetRasterYSize(ds);
+  GDALRasterBandH band = GDALGetRasterBand(ds, options_.band);
+  raster->values.resize(static_cast<std::size_t>(raster->width) * raster->height);
+  if (GDALRasterIO(band, GF_Read, 0, 0, raster->width, raster->height, raster->values.data(),
+                   raster->width, raster->height, GDT_Float64, 0, 0) != CE_None)
+    throw Error(path,
+                "cannot read band " + std::to_string(options_.band) + ": " + CPLGetLastErrorMsg());
+  int has_nodata = 0;
+  double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
+  if (options_.nodata) {
+    nodata = *options_.nodata;
+    has_nodata = 1;
+  }
+  int has_scale = 0, has_offset = 0;
+  const double scale = GDALGetRasterScale(band, &has_scale);
+  const double offset = GDALGetRasterOffset(band, &has_offset);
+  double lo = INFINITY, hi = -INFINITY;
+  for (double& v : raster->values) {
+    if (!std::isfinite(v) || (has_nodata && v == nodata)) {
+      v = kNaN;
+      continue;
+    }
+    v = v * (has_scale ? scale : 1.0) + (has_offset ? offset : 0.0);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (lo <= hi) {
+    raster->valid_min = lo;
+    raster->valid_max = hi;
+  }
+  raster_ = raster;
+  // Reuse the clone path for PROJ: one code path builds the transformations.
+  Dem tmp(*this, 0);
+  projection_ = std::move(tmp.projection_);
+  converts_vertical_ = tmp.converts_vertical_;
+  min_height_ = tmp.min_height_;
+  max_height_ = tmp.max_height_;
+}
+
+Dem::Dem(const Dem& from, int /*clone tag*/)
+    : path_(from.path_),
+      options_(from.options_),
+      raster_(from.raster_),
+      projection_(std::make_unique<Projection>()) {
+  const Raster& r = *raster_;
+  PJ_CONTEXT* ctx = projection_->ctx;
+  PjPtr crs(proj_create(ctx, r.crs_wkt.c_str()));
+  if (!crs) throw Error(path_, "PROJ cannot read the DEM's CRS: " + proj_error(ctx));
+  PjPtr horizontal_crs;
+  const bool compound = proj_get_type(crs.get()) == PJ_TYPE_COMPOUND_CRS;
+  horizontal_crs.reset(compound ? proj_crs_get_sub_crs(ctx, crs.get(), 0)
+                                : proj_clone(ctx, crs.get()));
+  if (!horizontal_crs) throw Error(path_, "PROJ: " + proj_error(ctx));
+  {
+    PjPtr wgs84(proj_create(ctx, "EPSG:4326"));
+    PjPtr op(
+        proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), horizontal_crs.get(), nullptr, nullptr));
+    if (!op)
+      throw Error(path_,
+                  "PROJ cannot transform WGS84 lon/lat to the DEM's CRS: " + proj_error(ctx));
+    projection_->horizontal.reset(proj_normalize_for_visualization(ctx, op.get()));
+    if (!projection_->horizontal) throw Error(path_, "PROJ: " + proj_error(ctx));
+  }
+
+  // The DEM's extent in lon/lat: the area of interest for the vertical
+  // transformation and the region where the height bounds are evaluated.
+  double area[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+  std::vector<std::array<double, 2>> probe;  // DEM map coordinates
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j) {
+      const double px = r.width * i / 8.0, py = r.height * j / 8.0;
+      probe.push_back(
+          {r.gt[0] + px * r.gt[1] + py * r.gt[2], r.gt[3] + px * r.gt[4] + py * r.gt[5]});
+    }
+  for (const auto& m : probe) {
+    PJ_COORD c = proj_coord(m[0], m[1], 0, 0);
+    c = proj_trans(projection_->horizontal.get(), PJ_INV, c);
+    if (!std::isfinite(c.xy.x) || !std::isfinite(c.xy.y)) continue;
+    area[0] = std::min(area[0], c.xy.x);
+    area[1] = std::min(area[1], c.xy.y);
+    area[2] = std::max(area[2], c.xy.x);
+    area[3] = std::max(area[3], c.xy.y);
+  }
+  if (!(area[0] <= area[2])) area[0] = kNaN;
+
+  PjPtr vertical_source;
+  if (!options_.assume_ellipsoidal) {
+    if (!options_.vertical_crs.empty()) {
+      PjPtr vert(proj_create(ctx, options_.vertical_crs.c_str()));
+      if (!vert || proj_get_type(vert.get()) != PJ_TYPE_VERTICAL_CRS)
+        throw Error(path_, "vertical CRS '" + options_.vertical_crs +
+                               "' is not a vertical CRS PROJ knows (e.g. EPSG:5773)");
+      vertical_source.reset(proj_create_compound_crs(ctx, "DEM", horizontal_crs.get(), vert.get()));
+    } else if (compound) {
+      vertical_source = std::move(crs);
+    }
+  }
+  double n_lo = 0.0, n_hi = 0.0;
+  if (vertical_source) {
+    projection_->vertical = make_vertical_operation(ctx, vertical_source.get(), path_, area);
+    converts_vertical_ = true;
+    // Range of the vertical shift over the DEM (geoids are smooth; a 9x9
+    // probe plus a metre of margin bounds it).
+    n_lo = INFINITY;
+    n_hi = -INFINITY;
+    for (const auto& m : probe) {
+      PJ_COORD c = proj_trans(projection_->vertical.get(), PJ_FWD, proj_coord(m[0], m[1], 0, 0));
+      if (!std::isfinite(c.xyz.z) || std::fabs(c.xyz.z) > 1e5) continue;
+      n_lo = std::min(n_lo, c.xyz.z);
+      n_hi = std::max(n_hi, c.xyz.z);
+    }
+    if (!(n_lo <= n_hi)) n_lo = n_hi = 0.0;
+    n_lo -= 1.0;
+    n_hi += 1.0;
+  }
+  min_height_ = r.valid_min + n_lo;
+  max_height_ = r.valid_max + n_hi;
+  if (options_.fallback_height) {
+    if (std::isnan(min_height_)) min_height_ = max_height_ = *options_.fallback_height;
+    min_height_ = std::min(min_height_, *options_.fallback_height);
+    max_height_ = std::max(max_height_, *options_.fallback_height);
+  }
+}
+
+Dem::~Dem() = default;
+
+std::unique_ptr<Dem> Dem::clone() const {
+  return std::unique_ptr<Dem>(new Dem(*this, 0));
+}
+
+int Dem::width() const {
+  return raster_->width;
+}
+int Dem::height() const {
+  return raster_->height;
+}
+
+bool Dem::to_pixel(double lon, double lat, double& x, double& y) const {
+  PJ_COORD c;
+  {
+    std::lock_guard<std::mutex> lock(projection_->mutex);
+    c = proj_trans(projection_->horizontal.get(), PJ_FWD, proj_coord(lon, lat, 0, 0));
+  }
+  if (!std::isfinite(c.xy.x) || !std::isfinite(c.xy.y) || c.xy.x == HUGE_VAL) return false;
+  const double* ig = raster_->inv_gt;
+  x = ig[0] + c.xy.x * ig[1] + c.xy.y * ig[2];
+  y = ig[3] + c.xy.x * ig[4] + c.xy.y * ig[5];
+  return true;
+}
+
+namespace {
+
+// Keys' cubic convolution kernel weights (a = -0.5) for a fraction t in [0,1).
+inline void keys_weights(double t, double w[4]) {
+  const double a = -0.5;
+  auto near = [a](double s) { return ((a + 2) * s - (a + 3)) * s * s + 1; };       // |s| <= 1
+  auto far = [a](double s) { return ((a * s - 5 * a) * s + 8 * a) * s - 4 * a; };  // 1<|s|<2
+  w[0] = far(1 + t);
+  w[1] = near(t);
+  w[2] = near(1 - t);
+  w[3] = far(2 - t);
+}
+
+}  // namespace
+
+DemSample Dem::sample_raw(double x, double y) const {
+  // Pixel-centre convention: value (i, j) sits at (i + 0.5, j + 0.5).
+  const Raster& r = *raster_;
+  DemSample s;
+  s.height = kNaN;
+  if (!(x >= 0.0 && x <= r.width && y >= 0.0 && y <= r.height)) {
+    s.status = DemStatus::Outside;
+    return s;
+  }
+  const double fx = x - 0.5, fy = y - 0.5;
+  // Bilinear; in the outer half pixel the edge value is held.
+  auto bilinear = [&](double& out) {
+    int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
+    double tx = fx - i0, ty = fy - j0;
+    if (i0 < 0) i0 = 0, tx = 0.0;
+    if (i0 >= r.width - 1) i0 = r.width - 1, tx = 0.0;
+    if (j0 < 0) j0 = 0, ty = 0.0;
+    if (j0 >= r.height - 1) j0 = r.height - 1, ty = 0.0;
+    const int i1 = tx > 0.0 ? i0 + 1 : i0, j1 = ty > 0.0 ? j0 + 1 : j0;
+    const double v00 = r.at(i0, j0), v10 = r.at(i1, j0), v01 = r.at(i0, j1), v11 = r.at(i1, j1);
+    out = (1 - ty) * ((1 - tx) * v00 + tx * v10) + ty * ((1 - tx) * v01 + tx * v11);
+    return std::isfinite(out);
+  };
+  double v = kNaN;
+  if (!bilinear(v)) {
+    s.status = DemStatus::NoData;
+    return s;
+  }
+  if (options_.interpolation == DemInterpolation::Cubic && r.width >= 2 && r.height >= 2) {
+    const int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
+    double wx[4], wy[4];
+    keys_weights(fx - i0, wx);
+    keys_weights(fy - j0, wy);
+    // Cells beyond the edge are extrapolated linearly from the two nearest
+    // rows/columns, so that a plane is reproduced up to the edge.
+    auto extend = [](int k, int n, int& near_k, int& next_k, double& f) {
+      // v(k) = v(near_k) + f * (v(near_k) - v(next_k))
+      if (k < 0) {
+        near_k = 0, next_k = 1, f = static_cast<double>(-k);
+      } else if (k > n - 1) {
+        near_k = n - 1, next_k = n - 2, f = static_cast<double>(k - (n - 1));
+      } else {
+        near_k = next_k = k, f = 0.0;
+      }
+    };
+    auto value = [&](int i, int j) {
+      int ia = 0, ib = 0, ja = 0, jb = 0;
+      double fi = 0.0, fj = 0.0;
+      extend(i, r.width, ia, ib, fi);
+      extend(j, r.height, ja, jb, fj);
+      auto along_x = [&](int jj) {
+        const double va = r.at(ia, jj);
+        return fi == 0.0 ? va : va + fi * (va - r.at(ib, jj));
+      };
+      const double va = along_x(ja);
+      return fj == 0.0 ? va : va + fj * (va - along_x(jb));
+    };
+    double acc = 0.0;
+    for (int dj = 0; dj < 4; ++dj) {
+      double row_acc = 0.0;
+      for (int di = 0; di < 4; ++di) row_acc += wx[di] * value(i0 - 1 + di, j0 - 1 + dj);
+      acc += wy[dj] * row_acc;
+    }
+    if (std::isfinite(acc)) v = acc;  // else keep bilinear (no data among the 16)
+  }
+  s.height = v;
+  s.status = DemStatus::Ok;
+  return s;
+}
+
+DemSample Dem::sample(double lon, double lat) const {
+  double x = 0, y = 0;
+  if (!std::isfinite(lon) || !std::isfinite(lat) || !to_pixel(lon, lat, x, y)) x = y = kNaN;
+  return sample_pixel(x, y);
+}
+
+DemSample Dem::sample_pixel(double x, double y) const {
+  DemSample s;
+  s.height = kNaN;
+  if (!std::isfinite(x) || !std::isfinite(y)) {
+    s.status = DemStatus::Outside;
+  } else {
+    s = sample_raw(x, y);
+    if (s.status == DemStatus::Ok && converts_vertical_) {
+      const double* g = raster_->gt;
+      const double mx = g[0] + x * g[1] + y * g[2], my = g[3] + x * g[4] + y * g[5];
+      PJ_COORD c;
+      {
+        std::lock_guard<std::mutex> lock(projection_->mutex);
+        c = proj_trans(projection_->vertical.get(), PJ_FWD, proj_coord(mx, my, s.height, 0));
+      }
+      if (!std::isfinite(c.xyz.z) || c.xyz.z == HUGE_VAL) {
+        s.height = kNaN;
+        s.status = DemStatus::NoData;  // the geoid grid does not cover the point
+      } else {
+        s.height = c.xyz.z;
+      }
+    }
+  }
+  if (!s.ok() && options_.fallback_height) {
+    s.height = *options_.fallback_height;
+    s.status = DemStatus::Fallback;
+  }
+  return s;
+}
+
+void Dem::sample(std::size_t n, const double* lon, const double* lat, double* height,
+                 DemStatus* status) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    const DemSample s = sample(lon[i], lat[i]);
+    height[i] = s.ok() ? s.height : kNaN;
+    if (status) status[i] = s.status;
+  }
+}
+
+}  // namespace rfm

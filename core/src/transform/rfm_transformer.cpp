@@ -1,0 +1,313 @@
+// RfmTransformer: heights (DEM or constant), the RFM, the affine correction
+// and the overview ratios in one image <-> ground mapping.
+#include "rfm/transform/rfm_transformer.hpp"
+
+#include <proj.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <vector>
+
+#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+struct RfmTransformer::GroundCrs {
+  PJ_CONTEXT* ctx = nullptr;
+  PJ* pj = nullptr;  // EPSG:4979 (lon, lat, h) -> ground CRS (x, y, h)
+  std::mutex mutex;
+  GroundCrs() : ctx(proj_context_create()) { proj_log_level(ctx, PJ_LOG_NONE); }
+  ~GroundCrs() {
+    if (pj) proj_destroy(pj);
+    proj_context_destroy(ctx);
+  }
+};
+
+void RfmTransformer::set_up_ground_crs() {
+  if (model_->ground_crs.empty()) return;
+  ground_ = std::make_unique<GroundCrs>();
+  PJ* raw = proj_create_crs_to_crs(ground_->ctx, "EPSG:4979", model_->ground_crs.c_str(), nullptr);
+  PJ* norm = raw ? proj_normalize_for_visualization(ground_->ctx, raw) : nullptr;
+  if (raw) proj_destroy(raw);
+  if (!norm)
+    throw Error(model_->source_path + ", ground_crs",
+                "PROJ cannot transform EPSG:4979 to '" + model_->ground_crs + "'");
+  ground_->pj = norm;
+  eval_ = *model_;
+  x_off_ = model_->norm.lon_off;
+  x_div_ = std::fabs(model_->norm.lon_scale);
+  eval_.norm.lon_off = 0.0;
+  eval_.norm.lon_scale = model_->norm.lon_scale / x_div_;
+  if (eval_.ground_validity) {
+    eval_.ground_validity->min_lon = (eval_.ground_validity->min_lon - x_off_) / x_div_;
+    eval_.ground_validity->max_lon = (eval_.ground_validity->max_lon - x_off_) / x_div_;
+  }
+}
+
+bool RfmTransformer::to_model(double lon, double lat, double h, GroundPoint& m) const {
+  if (!ground_) {
+    m = {lon, lat, h};
+    return true;
+  }
+  PJ_COORD c;
+  {
+    std::lock_guard<std::mutex> lock(ground_->mutex);
+    c = proj_trans(ground_->pj, PJ_FWD, proj_coord(lon, lat, h, 0));
+  }
+  if (!std::isfinite(c.xyz.x) || !std::isfinite(c.xyz.y) || c.xyz.x == HUGE_VAL) return false;
+  m = {(c.xyz.x - x_off_) / x_div_, c.xyz.y, std::isfinite(c.xyz.z) ? c.xyz.z : h};
+  return true;
+}
+
+bool RfmTransformer::from_model(const GroundPoint& m, GroundPoint& out) const {
+  if (!ground_) {
+    out = m;
+    return true;
+  }
+  PJ_COORD c;
+  {
+    std::lock_guard<std::mutex> lock(ground_->mutex);
+    c = proj_trans(ground_->pj, PJ_INV, proj_coord(m.lon * x_div_ + x_off_, m.lat, m.height, 0));
+  }
+  if (!std::isfinite(c.xyz.x) || !std::isfinite(c.xyz.y) || c.xyz.x == HUGE_VAL) return false;
+  out = {c.lpz.lam, c.lpz.phi, std::isfinite(c.xyz.z) ? c.xyz.z : m.height};
+  return true;
+}
+
+GroundBox RfmTransformer::lonlat_domain() const {
+  const GroundBox d = model_->ground_domain();
+  if (!ground_) return d;
+  GroundBox b{1e300, -1e300, 1e300, -1e300, d.min_height, d.max_height};
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j) {
+      if (i != 0 && i != 4 && j != 0 && j != 4) continue;  // the border
+      const double x = d.min_lon + (d.max_lon - d.min_lon) * i / 4.0;
+      const double y = d.min_lat + (d.max_lat - d.min_lat) * j / 4.0;
+      GroundPoint g;
+      if (!from_model({(x - x_off_) / x_div_, y, 0.5 * (d.min_height + d.max_height)}, g)) continue;
+      b.min_lon = std::min(b.min_lon, g.lon);
+      b.max_lon = std::max(b.max_lon, g.lon);
+      b.min_lat = std::min(b.min_lat, g.lat);
+      b.max_lat = std::max(b.max_lat, g.lat);
+    }
+  return b;
+}
+
+InverseResult RfmTransformer::solve_inverse(double col, double row, double height) const {
+  if (model_->inverse) {
+    const GroundPoint start =
+        evaluate_inverse_rfm(*model_->inverse, model_->norm, {col, row}, height);
+    const double lon = start.lon, lat = start.lat;
+    if (std::isfinite(lon) && std::isfinite(lat)) {
+      const double x = ground_ ? (lon - x_off_) / x_div_ : lon;
+      return inverse_->solve_from({col, row}, height, {x, lat, height});
+    }
+  }
+  return inverse_->solve({col, row}, height);
+}
+
+bool RfmTransformer::intersect_by_iteration(double col, double row, GroundPoint& out) const {
+  double h = 0.5 * (dem_->min_height() + dem_->max_height());
+  for (int it = 0; it < 100; ++it) {
+    const InverseResult r = solve_inverse(col, row, h);
+    GroundPoint g;
+    if (!r.ok() || !from_model(r.ground, g)) return false;
+    const DemSample s = dem_->sample(g.lon, g.lat);
+    if (!s.ok()) return false;
+    if (std::fabs(s.height - h) <= options_.intersection.height_tolerance_m) {
+      out = {g.lon, g.lat, h};
+      return true;
+    }
+    h = s.height;
+  }
+  return false;
+}
+
+RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
+    : options_(std::move(options)) {
+  model.validate(model.source_path.empty() ? "model" : model.source_path);
+  if (model.affine_correction && !(std::fabs(model.affine_correction->determinant()) > 0.0))
+    throw Error(model.source_path, "the affine correction is singular");
+  if (!(options_.ratio_x > 0.0) || !(options_.ratio_y > 0.0) || !std::isfinite(options_.ratio_x) ||
+      !std::isfinite(options_.ratio_y))
+    throw Error("RfmTransformer", "the overview ratios must be positive and finite");
+  if (!std::isfinite(options_.heights.constant))
+    throw Error("RfmTransformer", "the constant height must be finite");
+  model_ = std::make_shared<const RfmModel>(std::move(model));
+  set_up_ground_crs();
+  inverse_ = std::make_shared<const ImageToGround>(eval(), options_.inverse);
+  if (!options_.heights.dem_path.empty()) {
+    dem_ = std::make_unique<Dem>(options_.heights.dem_path, options_.heights.dem);
+    if (!ground_)
+      intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+  }
+}
+
+RfmTransformer::RfmTransformer(const RfmTransformer& from, double ratio_x, double ratio_y)
+    : model_(from.model_), options_(from.options_), inverse_(from.inverse_) {
+  options_.ratio_x *= ratio_x;
+  options_.ratio_y *= ratio_y;
+  set_up_ground_crs();
+  if (from.dem_) {
+    dem_ = from.dem_->clone();
+    if (!ground_)
+      intersector_ = std::make_unique<DemIntersector>(*inverse_, *dem_, options_.intersection);
+  }
+}
+
+RfmTransformer::~RfmTransformer() = default;
+
+std::unique_ptr<RfmTransformer> RfmTransformer::similar(double ratio_x, double ratio_y) const {
+  if (!(ratio_x > 0.0) || !(ratio_y > 0.0) || !std::isfinite(ratio_x) || !std::isfinite(ratio_y))
+    throw Error("RfmTransformer::similar", "the overview ratios must be positive and finite");
+  return std::unique_ptr<RfmTransformer>(new RfmTransformer(*this, ratio_x, ratio_y));
+}
+
+std::unique_ptr<RfmTransformer> RfmTransformer::clone() const {
+  return std::unique_ptr<RfmTransformer>(new RfmTransformer(*this, 1.0, 1.0));
+}
+
+bool RfmTransformer::to_rfm_pixel(double pixel, double line, double& col, double& row) const {
+  col = pixel * options_.ratio_x;
+  row = line * options_.ratio_y;
+  if (model_->affine_correction) {
+    // The correction works on RPC00B (centre based) pixels.
+    double r = 0, c = 0;
+    model_->affine_correction->to_rfm(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r, c);
+    row = r + kRpcToGdalPixelShift;
+    col = c + kRpcToGdalPixelShift;
+  }
+  return std::isfinite(col) && std::isfinite(row);
+}
+
+bool RfmTransformer::from_rfm_pixel(double col, double row, double& pixel, double& line) const {
+  if (model_->affine_correction) {
+    double r = 0, c = 0;
+    if (!model_->affine_correction->to_image(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift,
+                                             r, c))
+      return false;
+    row = r + kRpcToGdalPixelShift;
+    col = c + kRpcToGdalPixelShift;
+  }
+  pixel = col / options_.ratio_x;
+  line = row / options_.ratio_y;
+  return std::isfinite(pixel) && std::isfinite(line);
+}
+
+bool RfmTransformer::ground_to_image_at(double lon, double lat, double height, double& pixel,
+                                        double& line) const {
+  pixel = line = kNaN;
+  if (!std::isfinite(lon) || !std::isfinite(lat) || !std::isfinite(height)) return false;
+  GroundPoint m;
+  if (!to_model(lon, lat, height, m)) return false;
+  const ImagePoint p = rfm::ground_to_image(eval(), m);
+  if (!std::isfinite(p.col) || !std::isfinite(p.row)) return false;
+  if (!from_rfm_pixel(p.col, p.row, pixel, line)) {
+    pixel = line = kNaN;
+    return false;
+  }
+  return true;
+}
+
+bool RfmTransformer::ground_to_image(double lon, double lat, double z, double& pixel,
+                                     double& line) const {
+  double h = options_.heights.constant;
+  if (dem_) {
+    const DemSample s = dem_->sample(lon, lat);
+    if (!s.ok()) {
+      pixel = line = kNaN;
+      return false;
+    }
+    h = s.height;
+  }
+  return ground_to_image_at(lon, lat, h + (std::isfinite(z) ? z : 0.0), pixel, line);
+}
+
+bool RfmTransformer::image_to_ground(double pixel, double line, double z, GroundPoint& out) const {
+  out = {kNaN, kNaN, kNaN};
+  double col = 0, row = 0;
+  if (!std::isfinite(pixel) || !std::isfinite(line) || !to_rfm_pixel(pixel, line, col, row))
+    return false;
+  if (intersector_) {
+    const IntersectionResult r = intersector_->intersect({col, row});
+    if (!r.ok()) return false;
+    out = r.ground;
+    return true;
+  }
+  if (dem_) return intersect_by_iteration(col, row, out);
+  const double h = options_.heights.constant + (std::isfinite(z) ? z : 0.0);
+  const InverseResult r = solve_inverse(col, row, h);
+  if (!r.ok()) return false;
+  GroundPoint g;
+  if (!from_model(r.ground, g)) return false;
+  out = g;
+  return true;
+}
+
+void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double* y, double* z,
+                               int* success) const {
+  if (dst_to_src) {
+    // Ground -> image in one vectorized RFM evaluation (ground_to_image's
+    // batch form: each point's value does not depend on the others).
+    struct Scratch {
+      std::vector<double> lon, lat, h, col, row;
+      std::vector<std::size_t> index;
+    };
+    thread_local Scratch scratch;
+    Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+    auto &lon = sc.lon, &lat = sc.lat, &h = sc.h, &col = sc.col, &row = sc.row;
+    auto& index = sc.index;
+    lon.clear(), lat.clear(), h.clear(), index.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      success[i] = 0;
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+      double height = options_.heights.constant;
+      if (dem_) {
+        const DemSample s = dem_->sample(x[i], y[i]);
+        if (!s.ok()) continue;
+        height = s.height;
+      }
+      const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
+      GroundPoint m;
+      if (!to_model(x[i], y[i], height + zi, m)) continue;
+      lon.push_back(m.lon);
+      lat.push_back(m.lat);
+      h.push_back(m.height);
+      index.push_back(i);
+    }
+    col.resize(index.size());
+    row.resize(index.size());
+    if (!index.empty())
+      rfm::ground_to_image(eval(), index.size(), lon.data(), lat.data(), h.data(), col.data(),
+                           row.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] = y[i] = HUGE_VAL;
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const std::size_t i = index[k];
+      double pixel = 0, line = 0;
+      if (std::isfinite(col[k]) && std::isfinite(row[k]) &&
+          from_rfm_pixel(col[k], row[k], pixel, line)) {
+        x[i] = pixel;
+        y[i] = line;
+        success[i] = 1;
+      }
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double zi = z ? z[i] : 0.0;
+    GroundPoint g;
+    const bool ok = image_to_ground(x[i], y[i], zi, g);
+    x[i] = ok ? g.lon : HUGE_VAL;
+    y[i] = ok ? g.lat : HUGE_VAL;
+    success[i] = ok ? 1 : 0;
+  }
+}
+
+}  // namespace rfm

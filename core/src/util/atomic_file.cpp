@@ -1,0 +1,157 @@
+#include "rfm/util/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+namespace {
+
+std::string system_error_text(int err) {
+  return std::strerror(err);
+}
+
+/// The folder part of `path` ("." when there is none), where the temporary
+/// file must live so that rename() stays within one file system.
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string name_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+/// Removes the temporary file unless the write succeeded.
+class TempFile {
+ public:
+  explicit TempFile(std::string path) : path_(std::move(path)) {}
+  ~TempFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!committed_) ::unlink(path_.c_str());
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+
+  std::string& path() { return path_; }
+  int& fd() { return fd_; }
+  void commit() { committed_ = true; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+void fsync_folder(const std::string& folder) {
+  // Makes the rename durable; failure here does not lose the content, so it
+  // is not an error (some file systems refuse fsync on directories).
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& content, bool overwrite) {
+  if (path.empty()) throw Error("output", "the output path is empty");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file name");
+    if (!overwrite)
+      throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+  }
+
+  const std::string folder = folder_of(path);
+  TempFile tmp(folder + "/." + name_of(path) + ".tmp-XXXXXX");
+  tmp.fd() = ::mkstemp(tmp.path().data());
+  if (tmp.fd() < 0) {
+    const int err = errno;
+    tmp.commit();  // nothing was created
+    throw Error(path,
+                "cannot create a temporary file in " + folder + ": " + system_error_text(err));
+  }
+  // mkstemp creates 0600; outputs get the usual permissions (umask applies).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(tmp.fd(), 0666 & ~mask);
+
+  const char* data = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(tmp.fd(), data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(
+          path, "cannot write the temporary file " + tmp.path() + ": " + system_error_text(errno));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(tmp.fd()) != 0)
+    throw Error(path, "cannot flush " + tmp.path() + " to disk: " + system_error_text(errno));
+  const int fd = tmp.fd();
+  tmp.fd() = -1;
+  if (::close(fd) != 0)
+    throw Error(path, "cannot close " + tmp.path() + ": " + system_error_text(errno));
+
+  if (overwrite) {
+    if (::rename(tmp.path().c_str(), path.c_str()) != 0)
+      throw Error(path, "cannot rename the temporary file onto it: " + system_error_text(errno));
+  } else {
+    // link() fails when the target appeared meanwhile, so a file created by
+    // somebody else after the check above is never replaced either.
+    if (::link(tmp.path().c_str(), path.c_str()) != 0) {
+      const int err = errno;
+      if (err == EEXIST)
+        throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+      // File systems without hard links: fall back to check + rename.
+      if (::access(path.c_str(), F_OK) == 0)
+        throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+      if (::rename(tmp.path().c_str(), path.c_str()) != 0)
+        throw Error(path, "cannot rename the temporary file onto it: " + system_error_text(errno));
+    }
+    // With link() the temporary name still exists and is removed by ~TempFile;
+    // after rename() unlink() simply finds nothing.
+  }
+  if (overwrite) tmp.commit();
+  fsync_folder(folder);
+}
+
+std::string read_text_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw Error(path, "cannot read the file: " + system_error_text(errno));
+  if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file");
+  // Model files are small; refusing huge inputs keeps a mistaken argument
+  // (an image instead of its RPC file, /dev/zero) from exhausting memory.
+  constexpr std::size_t kMaxBytes = std::size_t{256} * 1024 * 1024;
+  const std::string too_large = "is larger than 256 MiB; expected a model file";
+  if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
+    throw Error(path, too_large);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, "cannot open the file for reading: " + system_error_text(errno));
+  std::string content;
+  char buffer[65536];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    content.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > kMaxBytes) throw Error(path, too_large);
+  }
+  if (in.bad()) throw Error(path, "error while reading the file");
+  return content;
+}
+
+}  // namespace rfm

@@ -1,0 +1,98 @@
+// Internal helper (not installed): a parsed XML document owned RAII-style on
+// top of GDAL's CPL minixml, with errors turned into rfm::Error, and a cheap
+// root-element sniffer used for format detection.
+#pragma once
+
+#include <cpl_error.h>
+#include <cpl_minixml.h>
+
+#include <string>
+#include <string_view>
+
+#include "rfm/util/error.hpp"
+
+namespace rfm::detail {
+
+/// The name of the first element of an XML text ("" when TEXT does not start
+/// like XML): skips a UTF-8 BOM, white space, <?...?>, <!--...--> and
+/// <!DOCTYPE ...>. Reads no further than the root's start tag.
+inline std::string xml_root_element(std::string_view text) {
+  std::size_t i = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;
+  for (;;) {
+    while (i < text.size() &&
+           (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n'))
+      ++i;
+    if (i >= text.size() || text[i] != '<') return "";
+    if (text.substr(i, 2) == "<?") {
+      const std::size_t e = text.find("?>", i);
+      if (e == std::string_view::npos) return "";
+      i = e + 2;
+    } else if (text.substr(i, 4) == "<!--") {
+      const std::size_t e = text.find("-->", i);
+      if (e == std::string_view::npos) return "";
+      i = e + 3;
+    } else if (text.substr(i, 2) == "<!") {
+      const std::size_t e = text.find('>', i);
+      if (e == std::string_view::npos) return "";
+      i = e + 1;
+    } else {
+      std::size_t e = i + 1;
+      while (e < text.size() && text[e] != ' ' && text[e] != '>' && text[e] != '/' &&
+             text[e] != '\t' && text[e] != '\r' && text[e] != '\n')
+        ++e;
+      return std::string(text.substr(i + 1, e - i - 1));
+    }
+  }
+}
+
+/// A parsed document. CPLParseXMLString reports syntax errors through
+/// CPLError; they are captured (not printed) and rethrown as rfm::Error.
+class XmlDocument {
+ public:
+  XmlDocument(const std::string& text, const std::string& where) {
+    CPLErrorReset();
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    tree_ = CPLParseXMLString(text.c_str());
+    CPLPopErrorHandler();
+    if (!tree_) {
+      const std::string msg = CPLGetLastErrorMsg();
+      throw Error(where, "not well-formed XML" + (msg.empty() ? std::string() : ": " + msg));
+    }
+  }
+  ~XmlDocument() { CPLDestroyXMLNode(tree_); }
+  XmlDocument(const XmlDocument&) = delete;
+  XmlDocument& operator=(const XmlDocument&) = delete;
+
+  /// The first top-level element (skipping <?xml ...?> and comments).
+  const CPLXMLNode* root() const {
+    for (const CPLXMLNode* n = tree_; n; n = n->psNext)
+      if (n->eType == CXT_Element && n->pszValue[0] != '?') return n;
+    return nullptr;
+  }
+
+  /// The first element named NAME anywhere below (and including) the root.
+  const CPLXMLNode* find(const char* name) const {
+    const CPLXMLNode* r = root();
+    if (!r) return nullptr;
+    const std::string pattern = std::string("=") + name;
+    return CPLSearchXMLNode(const_cast<CPLXMLNode*>(r), pattern.c_str());
+  }
+
+ private:
+  CPLXMLNode* tree_ = nullptr;
+};
+
+/// The text of the element at PATH ("A.B.C") below NODE, nullptr when absent.
+inline const char* xml_text(const CPLXMLNode* node, const char* path) {
+  if (!node) return nullptr;
+  return CPLGetXMLValue(const_cast<CPLXMLNode*>(node), path, nullptr);
+}
+
+/// The child element at PATH below NODE, nullptr when absent.
+inline const CPLXMLNode* xml_child(const CPLXMLNode* node, const char* path) {
+  if (!node) return nullptr;
+  return CPLGetXMLNode(const_cast<CPLXMLNode*>(node), path);
+}
+
+}  // namespace rfm::detail

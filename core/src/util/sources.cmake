@@ -1,0 +1,23 @@
+# util: explicit lists; a file is part of the library only when it is named here.
+set(RFM_UTIL_SOURCES
+  src/util/version.cpp
+  src/util/atomic_file.cpp
+  src/util/metres_per_degree.cpp
+  src/util/number_text.cpp
+  src/util/utc_time.cpp
+)
+# Headers of the library's own use: not installed.
+set(RFM_UTIL_PRIVATE_HEADERS
+  src/util/cpl_xml_document.hpp
+  src/util/proj_handles.hpp
+  src/util/text_compare.hpp
+  src/util/utc_time.hpp
+)
+# The public API of util: installed.
+set(RFM_UTIL_HEADERS
+  include/rfm/util.hpp
+  include/rfm/util/atomic_file.hpp
+  include/rfm/util/error.hpp
+  include/rfm/util/metres_per_degree.hpp
+  include/rfm/util/number_text.hpp
+)
