@@ -1,5 +1,6 @@
 # util: explicit lists; a file is part of the library only when it is named here.
 set(RFM_UTIL_SOURCES
+  src/util/error.cpp
   src/util/version.cpp
   src/util/atomic_file.cpp
   src/util/metres_per_degree.cpp

@@ -1,0 +1,54 @@
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+namespace {
+std::string joined(const std::string& where, const std::string& message) {
+  return where.empty() ? message : where + ": " + message;
+}
+}  // namespace
+
+const char* to_string(ErrorKind kind) noexcept {
+  switch (kind) {
+    case ErrorKind::Usage:
+      return "usage";
+    case ErrorKind::NotAModel:
+      return "not-a-model";
+    case ErrorKind::InvalidContent:
+      return "invalid-content";
+    case ErrorKind::Unsupported:
+      return "unsupported";
+    case ErrorKind::Io:
+      return "io";
+    case ErrorKind::Numerical:
+      return "numerical";
+  }
+  return "invalid-content";
+}
+
+std::string ErrorLocation::text() const {
+  std::string out = file;
+  const auto add = [&out](const std::string& part) {
+    if (!out.empty()) out += ", ";
+    out += part;
+  };
+  if (line > 0) add("line " + std::to_string(line));
+  if (!key.empty()) add("key " + key);
+  return out;
+}
+
+Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message)
+    : std::runtime_error(joined(where.text(), message)),
+      kind_(kind),
+      location_(std::move(where)),
+      where_(location_.text()),
+      message_(message) {}
+
+Error::Error(std::string where, const std::string& message)
+    : std::runtime_error(joined(where, message)), where_(std::move(where)), message_(message) {
+  location_.file = where_;
+}
+
+Error::Error(const std::string& message) : std::runtime_error(message), message_(message) {}
+
+}  // namespace rfm
