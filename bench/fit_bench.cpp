@@ -14,6 +14,7 @@
 
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/error.hpp"
 

@@ -1,7 +1,6 @@
 #include "arguments.hpp"
 
-#include <cmath>
-#include <cstdlib>
+#include "rfm/util/number_text.hpp"
 
 namespace rfm::cli {
 
@@ -12,19 +11,14 @@ bool matches(const std::string& arg, std::initializer_list<const char*> names) {
   return false;
 }
 bool looks_like_number(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return end && *end == '\0';
+  return rfm::parse_double(s).has_value();
 }
 }  // namespace
 
 double parse_number(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || !end || *end != '\0' || !std::isfinite(v))
-    throw UsageError(what + " expects a finite number, got '" + text + "'");
-  return v;
+  const std::optional<double> v = rfm::parse_double(text);
+  if (!v) throw UsageError(what + " expects a finite number, got '" + text + "'");
+  return *v;
 }
 
 bool Arguments::flag(std::initializer_list<const char*> names) {

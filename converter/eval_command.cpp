@@ -132,8 +132,7 @@ int run_eval(const std::vector<std::string>& argv) {
   if (pos.size() != 1) throw rfm::cli::UsageError("expected exactly one MODEL");
   if (height && dem_path) throw rfm::cli::UsageError("give --height or --dem, not both");
   const rfm::RfmModel model = rfm::read_model(pos[0]);
-  if (model.affine_correction || !model.ground_crs.empty())
-    return eval_extended(model, inverse, height, dem_path);
+  if (!rfm::is_plain_rpc00b(model)) return eval_extended(model, inverse, height, dem_path);
   std::unique_ptr<rfm::ImageToGround> solver;
   if (inverse) solver = std::make_unique<rfm::ImageToGround>(model);
   std::unique_ptr<rfm::Dem> dem;

@@ -19,6 +19,7 @@
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/linear_pushbroom.hpp"
 #include "rfm/sensors/readers/frame_camera_readers.hpp"
@@ -26,6 +27,7 @@
 #include "rfm/sensors/readers/sensor_model_io.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/json_text.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
 
@@ -119,35 +121,6 @@ std::optional<HeightRange> take_height_range(std::vector<std::string>& args) {
   return range;
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 std::optional<double> model_pixel_size_mm(const SensorModel& model) {
   if (auto* f = dynamic_cast<const FrameCamera*>(&model)) return f->interior().pixel_size_mm;
   if (auto* p = dynamic_cast<const LinearPushbroom*>(&model)) return p->interior().pixel_size_mm;
@@ -193,11 +166,11 @@ struct FitJob {
 struct InverseAccuracy {
   double rms_m = 0.0, max_m = 0.0;
 };
-InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pts) {
+InverseAccuracy inverse_accuracy(const InverseFitResult& inv, const FitPoints& pts) {
   InverseAccuracy a;
   double sum = 0.0;
   for (const FitPoint& p : pts) {
-    const GroundPoint g = image_to_ground_direct(inv, {p.col, p.row}, p.height);
+    const GroundPoint g = evaluate_inverse_rfm(inv.inverse, inv.norm, {p.col, p.row}, p.height);
     const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
     const double dx = wrapped_longitude_difference(g.lon, p.lon) * mpd.east;
     const double dy = (g.lat - p.lat) * mpd.north;
@@ -257,9 +230,8 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
     // it is stored as the model's "inverse" (the start of the exact Newton
     // inverse; JSON only, RPB and _RPC.TXT have no place for it).
     const InverseFitResult inv = fit_inverse_rfm(points.control, fit);
-    model.inverse = static_cast<const InverseRfm&>(inv.model);
-    inverse_check =
-        inverse_accuracy(inv.model, points.check.empty() ? points.control : points.check);
+    model.inverse = inv.inverse;
+    inverse_check = inverse_accuracy(inv, points.check.empty() ? points.control : points.check);
   }
   model.ground_validity = control_box(points.control, model.norm);
   model.image_validity =
@@ -271,9 +243,9 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
 
   std::ostringstream os;
   if (job.json) {
-    os << "{\n\"name\": " << json_string(title) << ",\n\"outputs\": [";
+    os << "{\n\"name\": " << json_quoted(title) << ",\n\"outputs\": [";
     for (std::size_t i = 0; i < outputs.size(); ++i)
-      os << (i ? ", " : "") << json_string(outputs[i]);
+      os << (i ? ", " : "") << json_quoted(outputs[i]);
     os << "],\n\"order\": " << fit.order << ",\n\"denominator\": \"" << to_string(fit.denominator)
        << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
        << ",\n\"inverse_check_m\": "

@@ -12,6 +12,7 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace rfm::cli {
@@ -40,16 +41,6 @@ const char* const kUsage =
     "  --report FILE.json   the accuracy report as JSON\n"
     "  --json               print the report as JSON\n"
     "  --overwrite          replace existing outputs\n";
-
-std::string json_quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
 
 }  // namespace
 
@@ -153,7 +144,7 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
     std::ostringstream os;
     os << "{\n\"outputs\": [";
     for (std::size_t i = 0; i < outputs.size(); ++i)
-      os << (i ? ", " : "") << json_quote(outputs[i]);
+      os << (i ? ", " : "") << json_quoted(outputs[i]);
     os << "],\n\"order\": " << r.report.order << ",\n\"denominator\": \""
        << to_string(r.report.denominator)
        << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")

@@ -2,6 +2,7 @@
 
 #include <cpl_error.h>
 #include <gdal.h>
+#include <gdal_priv.h>
 
 #include <mutex>
 
@@ -58,14 +59,14 @@ GcpCommandOptions take_gcp_options(Arguments& a) {
 ImageBox image_box_of(const std::string& image) {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDatasetH ds = GDALOpen(image.c_str(), GA_ReadOnly);
-  CPLPopErrorHandler();
+  GDALDatasetUniquePtr ds;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    ds.reset(GDALDataset::FromHandle(GDALOpen(image.c_str(), GA_ReadOnly)));
+  }
   if (!ds) throw Error(image, "GDAL cannot open the image");
-  const ImageBox b{0.0, static_cast<double>(GDALGetRasterXSize(ds)), 0.0,
-                   static_cast<double>(GDALGetRasterYSize(ds))};
-  GDALClose(ds);
-  return b;
+  return ImageBox{0.0, static_cast<double>(ds->GetRasterXSize()), 0.0,
+                  static_cast<double>(ds->GetRasterYSize())};
 }
 
 Gcps read_command_gcps(const GcpCommandOptions& o) {

@@ -11,6 +11,7 @@
 #include "arguments.hpp"
 #include "rfm/gdal/orthorectify.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace {
@@ -115,9 +116,10 @@ int run_ortho(const std::vector<std::string>& argv) {
   const rfm::OrthoResult r = rfm::orthorectify(o);
   if (json) {
     std::printf(
-        "{\"output\": \"%s\", \"width\": %d, \"height\": %d, \"geotransform\": [%s, %s, %s, %s, "
+        "{\"output\": %s, \"width\": %d, \"height\": %d, \"geotransform\": [%s, %s, %s, %s, "
         "%s, %s], \"points\": %llu, \"exact_points\": %llu}\n",
-        o.output_path.c_str(), r.width, r.height, rfm::format_double(r.geotransform[0]).c_str(),
+        rfm::json_quoted(o.output_path).c_str(), r.width, r.height,
+        rfm::format_double(r.geotransform[0]).c_str(),
         rfm::format_double(r.geotransform[1]).c_str(),
         rfm::format_double(r.geotransform[2]).c_str(),
         rfm::format_double(r.geotransform[3]).c_str(),

@@ -389,7 +389,7 @@ TEST(AllSharedRpc, DimapDirectModelsInvertTheRpc) {
           const rfm::ImagePoint p{ib.min_col + (ib.max_col - ib.min_col) * i / 10.0,
                                   ib.min_row + (ib.max_row - ib.min_row) * j / 10.0};
           const double h = gb.min_height + (gb.max_height - gb.min_height) * k / 2.0;
-          const rfm::GroundPoint g = rfm::direct_model_image_to_ground(*d.direct, p, h);
+          const rfm::GroundPoint g = rfm::evaluate_inverse_rfm(*d.direct, d.model.norm, p, h);
           const rfm::ImagePoint back = rfm::ground_to_image(d.model, g);
           worst = std::max({worst, std::fabs(back.col - p.col), std::fabs(back.row - p.row)});
         }
@@ -402,7 +402,7 @@ TEST(AllSharedRpc, DimapDirectModelsInvertTheRpc) {
   const rfm::ImageBox ib = oise.model.image_domain();
   const rfm::ImagePoint centre{(ib.min_col + ib.max_col) / 2, (ib.min_row + ib.max_row) / 2};
   const rfm::GroundPoint g =
-      rfm::direct_model_image_to_ground(*oise.direct, centre, oise.model.norm.height_off);
+      rfm::evaluate_inverse_rfm(*oise.direct, oise.model.norm, centre, oise.model.norm.height_off);
   const rfm::ImagePoint back = rfm::ground_to_image(oise.model, g);
   EXPECT_GT(std::fabs(back.col - centre.col), 10.0);
 }

@@ -9,7 +9,7 @@
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
-#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/model/inverse_rfm.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "support/gdal_oracle.hpp"

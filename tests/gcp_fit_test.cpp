@@ -12,6 +12,7 @@
 #include <set>
 
 #include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/error.hpp"
 

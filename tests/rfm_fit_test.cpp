@@ -483,7 +483,7 @@ TEST(FitInverseRfm, ProjectiveInverseIsExactWithCommonDenominator) {
   const FitPoints check = ground_grid(box, 11, 11, 4, projective, 0.05);
   double err = 0.0;
   for (const FitPoint& p : check) {
-    const GroundPoint g = image_to_ground_direct(fit.model, {p.col, p.row}, p.height);
+    const GroundPoint g = evaluate_inverse_rfm(fit.inverse, fit.norm, {p.col, p.row}, p.height);
     err = std::max({err, std::fabs(g.lon - p.lon) * 1e5, std::fabs(g.lat - p.lat) * 1e5});
   }
   EXPECT_LT(err, 1e-5);  // about a metre per 1e5: sub-0.1 mm
@@ -498,7 +498,7 @@ TEST(FitInverseRfm, VendorInverseToCentimetres) {
   const FitPoints check = ground_grid(box, 15, 15, 6, truth, 0.05);
   double err_m = 0.0;
   for (const FitPoint& p : check) {
-    const GroundPoint g = image_to_ground_direct(fit.model, {p.col, p.row}, p.height);
+    const GroundPoint g = evaluate_inverse_rfm(fit.inverse, fit.norm, {p.col, p.row}, p.height);
     err_m = std::max({err_m, std::fabs(g.lon - p.lon) * 111000.0 * std::cos(p.lat * 0.01745),
                       std::fabs(g.lat - p.lat) * 111000.0});
   }

@@ -9,6 +9,6 @@
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/model/model_description.hpp"
-#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/polynomial_terms.hpp"
 #include "rfm/model/rfm_model.hpp"

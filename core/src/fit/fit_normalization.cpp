@@ -6,17 +6,12 @@
 #include <string>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace rfm {
 
 namespace {
-
-double wrap180(double d) {
-  while (d > 180.0) d -= 360.0;
-  while (d <= -180.0) d += 360.0;
-  return d;
-}
 
 // RPC00B's fixed-width fields: offsets to a resolution, scales rounded up so
 // that the normalized points stay within [-1, 1].

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fit/rational_fit.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
@@ -30,12 +31,6 @@ int FitDiagnostics::max_iterations() const {
 }
 
 namespace {
-
-double wrap180(double d) {
-  while (d > 180.0) d -= 360.0;
-  while (d <= -180.0) d += 360.0;
-  return d;
-}
 
 detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
   detail::RationalFitInput in;
@@ -203,18 +198,11 @@ FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   return result;
 }
 
-GroundPoint image_to_ground_direct(const InverseRfmModel& model, const ImagePoint& image,
-                                   double height) {
-  GroundPoint g = evaluate_inverse_rfm(model, model.norm, image, height);
-  g.lon = wrap180(g.lon);
-  return g;
-}
-
 InverseFitResult fit_inverse_rfm(const FitPoints& control, const FitOptions& options) {
   InverseFitResult result;
-  InverseRfmModel& m = result.model;
-  m.norm = normalization_from_points(control, options.rpc00b_normalization);
-  detail::RationalFitInput in = inverse_input(control, m.norm);
+  InverseRfm& m = result.inverse;
+  result.norm = normalization_from_points(control, options.rpc00b_normalization);
+  detail::RationalFitInput in = inverse_input(control, result.norm);
   prepare(in, control.size(), options, "height", result.diagnostics);
   detail::RationalFitOutput out = detail::fit_rational(in, options);
   m.lon_num = out.num[0];

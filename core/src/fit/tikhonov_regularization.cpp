@@ -1,21 +1,19 @@
 #include "rfm/fit/tikhonov_regularization.hpp"
 
-#include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace rfm {
 
 Regularization regularization_from_string(const std::string& text) {
   if (text == "none") return Regularization::none();
   if (text == "auto") return Regularization::automatic();
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || !end || *end != '\0' || !std::isfinite(v) || v < 0.0)
+  const std::optional<double> v = parse_double(text);
+  if (!v || *v < 0.0)
     throw Error("regularization", "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
-  return Regularization::fixed(v);
+  return Regularization::fixed(*v);
 }
 
 std::string to_string(const Regularization& r) {

@@ -6,7 +6,6 @@
 #include <cpl_string.h>
 #include <gdal.h>
 
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +18,8 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
-#include "util/text_compare.hpp"
+#include "util/gdal_handles.hpp"
+#include "util/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,8 +38,7 @@ const char* to_string(AttachAs as) {
 }
 
 AttachAs attach_as_from_string(const std::string& s) {
-  std::string l;
-  for (char c : s) l += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string l = detail::to_lower(s);
   if (l == "rpb") return AttachAs::Rpb;
   if (l == "rpc-txt" || l == "rpctxt" || l == "txt" || l == "rpc_txt") return AttachAs::RpcTxt;
   if (l == "aux" || l == "aux.xml" || l == "pam") return AttachAs::Aux;
@@ -82,14 +81,6 @@ std::optional<std::string> read_if_exists(const std::string& path) {
   return read_text_file(path);
 }
 
-// Frees a CPL XML tree on scope exit.
-struct XmlTree {
-  CPLXMLNode* node = nullptr;
-  ~XmlTree() {
-    if (node) CPLDestroyXMLNode(node);
-  }
-};
-
 CPLXMLNode* find_pam_root(CPLXMLNode* tree) {
   for (CPLXMLNode* n = tree; n; n = n->psNext)
     if (n->eType == CXT_Element && EQUAL(n->pszValue, "PAMDataset")) return n;
@@ -107,10 +98,12 @@ CPLXMLNode* find_rpc_metadata(CPLXMLNode* pam_root) {
 bool aux_has_rpc_domain(const std::string& aux_path) {
   const std::optional<std::string> text = read_if_exists(aux_path);
   if (!text) return false;
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  XmlTree tree{CPLParseXMLString(text->c_str())};
-  CPLPopErrorHandler();
-  CPLXMLNode* root = find_pam_root(tree.node);
+  CPLXMLTreeCloser tree(nullptr);
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    tree.reset(CPLParseXMLString(text->c_str()));
+  }
+  CPLXMLNode* root = find_pam_root(tree.get());
   return root && find_rpc_metadata(root);
 }
 
@@ -118,17 +111,18 @@ bool aux_has_rpc_domain(const std::string& aux_path) {
 // keeps all its other content (georeferencing, other domains, bands).
 std::string merged_aux_xml(const std::optional<std::string>& existing, const RfmModel& model,
                            const std::string& aux_path, bool overwrite) {
-  XmlTree tree;
+  CPLXMLTreeCloser tree(nullptr);
   CPLXMLNode* root = nullptr;
   if (existing) {
     CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    tree.node = CPLParseXMLString(existing->c_str());
-    CPLPopErrorHandler();
-    if (!tree.node)
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      tree.reset(CPLParseXMLString(existing->c_str()));
+    }
+    if (!tree)
       throw Error(aux_path, std::string("existing PAM file is not well-formed XML (") +
                                 CPLGetLastErrorMsg() + "); fix or remove it first");
-    root = find_pam_root(tree.node);
+    root = find_pam_root(tree.get());
     if (!root)
       throw Error(aux_path,
                   "existing file has no <PAMDataset> root element; refusing to merge "
@@ -137,11 +131,11 @@ std::string merged_aux_xml(const std::optional<std::string>& existing, const Rfm
       if (!overwrite)
         throw Error(aux_path, "already holds an RPC metadata domain; use overwrite to replace it");
       CPLRemoveXMLChild(root, old);
-      CPLDestroyXMLNode(old);
+      CPLXMLTreeCloser removed(old);
     }
   } else {
-    tree.node = CPLCreateXMLNode(nullptr, CXT_Element, "PAMDataset");
-    root = tree.node;
+    tree.reset(CPLCreateXMLNode(nullptr, CXT_Element, "PAMDataset"));
+    root = tree.get();
   }
   CPLXMLNode* md = CPLCreateXMLNode(root, CXT_Element, "Metadata");
   CPLAddXMLAttributeAndValue(md, "domain", "RPC");
@@ -149,10 +143,8 @@ std::string merged_aux_xml(const std::optional<std::string>& existing, const Rfm
     CPLXMLNode* item = CPLCreateXMLElementAndValue(md, "MDI", value.c_str());
     CPLAddXMLAttributeAndValue(item, "key", key.c_str());
   }
-  char* text = CPLSerializeXMLTree(root);
-  std::string out = text ? text : "";
-  CPLFree(text);
-  return out;
+  const detail::CplCharPtr text(CPLSerializeXMLTree(root));
+  return text ? std::string(text.get()) : std::string();
 }
 
 struct OpenedState {
@@ -167,25 +159,22 @@ OpenedState open_state(const std::string& image, bool without_pam) {
   ensure_gdal_registered();
   if (without_pam) CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO");
   CPLErrorReset();
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDatasetH ds =
-      GDALOpenEx(image.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
   OpenedState st;
-  std::string msg = CPLGetLastErrorMsg();
-  if (ds) {
-    st.driver = GDALGetDriverShortName(GDALGetDatasetDriver(ds));
-    char** md = GDALGetMetadata(ds, "RPC");
-    for (char** it = md; it && *it; ++it) {
-      char* key = nullptr;
-      const char* value = CPLParseNameValue(*it, &key);
-      if (key && value) st.rpc.emplace_back(key, value);
-      CPLFree(key);
+  std::string msg;
+  bool opened = false;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    const GDALDatasetUniquePtr ds = detail::own_dataset(
+        GDALOpenEx(image.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+    msg = CPLGetLastErrorMsg();
+    opened = ds != nullptr;
+    if (ds) {
+      st.driver = GDALGetDriverShortName(GDALGetDatasetDriver(detail::handle_of(ds)));
+      st.rpc = rpc_domain_of(detail::handle_of(ds));
     }
-    GDALClose(ds);
   }
-  CPLPopErrorHandler();
   if (without_pam) CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
-  if (!ds)
+  if (!opened)
     throw Error(image, "GDAL cannot open the image" + (msg.empty() ? "" : " (" + msg + ")") +
                            "; attach needs an image GDAL reads");
   return st;
@@ -296,7 +285,7 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
                           bool overwrite) {
   model.validate(model.source_path.empty() ? "model" : model.source_path);
   // GDAL's RPC transformer would silently ignore these (docs/plugin.md).
-  if (model.affine_correction || !model.ground_crs.empty())
+  if (!is_plain_rpc00b(model))
     throw Error(model.source_path.empty() ? "model" : model.source_path,
                 std::string("GDAL's RPC cannot hold ") +
                     (model.affine_correction ? "an affine correction"

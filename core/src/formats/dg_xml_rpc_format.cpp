@@ -1,11 +1,10 @@
 #include "formats/dg_xml_rpc_format.hpp"
 
-#include <cctype>
-
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/text.hpp"
 
 namespace rfm {
 
@@ -44,13 +43,7 @@ constexpr KeyMap kRpbElements[] = {
 const CPLXMLNode* child_nocase(const CPLXMLNode* node, const std::string& name) {
   for (const CPLXMLNode* c = node ? node->psChild : nullptr; c; c = c->psNext) {
     if (c->eType != CXT_Element) continue;
-    const std::string n = c->pszValue;
-    if (n.size() != name.size()) continue;
-    bool same = true;
-    for (std::size_t i = 0; i < n.size() && same; ++i)
-      same = std::toupper(static_cast<unsigned char>(n[i])) ==
-             std::toupper(static_cast<unsigned char>(name[i]));
-    if (same) return c;
+    if (detail::iequals(c->pszValue, name)) return c;
   }
   return nullptr;
 }

@@ -225,8 +225,7 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
     out.direct_present = has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF");
     if (out.direct_present) {
       try {
-        DimapDirectModel d;
-        d.norm = n;
+        InverseRfm d;
         d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
         d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
         d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
@@ -285,8 +284,7 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
   out.direct_present = direct && (xml_text(direct, "F_LON") || xml_text(direct, "F_LAT"));
   if (out.direct_present) {
     try {
-      DimapDirectModel d;
-      d.norm = n;
+      InverseRfm d;
       forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
       forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
       out.direct = d;
@@ -298,11 +296,6 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
 }
 
 }  // namespace
-
-GroundPoint direct_model_image_to_ground(const DimapDirectModel& d, const ImagePoint& image,
-                                         double height) {
-  return evaluate_inverse_rfm(d, d.norm, image, height);
-}
 
 DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where) {
   const XmlDocument doc(text, where);

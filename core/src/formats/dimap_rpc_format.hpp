@@ -14,8 +14,8 @@
 #include <optional>
 #include <string>
 
-#include "rfm/model/ground_to_image.hpp"
-#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/model/inverse_rfm.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {
@@ -23,17 +23,6 @@ namespace rfm {
 enum class DimapFlavour { PhrDimapV1, DimapV2, DimapV3 };
 
 const char* to_string(DimapFlavour f);
-
-/// The image->ground direct model of a DIMAP file: lon (lat) =
-/// LON_NUM/LON_DEN (LAT_NUM/LAT_DEN) of the normalised (samp, line, height),
-/// in RPC00B term order with (L, P, H) replaced by (samp, line, height).
-/// `norm` is the same normalisation as the ground->image model (offsets
-/// already converted to RPC00B's 0-based pixel centre).
-using DimapDirectModel = NormalizedInverseRfm;
-
-/// Image (GDAL pixel convention) + height -> ground through the direct model.
-GroundPoint direct_model_image_to_ground(const DimapDirectModel& direct, const ImagePoint& image,
-                                         double height);
 
 struct DimapRpc {
   /// The ground->image RPC (Inverse_Model / GroundtoImage_Values / F_COL,F_ROW).
@@ -45,8 +34,12 @@ struct DimapRpc {
   /// What was subtracted from the file's LINE_OFF and SAMP_OFF to get RPC00B
   /// values (1 for the 1-based DIMAP v1/v2, FIRST_COL for v3, as GDAL 3.6.2).
   double offset_shift = 1.0;
-  /// The image->ground model when the file has a complete, well-formed one.
-  std::optional<DimapDirectModel> direct;
+  /// The image->ground direct model when the file has a complete, well-formed
+  /// one: lon (lat) = LON_NUM/LON_DEN (LAT_NUM/LAT_DEN) of the normalised
+  /// (samp, line, height), an inverse RFM in the normalisation of `model`
+  /// (offsets already converted to RPC00B's 0-based pixel centre): evaluate
+  /// it with evaluate_inverse_rfm(*direct, model.norm, ...).
+  std::optional<InverseRfm> direct;
   /// Whether the file has a direct model at all, and why it was not kept
   /// when it is present but unusable (GDAL ignores it; so does reading).
   bool direct_present = false;

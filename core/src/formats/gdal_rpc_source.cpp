@@ -10,6 +10,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm {
 
@@ -20,55 +21,51 @@ void ensure_gdal_registered() {
 
 namespace {
 
-// Owns an open dataset; GDAL's own messages are captured, not printed.
-class ReadOnlyDataset {
- public:
-  explicit ReadOnlyDataset(const std::string& path) {
-    ensure_gdal_registered();
-    CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    ds_ = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
-    CPLPopErrorHandler();
-    if (!ds_) {
-      std::string msg = CPLGetLastErrorMsg();
-      throw Error(path, "GDAL cannot open this file as a raster dataset" +
-                            (msg.empty() ? std::string() : " (" + msg + ")"));
-    }
+// Opens PATH read-only; GDAL's own messages are captured, not printed.
+GDALDatasetUniquePtr open_read_only(const std::string& path) {
+  ensure_gdal_registered();
+  CPLErrorReset();
+  GDALDatasetUniquePtr ds;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    ds = detail::own_dataset(
+        GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   }
-  ~ReadOnlyDataset() { GDALClose(ds_); }
-  ReadOnlyDataset(const ReadOnlyDataset&) = delete;
-  ReadOnlyDataset& operator=(const ReadOnlyDataset&) = delete;
-  GDALDatasetH get() const { return ds_; }
-
- private:
-  GDALDatasetH ds_ = nullptr;
-};
-
-KeyValues rpc_domain_of(GDALDatasetH ds) {
-  KeyValues kv;
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  char** md = GDALGetMetadata(ds, "RPC");
-  CPLPopErrorHandler();
-  for (char** it = md; it && *it; ++it) {
-    char* key = nullptr;
-    const char* value = CPLParseNameValue(*it, &key);
-    if (key && value) kv.emplace_back(key, value);
-    CPLFree(key);
+  if (!ds) {
+    std::string msg = CPLGetLastErrorMsg();
+    throw Error(path, "GDAL cannot open this file as a raster dataset" +
+                          (msg.empty() ? std::string() : " (" + msg + ")"));
   }
-  return kv;
+  return ds;
 }
 
 }  // namespace
 
+KeyValues rpc_domain_of(GDALDatasetH ds) {
+  KeyValues kv;
+  char** md = nullptr;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    md = GDALGetMetadata(ds, "RPC");
+  }
+  for (char** it = md; it && *it; ++it) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(*it, &key);
+    const detail::CplCharPtr owned_key(key);
+    if (key && value) kv.emplace_back(key, value);
+  }
+  return kv;
+}
+
 KeyValues read_gdal_rpc_domain(const std::string& path) {
-  const ReadOnlyDataset ds(path);
-  return rpc_domain_of(ds.get());
+  const GDALDatasetUniquePtr ds = open_read_only(path);
+  return rpc_domain_of(detail::handle_of(ds));
 }
 
 RfmModel read_gdal_rpc_model(const std::string& path) {
-  const ReadOnlyDataset ds(path);
-  const KeyValues kv = rpc_domain_of(ds.get());
-  const char* driver = GDALGetDriverShortName(GDALGetDatasetDriver(ds.get()));
+  const GDALDatasetUniquePtr ds = open_read_only(path);
+  const KeyValues kv = rpc_domain_of(detail::handle_of(ds));
+  const char* driver = GDALGetDriverShortName(GDALGetDatasetDriver(detail::handle_of(ds)));
   if (kv.empty())
     throw Error(path, std::string("GDAL opens this file (driver ") + driver +
                           ") but finds no RPC in it: no RPC metadata domain (looked at what GDAL "

@@ -4,6 +4,8 @@
 // The model is exactly what `gdalwarp -rpc` uses for that dataset.
 #pragma once
 
+#include <gdal.h>
+
 #include <string>
 
 #include "rfm/formats/rpc_metadata.hpp"
@@ -14,6 +16,10 @@ namespace rfm {
 /// Registers GDAL's drivers once (thread-safe); every entry point that opens
 /// datasets calls it.
 void ensure_gdal_registered();
+
+/// The RPC domain of an open dataset (empty when it has none); GDAL's
+/// messages while building it are captured, not printed.
+KeyValues rpc_domain_of(GDALDatasetH dataset);
 
 /// The RPC domain of the dataset at PATH, opened read-only. Empty when the
 /// dataset has none. Throws rfm::Error naming PATH (and GDAL's message) when

@@ -15,6 +15,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -54,15 +55,8 @@ constexpr const char* kSupportedDestinations =
     "supported destinations: NAME.RPB (DigitalGlobe RPB), NAME_RPC.TXT or NAME_rpc.txt (GDAL's "
     "RPC text), NAME.json (rfm JSON)";
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
+using detail::iends_with;
+using detail::to_lower;
 
 // The first bytes of a regular file (enough to sniff every text format).
 std::string file_head(const std::string& path, std::size_t n) {
@@ -130,13 +124,13 @@ ModelFormat sniff_content(std::string_view head) {
 }
 
 ModelFormat guess_from_name(const std::string& path) {
-  const std::string name = lower(fs::path(path).filename().string());
-  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
-  if (ends_with(name, "_rpc.txt") || ends_with(name, ".rpc")) return ModelFormat::RpcTxt;
-  if (name.rfind("rpc-", 0) == 0 && ends_with(name, ".txt")) return ModelFormat::AlosTxt;
-  if (ends_with(name, ".json")) return ModelFormat::Json;
-  if (name.rfind("rpc_", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
-  if (name.rfind("phrdimap", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
+  const std::string name = to_lower(fs::path(path).filename().string());
+  if (iends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (iends_with(name, "_rpc.txt") || iends_with(name, ".rpc")) return ModelFormat::RpcTxt;
+  if (name.rfind("rpc-", 0) == 0 && iends_with(name, ".txt")) return ModelFormat::AlosTxt;
+  if (iends_with(name, ".json")) return ModelFormat::Json;
+  if (name.rfind("rpc_", 0) == 0 && iends_with(name, ".xml")) return ModelFormat::DimapXml;
+  if (name.rfind("phrdimap", 0) == 0 && iends_with(name, ".xml")) return ModelFormat::DimapXml;
   return ModelFormat::Auto;
 }
 
@@ -200,10 +194,10 @@ RfmModel read_model(const std::string& source, ModelFormat format) {
 }
 
 ModelFormat format_for_destination(const std::string& dest) {
-  const std::string name = lower(fs::path(dest).filename().string());
-  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
-  if (ends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
-  if (ends_with(name, ".json")) return ModelFormat::Json;
+  const std::string name = to_lower(fs::path(dest).filename().string());
+  if (iends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (iends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
+  if (iends_with(name, ".json")) return ModelFormat::Json;
   throw Error(
       dest, std::string("cannot tell the output format from this name; ") + kSupportedDestinations);
 }
@@ -212,12 +206,13 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
   const ModelFormat f = format_for_destination(dest);
   // Only the JSON format has a place for the affine correction; dropping it
   // would silently move the image by the correction.
-  if (!model.ground_crs.empty() && f != ModelFormat::Json)
-    throw Error(dest, "this model's ground CRS is " + model.ground_crs +
-                          ", which only the JSON format can store; write a .json file");
-  if (model.affine_correction && f != ModelFormat::Json)
+  if (f != ModelFormat::Json && !is_plain_rpc00b(model)) {
+    if (!model.ground_crs.empty())
+      throw Error(dest, "this model's ground CRS is " + model.ground_crs +
+                            ", which only the JSON format can store; write a .json file");
     throw Error(dest, std::string("this model has an affine correction, which only the JSON format "
                                   "can store; write a .json file"));
+  }
   std::string content;
   switch (f) {
     case ModelFormat::Rpb:

@@ -5,7 +5,7 @@
 
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text_compare.hpp"
+#include "util/text.hpp"
 
 namespace rfm {
 

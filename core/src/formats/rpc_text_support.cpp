@@ -26,11 +26,6 @@ std::string excerpt(const std::string& s, std::size_t max_chars) {
   return e;
 }
 
-std::string to_upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-
 RfmModel model_from_items(const KeyValues& items, const std::string& where,
                           const KeyLocator& locate) {
   try {

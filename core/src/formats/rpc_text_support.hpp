@@ -9,7 +9,7 @@
 
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/rfm_model.hpp"
-#include "util/text_compare.hpp"
+#include "util/text.hpp"
 
 namespace rfm::detail {
 
@@ -31,8 +31,5 @@ using KeyLocator = std::function<std::string(const std::string& rpc_key)>;
 /// re-addressed to `where + ", " + locate(key)`.
 RfmModel model_from_items(const KeyValues& items, const std::string& where,
                           const KeyLocator& locate);
-
-/// Upper-case copy of an ASCII key (iequals is in text_compare.hpp).
-std::string to_upper(std::string s);
 
 }  // namespace rfm::detail

@@ -29,16 +29,7 @@ const char* const kSingleKeys[] = {"ERR_BIAS",   "ERR_RAND",  "LINE_OFF",   "SAM
 const char* const kListKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF",
                                  "SAMP_DEN_COEFF"};
 
-bool is_blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && is_blank(s[b])) ++b;
-  while (e > b && is_blank(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
+using detail::trim;
 
 struct Entry {
   std::string key;  // as written
@@ -86,7 +77,7 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
                           kTxtExpected);
     Entry e{trim(t.substr(0, sep)), trim(t.substr(sep + 1)), line_no};
     for (char c : e.key)
-      if (is_blank(c))
+      if (detail::is_ascii_space(c))
         throw Error(at, "expected 'KEY: value' with a key without spaces, found '" +
                             detail::excerpt(e.key) + "'");
     const std::string upper = detail::to_upper(e.key);

@@ -9,22 +9,16 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "util/text.hpp"
 
 namespace rfm::detail {
 namespace {
 
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  std::string t = s.substr(a, b - a);
+// A field without surrounding white space and double quotes.
+std::string unquoted_field(const std::string& s) {
+  std::string t = trim(s);
   if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
   return t;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 std::vector<std::string> split(const std::string& line, char delimiter) {
@@ -40,13 +34,13 @@ std::vector<std::string> split(const std::string& line, char delimiter) {
   for (char c : line) {
     if (c == '"') quoted = !quoted;
     if (c == delimiter && !quoted) {
-      out.push_back(trim(field));
+      out.push_back(unquoted_field(field));
       field.clear();
     } else {
       field += c;
     }
   }
-  out.push_back(trim(field));
+  out.push_back(unquoted_field(field));
   return out;
 }
 
@@ -60,7 +54,7 @@ int find_column(const std::vector<std::string>& columns, std::initializer_list<c
 }
 
 bool parse_flag(const std::string& text, bool& value) {
-  const std::string t = lower(trim(text));
+  const std::string t = to_lower(unquoted_field(text));
   if (t == "1" || t == "true" || t == "yes" || t == "y" || t == "check") {
     value = true;
     return true;
@@ -76,7 +70,7 @@ bool parse_flag(const std::string& text, bool& value) {
 
 double table_number(const std::string& text, const std::string& path, int line,
                     const std::string& column) {
-  const std::optional<double> v = parse_double(trim(text));
+  const std::optional<double> v = parse_double(unquoted_field(text));
   if (!v)
     throw Error(path + ", line " + std::to_string(line) + ", column " + column,
                 "expected a number, found '" + text + "'");
@@ -94,7 +88,7 @@ TextTable read_text_table(const std::string& text, const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
       line.erase(0, 3);  // UTF-8 byte order mark
-    const std::string trimmed = trim(line);
+    const std::string trimmed = unquoted_field(line);
     if (trimmed.empty()) continue;
     if (trimmed[0] == '#') {
       t.comments.push_back(trimmed);
@@ -105,7 +99,7 @@ TextTable read_text_table(const std::string& text, const std::string& path) {
                   : line.find(';') != std::string::npos  ? ';'
                   : line.find('\t') != std::string::npos ? '\t'
                                                          : ' ';
-      for (const std::string& c : split(line, delimiter)) t.columns.push_back(lower(c));
+      for (const std::string& c : split(line, delimiter)) t.columns.push_back(to_lower(c));
       continue;
     }
     std::vector<std::string> fields = split(line, delimiter);
@@ -196,7 +190,7 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
   out.convention = PixelConvention::Corner;
   out.srs = options.srs;
   for (const std::string& c : t.comments)
-    if (out.srs.empty() && c.rfind("#CRS:", 0) == 0) out.srs = trim(c.substr(5));
+    if (out.srs.empty() && c.rfind("#CRS:", 0) == 0) out.srs = unquoted_field(c.substr(5));
   if (out.srs.empty())
     throw Error(path, "the file has no '#CRS:' line: give the CRS of mapX,mapY with --gcp-srs");
   for (const TextTable::Row& r : t.rows) {

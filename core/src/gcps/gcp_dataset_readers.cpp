@@ -2,8 +2,6 @@
 // properties "ji" = [column, row] centre based, geometry in EPSG:4979: lon,
 // lat, ellipsoidal height) and from the GCP list of a GDAL dataset (its GCP
 // CRS; pixel/line corner based, GDAL's convention).
-#include <cpl_error.h>
-#include <gdal.h>
 
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -11,6 +9,7 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm::detail {
 
@@ -65,18 +64,20 @@ RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& opti
 RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
-  CPLPopErrorHandler();
+  GDALDatasetUniquePtr ds;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    ds = own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+  }
   if (!ds)
     throw Error(path,
                 "cannot open it: not a CSV (.csv), QGIS (.points), GeoJSON (.geojson) "
                 "file, nor a dataset GDAL can read");
   RawGcpFile out;
   out.convention = PixelConvention::Corner;
-  const int n = GDALGetGCPCount(ds);
-  const GDAL_GCP* gcps = GDALGetGCPs(ds);
-  const char* wkt = GDALGetGCPProjection(ds);
+  const int n = ds->GetGCPCount();
+  const GDAL_GCP* gcps = ds->GetGCPs();
+  const char* wkt = ds->GetGCPProjection();
   out.srs = options.srs.empty() && wkt ? wkt : options.srs;
   bool all_zero = true;
   for (int i = 0; i < n; ++i) all_zero = all_zero && gcps[i].dfGCPZ == 0.0;
@@ -91,7 +92,6 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
     if (!all_zero) g.z = gcps[i].dfGCPZ;
     out.points.push_back(std::move(g));
   }
-  GDALClose(ds);
   if (n == 0) throw Error(path, "the dataset has no GCPs");
   if (out.srs.empty()) throw Error(path, "the dataset's GCPs have no CRS: give it with --gcp-srs");
   return out;

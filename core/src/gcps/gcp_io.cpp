@@ -16,17 +16,12 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "util/text.hpp"
 
 namespace rfm {
 namespace {
 
-bool ends_with_ci(const std::string& s, const std::string& tail) {
-  if (s.size() < tail.size()) return false;
-  for (std::size_t i = 0; i < tail.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - tail.size() + i])) != tail[i])
-      return false;
-  return true;
-}
+using detail::iends_with;
 
 // PROJ's message, without the WKT it may quote at length.
 std::string brief(const std::string& msg) {
@@ -38,9 +33,11 @@ std::string brief(const std::string& msg) {
 class ToWgs84 {
  public:
   ToWgs84(const std::string& srs, const std::string& path) {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    const OGRErr err = source_.SetFromUserInput(srs.c_str());
-    CPLPopErrorHandler();
+    OGRErr err = OGRERR_NONE;
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      err = source_.SetFromUserInput(srs.c_str());
+    }
     if (err != OGRERR_NONE)
       throw Error(path, "PROJ does not know the CRS '" + srs.substr(0, 80) +
                             "' (expected e.g. EPSG:32633, a WKT or a PROJ string)");
@@ -53,9 +50,10 @@ class ToWgs84 {
     OGRCoordinateTransformationOptions options;
     if (vertical) options.SetBallparkAllowed(false);
     CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
-    CPLPopErrorHandler();
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
+    }
     if (!transform_)
       throw Error(path, "PROJ cannot transform from the CRS '" + srs.substr(0, 80) + "' to WGS84 " +
                             "with ellipsoidal heights (EPSG:4979)" +
@@ -99,9 +97,9 @@ const char* to_string(GcpFormat f) {
 }
 
 GcpFormat gcp_format_for(const std::string& path) {
-  if (ends_with_ci(path, ".csv") || ends_with_ci(path, ".txt")) return GcpFormat::Csv;
-  if (ends_with_ci(path, ".points")) return GcpFormat::QgisPoints;
-  if (ends_with_ci(path, ".geojson") || ends_with_ci(path, ".json")) return GcpFormat::GeoJson;
+  if (iends_with(path, ".csv") || iends_with(path, ".txt")) return GcpFormat::Csv;
+  if (iends_with(path, ".points")) return GcpFormat::QgisPoints;
+  if (iends_with(path, ".geojson") || iends_with(path, ".json")) return GcpFormat::GeoJson;
   return GcpFormat::GdalDataset;
 }
 

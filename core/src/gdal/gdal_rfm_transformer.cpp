@@ -15,6 +15,7 @@
 #include "formats/json_model_format.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm::gdal {
 
@@ -121,7 +122,7 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
              kApproxClass);
     return nullptr;
   }
-  void* base = info->pfnCreateSimilar(a->base_arg, ratio_x, ratio_y);
+  detail::TransformerPtr base(info->pfnCreateSimilar(a->base_arg, ratio_x, ratio_y));
   if (!base) return nullptr;
   // A warped VRT's overview calls GDALSetTransformerDstGeoTransform on what
   // this returns, and that function only looks inside GDAL's own
@@ -130,14 +131,13 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   // approx_transform() forwards to it (the overview keeps this function).
   // Ratio 1 is a clone (GDALCloneTransformer for a multi-threaded warp): the
   // same approximation, so that every thread computes the same values.
-  if (ratio_x == 1.0 && ratio_y == 1.0) return create_approx_transformer(a->base, base, a->options);
-  if (a->options.max_error <= 0.0) return base;
-  void* approx = GDALCreateApproxTransformer(a->base, base, a->options.max_error);
-  if (!approx) {
-    GDALDestroyTransformer(base);
-    return nullptr;
-  }
+  if (ratio_x == 1.0 && ratio_y == 1.0)
+    return create_approx_transformer(a->base, base.release(), a->options);
+  if (a->options.max_error <= 0.0) return base.release();
+  void* approx = GDALCreateApproxTransformer(a->base, base.get(), a->options.max_error);
+  if (!approx) return nullptr;
   GDALApproxTransformerOwnsSubtransformer(approx, TRUE);
+  base.release();
   return approx;
 }
 
@@ -192,7 +192,7 @@ bool unit_row(int n, const double* x, const double* y, const double* z) {
 // GenImgProj with an identity source geotransform. Leaves the mode off when
 // the base is anything else.
 void attach_terrain(ApproxArg* a) {
-  CPLXMLNode* tree = GDALSerializeTransformer(a->base, a->base_arg);
+  const CPLXMLTreeCloser tree(GDALSerializeTransformer(a->base, a->base_arg));
   if (!tree) return;
   CPLXMLNode* src = nullptr;
   if (EQUAL(tree->pszValue, "GenImgProjTransformer"))
@@ -203,13 +203,13 @@ void attach_terrain(ApproxArg* a) {
   if (src) {
     try {
       std::unique_ptr<RfmTransformer> rfm = deserialize(src->psChild);
-      CPLRemoveXMLChild(tree, src);
-      CPLDestroyXMLNode(src);
-      CPLCreateXMLElementAndValue(tree, "SrcGeoTransform", "0,1,0,0,0,1");
-      CPLCreateXMLElementAndValue(tree, "SrcInvGeoTransform", "0,1,0,0,0,1");
+      CPLRemoveXMLChild(tree.get(), src);
+      const CPLXMLTreeCloser removed(src);
+      CPLCreateXMLElementAndValue(tree.get(), "SrcGeoTransform", "0,1,0,0,0,1");
+      CPLCreateXMLElementAndValue(tree.get(), "SrcInvGeoTransform", "0,1,0,0,0,1");
       GDALTransformerFunc f = nullptr;
       void* ground = nullptr;
-      if (GDALDeserializeTransformer(tree, &f, &ground) == CE_None && ground) {
+      if (GDALDeserializeTransformer(tree.get(), &f, &ground) == CE_None && ground) {
         a->ground_arg = ground;
         a->rfm = rfm.release();
       }
@@ -217,7 +217,6 @@ void attach_terrain(ApproxArg* a) {
       // terrain mode stays off; the generic approximation is still right
     }
   }
-  CPLDestroyXMLNode(tree);
 }
 
 // Terrain mode, output -> image along a unit row (see approx_transform): the

@@ -6,7 +6,7 @@
 #include <cpl_string.h>
 #include <gdal_alg.h>
 #include <gdalwarper.h>
-#include <ogr_srs_api.h>
+#include <ogr_spatialref.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,37 +32,23 @@ std::string last_gdal_error() {
   return (m && *m) ? m : "no message from GDAL";
 }
 
-struct SrsDeleter {
-  void operator()(void* s) const {
-    OSRDestroySpatialReference(static_cast<OGRSpatialReferenceH>(s));
-  }
-};
-using SrsPtr = std::unique_ptr<void, SrsDeleter>;
-
-SrsPtr make_srs(const std::string& text, const std::string& where) {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  if (OSRSetFromUserInput(s, text.c_str()) != OGRERR_NONE) {
-    OSRDestroySpatialReference(s);
+// A CRS from user input (EPSG code, WKT, PROJ string), x = east/longitude.
+OGRSpatialReference make_srs(const std::string& text, const std::string& where) {
+  OGRSpatialReference s;
+  if (s.SetFromUserInput(text.c_str()) != OGRERR_NONE)
     throw Error(where, "GDAL does not understand the CRS '" + text + "'");
-  }
-  OSRSetAxisMappingStrategy(s, OAMS_TRADITIONAL_GIS_ORDER);
-  return SrsPtr(s);
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return s;
 }
 
-std::string wkt_of(OGRSpatialReferenceH s) {
+std::string wkt_of(const OGRSpatialReference& s) {
   char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w ? w : "";
-  CPLFree(w);
-  return r;
+  s.exportToWkt(&w);
+  const detail::CplCharPtr owned(w);
+  return w ? std::string(w) : std::string();
 }
 
-struct CtDeleter {
-  void operator()(void* c) const {
-    OCTDestroyCoordinateTransformation(static_cast<OGRCoordinateTransformationH>(c));
-  }
-};
-using CtPtr = std::unique_ptr<void, CtDeleter>;
+using CoordinateTransformationPtr = std::unique_ptr<OGRCoordinateTransformation>;
 
 GDALResampleAlg resample_alg(const std::string& name) {
   static const std::pair<const char*, GDALResampleAlg> kAlgs[] = {{"near", GRA_NearestNeighbour},
@@ -132,22 +119,24 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
   // transformer as <Src...>, which is also how the warped VRT stores it.
-  SrsPtr wgs84 = make_srs("EPSG:4326", "EPSG:4326");
-  const std::string src_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(wgs84.get()));
+  const OGRSpatialReference wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  const std::string src_wkt = wkt_of(wgs84);
   double identity[6] = {0, 1, 0, 0, 0, 1};
   double gt[6];
   std::copy(geotransform.begin(), geotransform.end(), gt);
-  void* genimg =
-      GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt);
-  if (!genimg)
-    throw Error("GDAL", "cannot create the GenImgProj transformer: " + last_gdal_error());
-  CPLXMLNode* tree = GDALSerializeTransformer(GDALGenImgProjTransform, genimg);
-  GDALDestroyGenImgProjTransformer(genimg);
+  CPLXMLTreeCloser tree(nullptr);
+  {
+    const detail::GenImgProjTransformerPtr genimg(
+        GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt));
+    if (!genimg)
+      throw Error("GDAL", "cannot create the GenImgProj transformer: " + last_gdal_error());
+    tree.reset(GDALSerializeTransformer(GDALGenImgProjTransform, genimg.get()));
+  }
   if (!tree) throw Error("GDAL", "cannot serialize the GenImgProj transformer");
   for (const char* name : {"SrcGeoTransform", "SrcInvGeoTransform"})
-    if (CPLXMLNode* n = CPLGetXMLNode(tree, name)) {
-      CPLRemoveXMLChild(tree, n);
-      CPLDestroyXMLNode(n);
+    if (CPLXMLNode* n = CPLGetXMLNode(tree.get(), name)) {
+      CPLRemoveXMLChild(tree.get(), n);
+      const CPLXMLTreeCloser removed(n);
     }
   CPLXMLNode* src = CPLCreateXMLNode(nullptr, CXT_Element,
                                      (std::string("Src") + gdal::kTransformerElement).c_str());
@@ -157,8 +146,8 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   tree->psChild = src;
   GDALTransformerFunc func = nullptr;
   void* arg = nullptr;
-  const CPLErr err = GDALDeserializeTransformer(tree, &func, &arg);
-  CPLDestroyXMLNode(tree);
+  const CPLErr err = GDALDeserializeTransformer(tree.get(), &func, &arg);
+  tree.reset();
   if (err != CE_None || !arg)
     throw Error("GDAL", "cannot build GenImgProj with the RFM source: " + last_gdal_error());
   if (max_error > 0.0) {
@@ -184,12 +173,10 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
 
   // The image.
   CPLErrorReset();
-  GDALDatasetH src = GDALOpen(absolute(opt.image_path).c_str(), GA_ReadOnly);
-  if (!src) throw Error(opt.image_path, "GDAL cannot open the image: " + last_gdal_error());
-  struct SrcCloser {
-    GDALDatasetH ds;
-    ~SrcCloser() { GDALClose(ds); }
-  } src_closer{src};
+  const GDALDatasetUniquePtr source =
+      detail::own_dataset(GDALOpen(absolute(opt.image_path).c_str(), GA_ReadOnly));
+  if (!source) throw Error(opt.image_path, "GDAL cannot open the image: " + last_gdal_error());
+  const GDALDatasetH src = detail::handle_of(source);
   const int src_w = GDALGetRasterXSize(src), src_h = GDALGetRasterYSize(src);
   const int bands = GDALGetRasterCount(src);
   if (bands < 1) throw Error(opt.image_path, "the image has no raster band");
@@ -212,13 +199,11 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   const RfmTransformer transformer(model, topt);
 
   // Output CRS and the transformations between it and lon/lat.
-  SrsPtr target = make_srs(opt.target_srs, "-t_srs");
-  SrsPtr wgs84 = make_srs("EPSG:4326", "EPSG:4326");
-  const std::string target_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(target.get()));
-  CtPtr to_target(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(wgs84.get()),
-                                                 static_cast<OGRSpatialReferenceH>(target.get())));
-  CtPtr to_lonlat(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(target.get()),
-                                                 static_cast<OGRSpatialReferenceH>(wgs84.get())));
+  const OGRSpatialReference target = make_srs(opt.target_srs, "-t_srs");
+  const OGRSpatialReference wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  const std::string target_wkt = wkt_of(target);
+  const CoordinateTransformationPtr to_target(OGRCreateCoordinateTransformation(&wgs84, &target));
+  const CoordinateTransformationPtr to_lonlat(OGRCreateCoordinateTransformation(&target, &wgs84));
   if (!to_target || !to_lonlat)
     throw Error("-t_srs", "no transformation between EPSG:4326 and '" + opt.target_srs + "'");
 
@@ -248,8 +233,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   }
   std::vector<double> tx = fx, ty = fy;
   std::vector<int> ok(fx.size(), 0);
-  if (!OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_target.get()),
-                      static_cast<int>(tx.size()), tx.data(), ty.data(), nullptr, ok.data()) ||
+  if (!to_target->Transform(static_cast<int>(tx.size()), tx.data(), ty.data(), nullptr,
+                            ok.data()) ||
       std::find(ok.begin(), ok.end(), 0) != ok.end())
     throw Error("-t_srs", "the image footprint cannot be transformed to '" + opt.target_srs + "'");
   const double fminx = *std::min_element(tx.begin(), tx.end());
@@ -275,7 +260,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
       x[i] = g[i].lon;
       y[i] = g[i].lat;
     }
-    OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_target.get()), 3, x, y, nullptr, s);
+    to_target->Transform(3, x, y, nullptr, s);
     const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
     resx = resy = std::sqrt(area);
     if (!(resx > 0) || !std::isfinite(resx))
@@ -314,8 +299,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
       }
     }
     std::vector<int> s(ox.size(), 0);
-    OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_lonlat.get()),
-                   static_cast<int>(ox.size()), ox.data(), oy.data(), nullptr, s.data());
+    to_lonlat->Transform(static_cast<int>(ox.size()), ox.data(), oy.data(), nullptr, s.data());
     double lo0 = 1e300, lo1 = -1e300, la0 = 1e300, la1 = -1e300;
     for (std::size_t i = 0; i < ox.size(); ++i)
       if (s[i]) {
@@ -339,12 +323,14 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
 
   // The warp.
   GDALTransformerFunc func = nullptr;
-  void* targ = create_ortho_transformer(transformer, target_wkt, result.geotransform, opt.max_error,
-                                        opt.knot_spacing > 0           ? opt.knot_spacing
-                                        : opt.heights.dem_path.empty() ? 64
-                                                                       : 16,
-                                        &func, opt.terrain_approx);
-  GDALWarpOptions* wo = GDALCreateWarpOptions();
+  detail::TransformerPtr targ(create_ortho_transformer(transformer, target_wkt, result.geotransform,
+                                                       opt.max_error,
+                                                       opt.knot_spacing > 0 ? opt.knot_spacing
+                                                       : opt.heights.dem_path.empty() ? 64
+                                                                                      : 16,
+                                                       &func, opt.terrain_approx));
+  const detail::WarpOptionsPtr warp_options(GDALCreateWarpOptions());
+  GDALWarpOptions* wo = warp_options.get();
   wo->eResampleAlg = alg;
   wo->hSrcDS = src;
   wo->nBandCount = bands;
@@ -364,17 +350,12 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   for (const std::string& kv : opt.warp_options) {
     char* key = nullptr;
     const char* value = CPLParseNameValue(kv.c_str(), &key);
-    if (!key || !value) {
-      CPLFree(key);
-      GDALDestroyTransformer(targ);
-      GDALDestroyWarpOptions(wo);
-      throw Error("-wo", "expected KEY=VALUE, found '" + kv + "'");
-    }
+    const detail::CplCharPtr owned_key(key);
+    if (!key || !value) throw Error("-wo", "expected KEY=VALUE, found '" + kv + "'");
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
-    CPLFree(key);
   }
   wo->pfnTransformer = func;
-  wo->pTransformerArg = targ;
+  wo->pTransformerArg = targ.get();
   wo->pfnProgress = opt.progress ? opt.progress : GDALDummyProgress;
   wo->pProgressArg = opt.progress_arg;
   const GDALDataType type = GDALGetRasterDataType(GDALGetRasterBand(src, 1));
@@ -389,8 +370,10 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   CPLErrorReset();
   if (opt.format == "VRT") {
     // The warped VRT owns the transformer from here on.
-    GDALDatasetH vrt = GDALCreateWarpedVRT(src, result.width, result.height, gt, wo);
-    GDALDestroyWarpOptions(wo);
+    GDALDatasetUniquePtr warped =
+        detail::own_dataset(GDALCreateWarpedVRT(src, result.width, result.height, gt, wo));
+    targ.release();
+    const GDALDatasetH vrt = detail::handle_of(warped);
     if (!vrt)
       throw Error(opt.output_path, "GDAL cannot create the warped VRT: " + last_gdal_error());
     GDALSetProjection(vrt, target_wkt.c_str());
@@ -401,23 +384,19 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     char** xml = GDALGetMetadata(vrt, "xml:VRT");
     const std::string text = (xml && xml[0]) ? xml[0] : "";
     GDALSetDescription(vrt, "");
-    GDALClose(vrt);
+    warped.reset();
     if (text.empty()) throw Error(opt.output_path, "GDAL did not serialize the warped VRT");
     write_file_atomically(opt.output_path, text, opt.overwrite);
     return result;
   }
 
   GDALDriverH drv = GDALGetDriverByName("GTiff");
-  char** co = nullptr;
-  for (const std::string& kv : opt.creation_options) co = CSLAddString(co, kv.c_str());
-  GDALDatasetH dst =
-      GDALCreate(drv, tmp.path().c_str(), result.width, result.height, bands, type, co);
-  CSLDestroy(co);
-  if (!dst) {
-    GDALDestroyTransformer(targ);
-    GDALDestroyWarpOptions(wo);
-    throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
-  }
+  CPLStringList co;
+  for (const std::string& kv : opt.creation_options) co.AddString(kv.c_str());
+  GDALDatasetUniquePtr output = detail::own_dataset(
+      GDALCreate(drv, tmp.path().c_str(), result.width, result.height, bands, type, co.List()));
+  const GDALDatasetH dst = detail::handle_of(output);
+  if (!dst) throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
   GDALSetGeoTransform(dst, gt);
   GDALSetProjection(dst, target_wkt.c_str());
   for (int b = 1; b <= bands; ++b) {
@@ -426,18 +405,15 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     GDALSetRasterColorInterpretation(db, GDALGetRasterColorInterpretation(sb));
   }
   wo->hDstDS = dst;
-  GDALWarpOperationH op = GDALCreateWarpOperation(wo);
   CPLErr err = CE_Failure;
-  if (op) {
-    err = opt.multi ? GDALChunkAndWarpMulti(op, 0, 0, result.width, result.height)
-                    : GDALChunkAndWarpImage(op, 0, 0, result.width, result.height);
-    GDALDestroyWarpOperation(op);
+  if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(wo)}) {
+    err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, result.width, result.height)
+                    : GDALChunkAndWarpImage(op.get(), 0, 0, result.width, result.height);
   }
   const std::string warp_error = last_gdal_error();
-  GDALDestroyTransformer(targ);
-  GDALDestroyWarpOptions(wo);
+  targ.reset();
   GDALFlushCache(dst);
-  GDALClose(dst);
+  output.reset();
   if (err != CE_None) throw Error(opt.output_path, "the warp failed: " + warp_error);
   const gdal::ApproxCounters after = gdal::approx_counters();
   result.points = after.points - before.points;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/simd.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/util/number_text.hpp"
 
@@ -57,7 +58,7 @@ ModelDescription describe_model(const RfmModel& m) {
   d.affine_correction = m.affine_correction;
   d.ground_crs = m.ground_crs;
   d.has_inverse = m.inverse.has_value();
-  if (m.affine_correction || !m.ground_crs.empty())
+  if (!is_plain_rpc00b(m))
     d.warnings.push_back(
         "the footprint is that of the plain RFM, in its own ground coordinates: the affine "
         "correction and the ground CRS are applied by rfm eval, rfm ortho and the GDAL plugin");

@@ -125,4 +125,8 @@ void RfmModel::validate(const std::string& where) const {
                 "the sample denominator is zero at the domain centre");
 }
 
+bool is_plain_rpc00b(const RfmModel& model) {
+  return !model.affine_correction && model.ground_crs.empty();
+}
+
 }  // namespace rfm

@@ -2,8 +2,8 @@
 set(RFM_MODEL_SOURCES
   src/model/ground_to_image.cpp
   src/model/image_to_ground.cpp
+  src/model/inverse_rfm.cpp
   src/model/model_description.cpp
-  src/model/normalized_inverse_rfm.cpp
   src/model/rfm_model.cpp
 )
 # Headers of the library's own use: not installed.
@@ -19,7 +19,7 @@ set(RFM_MODEL_HEADERS
   include/rfm/model/image_to_ground.hpp
   include/rfm/model/inverse_rfm.hpp
   include/rfm/model/model_description.hpp
-  include/rfm/model/normalized_inverse_rfm.hpp
+  include/rfm/model/points.hpp
   include/rfm/model/polynomial_terms.hpp
   include/rfm/model/rfm_model.hpp
 )

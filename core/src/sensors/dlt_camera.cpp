@@ -4,19 +4,9 @@
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/vec3.hpp"
 
 namespace rfm {
-
-namespace {
-
-CartesianPoint cross(const CartesianPoint& a, const CartesianPoint& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double dot(const CartesianPoint& a, const CartesianPoint& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-}  // namespace
 
 DltCamera::DltCamera(CartesianCrs crs, int width, int height, const DltParameters& parameters)
     : SensorModel(std::move(crs), width, height), l_(parameters) {

@@ -4,19 +4,11 @@
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 
 namespace rfm {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
-  Matrix3 c{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
-  return c;
-}
 
 Matrix3 rx(double a) {
   const double c = std::cos(a), s = std::sin(a);

@@ -1,32 +1,22 @@
 #include "sensors/location_grid_model.hpp"
 
-#include <gdal.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
+#include "rfm/util/number_text.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 CartesianPoint to_ecef(const CartesianCrs& crs, double lon, double lat, double h) {
-  const double a = crs.semi_major, b = crs.semi_minor;
-  const double e2 = 1.0 - b * b / (a * a);
-  const double sl = std::sin(lat * kDeg), cl = std::cos(lat * kDeg);
-  const double n = a / std::sqrt(1.0 - e2 * sl * sl);
-  return {(n + h) * cl * std::cos(lon * kDeg), (n + h) * cl * std::sin(lon * kDeg),
-          (n * (1.0 - e2) + h) * sl};
+  return geodetic_to_ecef({crs.semi_major, crs.semi_minor}, {lon, lat, h});
 }
-
-struct DatasetCloser {
-  void operator()(void* ds) const { GDALClose(ds); }
-};
 
 }  // namespace
 
@@ -143,32 +133,36 @@ ImagePoint LocationGridModel::ground_to_image(const CartesianPoint& ground) cons
 }
 
 bool is_location_grid(const std::string& path) {
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<void, DatasetCloser> ds(GDALOpen(path.c_str(), GA_ReadOnly));
-  CPLPopErrorHandler();
+  GDALDatasetUniquePtr ds;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    ds = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+  }
   if (!ds) return false;
-  return GDALGetMetadataItem(ds.get(), "ALTITUDE_B0", nullptr) != nullptr &&
-         GDALGetRasterCount(ds.get()) >= 4;
+  return ds->GetMetadataItem("ALTITUDE_B0", nullptr) != nullptr && ds->GetRasterCount() >= 4;
 }
 
 std::unique_ptr<LocationGridModel> read_location_grid(const std::string& path, int width,
                                                       int height) {
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  std::unique_ptr<void, DatasetCloser> ds(GDALOpen(path.c_str(), GA_ReadOnly));
-  CPLPopErrorHandler();
-  if (!ds) throw Error(path, "GDAL cannot open the location grid");
-  const int bands = GDALGetRasterCount(ds.get());
+  GDALDatasetUniquePtr owned;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    owned = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+  }
+  if (!owned) throw Error(path, "GDAL cannot open the location grid");
+  const GDALDatasetH ds = detail::handle_of(owned);
+  const int bands = GDALGetRasterCount(ds);
   if (bands < 4 || bands % 2)
     throw Error(path,
                 "expected an even number (>= 4) of bands (longitude, latitude per "
                 "altitude), found " +
                     std::to_string(bands));
   double gt[6];
-  if (GDALGetGeoTransform(ds.get(), gt) != CE_None || gt[2] != 0.0 || gt[4] != 0.0)
+  if (GDALGetGeoTransform(ds, gt) != CE_None || gt[2] != 0.0 || gt[4] != 0.0)
     throw Error(path, "expected a north-up geotransform placing the nodes in the image");
   LocationGrid grid;
-  grid.nx = GDALGetRasterXSize(ds.get());
-  grid.ny = GDALGetRasterYSize(ds.get());
+  grid.nx = GDALGetRasterXSize(ds);
+  grid.ny = GDALGetRasterYSize(ds);
   grid.x0 = gt[0];
   grid.y0 = gt[3];
   grid.dx = gt[1];
@@ -177,21 +171,20 @@ std::unique_ptr<LocationGridModel> read_location_grid(const std::string& path, i
   for (int k = 0; k < bands / 2; ++k) {
     const std::string key_lon = "ALTITUDE_B" + std::to_string(2 * k);
     const std::string key_lat = "ALTITUDE_B" + std::to_string(2 * k + 1);
-    const char* a = GDALGetMetadataItem(ds.get(), key_lon.c_str(), nullptr);
-    const char* b = GDALGetMetadataItem(ds.get(), key_lat.c_str(), nullptr);
+    const char* a = GDALGetMetadataItem(ds, key_lon.c_str(), nullptr);
+    const char* b = GDALGetMetadataItem(ds, key_lat.c_str(), nullptr);
     if (!a || !b) throw Error(path + ", metadata " + (a ? key_lat : key_lon), "missing");
-    char* end = nullptr;
-    const double ha = std::strtod(a, &end);
-    if (end == a || *end) throw Error(path + ", metadata " + key_lon, "expected a height");
-    const double hb = std::strtod(b, &end);
-    if (end == b || *end || ha != hb)
+    const std::optional<double> ha = parse_double(a);
+    if (!ha) throw Error(path + ", metadata " + key_lon, "expected a height");
+    const std::optional<double> hb = parse_double(b);
+    if (!hb || *ha != *hb)
       throw Error(path + ", metadata " + key_lat,
                   "expected the height of " + key_lon + " (" + a + "), found '" + b + "'");
-    grid.heights.push_back(ha);
+    grid.heights.push_back(*ha);
     for (int band = 0; band < 2; ++band) {
       std::vector<double> values(n);
-      if (GDALRasterIO(GDALGetRasterBand(ds.get(), 2 * k + band + 1), GF_Read, 0, 0, grid.nx,
-                       grid.ny, values.data(), grid.nx, grid.ny, GDT_Float64, 0, 0) != CE_None)
+      if (GDALRasterIO(GDALGetRasterBand(ds, 2 * k + band + 1), GF_Read, 0, 0, grid.nx, grid.ny,
+                       values.data(), grid.nx, grid.ny, GDT_Float64, 0, 0) != CE_None)
         throw Error(path, "cannot read band " + std::to_string(2 * k + band + 1));
       (band == 0 ? grid.lon : grid.lat).push_back(std::move(values));
     }

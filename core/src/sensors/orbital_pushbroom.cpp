@@ -7,50 +7,14 @@
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 
 namespace rfm {
 
 namespace {
 
-constexpr double kSpeedOfLight = 299792458.0;        // m/s
-constexpr double kEarthRotationRate = 7.2921150e-5;  // rad/s, WGS84 / IERS
-
-CartesianPoint add(const CartesianPoint& a, const CartesianPoint& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-CartesianPoint sub(const CartesianPoint& a, const CartesianPoint& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-CartesianPoint scale(const CartesianPoint& a, double s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-double dot(const CartesianPoint& a, const CartesianPoint& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-CartesianPoint cross(const CartesianPoint& a, const CartesianPoint& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double norm(const CartesianPoint& a) {
-  return std::sqrt(dot(a, a));
-}
-CartesianPoint unit(const CartesianPoint& a) {
-  return scale(a, 1.0 / norm(a));
-}
-
-CartesianPoint apply(const Matrix3& m, const CartesianPoint& v) {
-  return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-          m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-          m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-}
-CartesianPoint apply_transposed(const Matrix3& m, const CartesianPoint& v) {
-  return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z,
-          m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
-          m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
-}
-
-bool finite(const CartesianPoint& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
+constexpr double kSpeedOfLight = 299792458.0;  // m/s
+using wgs84::kEarthRotationRate;
 
 std::string number(double v) {
   std::ostringstream s;

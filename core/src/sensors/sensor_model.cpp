@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 #include "util/proj_handles.hpp"
 
 namespace rfm {
@@ -18,36 +19,12 @@ using ContextPtr = detail::ProjContextPtr;
 using detail::PjPtr;
 using detail::proj_error;
 
-double dot(const CartesianPoint& a, const CartesianPoint& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-CartesianPoint along(const CartesianPoint& o, const CartesianPoint& d, double s) {
-  return {o.x + s * d.x, o.y + s * d.y, o.z + s * d.z};
-}
-
-// Geodetic latitude and height of an ECEF point (iterated to convergence;
-// the height formula p cos(lat) + z sin(lat) - a^2/N is stable at all
-// latitudes). Also gives the unit normal, the gradient of the height.
+// The ellipsoidal height of an ECEF point on the ellipsoid (a, b), and the
+// unit normal there (the gradient of the height) when asked for.
 double geodetic_height(double a, double b, const CartesianPoint& p, CartesianPoint* normal) {
-  const double e2 = 1.0 - (b * b) / (a * a);
-  const double rho = std::hypot(p.x, p.y);
-  double lat = std::atan2(p.z, rho * (1.0 - e2));
-  for (int i = 0; i < 20; ++i) {
-    const double s = std::sin(lat);
-    const double n = a / std::sqrt(1.0 - e2 * s * s);
-    const double next = std::atan2(p.z + e2 * n * s, rho);
-    const bool done = std::abs(next - lat) < 1e-15;
-    lat = next;
-    if (done) break;
-  }
-  const double s = std::sin(lat), c = std::cos(lat);
-  const double w = std::sqrt(1.0 - e2 * s * s);
-  if (normal) {
-    const double lon = std::atan2(p.y, p.x);
-    *normal = {c * std::cos(lon), c * std::sin(lon), s};
-  }
-  return rho * c + p.z * s - a * w;
+  const Geodetic g = ecef_to_geodetic({a, b}, p);
+  if (normal) *normal = ellipsoid_normal(g.lon, g.lat);
+  return g.height;
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 #include "util/proj_handles.hpp"
 
 namespace rfm {
@@ -146,12 +147,9 @@ PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const std::stri
 Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
-  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
-  if (!ds) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
-  struct Closer {
-    GDALDatasetH h;
-    ~Closer() { GDALClose(h); }
-  } closer{ds};
+  const GDALDatasetUniquePtr owned = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+  if (!owned) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+  const GDALDatasetH ds = detail::handle_of(owned);
   if (options_.band < 1 || options_.band > GDALGetRasterCount(ds))
     throw Error(path, "no band " + std::to_string(options_.band) + " (the DEM has " +
                           std::to_string(GDALGetRasterCount(ds)) + ")");
@@ -163,10 +161,10 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   if (!srs) throw Error(path, "the DEM has no CRS (expected e.g. EPSG:4326 or a UTM zone)");
   char* wkt = nullptr;
   const char* wkt_options[] = {"FORMAT=WKT2_2019", nullptr};
-  if (OSRExportToWktEx(srs, &wkt, wkt_options) != OGRERR_NONE || !wkt)
-    throw Error(path, "cannot export the DEM's CRS as WKT");
+  const OGRErr exported = OSRExportToWktEx(srs, &wkt, wkt_options);
+  const detail::CplCharPtr owned_wkt(wkt);
+  if (exported != OGRERR_NONE || !wkt) throw Error(path, "cannot export the DEM's CRS as WKT");
   raster->crs_wkt = wkt;
-  CPLFree(wkt);
 
   raster->width = GDALGetRasterXSize(ds);
   raster->height = GDALGetRasterYSize(ds);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm {

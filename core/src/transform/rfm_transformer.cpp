@@ -10,7 +10,8 @@
 #include <mutex>
 #include <vector>
 
-#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/inverse_rfm.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm {
@@ -102,13 +103,12 @@ GroundBox RfmTransformer::lonlat_domain() const {
 
 InverseResult RfmTransformer::solve_inverse(double col, double row, double height) const {
   if (model_->inverse) {
-    const GroundPoint start =
-        evaluate_inverse_rfm(*model_->inverse, model_->norm, {col, row}, height);
-    const double lon = start.lon, lat = start.lat;
-    if (std::isfinite(lon) && std::isfinite(lat)) {
-      const double x = ground_ ? (lon - x_off_) / x_div_ : lon;
-      return inverse_->solve_from({col, row}, height, {x, lat, height});
-    }
+    // In the evaluators' normalization: with a ground CRS, x relative to the
+    // offset (set_up_ground_crs), which the longitude wrap leaves alone.
+    const RfmModel& m = eval();
+    const GroundPoint start = evaluate_inverse_rfm(*m.inverse, m.norm, {col, row}, height);
+    if (std::isfinite(start.lon) && std::isfinite(start.lat))
+      return inverse_->solve_from({col, row}, height, start);
   }
   return inverse_->solve({col, row}, height);
 }

@@ -52,21 +52,21 @@ class XmlDocument {
  public:
   XmlDocument(const std::string& text, const std::string& where) {
     CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    tree_ = CPLParseXMLString(text.c_str());
-    CPLPopErrorHandler();
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      tree_.reset(CPLParseXMLString(text.c_str()));
+    }
     if (!tree_) {
       const std::string msg = CPLGetLastErrorMsg();
       throw Error(where, "not well-formed XML" + (msg.empty() ? std::string() : ": " + msg));
     }
   }
-  ~XmlDocument() { CPLDestroyXMLNode(tree_); }
   XmlDocument(const XmlDocument&) = delete;
   XmlDocument& operator=(const XmlDocument&) = delete;
 
   /// The first top-level element (skipping <?xml ...?> and comments).
   const CPLXMLNode* root() const {
-    for (const CPLXMLNode* n = tree_; n; n = n->psNext)
+    for (const CPLXMLNode* n = tree_.get(); n; n = n->psNext)
       if (n->eType == CXT_Element && n->pszValue[0] != '?') return n;
     return nullptr;
   }
@@ -80,7 +80,7 @@ class XmlDocument {
   }
 
  private:
-  CPLXMLNode* tree_ = nullptr;
+  CPLXMLTreeCloser tree_{nullptr};
 };
 
 /// The text of the element at PATH ("A.B.C") below NODE, nullptr when absent.

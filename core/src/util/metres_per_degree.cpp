@@ -2,12 +2,13 @@
 
 #include <cmath>
 
+#include "rfm/util/geodesy.hpp"
+
 namespace rfm {
 
 MetresPerDegree metres_per_degree(double lat_deg, double height_m) {
-  constexpr double kPi = 3.14159265358979323846;
-  constexpr double kA = 6378137.0;          // WGS84 semi-major axis
-  constexpr double kE2 = 6.69437999014e-3;  // WGS84 first eccentricity squared
+  constexpr double kA = wgs84::kSemiMajorAxis;
+  constexpr double kE2 = wgs84::kEccentricitySquared;
   const double phi = lat_deg * kPi / 180.0;
   const double w = 1.0 - kE2 * std::sin(phi) * std::sin(phi);
   const double prime = kA / std::sqrt(w);                         // N

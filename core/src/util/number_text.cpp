@@ -1,7 +1,6 @@
 #include "rfm/util/number_text.hpp"
 
 #include <array>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -16,7 +15,13 @@ std::string format_double(double v) {
 
 namespace {
 bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+bool is_letter(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
 }
 }  // namespace
 
@@ -30,17 +35,17 @@ std::optional<double> parse_double(std::string_view text, bool allow_unit) {
   std::size_t n = 0;
   if (n < s.size() && (s[n] == '+' || s[n] == '-')) ++n;
   bool digit = false;
-  while (n < s.size() && std::isdigit(static_cast<unsigned char>(s[n]))) ++n, digit = true;
+  while (n < s.size() && is_digit(s[n])) ++n, digit = true;
   if (n < s.size() && s[n] == '.') {
     ++n;
-    while (n < s.size() && std::isdigit(static_cast<unsigned char>(s[n]))) ++n, digit = true;
+    while (n < s.size() && is_digit(s[n])) ++n, digit = true;
   }
   if (!digit) return std::nullopt;
   if (n < s.size() && (s[n] == 'e' || s[n] == 'E')) {
     std::size_t m = n + 1;
     if (m < s.size() && (s[m] == '+' || s[m] == '-')) ++m;
     bool exp_digit = false;
-    while (m < s.size() && std::isdigit(static_cast<unsigned char>(s[m]))) ++m, exp_digit = true;
+    while (m < s.size() && is_digit(s[m])) ++m, exp_digit = true;
     if (!exp_digit) return std::nullopt;
     n = m;
   }
@@ -51,7 +56,7 @@ std::optional<double> parse_double(std::string_view text, bool allow_unit) {
   if (!rest.empty()) {
     if (!allow_unit) return std::nullopt;
     for (char c : rest)
-      if (!std::isalpha(static_cast<unsigned char>(c))) return std::nullopt;
+      if (!is_letter(c)) return std::nullopt;
   }
   // from_chars is locale-independent; it takes no leading '+'.
   const std::size_t first = s[0] == '+' ? 1 : 0;
@@ -59,6 +64,14 @@ std::optional<double> parse_double(std::string_view text, bool allow_unit) {
   const auto res = std::from_chars(s.data() + first, s.data() + n, v);
   if (res.ec != std::errc() || res.ptr != s.data() + n || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+double parse_finite_number(std::string_view text, const ErrorLocation& where) {
+  const std::optional<double> v = parse_double(text);
+  if (!v)
+    throw Error(ErrorKind::InvalidContent, where,
+                "expected a finite number, found '" + std::string(text) + "'");
+  return *v;
 }
 
 }  // namespace rfm

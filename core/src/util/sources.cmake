@@ -3,6 +3,8 @@ set(RFM_UTIL_SOURCES
   src/util/error.cpp
   src/util/version.cpp
   src/util/atomic_file.cpp
+  src/util/geodesy.cpp
+  src/util/json_text.cpp
   src/util/metres_per_degree.cpp
   src/util/number_text.cpp
   src/util/utc_time.cpp
@@ -10,8 +12,9 @@ set(RFM_UTIL_SOURCES
 # Headers of the library's own use: not installed.
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
+  src/util/gdal_handles.hpp
   src/util/proj_handles.hpp
-  src/util/text_compare.hpp
+  src/util/text.hpp
   src/util/utc_time.hpp
 )
 # The public API of util: installed.
@@ -19,6 +22,9 @@ set(RFM_UTIL_HEADERS
   include/rfm/util.hpp
   include/rfm/util/atomic_file.hpp
   include/rfm/util/error.hpp
+  include/rfm/util/geodesy.hpp
+  include/rfm/util/json_text.hpp
   include/rfm/util/metres_per_degree.hpp
   include/rfm/util/number_text.hpp
+  include/rfm/util/vec3.hpp
 )

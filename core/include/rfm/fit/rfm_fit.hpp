@@ -22,8 +22,8 @@
 #include "rfm/fit/fit_requirements.hpp"
 #include "rfm/fit/tikhonov_regularization.hpp"
 #include "rfm/model/fit_point.hpp"
-#include "rfm/model/ground_to_image.hpp"
-#include "rfm/model/normalized_inverse_rfm.hpp"
+#include "rfm/model/inverse_rfm.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {
@@ -93,17 +93,12 @@ FitResult fit_rfm(const FitPoints& control, const FitOptions& options);
 /// The inverse form (eq. 4): longitude and latitude as ratios of cubic
 /// polynomials of the normalized (sample, line, height), the variables taking
 /// the places of (L, P, H) in RPC00B term order (as DIMAP's inverse models
-/// do). Same normalization fields as the forward model: samp_off/line_off are
-/// RPC00B (centre-based) values.
-using InverseRfmModel = NormalizedInverseRfm;
-
-/// Evaluates the inverse model at an image point (GDAL convention) and a
-/// height.
-GroundPoint image_to_ground_direct(const InverseRfmModel& model, const ImagePoint& image,
-                                   double height);
-
+/// do). Evaluate it with evaluate_inverse_rfm(inverse, norm, ...).
 struct InverseFitResult {
-  InverseRfmModel model;
+  InverseRfm inverse;
+  /// The normalization it was fitted in, the one fit_rfm() gives for the same
+  /// points and options; samp_off/line_off are RPC00B (centre-based) values.
+  Normalization norm;
   FitDiagnostics diagnostics;  ///< systems named "lon", "lat" or "lon+lat"
 };
 

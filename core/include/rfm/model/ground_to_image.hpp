@@ -4,20 +4,10 @@
 
 #include <cstddef>
 
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {
-
-/// Image position in GDAL's convention: (0,0) is the top-left corner of the
-/// top-left pixel. col = pixel (x), row = line (y).
-struct ImagePoint {
-  double col = 0.0, row = 0.0;
-};
-
-/// Longitude, latitude (degrees) and height (metres).
-struct GroundPoint {
-  double lon = 0.0, lat = 0.0, height = 0.0;
-};
 
 /// d(col,row)/d(lon,lat,height) in pixels per degree and pixels per metre.
 struct ImageJacobian {

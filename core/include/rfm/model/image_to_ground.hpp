@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {

@@ -103,4 +103,12 @@ struct RfmModel {
   void validate(const std::string& where) const;
 };
 
+/// Whether GDAL's RPC (RPC00B, the RPC metadata domain, .RPB and _RPC.TXT)
+/// holds the model exactly: no affine correction, ground coordinates WGS 84
+/// longitude, latitude and ellipsoidal height (no ground CRS). A fitted
+/// inverse does not count: it is only the Newton start, and dropping it
+/// changes no result. Models that are not plain need the JSON format and the
+/// rfm transformer (rfm eval, rfm ortho, the GDAL plugin).
+bool is_plain_rpc00b(const RfmModel& model);
+
 }  // namespace rfm

@@ -12,20 +12,15 @@
 //   top-left pixel, col to the right, row down.
 #pragma once
 
-#include <array>
 #include <string>
 
-#include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/points.hpp"
+#include "rfm/util/vec3.hpp"
 
 namespace rfm {
 
-/// A point in a Cartesian CRS, metres.
-struct CartesianPoint {
-  double x = 0.0, y = 0.0, z = 0.0;
-};
-
-/// Row-major 3x3 matrix.
-using Matrix3 = std::array<std::array<double, 3>, 3>;
+/// A point in a Cartesian CRS, metres (or a direction in it).
+using CartesianPoint = Vec3;
 
 /// A Cartesian CRS as PROJ resolved it.
 struct CartesianCrs {

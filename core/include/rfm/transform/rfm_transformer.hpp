@@ -31,8 +31,8 @@
 #include <optional>
 #include <string>
 
-#include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
+#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/terrain/dem.hpp"
 #include "rfm/terrain/dem_intersection.hpp"

@@ -8,6 +8,7 @@
 #include "formats/dg_xml_rpc_format.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 #include "sensors/readers/sensor_metadata_support.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
@@ -23,8 +24,6 @@ using detail::parse_numbers;
 using detail::required_node;
 using detail::required_number;
 using detail::required_text;
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct TimedList {
   UtcTime start;

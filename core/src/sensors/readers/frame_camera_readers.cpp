@@ -1,9 +1,7 @@
 #include "rfm/sensors/readers/frame_camera_readers.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -12,19 +10,16 @@
 
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
+#include "rfm/util/number_text.hpp"
+#include "util/text.hpp"
 
 namespace rfm {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
+using detail::to_lower;
+using detail::trim;
 
 std::string unquote(const std::string& s) {
   const std::string t = trim(s);
@@ -33,17 +28,11 @@ std::string unquote(const std::string& s) {
   return t;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-bool parse_double(const std::string& text, double& out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(t.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(out);
+// The whole text as a finite number (util/number_text), into `out`.
+bool number_in(const std::string& text, double& out) {
+  const std::optional<double> v = parse_double(text);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 // ---- orthority interior YAML (the subset its files use) --------------------
@@ -67,7 +56,7 @@ std::map<std::string, YamlCamera> parse_interior_yaml(const std::string& text,
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
     if (trim(line).empty()) continue;
-    const bool indented = std::isspace(static_cast<unsigned char>(line[0]));
+    const bool indented = detail::is_ascii_space(line[0]);
     const std::size_t colon = line.find(':');
     const std::string at = where + ", line " + std::to_string(number);
     if (colon == std::string::npos) throw Error(at, "expected 'key: value'");
@@ -107,7 +96,7 @@ double yaml_number(const YamlCamera& cam, const std::string& key, double fallbac
     return fallback;
   }
   double v = 0.0;
-  if (it->second.is_list || !parse_double(it->second.text, v))
+  if (it->second.is_list || !number_in(it->second.text, v))
     throw Error(at, "expected a number, found '" + it->second.text + "'");
   return v;
 }
@@ -123,13 +112,13 @@ std::vector<double> yaml_numbers(const YamlCamera& cam, const std::string& key, 
   std::vector<double> out;
   if (!it->second.is_list) {
     double v = 0.0;
-    if (!parse_double(it->second.text, v))
+    if (!number_in(it->second.text, v))
       throw Error(at, "expected a number or a list, found '" + it->second.text + "'");
     return {v};
   }
   for (const std::string& s : it->second.list) {
     double v = 0.0;
-    if (!parse_double(s, v)) throw Error(at, "expected numbers, found '" + s + "'");
+    if (!number_in(s, v)) throw Error(at, "expected numbers, found '" + s + "'");
     out.push_back(v);
   }
   return out;
@@ -143,7 +132,7 @@ struct Interior {
 Interior interior_from_yaml(const YamlCamera& cam, const std::string& where,
                             const std::string& id) {
   auto type_it = cam.find("type");
-  const std::string type = type_it == cam.end() ? "pinhole" : lower(type_it->second.text);
+  const std::string type = type_it == cam.end() ? "pinhole" : to_lower(type_it->second.text);
   if (type != "pinhole" && type != "brown" && type != "opencv")
     throw Error(where + ", key " + id + ".type",
                 "camera type '" + type + "' is not supported; expected pinhole, brown or opencv");
@@ -218,14 +207,14 @@ std::vector<std::string> split_fields(const std::string& line, bool comma) {
       had = true;
       continue;
     }
-    const bool sep = comma ? c == ',' : std::isspace(static_cast<unsigned char>(c)) != 0;
+    const bool sep = comma ? c == ',' : detail::is_ascii_space(c);
     if (sep) {
       if (comma || had || !field.empty()) out.push_back(trim(field));
       field.clear();
       had = false;
     } else {
       field += c;
-      had = had || !std::isspace(static_cast<unsigned char>(c));
+      had = had || !detail::is_ascii_space(c);
     }
   }
   if (comma || had || !field.empty()) out.push_back(trim(field));
@@ -278,24 +267,6 @@ Matrix3 rodrigues(double x, double y, double z) {
   r[1] = {ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s};
   r[2] = {kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v};
   return r;
-}
-
-Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
-  Matrix3 m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      double s = 0.0;
-      for (int k = 0; k < 3; ++k) s += a[i][k] * b[k][j];
-      m[i][j] = s;
-    }
-  return m;
-}
-
-Matrix3 transpose(const Matrix3& a) {
-  Matrix3 m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m[i][j] = a[j][i];
-  return m;
 }
 
 double json_number(const json& obj, const char* key, const std::string& where, double fallback,
@@ -419,7 +390,7 @@ namespace {
 
 char first_char(const std::string& text) {
   for (char c : text)
-    if (!std::isspace(static_cast<unsigned char>(c))) return c;
+    if (!detail::is_ascii_space(c)) return c;
   return '\0';
 }
 
@@ -545,11 +516,12 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
       comma = line.find(',') != std::string::npos;
       const auto fields = split_fields(line, comma);
       double dummy = 0.0;
-      const bool has_header = std::any_of(fields.begin(), fields.end(),
-                                          [](const std::string& f) { return lower(f) == "x"; }) ||
-                              (fields.size() > 1 && !parse_double(fields[1], dummy));
+      const bool has_header =
+          std::any_of(fields.begin(), fields.end(),
+                      [](const std::string& f) { return to_lower(f) == "x"; }) ||
+          (fields.size() > 1 && !number_in(fields[1], dummy));
       if (has_header) {
-        for (std::size_t i = 0; i < fields.size(); ++i) column[lower(fields[i])] = i;
+        for (std::size_t i = 0; i < fields.size(); ++i) column[to_lower(fields[i])] = i;
         for (const char* k : {"filename", "x", "y", "z", "omega", "phi", "kappa"})
           if (!column.count(k))
             throw Error(at, std::string("the header has no '") + k +
@@ -570,7 +542,7 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
     };
     auto value = [&](const char* key) {
       double v = 0.0;
-      if (!parse_double(field(key), v))
+      if (!number_in(field(key), v))
         throw Error(at,
                     std::string("'") + key + "': expected a number, found '" + field(key) + "'");
       return v;
@@ -613,13 +585,10 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
       throw Error(rw + ".reference_lla",
                   "missing; without it the reconstruction has no geographic frame");
     }
-    const double a = ecef.semi_major, b = ecef.semi_minor;
-    const double e2 = 1.0 - b * b / (a * a);
+    const CartesianPoint origin =
+        geodetic_to_ecef({ecef.semi_major, ecef.semi_minor}, {lon, lat, alt});
     const double sl = std::sin(lat * kPi / 180), cl = std::cos(lat * kPi / 180);
     const double so = std::sin(lon * kPi / 180), co = std::cos(lon * kPi / 180);
-    const double n = a / std::sqrt(1.0 - e2 * sl * sl);
-    const CartesianPoint origin{(n + alt) * cl * co, (n + alt) * cl * so,
-                                (n * (1.0 - e2) + alt) * sl};
     // Columns: east, north, up in ECEF.
     const Matrix3 enu_to_ecef{{{-so, -sl * co, cl * co}, {co, -sl * so, cl * so}, {0, cl, sl}}};
     const Matrix3 flip{{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}};

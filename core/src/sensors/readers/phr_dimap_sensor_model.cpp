@@ -5,6 +5,7 @@
 
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/geodesy.hpp"
 #include "sensors/readers/sensor_metadata_support.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
@@ -21,7 +22,7 @@ using detail::required_node;
 using detail::required_number;
 using detail::required_text;
 
-constexpr double kEarthRotationRate = 7.2921150e-5;  // rad/s
+using wgs84::kEarthRotationRate;
 
 std::vector<double> polynomial(const CPLXMLNode* node, const std::string& where,
                                const std::string& label) {

@@ -1,8 +1,11 @@
 #include "sensors/readers/sensor_metadata_support.hpp"
 
-#include <cmath>
-#include <cstdlib>
+#include <algorithm>
 #include <cstring>
+#include <optional>
+#include <string_view>
+
+#include "rfm/util/number_text.hpp"
 
 namespace rfm::detail {
 
@@ -24,13 +27,7 @@ std::string required_text(const CPLXMLNode* node, const char* path, const std::s
 }
 
 double parse_number(const std::string& text, const std::string& where, const std::string& label) {
-  const char* s = text.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  while (end && *end && std::strchr(" \t\r\n", *end)) ++end;
-  if (end == s || (end && *end) || !std::isfinite(v))
-    throw Error(element_where(where, label), "expected a finite number, found '" + text + "'");
-  return v;
+  return parse_finite_number(text, element_where(where, label));
 }
 
 double required_number(const CPLXMLNode* node, const char* path, const std::string& where,
@@ -48,18 +45,18 @@ double optional_number(const CPLXMLNode* node, const char* path, double fallback
 std::vector<double> parse_numbers(const std::string& text, const std::string& where,
                                   const std::string& label) {
   std::vector<double> out;
-  const char* s = text.c_str();
-  for (;;) {
-    while (*s && std::strchr(" \t\r\n", *s)) ++s;
-    if (!*s) break;
-    char* end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || !std::isfinite(v) || (*end && !std::strchr(" \t\r\n", *end)))
+  const char* separators = " \t\r\n";
+  std::size_t b = text.find_first_not_of(separators);
+  while (b != std::string::npos) {
+    std::size_t e = text.find_first_of(separators, b);
+    if (e == std::string::npos) e = text.size();
+    const std::optional<double> v = parse_double(std::string_view(text).substr(b, e - b));
+    if (!v)
       throw Error(element_where(where, label),
                   "expected numbers separated by spaces, found '" +
                       text.substr(0, std::min<std::size_t>(text.size(), 80)) + "'");
-    out.push_back(v);
-    s = end;
+    out.push_back(*v);
+    b = text.find_first_not_of(separators, e);
   }
   return out;
 }

@@ -5,6 +5,7 @@
 
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/vec3.hpp"
 #include "sensors/readers/sensor_metadata_support.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
@@ -18,22 +19,6 @@ using detail::element_where;
 using detail::required_node;
 using detail::required_number;
 using detail::required_text;
-
-CartesianPoint cross(const CartesianPoint& a, const CartesianPoint& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-CartesianPoint unit(const CartesianPoint& a) {
-  const double n = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-  return {a.x / n, a.y / n, a.z / n};
-}
-
-Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
-  Matrix3 m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) m[i][j] += a[i][k] * b[k][j];
-  return m;
-}
 
 }  // namespace
 
