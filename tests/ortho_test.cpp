@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -480,6 +481,27 @@ TEST(Ortho, QgisRendersTheWarpedVrt) {
                               &out),
             0);
   EXPECT_NE(out.find("RFMApproxTransformer"), std::string::npos) << out;
+}
+
+// --json prints the output path as a JSON string: a quote or a backslash in
+// it used to give invalid JSON (the path was printed as it is).
+TEST(Ortho, JsonSummaryQuotesTheOutputPath) {
+  test::TempDir dir;
+  const std::string target = dir.file("a\"b\\c.tif");
+  std::string out;
+  ASSERT_EQ(
+      run(kCli + " ortho " + sample("ortho_image.tif") + " '" + target + "' --model " +
+              sample("ortho_image.RPB") + " --height 650 " + kTe + " -tr 0.0002 0.0002 --json",
+          &out),
+      0)
+      << out;
+  const std::size_t brace = out.find('{');
+  ASSERT_NE(brace, std::string::npos) << out;
+  const nlohmann::json summary = nlohmann::json::parse(out.substr(brace));
+  EXPECT_EQ(summary["output"].get<std::string>(), target);
+  EXPECT_EQ(summary["width"].get<int>(), 75);
+  EXPECT_EQ(summary["height"].get<int>(), 35);
+  EXPECT_TRUE(fs::exists(target));
 }
 
 }  // namespace
