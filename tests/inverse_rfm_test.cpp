@@ -8,6 +8,7 @@
 #include <gdal.h>
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <string>
 
 #include "rfm/formats/model_io.hpp"
@@ -26,11 +27,9 @@ namespace {
 RfmModel linear_model(const Normalization& n) {
   RfmModel m;
   m.norm = n;
-  m.samp_num[1] = 1.0;
-  m.samp_num[3] = 0.15;
-  m.line_num[2] = -1.0;
-  m.line_num[3] = 0.05;
-  m.samp_den[0] = m.line_den[0] = 1.0;
+  m.samp_num = {0.0, 1.0, 0.0, 0.15};
+  m.line_num = {0.0, 0.0, -1.0, 0.05};
+  m.samp_den = m.line_den = {1.0};
   return m;
 }
 
@@ -38,29 +37,40 @@ RfmModel linear_model(const Normalization& n) {
 // place of (L, P, H).
 InverseRfm linear_inverse() {
   InverseRfm inv;
-  inv.lon_num[1] = 1.0;
-  inv.lon_num[3] = -0.15;
-  inv.lat_num[2] = -1.0;
-  inv.lat_num[3] = 0.05;
-  inv.lon_den[0] = inv.lat_den[0] = 1.0;
+  inv.lon_num = {0.0, 1.0, 0.0, -0.15};
+  inv.lat_num = {0.0, 0.0, -1.0, 0.05};
+  inv.lon_den = inv.lat_den = {1.0};
   return inv;
 }
 
 // A scene whose longitude domain (179.75 +- 0.5) crosses the antimeridian;
-// binary-exact values so that the expected longitudes are exact.
+// binary-exact values so that the expected longitudes are exact. Fields in
+// the order of Normalization: line, samp, lat, lon, height offsets, then the
+// scales.
 Normalization antimeridian_norm() {
-  Normalization n;
-  n.lon_off = 179.75;
-  n.lon_scale = 0.5;
-  n.lat_off = 10.0;
-  n.lat_scale = 0.5;
-  n.height_off = 0.0;
-  n.height_scale = 100.0;
-  n.samp_off = 499.5;
-  n.samp_scale = 500.0;
-  n.line_off = 499.5;
-  n.line_scale = 500.0;
-  return n;
+  return {499.5, 499.5, 10.0, 179.75, 0.0, 500.0, 500.0, 0.5, 0.5, 100.0};
+}
+
+// With the exact inverse as its start the transformer's Newton takes no step,
+// and it finds what it finds without one.
+void expect_exact_newton_start(const RfmModel& plain, double height,
+                               std::initializer_list<ImagePoint> points, double tolerance) {
+  RfmModel with = plain;
+  with.inverse = linear_inverse();
+  RfmTransformerOptions o;
+  o.heights.constant = height;
+  const RfmTransformer t0(plain, o), t1(with, o);
+  for (const ImagePoint& p : points) {
+    SCOPED_TRACE(std::to_string(p.col) + ", " + std::to_string(p.row));
+    const InverseResult r = t1.solve_inverse(p.col, p.row, height);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r.iterations, 0);
+    GroundPoint g0, g1;
+    ASSERT_TRUE(t0.image_to_ground(p.col, p.row, 0.0, g0));
+    ASSERT_TRUE(t1.image_to_ground(p.col, p.row, 0.0, g1));
+    EXPECT_NEAR(g1.lon, g0.lon, tolerance);
+    EXPECT_NEAR(g1.lat, g0.lat, tolerance);
+  }
 }
 
 TEST(InverseRfm, EvaluatorWrapsTheLongitudeAcrossTheAntimeridian) {
@@ -96,28 +106,15 @@ TEST(InverseRfm, EvaluatorWrapsTheLongitudeAcrossTheAntimeridian) {
 TEST(InverseRfm, TransformerStartsNewtonFromTheWrappedInverse) {
   GDALAllRegister();
   const RfmModel plain = linear_model(antimeridian_norm());
+  // The exact inverse and its start agree on the side of the antimeridian.
+  expect_exact_newton_start(plain, 0.0, {{0.0, 500.0}, {750.0, 500.0}, {1000.0, 500.0}}, 1e-12);
   RfmModel with = plain;
   with.inverse = linear_inverse();
-  RfmTransformerOptions o;
-  o.heights.constant = 0.0;
-  const RfmTransformer t0(plain, o), t1(with, o);
-  for (double col : {0.0, 750.0, 1000.0}) {
-    GroundPoint g0, g1;
-    ASSERT_TRUE(t0.image_to_ground(col, 500.0, 0.0, g0));
-    ASSERT_TRUE(t1.image_to_ground(col, 500.0, 0.0, g1));
-    // The exact inverse and its start agree on the side of the antimeridian.
-    EXPECT_NEAR(g1.lon, g0.lon, 1e-12);
-    EXPECT_NEAR(g1.lat, g0.lat, 1e-12);
-    EXPECT_NEAR(g1.lon, evaluate_inverse_rfm(*with.inverse, with.norm, {col, 500.0}, 0.0).lon,
-                1e-12);
-    // The start is exact, so Newton has nothing to do.
-    const InverseResult r = t1.solve_inverse(col, 500.0, 0.0);
-    ASSERT_TRUE(r.ok());
-    EXPECT_EQ(r.iterations, 0);
-  }
+  const RfmTransformer t(with, RfmTransformerOptions{});
   GroundPoint east;
-  ASSERT_TRUE(t1.image_to_ground(1000.0, 500.0, 0.0, east));
+  ASSERT_TRUE(t.image_to_ground(1000.0, 500.0, 0.0, east));
   EXPECT_NEAR(east.lon, -179.75, 1e-12);
+  EXPECT_EQ(evaluate_inverse_rfm(*with.inverse, with.norm, {1000.0, 500.0}, 0.0).lon, -179.75);
 }
 
 // With a projected ground CRS the inverse gives metres: the start must be
@@ -125,35 +122,13 @@ TEST(InverseRfm, TransformerStartsNewtonFromTheWrappedInverse) {
 // touch it (wrapping 342369 m "east" would throw the start away).
 TEST(InverseRfm, ProjectedGroundCrsStartIsNotWrapped) {
   GDALAllRegister();
-  Normalization n;
-  n.line_off = 199.5;
-  n.samp_off = 299.5;
-  n.lat_off = 4984896.17;
-  n.lon_off = 342369.36;
-  n.height_off = 500.0;
-  n.line_scale = 200.0;
-  n.samp_scale = 300.0;
-  n.lat_scale = 400.0;
-  n.lon_scale = 600.0;
-  n.height_scale = 500.0;
-  RfmModel m = linear_model(n);
+  RfmModel m =
+      linear_model({199.5, 299.5, 4984896.17, 342369.36, 500.0, 200.0, 300.0, 400.0, 600.0, 500.0});
   m.ground_crs = "EPSG:32632";
-  RfmModel with = m;
-  with.inverse = linear_inverse();
-  RfmTransformerOptions o;
-  o.heights.constant = 600.0;
-  const RfmTransformer t0(m, o), t1(with, o);
-  for (double col : {10.0, 300.0, 590.0})
-    for (double row : {20.0, 380.0}) {
-      const InverseResult r = t1.solve_inverse(col, row, 600.0);
-      ASSERT_TRUE(r.ok());
-      EXPECT_EQ(r.iterations, 0) << col << " " << row;
-      GroundPoint g0, g1;
-      ASSERT_TRUE(t0.image_to_ground(col, row, 0.0, g0));
-      ASSERT_TRUE(t1.image_to_ground(col, row, 0.0, g1));
-      EXPECT_NEAR(g1.lon, g0.lon, 1e-10);
-      EXPECT_NEAR(g1.lat, g0.lat, 1e-10);
-    }
+  expect_exact_newton_start(
+      m, 600.0,
+      {{10.0, 20.0}, {300.0, 20.0}, {590.0, 20.0}, {10.0, 380.0}, {300.0, 380.0}, {590.0, 380.0}},
+      1e-10);
 }
 
 TEST(PlainRpc00b, WhatGdalsRpcCanHold) {

@@ -18,11 +18,24 @@
 
 namespace rfm::detail {
 
-struct CplFreeDeleter {
-  void operator()(void* p) const { CPLFree(p); }
+/// A deleter that hands a non-null handle to GDAL's `destroy` function.
+template <auto destroy>
+struct DestroyWith {
+  template <class Handle>
+  void operator()(Handle* handle) const {
+    if (handle) destroy(handle);
+  }
 };
+
 /// A string GDAL allocated and the caller must CPLFree (WKT exports, ...).
-using CplCharPtr = std::unique_ptr<char, CplFreeDeleter>;
+using CplCharPtr = std::unique_ptr<char, DestroyWith<VSIFree>>;
+/// A transformer argument of GDALCreate*Transformer.
+using TransformerPtr = std::unique_ptr<void, DestroyWith<GDALDestroyTransformer>>;
+/// The GenImgProj handle itself.
+using GenImgProjTransformerPtr =
+    std::unique_ptr<void, DestroyWith<GDALDestroyGenImgProjTransformer>>;
+using WarpOptionsPtr = std::unique_ptr<GDALWarpOptions, DestroyWith<GDALDestroyWarpOptions>>;
+using WarpOperationPtr = std::unique_ptr<void, DestroyWith<GDALDestroyWarpOperation>>;
 
 /// Takes ownership of a dataset handle from GDAL's C API (GDALOpen...).
 inline GDALDatasetUniquePtr own_dataset(GDALDatasetH handle) {
@@ -32,35 +45,5 @@ inline GDALDatasetUniquePtr own_dataset(GDALDatasetH handle) {
 inline GDALDatasetH handle_of(const GDALDatasetUniquePtr& dataset) {
   return GDALDataset::ToHandle(dataset.get());
 }
-
-/// A transformer argument of GDALCreate*Transformer (GDALDestroyTransformer).
-struct TransformerDeleter {
-  void operator()(void* transformer) const {
-    if (transformer) GDALDestroyTransformer(transformer);
-  }
-};
-using TransformerPtr = std::unique_ptr<void, TransformerDeleter>;
-
-/// GDALDestroyGenImgProjTransformer, for the GenImgProj handle itself.
-struct GenImgProjTransformerDeleter {
-  void operator()(void* transformer) const {
-    if (transformer) GDALDestroyGenImgProjTransformer(transformer);
-  }
-};
-using GenImgProjTransformerPtr = std::unique_ptr<void, GenImgProjTransformerDeleter>;
-
-struct WarpOptionsDeleter {
-  void operator()(GDALWarpOptions* options) const {
-    if (options) GDALDestroyWarpOptions(options);
-  }
-};
-using WarpOptionsPtr = std::unique_ptr<GDALWarpOptions, WarpOptionsDeleter>;
-
-struct WarpOperationDeleter {
-  void operator()(void* operation) const {
-    if (operation) GDALDestroyWarpOperation(static_cast<GDALWarpOperationH>(operation));
-  }
-};
-using WarpOperationPtr = std::unique_ptr<void, WarpOperationDeleter>;
 
 }  // namespace rfm::detail
