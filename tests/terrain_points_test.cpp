@@ -22,6 +22,7 @@
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/linear_pushbroom.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
+#include "rfm/terrain/dem.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
 
@@ -172,6 +173,88 @@ TEST(TerrainPoints, CheckPointsLieOnTheDem) {
   const HeightRange range = height_range_from_dem(cam, dem);
   EXPECT_EQ(range.min, pts.heights.min);
   EXPECT_EQ(range.max, pts.heights.max);
+}
+
+// A plane in lon/lat, H = 1500 + 400 (lon - 7.3) - 300 (lat - 45.56) metres,
+// over the SPOT sample's footprint, in the CRS `crs` (EPSG:4326 or with a
+// vertical datum such as EPSG:4326+5773, EGM96 heights).
+double spot_plane(double lon, double lat) {
+  return 1500.0 + 400.0 * (lon - 7.3) - 300.0 * (lat - 45.56);
+}
+std::string write_spot_plane_dem(const test::TempDir& dir, const std::string& crs) {
+  const std::string path = dir.file("spot_plane.tif");
+  GDALAllRegister();
+  const int w = 240, h = 220;
+  GDALDatasetH ds =
+      GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), w, h, 1, GDT_Float64, nullptr);
+  double gt[6] = {6.7, 0.005, 0.0, 46.1, 0.0, -0.005};
+  GDALSetGeoTransform(ds, gt);
+  OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+  EXPECT_EQ(OSRSetFromUserInput(srs, crs.c_str()), OGRERR_NONE);
+  GDALSetSpatialRef(ds, srs);
+  OSRDestroySpatialReference(srs);
+  std::vector<double> v(static_cast<std::size_t>(w) * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      v[static_cast<std::size_t>(j * w + i)] =
+          spot_plane(gt[0] + (i + 0.5) * gt[1], gt[3] + (j + 0.5) * gt[5]);
+  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, w, h, v.data(), w, h,
+                         GDT_Float64, 0, 0),
+            CE_None);
+  GDALClose(ds);
+  return path;
+}
+
+// EGM96 geoid heights at lon/lat points, by PROJ directly (Debian ships
+// egm96_15.gtx).
+std::vector<double> egm96_undulations(const FitPoints& points) {
+  PJ_CONTEXT* ctx = proj_context_create();
+  PJ* op = proj_create_crs_to_crs(ctx, "EPSG:4326+5773", "EPSG:4979", nullptr);
+  PJ* norm = proj_normalize_for_visualization(ctx, op);
+  std::vector<double> n;
+  for (const FitPoint& p : points)
+    n.push_back(proj_trans(norm, PJ_FWD, proj_coord(p.lon, p.lat, 0, 0)).xyz.z);
+  proj_destroy(norm);
+  proj_destroy(op);
+  proj_context_destroy(ctx);
+  return n;
+}
+
+// A DEM of EGM96 heights: the check points lie at the ellipsoidal heights
+// rfm::Dem (the reader rfm ortho uses) gives at their longitude and
+// latitude, i.e. the DEM value plus the geoid, not the raw value.
+TEST(TerrainPoints, DemWithAVerticalDatumGivesTheHeightsOrthoUses) {
+  const test::TempDir dir;
+  const std::string dem_path = write_spot_plane_dem(dir, "EPSG:4326+5773");
+  const auto model = read_rigorous_model(sample("spot_pushbroom.json"));
+  TerrainPointOptions opt;
+  opt.dem_path = dem_path;
+  const TerrainIndependentPoints pts = make_terrain_independent_points(*model, opt);
+  ASSERT_EQ(pts.check.size(), 324u);
+  const Dem dem(dem_path);
+  ASSERT_TRUE(dem.converts_vertical());
+  const std::vector<double> geoid = egm96_undulations(pts.check);
+  double worst_dem = 0.0, worst_geoid = 0.0, smallest_geoid = 1e9;
+  for (std::size_t k = 0; k < pts.check.size(); ++k) {
+    const FitPoint& p = pts.check[k];
+    const DemSample s = dem.sample(p.lon, p.lat);
+    ASSERT_TRUE(s.ok()) << p.id;
+    worst_dem = std::max(worst_dem, std::abs(p.height - s.height));
+    const double n = geoid[k];
+    worst_geoid = std::max(worst_geoid, std::abs(p.height - spot_plane(p.lon, p.lat) - n));
+    smallest_geoid = std::min(smallest_geoid, std::abs(n));
+  }
+  EXPECT_LT(worst_dem, 1e-5);
+  EXPECT_LT(worst_geoid, 1e-3);
+  EXPECT_GT(smallest_geoid, 30.0);  // the raw values are tens of metres off
+  // The layers' range is the ellipsoidal one too: above the raw range by the
+  // geoid (which varies by a few metres over the scene).
+  DemOptions raw;
+  raw.assume_ellipsoidal = true;
+  const HeightRange raw_range = height_range_from_dem(*model, dem_path, raw);
+  EXPECT_GT(pts.heights.min - raw_range.min, 30.0);
+  EXPECT_GT(pts.heights.max - raw_range.max, 30.0);
+  EXPECT_EQ(height_range_from_dem(*model, dem_path).max, pts.heights.max);
 }
 
 TEST(TerrainPoints, DltPointsInTheCameraCrsAreExactlyProjective) {

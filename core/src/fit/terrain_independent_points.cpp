@@ -1,6 +1,5 @@
 #include "rfm/fit/terrain_independent_points.hpp"
 
-#include <gdal.h>
 #include <proj.h>
 #include <proj_experimental.h>  // proj_crs_promote_to_3D
 
@@ -10,6 +9,7 @@
 #include <limits>
 #include <memory>
 
+#include "rfm/terrain/dem.hpp"
 #include "rfm/util/error.hpp"
 #include "util/proj_handles.hpp"
 
@@ -65,118 +65,84 @@ class Transformation {
   std::string where_;
 };
 
-// A DEM in memory, sampled bilinearly between pixel centres.
-class Dem {
+// The DEM as the terrain-independent points need it, seen from the sensor
+// model's CRS. The heights come from rfm::Dem, the reader of rfm ortho and
+// of the GCP readers, so that every command reads a DEM alike: a vertical
+// datum (a compound CRS, or DemOptions::vertical_crs) is converted to
+// ellipsoidal heights, the RFM's height reference.
+class ModelCrsDem {
  public:
-  Dem(const std::string& path, const CartesianCrs& model_crs) : path_(path) {
-    GDALAllRegister();
-    GDALDatasetH ds =
-        GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
-    if (!ds) throw Error(path, "cannot open the DEM as a GDAL raster");
-    struct Closer {
-      GDALDatasetH d;
-      ~Closer() { GDALClose(d); }
-    } closer{ds};
-    width_ = GDALGetRasterXSize(ds);
-    height_ = GDALGetRasterYSize(ds);
-    if (GDALGetRasterCount(ds) < 1 || width_ < 2 || height_ < 2)
-      throw Error(path, "the DEM must have a band of at least 2 x 2 pixels");
-    double gt[6];
-    if (GDALGetGeoTransform(ds, gt) != CE_None)
-      throw Error(path, "the DEM has no geotransform; expected a georeferenced raster");
-    if (!GDALInvGeoTransform(gt, inv_.data()))
-      throw Error(path, "the DEM geotransform is not invertible");
-    const char* wkt = GDALGetProjectionRef(ds);
-    if (!wkt || !*wkt) throw Error(path, "the DEM has no CRS; expected a georeferenced raster");
-    GDALRasterBandH band = GDALGetRasterBand(ds, 1);
-    int has_nodata = 0;
-    nodata_ = GDALGetRasterNoDataValue(band, &has_nodata);
-    has_nodata_ = has_nodata != 0;
-    values_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
-    if (GDALRasterIO(band, GF_Read, 0, 0, width_, height_, values_.data(), width_, height_,
-                     GDT_Float64, 0, 0) != CE_None)
-      throw Error(path, "cannot read the DEM values");
-    to_dem_ =
-        std::make_unique<Transformation>(model_crs.definition, wkt, path + " (CRS of the DEM)");
-  }
+  ModelCrsDem(const std::string& path, const DemOptions& options, const CartesianCrs& model_crs)
+      : dem_(path, options),
+        to_wgs84_(model_crs.definition, "EPSG:4979",
+                  "CRS " + model_crs.definition + " -> EPSG:4979") {}
 
   /// DEM pixel/line (GDAL convention) of a model-CRS point.
   std::array<double, 2> pixel_of(const CartesianPoint& p) const {
-    const auto xy = to_dem_->forward(p.x, p.y, p.z);
-    return {inv_[0] + inv_[1] * xy[0] + inv_[2] * xy[1],
-            inv_[3] + inv_[4] * xy[0] + inv_[5] * xy[1]};
+    const std::array<double, 3> g = to_wgs84_.forward(p.x, p.y, p.z);
+    double x = 0.0, y = 0.0;
+    if (!dem_.to_pixel(g[0], g[1], x, y))
+      throw Error(path(), "PROJ cannot transform the ground point (" + std::to_string(g[0]) + ", " +
+                              std::to_string(g[1]) + ") to the DEM's CRS");
+    return {x, y};
   }
 
-  bool valid(double v) const {
-    return std::isfinite(v) &&
-           !(has_nodata_ && (v == nodata_ || (std::isnan(nodata_) && std::isnan(v))));
+  /// The ellipsoidal height of the DEM under a model-CRS point (rfm::Dem's
+  /// bilinear interpolation between pixel centres). Throws outside the DEM
+  /// or where it has no data.
+  double height_under(const CartesianPoint& p) const {
+    const std::array<double, 3> g = to_wgs84_.forward(p.x, p.y, p.z);
+    const DemSample s = dem_.sample(g[0], g[1]);
+    if (s.ok()) return s.height;
+    if (s.status == DemStatus::Outside)
+      throw Error(path(), "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
+                              std::to_string(p.y) + ", " + std::to_string(p.z) +
+                              "); expected a DEM covering the image footprint");
+    throw Error(path(), "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
+                            std::to_string(p.y) + ")");
   }
 
-  double value(int col, int row) const {
-    return values_[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
-                   static_cast<std::size_t>(col)];
-  }
-
-  /// Bilinear interpolation between pixel centres (constant in the outer
-  /// half pixel). Throws outside the raster or on nodata.
-  double sample(const CartesianPoint& p) const {
-    const auto px = pixel_of(p);
-    if (!(px[0] >= 0.0 && px[0] <= width_ && px[1] >= 0.0 && px[1] <= height_))
-      throw Error(path_, "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
-                             std::to_string(p.y) + ", " + std::to_string(p.z) +
-                             "); expected a DEM covering the image footprint");
-    const double fx = std::clamp(px[0] - 0.5, 0.0, width_ - 1.0);
-    const double fy = std::clamp(px[1] - 0.5, 0.0, height_ - 1.0);
-    const int i = std::min(static_cast<int>(fx), width_ - 2);
-    const int j = std::min(static_cast<int>(fy), height_ - 2);
-    const double ax = fx - i, ay = fy - j;
-    const double v00 = value(i, j), v10 = value(i + 1, j), v01 = value(i, j + 1),
-                 v11 = value(i + 1, j + 1);
-    if (!valid(v00) || !valid(v10) || !valid(v01) || !valid(v11))
-      throw Error(path_, "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
-                             std::to_string(p.y) + ")");
-    return (1 - ay) * ((1 - ax) * v00 + ax * v10) + ay * ((1 - ax) * v01 + ax * v11);
-  }
-
-  /// Min and max of the valid values in a pixel box (clamped to the raster).
+  /// Min and max of the valid heights at the pixel centres of a pixel box
+  /// (clamped to the raster).
   HeightRange range_in(double c0, double c1, double r0, double r1) const {
-    if (c1 < 0.0 || r1 < 0.0 || c0 > width_ || r0 > height_ || c0 < -0.5 || r0 < -0.5 ||
-        c1 > width_ + 0.5 || r1 > height_ + 0.5)
-      throw Error(path_, "the DEM does not cover the image footprint (DEM pixels " +
-                             std::to_string(c0) + ".." + std::to_string(c1) + " x " +
-                             std::to_string(r0) + ".." + std::to_string(r1) + " of " +
-                             std::to_string(width_) + " x " + std::to_string(height_) + ")");
+    const int width = dem_.width(), height = dem_.height();
+    if (c1 < 0.0 || r1 < 0.0 || c0 > width || r0 > height || c0 < -0.5 || r0 < -0.5 ||
+        c1 > width + 0.5 || r1 > height + 0.5)
+      throw Error(path(), "the DEM does not cover the image footprint (DEM pixels " +
+                              std::to_string(c0) + ".." + std::to_string(c1) + " x " +
+                              std::to_string(r0) + ".." + std::to_string(r1) + " of " +
+                              std::to_string(width) + " x " + std::to_string(height) + ")");
     const int i0 = std::max(0, static_cast<int>(std::floor(c0 - 0.5)));
-    const int i1 = std::min(width_ - 1, static_cast<int>(std::ceil(c1 + 0.5)));
+    const int i1 = std::min(width - 1, static_cast<int>(std::ceil(c1 + 0.5)));
     const int j0 = std::max(0, static_cast<int>(std::floor(r0 - 0.5)));
-    const int j1 = std::min(height_ - 1, static_cast<int>(std::ceil(r1 + 0.5)));
+    const int j1 = std::min(height - 1, static_cast<int>(std::ceil(r1 + 0.5)));
     HeightRange r{std::numeric_limits<double>::infinity(),
                   -std::numeric_limits<double>::infinity()};
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
-        const double v = value(i, j);
-        if (!valid(v)) continue;
-        r.min = std::min(r.min, v);
-        r.max = std::max(r.max, v);
+        const DemSample s = dem_.sample_pixel(i + 0.5, j + 0.5);
+        if (s.status != DemStatus::Ok) continue;
+        r.min = std::min(r.min, s.height);
+        r.max = std::max(r.max, s.height);
       }
-    if (!(r.min <= r.max)) throw Error(path_, "the DEM has no data across the image footprint");
+    if (!(r.min <= r.max)) throw Error(path(), "the DEM has no data across the image footprint");
     return r;
   }
 
-  HeightRange range() const { return range_in(0, width_, 0, height_); }
-  const std::string& path() const { return path_; }
+  /// The heights the DEM can return anywhere.
+  HeightRange range() const {
+    const HeightRange r{dem_.min_height(), dem_.max_height()};
+    if (!(r.min <= r.max)) throw Error(path(), "the DEM has no data across the image footprint");
+    return r;
+  }
+  const std::string& path() const { return dem_.path(); }
 
  private:
-  std::string path_;
-  int width_ = 0, height_ = 0;
-  std::array<double, 6> inv_{};
-  bool has_nodata_ = false;
-  double nodata_ = 0.0;
-  std::vector<double> values_;
-  std::unique_ptr<Transformation> to_dem_;
+  Dem dem_;
+  Transformation to_wgs84_;
 };
 
-HeightRange footprint_range(const SensorModel& model, const Dem& dem) {
+HeightRange footprint_range(const SensorModel& model, const ModelCrsDem& dem) {
   const HeightRange all = dem.range();
   double c0 = std::numeric_limits<double>::infinity(), c1 = -c0, r0 = c0, r1 = -c0;
   const int n = 20;
@@ -199,9 +165,9 @@ HeightRange footprint_range(const SensorModel& model, const Dem& dem) {
 
 // The height where the image ray of `ip` meets the DEM: a root of
 // DEM(ground(h)) - h inside [lo, hi], by the Illinois method.
-double ray_dem_height(const SensorModel& model, const Dem& dem, const ImagePoint& ip, double lo,
-                      double hi) {
-  auto phi = [&](double h) { return dem.sample(model.image_to_ground(ip, h)) - h; };
+double ray_dem_height(const SensorModel& model, const ModelCrsDem& dem, const ImagePoint& ip,
+                      double lo, double hi) {
+  auto phi = [&](double h) { return dem.height_under(model.image_to_ground(ip, h)) - h; };
   double flo = phi(lo), fhi = phi(hi);
   if (flo == 0.0) return lo;
   if (fhi == 0.0) return hi;
@@ -235,6 +201,137 @@ void check_grid(const char* key, int value, int minimum) {
                     std::to_string(value));
 }
 
+// The range of the layers: the given heights, else the DEM's across the
+// footprint (`dem_footprint`).
+HeightRange layer_range(const TerrainPointOptions& options, const ModelCrsDem* dem,
+                        const HeightRange& dem_footprint) {
+  const int layers = options.layers;
+  if (options.heights) {
+    const HeightRange r = *options.heights;
+    if (!std::isfinite(r.min) || !std::isfinite(r.max))
+      throw Error("terrain-independent points, option heights", "expected finite heights");
+    if (r.max < r.min || (layers > 1 && r.max == r.min))
+      throw Error("terrain-independent points, option heights",
+                  "empty height range [" + std::to_string(r.min) + ", " + std::to_string(r.max) +
+                      "] for " + std::to_string(layers) + " layers; expected min < max");
+    return r;
+  }
+  if (!dem)
+    throw Error("terrain-independent points, option heights",
+                "give a height range (min < max) or a DEM");
+  if (layers > 1 && !(dem_footprint.max > dem_footprint.min))
+    throw Error(options.dem_path,
+                "the DEM is flat across the footprint (" + std::to_string(dem_footprint.min) +
+                    " m): give a height range for " + std::to_string(layers) + " layers");
+  return dem_footprint;
+}
+
+// h_k = hmin + k (hmax - hmin) / (L - 1), the last exactly hmax; one layer:
+// the middle of the range.
+std::vector<double> layer_heights(const HeightRange& r, int layers) {
+  std::vector<double> h;
+  const double dh = layers > 1 ? (r.max - r.min) / (layers - 1) : 0.0;
+  for (int k = 0; k < layers; ++k)
+    h.push_back(layers > 1 ? (k == layers - 1 ? r.max : r.min + k * dh) : 0.5 * (r.min + r.max));
+  return h;
+}
+
+// Makes the points of the two grids, one image point at a time, reporting
+// progress over all of them.
+class PointMaker {
+ public:
+  PointMaker(const SensorModel& model, std::size_t total, GDALProgressFunc progress,
+             void* progress_data)
+      : model_(model), total_(total), progress_(progress), progress_data_(progress_data) {}
+
+  // The image point intersected through the rigorous model, then projected
+  // back: a model whose two directions disagree is an error.
+  CartesianFitPoint make(const ImagePoint& ip, double height, const std::string& id) {
+    CartesianPoint p;
+    try {
+      p = model_.image_to_ground(ip, height);
+      const ImagePoint back = model_.ground_to_image(p);
+      if (!(std::hypot(back.col - ip.col, back.row - ip.row) < 1e-6))
+        throw Error("rigorous model", "ground->image does not return to the image point (" +
+                                          std::to_string(back.col - ip.col) + ", " +
+                                          std::to_string(back.row - ip.row) + ") px");
+    } catch (const Error& e) {
+      throw Error("terrain-independent point " + id + " (col " + std::to_string(ip.col) + ", row " +
+                      std::to_string(ip.row) + ", height " + std::to_string(height) + " m)",
+                  e.what());
+    }
+    ++done_;
+    if (progress_ && !progress_(double(done_) / double(total_), "", progress_data_))
+      throw Error("terrain-independent points", "interrupted");
+    return CartesianFitPoint{p.x, p.y, p.z, ip.col, ip.row, id};
+  }
+
+ private:
+  const SensorModel& model_;
+  std::size_t total_, done_ = 0;
+  GDALProgressFunc progress_;
+  void* progress_data_;
+};
+
+// Control: the G x G grid whose outer points are the image corners, on
+// every layer.
+CartesianFitPoints control_grid(const SensorModel& model, int g, const std::vector<double>& heights,
+                                PointMaker& maker) {
+  const double w = model.width(), h = model.height();
+  CartesianFitPoints out;
+  for (std::size_t k = 0; k < heights.size(); ++k)
+    for (int j = 0; j < g; ++j)
+      for (int i = 0; i < g; ++i)
+        out.push_back(maker.make(
+            {w * i / (g - 1), h * j / (g - 1)}, heights[k],
+            "c" + std::to_string(j) + "_" + std::to_string(i) + "_h" + std::to_string(k)));
+  return out;
+}
+
+// Check: the centres of a Gc x Gc partition, at the DEM height under each
+// or, without a DEM, at the middles between adjacent layers in turn.
+CartesianFitPoints check_grid_points(const SensorModel& model, int gc,
+                                     const std::vector<double>& heights, const ModelCrsDem* dem,
+                                     const HeightRange& dem_footprint, PointMaker& maker) {
+  const double w = model.width(), h = model.height();
+  const int layers = static_cast<int>(heights.size());
+  const double half_gap =
+      layers > 1 ? 0.5 * ((heights.back() - heights.front()) / (layers - 1)) : 0.0;
+  CartesianFitPoints out;
+  for (int j = 0; j < gc; ++j)
+    for (int i = 0; i < gc; ++i) {
+      const ImagePoint ip{w * (i + 0.5) / gc, h * (j + 0.5) / gc};
+      double height;
+      if (dem) {
+        height = ray_dem_height(model, *dem, ip, dem_footprint.min - 1.0, dem_footprint.max + 1.0);
+      } else if (layers > 1) {
+        height = heights[static_cast<std::size_t>((j * gc + i) % (layers - 1))] + half_gap;
+      } else {
+        height = heights[0];
+      }
+      out.push_back(maker.make(ip, height, "k" + std::to_string(j) + "_" + std::to_string(i)));
+    }
+  return out;
+}
+
+// The same points in WGS84 longitude, latitude and ellipsoidal height.
+FitPoints geographic_fit_points(const CartesianCrs& crs, const CartesianFitPoints& in) {
+  std::vector<CartesianPoint> xyz;
+  xyz.reserve(in.size());
+  for (const auto& p : in) xyz.push_back({p.x, p.y, p.z});
+  const std::vector<GroundPoint> geo = to_wgs84_geographic(crs, xyz);
+  FitPoints fit;
+  fit.reserve(in.size());
+  for (std::size_t n = 0; n < in.size(); ++n) {
+    FitPoint f;
+    f.lon = geo[n].lon, f.lat = geo[n].lat, f.height = geo[n].height;
+    f.col = in[n].col, f.row = in[n].row;
+    f.id = in[n].id;
+    fit.push_back(f);
+  }
+  return fit;
+}
+
 }  // namespace
 
 std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
@@ -261,8 +358,9 @@ std::vector<CartesianPoint> from_wgs84_geographic(const CartesianCrs& crs,
   return out;
 }
 
-HeightRange height_range_from_dem(const SensorModel& model, const std::string& dem_path) {
-  const Dem dem(dem_path, model.crs());
+HeightRange height_range_from_dem(const SensorModel& model, const std::string& dem_path,
+                                  const DemOptions& dem_options) {
+  const ModelCrsDem dem(dem_path, dem_options, model.crs());
   return footprint_range(model, dem);
 }
 
@@ -276,108 +374,22 @@ TerrainIndependentPoints make_terrain_independent_points(const SensorModel& mode
   const int g = options.control_grid, layers = options.layers;
   const int gc = options.check_grid != 0 ? options.check_grid : 2 * (g - 1);
 
-  std::unique_ptr<Dem> dem;
-  if (!options.dem_path.empty()) dem = std::make_unique<Dem>(options.dem_path, model.crs());
+  std::unique_ptr<ModelCrsDem> dem;
+  if (!options.dem_path.empty())
+    dem = std::make_unique<ModelCrsDem>(options.dem_path, options.dem, model.crs());
+  const HeightRange dem_footprint = dem ? footprint_range(model, *dem) : HeightRange{};
 
   TerrainIndependentPoints out;
-  HeightRange dem_footprint{};
-  if (dem) dem_footprint = footprint_range(model, *dem);
-  if (options.heights) {
-    out.heights = *options.heights;
-    if (!std::isfinite(out.heights.min) || !std::isfinite(out.heights.max))
-      throw Error("terrain-independent points, option heights", "expected finite heights");
-    if (out.heights.max < out.heights.min || (layers > 1 && out.heights.max == out.heights.min))
-      throw Error("terrain-independent points, option heights",
-                  "empty height range [" + std::to_string(out.heights.min) + ", " +
-                      std::to_string(out.heights.max) + "] for " + std::to_string(layers) +
-                      " layers; expected min < max");
-  } else if (dem) {
-    out.heights = dem_footprint;
-    if (layers > 1 && !(out.heights.max > out.heights.min))
-      throw Error(options.dem_path,
-                  "the DEM is flat across the footprint (" + std::to_string(out.heights.min) +
-                      " m): give a height range for " + std::to_string(layers) + " layers");
-  } else {
-    throw Error("terrain-independent points, option heights",
-                "give a height range (min < max) or a DEM");
-  }
-  const double dh = layers > 1 ? (out.heights.max - out.heights.min) / (layers - 1) : 0.0;
-  for (int k = 0; k < layers; ++k)
-    out.layer_heights.push_back(layers > 1
-                                    ? (k == layers - 1 ? out.heights.max : out.heights.min + k * dh)
-                                    : 0.5 * (out.heights.min + out.heights.max));
-
-  const double w = model.width(), h = model.height();
+  out.heights = layer_range(options, dem.get(), dem_footprint);
+  out.layer_heights = layer_heights(out.heights, layers);
   const std::size_t total =
       static_cast<std::size_t>(g) * g * layers + static_cast<std::size_t>(gc) * gc;
-  std::size_t done = 0;
-  auto report = [&]() {
-    ++done;
-    if (progress && !progress(double(done) / double(total), "", progress_data))
-      throw Error("terrain-independent points", "interrupted");
-  };
-  // Each image point is intersected through the rigorous model, then
-  // projected back: a model whose two directions disagree is an error.
-  auto make_point = [&](const ImagePoint& ip, double height, const std::string& id) {
-    CartesianPoint p;
-    try {
-      p = model.image_to_ground(ip, height);
-      const ImagePoint back = model.ground_to_image(p);
-      if (!(std::hypot(back.col - ip.col, back.row - ip.row) < 1e-6))
-        throw Error("rigorous model", "ground->image does not return to the image point (" +
-                                          std::to_string(back.col - ip.col) + ", " +
-                                          std::to_string(back.row - ip.row) + ") px");
-    } catch (const Error& e) {
-      throw Error("terrain-independent point " + id + " (col " + std::to_string(ip.col) + ", row " +
-                      std::to_string(ip.row) + ", height " + std::to_string(height) + " m)",
-                  e.what());
-    }
-    return CartesianFitPoint{p.x, p.y, p.z, ip.col, ip.row, id};
-  };
-
-  for (int k = 0; k < layers; ++k)
-    for (int j = 0; j < g; ++j)
-      for (int i = 0; i < g; ++i) {
-        const ImagePoint ip{w * i / (g - 1), h * j / (g - 1)};
-        out.control_cartesian.push_back(make_point(
-            ip, out.layer_heights[k],
-            "c" + std::to_string(j) + "_" + std::to_string(i) + "_h" + std::to_string(k)));
-        report();
-      }
-
-  for (int j = 0; j < gc; ++j)
-    for (int i = 0; i < gc; ++i) {
-      const ImagePoint ip{w * (i + 0.5) / gc, h * (j + 0.5) / gc};
-      double height;
-      if (dem) {
-        height = ray_dem_height(model, *dem, ip, dem_footprint.min - 1.0, dem_footprint.max + 1.0);
-      } else if (layers > 1) {
-        const int gap = (j * gc + i) % (layers - 1);
-        height = out.layer_heights[gap] + 0.5 * dh;
-      } else {
-        height = out.layer_heights[0];
-      }
-      out.check_cartesian.push_back(
-          make_point(ip, height, "k" + std::to_string(j) + "_" + std::to_string(i)));
-      report();
-    }
-
-  auto to_fit = [&](const CartesianFitPoints& in, FitPoints& fit) {
-    std::vector<CartesianPoint> xyz;
-    xyz.reserve(in.size());
-    for (const auto& p : in) xyz.push_back({p.x, p.y, p.z});
-    const std::vector<GroundPoint> geo = to_wgs84_geographic(model.crs(), xyz);
-    fit.reserve(in.size());
-    for (std::size_t n = 0; n < in.size(); ++n) {
-      FitPoint f;
-      f.lon = geo[n].lon, f.lat = geo[n].lat, f.height = geo[n].height;
-      f.col = in[n].col, f.row = in[n].row;
-      f.id = in[n].id;
-      fit.push_back(f);
-    }
-  };
-  to_fit(out.control_cartesian, out.control);
-  to_fit(out.check_cartesian, out.check);
+  PointMaker maker(model, total, progress, progress_data);
+  out.control_cartesian = control_grid(model, g, out.layer_heights, maker);
+  out.check_cartesian =
+      check_grid_points(model, gc, out.layer_heights, dem.get(), dem_footprint, maker);
+  out.control = geographic_fit_points(model.crs(), out.control_cartesian);
+  out.check = geographic_fit_points(model.crs(), out.check_cartesian);
   return out;
 }
 

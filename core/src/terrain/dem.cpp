@@ -147,7 +147,7 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
-  if (!ds) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+  if (!ds) throw Error(path, "cannot open the DEM with GDAL: " + std::string(CPLGetLastErrorMsg()));
   struct Closer {
     GDALDatasetH h;
     ~Closer() { GDALClose(h); }

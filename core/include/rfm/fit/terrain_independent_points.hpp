@@ -14,8 +14,10 @@
 //   intersected with the DEM, a bracketed iteration on the height), or without
 //   a DEM the middle heights between adjacent layers in turn.
 // * Ground coordinates are converted to WGS84 longitude, latitude and
-//   ellipsoidal height (EPSG:4979) through PROJ. DEM values are taken as
-//   ellipsoidal heights in metres, sampled bilinearly between pixel centres.
+//   ellipsoidal height (EPSG:4979) through PROJ. The DEM is read by rfm::Dem
+//   (terrain/dem.hpp), as rfm ortho and the GCP readers read it: sampled
+//   bilinearly between pixel centres at the point's longitude and latitude,
+//   a vertical datum converted to ellipsoidal heights.
 #pragma once
 
 #include <cpl_progress.h>
@@ -26,6 +28,7 @@
 
 #include "rfm/model/fit_point.hpp"
 #include "rfm/sensors/sensor_model.hpp"
+#include "rfm/terrain/dem.hpp"
 
 namespace rfm {
 
@@ -50,9 +53,11 @@ struct TerrainPointOptions {
   /// The height range of the layers. When not given, the range of the DEM
   /// across the footprint (dem_path is then required).
   std::optional<HeightRange> heights;
-  /// A GDAL raster of ellipsoidal heights in any CRS PROJ knows: gives the
+  /// A GDAL raster of heights in any CRS PROJ knows (ellipsoidal, or in the
+  /// vertical datum its CRS or `dem.vertical_crs` names): gives the
   /// check-point heights and, unless `heights` is set, the height range.
   std::string dem_path;
+  DemOptions dem;  ///< how rfm::Dem reads dem_path
 };
 
 struct TerrainIndependentPoints {
@@ -71,11 +76,12 @@ std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
 std::vector<CartesianPoint> from_wgs84_geographic(const CartesianCrs& crs,
                                                   const std::vector<GroundPoint>& points);
 
-/// The range of the DEM across the model's footprint: the DEM minimum and
-/// maximum inside the bounding box (in DEM pixels) of the footprints at the
-/// DEM's own minimum and maximum height. Throws rfm::Error naming the DEM
-/// when it cannot be read or does not cover the footprint.
-HeightRange height_range_from_dem(const SensorModel& model, const std::string& dem_path);
+/// The range of the DEM across the model's footprint: the minimum and maximum
+/// ellipsoidal height at the DEM pixels inside the bounding box (in DEM
+/// pixels) of the footprints at the DEM's own lowest and highest height. Throws rfm::Error naming
+/// the DEM when it cannot be read or does not cover the footprint.
+HeightRange height_range_from_dem(const SensorModel& model, const std::string& dem_path,
+                                  const DemOptions& dem_options = {});
 
 /// Control and check points. Throws rfm::Error (key named, e.g. "layers")
 /// on a grid < 2, no layers, an empty or inverted height range with more than
