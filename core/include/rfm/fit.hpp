@@ -5,6 +5,7 @@
 #include "rfm/fit/fit_normalization.hpp"
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/fit_requirements.hpp"
+#include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/fit/gcp_fit.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/rpc_refinement.hpp"

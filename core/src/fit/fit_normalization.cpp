@@ -5,18 +5,13 @@
 #include <limits>
 #include <string>
 
+#include "fit/unwrapped_longitude.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace rfm {
 
 namespace {
-
-double wrap180(double d) {
-  while (d > 180.0) d -= 360.0;
-  while (d <= -180.0) d += 360.0;
-  return d;
-}
 
 // RPC00B's fixed-width fields: offsets to a resolution, scales rounded up so
 // that the normalized points stay within [-1, 1].
@@ -59,7 +54,7 @@ Normalization normalization_from_points(const FitPoints& points, bool round) {
         !std::isfinite(p.col) || !std::isfinite(p.row))
       throw Error("control point " + (p.id.empty() ? std::string("?") : p.id),
                   "expected finite coordinates");
-    lon.add(ref + wrap180(p.lon - ref));  // unwrapped across the antimeridian
+    lon.add(detail::unwrapped_longitude(p.lon, ref));
     lat.add(p.lat);
     h.add(p.height);
     col.add(p.col - kRpcToGdalPixelShift);
@@ -71,7 +66,7 @@ Normalization normalization_from_points(const FitPoints& points, bool round) {
   if (!(row.hi > row.lo)) no_range("row", row.lo + kRpcToGdalPixelShift);
   Normalization n;
   offset_and_scale(lon, 1e4, round, n.lon_off, n.lon_scale);
-  n.lon_off = wrap180(n.lon_off);
+  n.lon_off = detail::unwrapped_longitude(n.lon_off, 0.0);  // into (-180, 180]
   offset_and_scale(lat, 1e4, round, n.lat_off, n.lat_scale);
   offset_and_scale(h, 1.0, round, n.height_off, n.height_scale);
   // One height layer: any positive scale (the height terms are dropped).

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fit/outlier_rejection.hpp"
+#include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
@@ -171,6 +172,132 @@ double max_error(const RfmModel& standard, const RfmModel& source, const AffineC
   return worst;
 }
 
+void require_enough_points(CorrectionKind kind, std::size_t points) {
+  const int need = correction_minimum_points(kind);
+  if (static_cast<int>(points) < need)
+    throw Error("GCPs", std::string("the ") + to_string(kind) + " correction (" +
+                            std::to_string(correction_parameters(kind)) +
+                            " parameters) needs >= " + std::to_string(need) +
+                            " control points, got " + std::to_string(points) +
+                            (points >= 1 ? "; use --correction shift" : ""));
+}
+
+// The correction from the control points by the iterative residual test
+// (outlier_rejection.hpp); the outliers go to `res`. Returns the outlier mask.
+std::vector<bool> estimate_without_outliers(const std::vector<Obs>& obs, const FitPoints& control,
+                                            const RefineOptions& opt, RefineResult& res) {
+  OutlierTestOptions test;
+  test.threshold_px = opt.outlier_threshold_px;
+  test.max_outliers =
+      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
+  test.min_kept = static_cast<std::size_t>(correction_minimum_points(opt.kind));
+  AffineCorrection a;
+  const std::vector<bool> outlier = reject_outliers(
+      obs.size(), test,
+      [&](const std::vector<bool>& keep) {
+        std::vector<Obs> subset;
+        for (std::size_t i = 0; i < obs.size(); ++i)
+          if (keep[i]) subset.push_back(obs[i]);
+        a = estimate(subset, opt.kind);
+      },
+      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); });
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (outlier[i]) {
+      double dr = 0.0, dc = 0.0;
+      after(a, obs[i], dr, dc);
+      res.outliers.push_back({control[i].id, dr, dc});
+    }
+  res.correction = a;
+  return outlier;
+}
+
+// Residuals of the control points before and after the correction, and held
+// out one at a time (the correction refitted without the point).
+void add_control_residuals(const std::vector<Obs>& obs, const FitPoints& control,
+                           const std::vector<bool>& outlier, CorrectionKind kind,
+                           RefineResult& res) {
+  const int need = correction_minimum_points(kind);
+  SummaryBuilder cb, ca, lb, la;
+  for (std::size_t i = 0; i < control.size(); ++i) {
+    RefinedPoint rp;
+    rp.id = control[i].id;
+    rp.outlier = outlier[i];
+    const Obs& o = obs[i];
+    rp.before_row = o.rr - o.r;
+    rp.before_col = o.rc - o.c;
+    after(res.correction, o, rp.after_row, rp.after_col);
+    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
+    if (!outlier[i]) {
+      cb.add(rp.before_row, rp.before_col);
+      ca.add(rp.after_row, rp.after_col);
+      std::vector<Obs> others;
+      for (std::size_t j = 0; j < obs.size(); ++j)
+        if (j != i && !outlier[j]) others.push_back(obs[j]);
+      if (static_cast<int>(others.size()) >= need) {
+        after(estimate(others, kind), o, rp.loo_row, rp.loo_col);
+        lb.add(rp.before_row, rp.before_col);
+        la.add(rp.loo_row, rp.loo_col);
+      }
+    }
+    res.points.push_back(rp);
+  }
+  res.control_before = cb.get();
+  res.control_after = ca.get();
+  res.loo_before = lb.get();
+  res.loo_after = la.get();
+}
+
+void add_check_residuals(const RfmModel& source, const FitPoints& check, RefineResult& res) {
+  SummaryBuilder kb, ka;
+  for (const FitPoint& p : check) {
+    const Obs o = observe(source, p);
+    RefinedPoint rp;
+    rp.id = p.id;
+    rp.check = true;
+    rp.before_row = o.rr - o.r;
+    rp.before_col = o.rc - o.c;
+    after(res.correction, o, rp.after_row, rp.after_col);
+    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
+    kb.add(rp.before_row, rp.before_col);
+    ka.add(rp.after_row, rp.after_col);
+    res.points.push_back(rp);
+  }
+  res.check_before = kb.get();
+  res.check_after = ka.get();
+}
+
+// The corrected and the standard model, with ERR_BIAS / ERR_RAND (RPC00B:
+// metres per horizontal axis) from the independent residuals: check points,
+// else leave-one-out, else control.
+void finish_refinement(const RfmModel& source, RefineResult& res) {
+  res.gsd_m = ground_sample_distance_m(source);
+  const ResidualSummary& e = res.check_after.points > 0 ? res.check_after
+                             : res.loo_after.points > 0 ? res.loo_after
+                                                        : res.control_after;
+  res.error_source = res.check_after.points > 0 ? "check points"
+                     : res.loo_after.points > 0 ? "leave-one-out residuals of the control points"
+                                                : "control points (no independent points)";
+  const double bias_px =
+      std::sqrt((e.mean_row_px * e.mean_row_px + e.mean_col_px * e.mean_col_px) / 2.0);
+  const double rand_px =
+      std::sqrt((e.std_row_px * e.std_row_px + e.std_col_px * e.std_col_px) / 2.0);
+  FittedModelFinish finish = finish_like(source);
+  finish.err_bias = bias_px * res.gsd_m;
+  finish.err_rand = rand_px * res.gsd_m;
+
+  res.corrected = source;
+  res.corrected.affine_correction = res.correction;
+  finish_fitted_model(res.corrected, finish);
+  res.standard = fold_affine_correction(source, res.correction);
+  finish_fitted_model(res.standard.model, finish);
+  if (res.standard.method == FoldMethod::Refit)
+    res.notes.push_back(
+        "the RPC has separate line and sample denominators, so the affine "
+        "correction has no exact RPC form; the standard RPC is a refit over "
+        "the domain, max approximation error " +
+        format_double(res.standard.max_error_px) + " px");
+}
+
 }  // namespace
 
 const char* to_string(CorrectionKind k) {
@@ -287,137 +414,26 @@ FoldedModel fold_affine_correction(const RfmModel& source, const AffineCorrectio
     fo.order = 3;
     fo.denominator = Denominator::Separate;
     fo.regularization = Regularization::none();
-    FitResult r = fit_rfm(pts, fo);
-    RfmModel fitted = r.model;
-    fitted.err_bias = source.err_bias;
-    fitted.err_rand = source.err_rand;
-    fitted.ground_validity = source.ground_validity;
-    fitted.image_validity = source.image_validity;
-    s = fitted;
+    s = fit_rfm(pts, fo).model;
     out.method = FoldMethod::Refit;
   }
-  s.source_path.clear();
-  s.source_format.clear();
+  finish_fitted_model(s, finish_like(source));
   out.model = s;
   out.max_error_px = max_error(s, source, a);
   return out;
 }
 
-RefineResult refine_rpc(const RfmModel& source, const FitPoints& control_in, const FitPoints& check,
+RefineResult refine_rpc(const RfmModel& source, const FitPoints& control, const FitPoints& check,
                         const RefineOptions& opt) {
   RefineResult res;
   res.kind = opt.kind;
-  const int need = correction_minimum_points(opt.kind);
-  if (static_cast<int>(control_in.size()) < need)
-    throw Error("GCPs", std::string("the ") + to_string(opt.kind) + " correction (" +
-                            std::to_string(correction_parameters(opt.kind)) +
-                            " parameters) needs >= " + std::to_string(need) +
-                            " control points, got " + std::to_string(control_in.size()) +
-                            (control_in.size() >= 1 ? "; use --correction shift" : ""));
-  FitPoints control = control_in;
+  require_enough_points(opt.kind, control.size());
   std::vector<Obs> obs;
   for (const FitPoint& p : control) obs.push_back(observe(source, p));
-
-  // Iterative residual test (outlier_rejection.hpp).
-  OutlierTestOptions test;
-  test.threshold_px = opt.outlier_threshold_px;
-  test.max_outliers =
-      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
-  test.min_kept = static_cast<std::size_t>(need);
-  AffineCorrection a;
-  const std::vector<bool> outlier = reject_outliers(
-      obs.size(), test,
-      [&](const std::vector<bool>& keep) {
-        std::vector<Obs> subset;
-        for (std::size_t i = 0; i < obs.size(); ++i)
-          if (keep[i]) subset.push_back(obs[i]);
-        a = estimate(subset, opt.kind);
-      },
-      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); });
-  for (std::size_t i = 0; i < obs.size(); ++i)
-    if (outlier[i]) {
-      double dr = 0.0, dc = 0.0;
-      after(a, obs[i], dr, dc);
-      res.outliers.push_back({control[i].id, dr, dc});
-    }
-  res.correction = a;
-  std::vector<Obs> kept;
-  for (std::size_t i = 0; i < obs.size(); ++i)
-    if (!outlier[i]) kept.push_back(obs[i]);
-
-  SummaryBuilder cb, ca, lb, la, kb, ka;
-  for (std::size_t i = 0; i < control.size(); ++i) {
-    RefinedPoint rp;
-    rp.id = control[i].id;
-    rp.outlier = outlier[i];
-    const Obs& o = obs[i];
-    rp.before_row = o.rr - o.r;
-    rp.before_col = o.rc - o.c;
-    after(a, o, rp.after_row, rp.after_col);
-    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
-    if (!outlier[i]) {
-      cb.add(rp.before_row, rp.before_col);
-      ca.add(rp.after_row, rp.after_col);
-      std::vector<Obs> others;
-      for (std::size_t j = 0; j < obs.size(); ++j)
-        if (j != i && !outlier[j]) others.push_back(obs[j]);
-      if (static_cast<int>(others.size()) >= need) {
-        after(estimate(others, opt.kind), o, rp.loo_row, rp.loo_col);
-        lb.add(rp.before_row, rp.before_col);
-        la.add(rp.loo_row, rp.loo_col);
-      }
-    }
-    res.points.push_back(rp);
-  }
-  for (const FitPoint& p : check) {
-    const Obs o = observe(source, p);
-    RefinedPoint rp;
-    rp.id = p.id;
-    rp.check = true;
-    rp.before_row = o.rr - o.r;
-    rp.before_col = o.rc - o.c;
-    after(a, o, rp.after_row, rp.after_col);
-    rp.loo_row = rp.loo_col = std::numeric_limits<double>::quiet_NaN();
-    kb.add(rp.before_row, rp.before_col);
-    ka.add(rp.after_row, rp.after_col);
-    res.points.push_back(rp);
-  }
-  res.control_before = cb.get();
-  res.control_after = ca.get();
-  res.loo_before = lb.get();
-  res.loo_after = la.get();
-  res.check_before = kb.get();
-  res.check_after = ka.get();
-
-  // ERR_BIAS / ERR_RAND (RPC00B: metres per horizontal axis) from the
-  // independent residuals: check points, else leave-one-out, else control.
-  res.gsd_m = ground_sample_distance_m(source);
-  const ResidualSummary& e = res.check_after.points > 0 ? res.check_after
-                             : res.loo_after.points > 0 ? res.loo_after
-                                                        : res.control_after;
-  res.error_source = res.check_after.points > 0 ? "check points"
-                     : res.loo_after.points > 0 ? "leave-one-out residuals of the control points"
-                                                : "control points (no independent points)";
-  const double bias_px =
-      std::sqrt((e.mean_row_px * e.mean_row_px + e.mean_col_px * e.mean_col_px) / 2.0);
-  const double rand_px =
-      std::sqrt((e.std_row_px * e.std_row_px + e.std_col_px * e.std_col_px) / 2.0);
-
-  res.corrected = source;
-  res.corrected.affine_correction = a;
-  res.corrected.err_bias = bias_px * res.gsd_m;
-  res.corrected.err_rand = rand_px * res.gsd_m;
-  res.corrected.source_path.clear();
-  res.corrected.source_format.clear();
-  res.standard = fold_affine_correction(source, a);
-  res.standard.model.err_bias = res.corrected.err_bias;
-  res.standard.model.err_rand = res.corrected.err_rand;
-  if (res.standard.method == FoldMethod::Refit)
-    res.notes.push_back(
-        "the RPC has separate line and sample denominators, so the affine "
-        "correction has no exact RPC form; the standard RPC is a refit over "
-        "the domain, max approximation error " +
-        format_double(res.standard.max_error_px) + " px");
+  const std::vector<bool> outlier = estimate_without_outliers(obs, control, opt, res);
+  add_control_residuals(obs, control, outlier, opt.kind, res);
+  add_check_residuals(source, check, res);
+  finish_refinement(source, res);
   return res;
 }
 

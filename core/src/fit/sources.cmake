@@ -3,6 +3,7 @@ set(RFM_FIT_SOURCES
   src/fit/fit_normalization.cpp
   src/fit/fit_report.cpp
   src/fit/fit_requirements.cpp
+  src/fit/fitted_model_finish.cpp
   src/fit/gcp_fit.cpp
   src/fit/rational_fit.cpp
   src/fit/regularized_least_squares.cpp
@@ -16,6 +17,7 @@ set(RFM_FIT_PRIVATE_HEADERS
   src/fit/outlier_rejection.hpp
   src/fit/rational_fit.hpp
   src/fit/regularized_least_squares.hpp
+  src/fit/unwrapped_longitude.hpp
 )
 # The public API of fit: installed.
 set(RFM_FIT_HEADERS
@@ -23,6 +25,7 @@ set(RFM_FIT_HEADERS
   include/rfm/fit/fit_normalization.hpp
   include/rfm/fit/fit_report.hpp
   include/rfm/fit/fit_requirements.hpp
+  include/rfm/fit/fitted_model_finish.hpp
   include/rfm/fit/gcp_fit.hpp
   include/rfm/fit/rfm_fit.hpp
   include/rfm/fit/rpc_refinement.hpp

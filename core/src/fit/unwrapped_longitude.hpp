@@ -1,0 +1,18 @@
+// The one rule by which the fit unwraps longitudes across the antimeridian:
+// the normalization (fit_normalization.cpp) and the validity box
+// (fitted_model_finish.cpp) of a model use it alike. Internal header.
+#pragma once
+
+namespace rfm::detail {
+
+/// `lon` moved by whole turns to within 180 degrees of `centre`, e.g.
+/// -179.95 next to 179.9 is 180.05: the points of a scene across +-180 degrees
+/// span a few kilometres, not the globe.
+inline double unwrapped_longitude(double lon, double centre) {
+  double d = lon - centre;
+  while (d > 180.0) d -= 360.0;
+  while (d <= -180.0) d += 360.0;
+  return centre + d;
+}
+
+}  // namespace rfm::detail
