@@ -1,14 +1,12 @@
 // `rfm fit`: an RFM from a rigorous sensor model by the terrain-independent
 // scheme (Gong & Zhang 2003): control points on an image grid x height
 // layers, check points on a denser offset grid, the fit of one variant (or
-// all nine for the accuracy tables), the model written to every -o.
+// all nine for the accuracy tables), the model written to every -o. The job
+// is the library's (rfm/fit/sensor_fit.hpp); this file parses and prints.
 #include <cpl_progress.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -16,17 +14,8 @@
 #include "commands.hpp"
 #include "fit_gcps.hpp"
 #include "rfm/fit/fit_report.hpp"
-#include "rfm/fit/rfm_fit.hpp"
-#include "rfm/fit/terrain_independent_points.hpp"
-#include "rfm/formats/model_io.hpp"
-#include "rfm/sensors/frame_camera.hpp"
-#include "rfm/sensors/linear_pushbroom.hpp"
-#include "rfm/sensors/readers/frame_camera_readers.hpp"
-#include "rfm/sensors/readers/rigorous_model_json.hpp"
-#include "rfm/sensors/readers/sensor_model_io.hpp"
-#include "rfm/util/atomic_file.hpp"
+#include "rfm/fit/sensor_fit.hpp"
 #include "rfm/util/error.hpp"
-#include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace rfm::cli {
@@ -148,159 +137,57 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-std::optional<double> model_pixel_size_mm(const SensorModel& model) {
-  if (auto* f = dynamic_cast<const FrameCamera*>(&model)) return f->interior().pixel_size_mm;
-  if (auto* p = dynamic_cast<const LinearPushbroom*>(&model)) return p->interior().pixel_size_mm;
-  return std::nullopt;
-}
-
-// The ground box the control points span: the model's validity domain.
-GroundBox control_box(const FitPoints& pts, const Normalization& n) {
-  GroundBox b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  for (const FitPoint& p : pts) {
-    const double lon = n.lon_off + wrapped_longitude_difference(p.lon, n.lon_off);
-    b.min_lon = std::min(b.min_lon, lon);
-    b.max_lon = std::max(b.max_lon, lon);
-    b.min_lat = std::min(b.min_lat, p.lat);
-    b.max_lat = std::max(b.max_lat, p.lat);
-    b.min_height = std::min(b.min_height, p.height);
-    b.max_height = std::max(b.max_height, p.height);
-  }
-  return b;
-}
-
-/// Replaces every "{name}" in `pattern` by `name`.
-std::string expand_name(std::string pattern, const std::string& name) {
-  for (std::size_t at = pattern.find("{name}"); at != std::string::npos;
-       at = pattern.find("{name}", at + name.size()))
-    pattern.replace(at, 6, name);
-  return pattern;
-}
-
-/// What one fit needs besides the sensor model: the parsed options.
-struct FitJob {
-  FitOptions fit;
-  TerrainPointOptions points;
-  std::optional<HeightRange> height_range;
-  std::optional<std::string> dem, check_dem;
-  std::optional<double> pixel_size;
-  bool all_variants = false, json = false, overwrite = false;
-  bool inverse = false;  ///< also fit the image -> ground form (eq. 4)
-};
-
-/// The inverse RFM's accuracy at check points: metres east and north, from
-/// the WGS84 radii at each point.
-struct InverseAccuracy {
-  double rms_m = 0.0, max_m = 0.0;
-};
-InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pts) {
-  InverseAccuracy a;
-  double sum = 0.0;
-  for (const FitPoint& p : pts) {
-    const GroundPoint g = image_to_ground_direct(inv, {p.col, p.row}, p.height);
-    const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
-    const double dx = wrapped_longitude_difference(g.lon, p.lon) * mpd.east;
-    const double dy = (g.lat - p.lat) * mpd.north;
-    sum += dx * dx + dy * dy;
-    a.max_m = std::max({a.max_m, std::fabs(dx), std::fabs(dy)});
-  }
-  if (!pts.empty()) a.rms_m = std::sqrt(sum / (2.0 * static_cast<double>(pts.size())));
-  return a;
-}
-
-/// Fits one sensor model and writes its outputs; returns the JSON summary.
-std::string fit_one(const SensorModel& sensor, const std::string& title, const FitJob& job,
-                    const std::vector<std::string>& outputs,
-                    const std::optional<std::string>& report_path, GDALProgressFunc progress,
-                    void* progress_data) {
-  TerrainPointOptions tp = job.points;
-  if (job.height_range) tp.heights = *job.height_range;
-  if (job.dem) {
-    tp.heights = height_range_from_dem(sensor, *job.dem);
-    tp.dem_path = *job.dem;
-  }
-  if (job.check_dem) tp.dem_path = *job.check_dem;
-  if (!tp.heights && tp.dem_path.empty())
-    throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
-  if (!tp.heights) tp.heights = height_range_from_dem(sensor, tp.dem_path);
-
-  const TerrainIndependentPoints points =
-      make_terrain_independent_points(sensor, tp, progress, progress_data);
-
-  const FitOptions& fit = job.fit;
-  FitReport report;
-  report.title = title;
-  report.pixel_size_mm = job.pixel_size ? job.pixel_size : model_pixel_size_mm(sensor);
-  RfmModel model;
-  VariantReport chosen = fit_and_evaluate(points.control, points.check, fit, &model);
-  if (!chosen.fitted) throw Error(title, chosen.error);
-  if (job.all_variants) {
-    for (const auto& [o, d] : all_fit_variants()) {
-      if (o == fit.order && d == fit.denominator) {
-        report.variants.push_back(chosen);
-        continue;
-      }
-      FitOptions other = fit;
-      other.order = o;
-      other.denominator = d;
-      report.variants.push_back(fit_and_evaluate(points.control, points.check, other));
-    }
-  } else {
-    report.variants.push_back(chosen);
-  }
-
-  if (chosen.check && chosen.check->object_failures < chosen.check->points)
-    model.err_rand = chosen.check->horizontal_rms_per_axis_m();
-  std::optional<InverseAccuracy> inverse_check;
-  if (job.inverse) {
-    // eq. 4, fitted on the same control points: the same normalization, so
-    // it is stored as the model's "inverse" (the start of the exact Newton
-    // inverse; JSON only, RPB and _RPC.TXT have no place for it).
-    const InverseFitResult inv = fit_inverse_rfm(points.control, fit);
-    model.inverse = static_cast<const InverseRfm&>(inv.model);
-    inverse_check =
-        inverse_accuracy(inv.model, points.check.empty() ? points.control : points.check);
-  }
-  model.ground_validity = control_box(points.control, model.norm);
-  model.image_validity =
-      ImageBox{0.0, static_cast<double>(sensor.width()), 0.0, static_cast<double>(sensor.height())};
-  for (const std::string& out : outputs) write_model(model, out, job.overwrite);
-
-  const std::string report_json = format_fit_report_json(report);
-  if (report_path) write_file_atomically(*report_path, report_json, job.overwrite);
-
+// The --json summary of one image.
+std::string json_summary(const SensorFitImage& image) {
+  const RfmModel& model = image.model;
   std::ostringstream os;
-  if (job.json) {
-    os << "{\n\"name\": " << json_string(title) << ",\n\"outputs\": [";
-    for (std::size_t i = 0; i < outputs.size(); ++i)
-      os << (i ? ", " : "") << json_string(outputs[i]);
-    os << "],\n\"order\": " << fit.order << ",\n\"denominator\": \"" << to_string(fit.denominator)
-       << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
-       << ",\n\"inverse_check_m\": "
-       << (inverse_check ? "{\"rms\": " + format_double(inverse_check->rms_m) +
-                               ", \"max\": " + format_double(inverse_check->max_m) + "}"
-                         : std::string("null"))
-       << ",\n\"report\": " << report_json << "}";
-    // The text report lists the warnings; with --json they also go to stderr.
-    for (const std::string& w : chosen.diagnostics.warnings)
-      std::fprintf(stderr, "rfm fit: warning: %s: %s\n", title.c_str(), w.c_str());
-  } else {
-    std::fputs(format_fit_report_text(report).c_str(), stdout);
-    if (inverse_check)
+  os << "{\n\"name\": " << json_string(image.title) << ",\n\"outputs\": [";
+  for (std::size_t i = 0; i < image.outputs.size(); ++i)
+    os << (i ? ", " : "") << json_string(image.outputs[i]);
+  os << "],\n\"order\": " << image.chosen.order << ",\n\"denominator\": \""
+     << to_string(image.chosen.denominator)
+     << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
+     << ",\n\"inverse_check_m\": "
+     << (image.inverse_check ? "{\"rms\": " + format_double(image.inverse_check->rms_m) +
+                                   ", \"max\": " + format_double(image.inverse_check->max_m) + "}"
+                             : std::string("null"))
+     << ",\n\"report\": " << image.report_json << "}";
+  return os.str();
+}
+
+void print_json(const SensorFitResult& result) {
+  // The text report lists the warnings; with --json they also go to stderr.
+  for (const std::string& w : result.warnings)
+    std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+  if (!result.batch) {
+    std::printf("%s\n", json_summary(result.images.front()).c_str());
+    return;
+  }
+  std::printf("[\n");
+  for (std::size_t i = 0; i < result.images.size(); ++i)
+    std::printf("%s%s\n", json_summary(result.images[i]).c_str(),
+                i + 1 < result.images.size() ? "," : "");
+  std::printf("]\n");
+}
+
+void print_text(const SensorFitResult& result) {
+  for (const SensorFitImage& image : result.images) {
+    std::fputs(format_fit_report_text(image.report).c_str(), stdout);
+    if (image.inverse_check)
       std::printf(
           "\nInverse RFM (eq. 4, image + height -> ground), %s points: RMS %.3g m per "
           "axis, max %.3g m\n",
-          points.check.empty() ? "control" : "check", inverse_check->rms_m, inverse_check->max_m);
-    for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
+          image.inverse_check->at_check_points ? "check" : "control", image.inverse_check->rms_m,
+          image.inverse_check->max_m);
+    for (const std::string& out : image.outputs) std::printf("wrote %s\n", out.c_str());
   }
-  return os.str();
 }
 
 int run_fit(const std::vector<std::string>& raw) {
   // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
   if (has_gcps_option(raw)) return run_fit_gcps(raw);
   std::vector<std::string> args = raw;
-  FitJob job;
+  SensorFitOptions job;
   job.height_range = take_height_range(args);
   Arguments a(args);
   if (a.flag({"--help", "-h"})) {
@@ -321,9 +208,9 @@ int run_fit(const std::vector<std::string>& raw) {
   const std::optional<std::string> regularization = a.value({"--regularization"});
   job.all_variants = a.flag({"--all-variants"});
   job.inverse = a.flag({"--inverse"});
-  job.pixel_size = a.number({"--pixel-size-mm"});
+  job.pixel_size_mm = a.number({"--pixel-size-mm"});
   const std::optional<std::string> report_path = a.value({"--report"});
-  job.json = a.flag({"--json"});
+  const bool json = a.flag({"--json"});
   const bool quiet = a.flag({"--quiet", "-q"});
   job.overwrite = a.flag({"--overwrite"});
   const std::vector<std::string> rest = a.positionals();
@@ -357,86 +244,29 @@ int run_fit(const std::vector<std::string>& raw) {
       throw UsageError(std::string("--model-format: ") + e.what());
     }
   }
-  if (job.pixel_size && !(*job.pixel_size > 0.0))
+  if (job.pixel_size_mm && !(*job.pixel_size_mm > 0.0))
     throw UsageError("--pixel-size-mm expects a positive number");
-  if (grid) job.points.control_grid = parse_grid(*grid, "--grid");
+  if (grid) job.control_grid = parse_grid(*grid, "--grid");
   if (layers) {
     if (*layers < 1 || *layers != std::floor(*layers))
       throw UsageError("--layers expects a whole number >= 1");
-    job.points.layers = static_cast<int>(*layers);
+    job.layers = static_cast<int>(*layers);
   }
-  if (check_grid) job.points.check_grid = parse_grid(*check_grid, "--check-grid");
+  if (check_grid) job.check_grid = parse_grid(*check_grid, "--check-grid");
   if (!job.height_range && !job.dem && !job.check_dem)
     throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
 
-  // One file may hold several images (OpenSfM, orthority): one fit each.
-  std::vector<NamedSensorModel> models;
-  if (interior) {
-    for (NamedFrameCamera& c : read_orthority_frame_cameras(*model_path, *interior))
-      models.push_back({c.name, std::move(c.model)});
-  } else {
-    models = read_sensor_models(*model_path, format);
-  }
-  if (models.empty()) throw Error(*model_path, "holds no image model");
-  const bool batch = models.size() > 1;
-  if (batch) {
-    for (const std::string& out : outputs)
-      if (out.find("{name}") == std::string::npos)
-        throw UsageError(*model_path + " holds " + std::to_string(models.size()) +
-                         " images: put {name} in every -o (e.g. -o out/{name}.RPB) to get one "
-                         "RPC per image");
-    if (report_path && report_path->find("{name}") == std::string::npos)
-      throw UsageError("with several images, put {name} in --report too");
-  }
-
-  // Everything that can be refused is refused before the work starts.
-  auto outputs_of = [&](const std::string& name) {
-    std::vector<std::string> o;
-    for (const std::string& out : outputs) o.push_back(batch ? expand_name(out, name) : out);
-    return o;
-  };
-  auto report_of = [&](const std::string& name) -> std::optional<std::string> {
-    if (!report_path) return std::nullopt;
-    return batch ? expand_name(*report_path, name) : *report_path;
-  };
-  for (const NamedSensorModel& m : models) {
-    for (const std::string& out : outputs_of(m.name)) {
-      format_for_destination(out);
-      const std::filesystem::path folder = std::filesystem::path(out).parent_path();
-      if (!folder.empty() && !std::filesystem::is_directory(folder))
-        throw Error(out, "the folder " + folder.string() + " does not exist; create it first");
-      if (!job.overwrite && std::filesystem::exists(out))
-        throw Error(out, "the output exists; use --overwrite to replace it");
-    }
-    const std::optional<std::string> rp = report_of(m.name);
-    if (rp && !job.overwrite && std::filesystem::exists(*rp))
-      throw Error(*rp, "the report exists; use --overwrite to replace it");
-  }
-
-  const bool progress = !quiet && !job.json;
-  std::vector<std::string> summaries;
-  const double count = static_cast<double>(models.size());
-  for (std::size_t i = 0; i < models.size(); ++i) {
-    const NamedSensorModel& m = models[i];
-    void* scaled = progress ? GDALCreateScaledProgress(static_cast<double>(i) / count,
-                                                       static_cast<double>(i + 1) / count,
-                                                       GDALTermProgress, nullptr)
-                            : nullptr;
-    const std::string title = batch ? m.name : *model_path;
-    summaries.push_back(fit_one(*m.model, title, job, outputs_of(m.name), report_of(m.name),
-                                progress ? GDALScaledProgress : nullptr, scaled));
-    if (scaled) GDALDestroyScaledProgress(scaled);
-  }
-  if (job.json) {
-    if (!batch) {
-      std::printf("%s\n", summaries.front().c_str());
-    } else {
-      std::printf("[\n");
-      for (std::size_t i = 0; i < summaries.size(); ++i)
-        std::printf("%s%s\n", summaries[i].c_str(), i + 1 < summaries.size() ? "," : "");
-      std::printf("]\n");
-    }
-  }
+  job.model_path = *model_path;
+  job.model_format = format;
+  job.interior = interior;
+  job.outputs = outputs;
+  job.report_path = report_path;
+  if (!quiet && !json) job.progress = GDALTermProgress;
+  const SensorFitResult result = run_sensor_fit(job);
+  if (json)
+    print_json(result);
+  else
+    print_text(result);
   return 0;
 }
 

@@ -1,16 +1,16 @@
+// `rfm fit --gcps`: the terrain-dependent fit (Gong & Zhang 2003, section
+// 3.2). The job is the library's (rfm/fit/gcp_fit_job.hpp); this file parses
+// and prints.
 #include "fit_gcps.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 
 #include "arguments.hpp"
 #include "gcp_options.hpp"
-#include "rfm/fit/gcp_fit.hpp"
-#include "rfm/formats/model_io.hpp"
-#include "rfm/util/atomic_file.hpp"
+#include "rfm/fit/gcp_fit_job.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 
@@ -49,6 +49,27 @@ std::string json_quote(const std::string& s) {
     o += c;
   }
   return o + "\"";
+}
+
+void print_json(const GcpFitJobResult& r, const std::vector<std::string>& outputs) {
+  const RfmModel& m = r.fit.model;
+  std::ostringstream os;
+  os << "{\n\"outputs\": [";
+  for (std::size_t i = 0; i < outputs.size(); ++i) os << (i ? ", " : "") << json_quote(outputs[i]);
+  os << "],\n\"order\": " << r.fit.report.order << ",\n\"denominator\": \""
+     << to_string(r.fit.report.denominator)
+     << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")
+     << ",\n\"report\": " << r.report_json << "}\n";
+  std::fputs(os.str().c_str(), stdout);
+}
+
+void print_text(const GcpFitJobResult& r, const std::string& gcps_path,
+                const std::vector<std::string>& outputs) {
+  std::printf("%zu GCPs read from %s: %zu control, %zu check\n", r.gcps.read, gcps_path.c_str(),
+              r.gcps.control.size(), r.gcps.check.size());
+  std::fputs(format_gcp_fit_text(r.fit).c_str(), stdout);
+  std::fputs(format_fit_report_text(r.report).c_str(), stdout);
+  for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
 }
 
 }  // namespace
@@ -105,67 +126,17 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
       throw UsageError("--folds expects a whole number >= 2");
     opt.folds = static_cast<int>(*folds);
   }
-  for (const std::string& out : outputs) {
-    format_for_destination(out);
-    if (!overwrite && std::filesystem::exists(out))
-      throw Error(out, "the output exists; use --overwrite to replace it");
-  }
-
-  const Gcps gcps = read_command_gcps(g);
-  FitPoints control, check;
-  split_gcps(gcps, control, check);
-  GcpFitResult r;
-  try {
-    r = fit_rfm_to_gcps(control, check, opt);
-  } catch (const Error& e) {
-    throw Error(g.path, e.what());
-  }
-
-  RfmModel& m = r.model;
-  if (r.report.check && r.report.check->points > 0 &&
-      r.report.check->object_failures < r.report.check->points)
-    m.err_rand = r.report.check->horizontal_rms_per_axis_m();
-  GroundBox gb{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  ImageBox ib{1e300, -1e300, 1e300, -1e300};
-  for (const FitPoint& p : r.control) {
-    gb.min_lon = std::min(gb.min_lon, p.lon);
-    gb.max_lon = std::max(gb.max_lon, p.lon);
-    gb.min_lat = std::min(gb.min_lat, p.lat);
-    gb.max_lat = std::max(gb.max_lat, p.lat);
-    gb.min_height = std::min(gb.min_height, p.height);
-    gb.max_height = std::max(gb.max_height, p.height);
-    ib.min_col = std::min(ib.min_col, p.col);
-    ib.max_col = std::max(ib.max_col, p.col);
-    ib.min_row = std::min(ib.min_row, p.row);
-    ib.max_row = std::max(ib.max_row, p.row);
-  }
-  m.ground_validity = gb;
-  m.image_validity = g.read.image_box ? *g.read.image_box : ib;
-  for (const std::string& out : outputs) write_model(m, out, overwrite);
-
-  FitReport report;
-  report.title = g.path;
-  report.variants.push_back(r.report);
-  const std::string report_json = "{\n\"fit\": " + format_fit_report_json(report) +
-                                  ",\n\"gcps\": " + format_gcp_fit_json(r) + "\n}\n";
-  if (report_path) write_file_atomically(*report_path, report_json, overwrite);
-  if (json) {
-    std::ostringstream os;
-    os << "{\n\"outputs\": [";
-    for (std::size_t i = 0; i < outputs.size(); ++i)
-      os << (i ? ", " : "") << json_quote(outputs[i]);
-    os << "],\n\"order\": " << r.report.order << ",\n\"denominator\": \""
-       << to_string(r.report.denominator)
-       << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")
-       << ",\n\"report\": " << report_json << "}\n";
-    std::fputs(os.str().c_str(), stdout);
-  } else {
-    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(), g.path.c_str(),
-                control.size(), check.size());
-    std::fputs(format_gcp_fit_text(r).c_str(), stdout);
-    std::fputs(format_fit_report_text(report).c_str(), stdout);
-    for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
-  }
+  GcpFitJobOptions job;
+  job.gcps = gcp_source(g);
+  job.fit = opt;
+  job.outputs = outputs;
+  job.report_path = report_path;
+  job.overwrite = overwrite;
+  const GcpFitJobResult r = run_gcp_fit_job(job);
+  if (json)
+    print_json(r, outputs);
+  else
+    print_text(r, g.path, outputs);
   return 0;
 }
 

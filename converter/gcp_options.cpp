@@ -68,10 +68,12 @@ ImageBox image_box_of(const std::string& image) {
   return b;
 }
 
-Gcps read_command_gcps(const GcpCommandOptions& o) {
-  Gcps g = read_gcps(o.path, o.read);
-  if (o.check_fraction > 0.0) withhold_check_points(g, o.check_fraction);
-  return g;
+GcpSource gcp_source(const GcpCommandOptions& o) {
+  GcpSource s;
+  s.path = o.path;
+  s.read = o.read;
+  s.check_fraction = o.check_fraction;
+  return s;
 }
 
 }  // namespace rfm::cli

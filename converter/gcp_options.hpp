@@ -6,6 +6,7 @@
 #include <string>
 
 #include "arguments.hpp"
+#include "rfm/fit/gcp_source.hpp"
 #include "rfm/gcps/gcp_io.hpp"
 
 namespace rfm::cli {
@@ -25,8 +26,8 @@ GcpCommandOptions take_gcp_options(Arguments& a);
 /// The usage lines of these options.
 extern const char* const kGcpOptionsUsage;
 
-/// Reads the GCPs (rfm::Error on bad files) and withholds check points.
-Gcps read_command_gcps(const GcpCommandOptions& o);
+/// Where the library's GCP jobs read the GCPs from (rfm/fit/gcp_source.hpp).
+GcpSource gcp_source(const GcpCommandOptions& o);
 
 /// Image size of a GDAL dataset as a box (GDAL convention); UsageError when
 /// GDAL cannot open it.

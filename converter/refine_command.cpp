@@ -1,17 +1,14 @@
 // `rfm refine`: an existing RPC corrected with GCPs by the affine-corrected
 // RFM (Gong & Zhang 2003, section 5.2; RPC bias compensation). The exact
 // corrected model goes to .json outputs, the standard RPC (correction folded
-// into the coefficients, or refitted) to .RPB / _RPC.TXT and --attach.
+// into the coefficients, or refitted) to .RPB / _RPC.TXT and --attach. The
+// job is the library's (rfm/fit/refine_job.hpp); this file parses and prints.
 #include <cstdio>
-#include <filesystem>
 
 #include "arguments.hpp"
 #include "commands.hpp"
 #include "gcp_options.hpp"
-#include "rfm/fit/rpc_refinement.hpp"
-#include "rfm/formats/attach_model.hpp"
-#include "rfm/formats/model_io.hpp"
-#include "rfm/util/atomic_file.hpp"
+#include "rfm/fit/refine_job.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm::cli {
@@ -42,6 +39,16 @@ const char* const kUsage =
     "  --overwrite          replace existing outputs\n"
     "GCP options:\n";
 
+void print_text(const RefineJobResult& r, const std::string& gcps_path) {
+  std::printf("%zu GCPs read from %s: %zu control, %zu check\n", r.gcps.read, gcps_path.c_str(),
+              r.gcps.control.size(), r.gcps.check.size());
+  std::fputs(format_refine_text(r.refinement).c_str(), stdout);
+  for (const RefineOutput& out : r.outputs)
+    std::printf("wrote %s (%s)\n", out.path.c_str(),
+                out.exact ? "exact corrected model" : "standard RPC");
+  if (r.attached_path) std::printf("attached %s\n", r.attached_path->c_str());
+}
+
 int run_refine(const std::vector<std::string>& raw) {
   Arguments a(raw);
   if (a.flag({"--help", "-h"})) {
@@ -61,53 +68,25 @@ int run_refine(const std::vector<std::string>& raw) {
   const std::vector<std::string> pos = a.positionals();
   if (pos.size() != 1) throw UsageError("give exactly one SOURCE model");
   if (outputs.empty() && !attach) throw UsageError("give -o OUTPUT and/or --attach IMAGE");
-  RefineOptions opt;
-  opt.outlier_threshold_px = g.outlier_threshold;
-  AttachAs attach_as = AttachAs::Rpb;
+  RefineJobOptions job;
+  job.refine.outlier_threshold_px = g.outlier_threshold;
   try {
-    if (correction) opt.kind = correction_from_string(*correction);
-    if (as) attach_as = attach_as_from_string(*as);
+    if (correction) job.refine.kind = correction_from_string(*correction);
+    if (as) job.attach_as = attach_as_from_string(*as);
   } catch (const Error& e) {
     throw UsageError(e.what());
   }
-  for (const std::string& out : outputs) {
-    format_for_destination(out);
-    if (!overwrite && std::filesystem::exists(out))
-      throw Error(out, "the output exists; use --overwrite to replace it");
-  }
-
-  const RfmModel source = read_model(pos.front());
-  if (!g.read.image_box) g.read.image_box = source.image_domain();
-  const Gcps gcps = read_command_gcps(g);
-  FitPoints control, check;
-  split_gcps(gcps, control, check);
-  RefineResult r;
-  try {
-    r = refine_rpc(source, control, check, opt);
-  } catch (const Error& e) {
-    throw Error(g.path, e.what());
-  }
-  for (const std::string& out : outputs) {
-    const bool exact = format_for_destination(out) == ModelFormat::Json;
-    write_model(exact ? r.corrected : r.standard.model, out, overwrite);
-  }
-  std::string attached;
-  if (attach) attached = attach_model(r.standard.model, *attach, attach_as, overwrite).written_path;
-
-  const std::string report_json = format_refine_json(r);
-  if (report_path) write_file_atomically(*report_path, report_json + "\n", overwrite);
-  if (json) {
-    std::fputs((report_json + "\n").c_str(), stdout);
-  } else {
-    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(), g.path.c_str(),
-                control.size(), check.size());
-    std::fputs(format_refine_text(r).c_str(), stdout);
-    for (const std::string& out : outputs)
-      std::printf("wrote %s (%s)\n", out.c_str(),
-                  format_for_destination(out) == ModelFormat::Json ? "exact corrected model"
-                                                                   : "standard RPC");
-    if (attach) std::printf("attached %s\n", attached.c_str());
-  }
+  job.source_path = pos.front();
+  job.gcps = gcp_source(g);
+  job.outputs = outputs;
+  job.attach_image = attach;
+  job.report_path = report_path;
+  job.overwrite = overwrite;
+  const RefineJobResult r = run_refine_job(job);
+  if (json)
+    std::fputs((r.report_json + "\n").c_str(), stdout);
+  else
+    print_text(r, g.path);
   return 0;
 }
 

@@ -41,6 +41,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
                    c.name);
       return 2;
+    } catch (const rfm::Error& e) {
+      // The library's jobs refuse contradictory options as usage errors too.
+      if (e.kind() != rfm::ErrorKind::Usage) {
+        std::fprintf(stderr, "rfm %s: error: %s\n", c.name, e.what());
+        return 1;
+      }
+      std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
+                   c.name);
+      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "rfm %s: error: %s\n", c.name, e.what());
       return 1;

@@ -1,0 +1,33 @@
+#include "fit/output_checks.hpp"
+
+#include <filesystem>
+
+#include "rfm/formats/model_io.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm::detail {
+
+namespace {
+
+void require_folder(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw Error(path, "the folder " + folder.string() + " does not exist; create it first");
+}
+
+}  // namespace
+
+void require_writable_model_output(const std::string& path, bool overwrite) {
+  format_for_destination(path);
+  require_folder(path);
+  if (!overwrite && std::filesystem::exists(path))
+    throw Error(path, "the output exists; use --overwrite to replace it");
+}
+
+void require_writable_report(const std::string& path, bool overwrite) {
+  require_folder(path);
+  if (!overwrite && std::filesystem::exists(path))
+    throw Error(path, "the report exists; use --overwrite to replace it");
+}
+
+}  // namespace rfm::detail

@@ -1,0 +1,17 @@
+// What every fit job refuses before it starts the work, so that a bad output
+// name costs nothing and leaves no partial results. Internal header.
+#pragma once
+
+#include <string>
+
+namespace rfm::detail {
+
+/// Throws rfm::Error naming PATH when its name implies no model format
+/// (format_for_destination), its folder does not exist, or it exists and
+/// `overwrite` is false.
+void require_writable_model_output(const std::string& path, bool overwrite);
+
+/// The same for a report (any name).
+void require_writable_report(const std::string& path, bool overwrite);
+
+}  // namespace rfm::detail

@@ -1,0 +1,41 @@
+#include "rfm/fit/refine_job.hpp"
+
+#include "fit/output_checks.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+
+namespace rfm {
+
+RefineJobResult run_refine_job(const RefineJobOptions& o) {
+  if (o.outputs.empty() && !o.attach_image)
+    throw Error(ErrorKind::Usage, ErrorLocation{}, "give -o OUTPUT and/or --attach IMAGE");
+  for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
+  if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
+
+  const RfmModel source = read_model(o.source_path);
+  GcpSource gcps = o.gcps;
+  if (!gcps.read.image_box) gcps.read.image_box = source.image_domain();
+  RefineJobResult r;
+  r.gcps = read_gcp_source(gcps);
+  try {
+    r.refinement = refine_rpc(source, r.gcps.control, r.gcps.check, o.refine);
+  } catch (const Error& e) {
+    throw Error(gcps.path, e.what());
+  }
+
+  for (const std::string& out : o.outputs) {
+    const bool exact = format_for_destination(out) == ModelFormat::Json;
+    write_model(exact ? r.refinement.corrected : r.refinement.standard.model, out, o.overwrite);
+    r.outputs.push_back({out, exact});
+  }
+  if (o.attach_image)
+    r.attached_path =
+        attach_model(r.refinement.standard.model, *o.attach_image, o.attach_as, o.overwrite)
+            .written_path;
+  r.report_json = format_refine_json(r.refinement);
+  if (o.report_path) write_file_atomically(*o.report_path, r.report_json + "\n", o.overwrite);
+  return r;
+}
+
+}  // namespace rfm

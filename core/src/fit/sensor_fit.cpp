@@ -1,0 +1,221 @@
+#include "rfm/fit/sensor_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "fit/output_checks.hpp"
+#include "rfm/fit/fitted_model_finish.hpp"
+#include "rfm/formats/model_io.hpp"
+#include "rfm/sensors/frame_camera.hpp"
+#include "rfm/sensors/linear_pushbroom.hpp"
+#include "rfm/sensors/readers/frame_camera_readers.hpp"
+#include "rfm/util/atomic_file.hpp"
+#include "rfm/util/error.hpp"
+#include "rfm/util/metres_per_degree.hpp"
+
+namespace rfm {
+namespace {
+
+[[noreturn]] void usage_error(const std::string& message) {
+  throw Error(ErrorKind::Usage, ErrorLocation{}, message);
+}
+
+void require_complete_options(const SensorFitOptions& o) {
+  if (o.model_path.empty()) usage_error("--model MODEL is required");
+  if (o.outputs.empty()) usage_error("at least one -o OUTPUT is required");
+  if (o.height_range && o.dem)
+    usage_error("give either --height-range or --dem for the layers, not both");
+  if (!o.height_range && !o.dem && !o.check_dem)
+    usage_error("give the heights of the layers: --height-range MIN MAX or --dem DEM");
+}
+
+// One file may hold several images (OpenSfM, orthority): one fit each.
+std::vector<NamedSensorModel> read_models(const SensorFitOptions& o) {
+  std::vector<NamedSensorModel> models;
+  if (o.interior) {
+    for (NamedFrameCamera& c : read_orthority_frame_cameras(o.model_path, *o.interior))
+      models.push_back({c.name, std::move(c.model)});
+  } else {
+    models = read_sensor_models(o.model_path, o.model_format);
+  }
+  if (models.empty()) throw Error(o.model_path, "holds no image model");
+  return models;
+}
+
+void require_name_placeholders(const SensorFitOptions& o, std::size_t images) {
+  for (const std::string& out : o.outputs)
+    if (out.find("{name}") == std::string::npos)
+      usage_error(o.model_path + " holds " + std::to_string(images) +
+                  " images: put {name} in every -o (e.g. -o out/{name}.RPB) to get one "
+                  "RPC per image");
+  if (o.report_path && o.report_path->find("{name}") == std::string::npos)
+    usage_error("with several images, put {name} in --report too");
+}
+
+/// Replaces every "{name}" in `pattern` by `name`.
+std::string expand_name(std::string pattern, const std::string& name) {
+  for (std::size_t at = pattern.find("{name}"); at != std::string::npos;
+       at = pattern.find("{name}", at + name.size()))
+    pattern.replace(at, 6, name);
+  return pattern;
+}
+
+// The files of one image.
+struct ImageFiles {
+  std::vector<std::string> outputs;
+  std::optional<std::string> report;
+};
+ImageFiles files_of(const SensorFitOptions& o, const std::string& name, bool batch) {
+  ImageFiles f;
+  for (const std::string& out : o.outputs)
+    f.outputs.push_back(batch ? expand_name(out, name) : out);
+  if (o.report_path) f.report = batch ? expand_name(*o.report_path, name) : *o.report_path;
+  return f;
+}
+
+void require_writable_files(const ImageFiles& f, bool overwrite) {
+  for (const std::string& out : f.outputs) detail::require_writable_model_output(out, overwrite);
+  if (f.report) detail::require_writable_report(*f.report, overwrite);
+}
+
+// The layers' range and the check heights: --height-range, or the DEM under
+// the footprint; check points on --check-dem, else on --dem.
+TerrainPointOptions point_options(const SensorFitOptions& o, const SensorModel& sensor) {
+  TerrainPointOptions tp;
+  tp.control_grid = o.control_grid;
+  tp.layers = o.layers;
+  tp.check_grid = o.check_grid;
+  tp.dem = o.dem_options;
+  if (o.height_range) tp.heights = *o.height_range;
+  if (o.dem) {
+    tp.heights = height_range_from_dem(sensor, *o.dem, o.dem_options);
+    tp.dem_path = *o.dem;
+  }
+  if (o.check_dem) tp.dem_path = *o.check_dem;
+  if (!tp.heights) tp.heights = height_range_from_dem(sensor, tp.dem_path, o.dem_options);
+  return tp;
+}
+
+std::optional<double> model_pixel_size_mm(const SensorModel& model) {
+  if (auto* f = dynamic_cast<const FrameCamera*>(&model)) return f->interior().pixel_size_mm;
+  if (auto* p = dynamic_cast<const LinearPushbroom*>(&model)) return p->interior().pixel_size_mm;
+  return std::nullopt;
+}
+
+// The chosen variant into `image` (model and report row), then the other
+// eight for the report when asked, in the order of the paper's tables.
+void fit_variants(const TerrainIndependentPoints& points, const SensorFitOptions& o,
+                  SensorFitImage& image) {
+  const FitOptions& fit = o.fit;
+  image.chosen = fit_and_evaluate(points.control, points.check, fit, &image.model);
+  if (!image.chosen.fitted) throw Error(image.title, image.chosen.error);
+  if (!o.all_variants) {
+    image.report.variants.push_back(image.chosen);
+    return;
+  }
+  for (const auto& [order, denominator] : all_fit_variants()) {
+    if (order == fit.order && denominator == fit.denominator) {
+      image.report.variants.push_back(image.chosen);
+      continue;
+    }
+    FitOptions other = fit;
+    other.order = order;
+    other.denominator = denominator;
+    image.report.variants.push_back(fit_and_evaluate(points.control, points.check, other));
+  }
+}
+
+InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pts) {
+  InverseAccuracy a;
+  double sum = 0.0;
+  for (const FitPoint& p : pts) {
+    const GroundPoint g = image_to_ground_direct(inv, {p.col, p.row}, p.height);
+    const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
+    const double dx = wrapped_longitude_difference(g.lon, p.lon) * mpd.east;
+    const double dy = (g.lat - p.lat) * mpd.north;
+    sum += dx * dx + dy * dy;
+    a.max_m = std::max({a.max_m, std::fabs(dx), std::fabs(dy)});
+  }
+  if (!pts.empty()) a.rms_m = std::sqrt(sum / (2.0 * static_cast<double>(pts.size())));
+  return a;
+}
+
+// eq. 4, fitted on the same control points: the same normalization, so it
+// is stored as the model's "inverse" (the start of the exact Newton inverse;
+// JSON only, RPB and _RPC.TXT have no place for it).
+void fit_inverse(const TerrainIndependentPoints& points, const FitOptions& fit,
+                 SensorFitImage& image) {
+  const InverseFitResult inv = fit_inverse_rfm(points.control, fit);
+  image.model.inverse = static_cast<const InverseRfm&>(inv.model);
+  const bool at_check = !points.check.empty();
+  image.inverse_check = inverse_accuracy(inv.model, at_check ? points.check : points.control);
+  image.inverse_check->at_check_points = at_check;
+}
+
+SensorFitImage fit_image(const SensorModel& sensor, const std::string& name,
+                         const std::string& title, const SensorFitOptions& o,
+                         const ImageFiles& files, GDALProgressFunc progress, void* progress_data) {
+  SensorFitImage image;
+  image.name = name;
+  image.title = title;
+  const TerrainIndependentPoints points =
+      make_terrain_independent_points(sensor, point_options(o, sensor), progress, progress_data);
+  image.report.title = title;
+  image.report.pixel_size_mm = o.pixel_size_mm ? o.pixel_size_mm : model_pixel_size_mm(sensor);
+  fit_variants(points, o, image);
+  if (o.inverse) fit_inverse(points, o.fit, image);
+
+  FittedModelFinish finish;
+  finish.fitted_points = &points.control;
+  finish.image_validity =
+      ImageBox{0.0, static_cast<double>(sensor.width()), 0.0, static_cast<double>(sensor.height())};
+  finish.err_rand = err_rand_from_check(image.chosen.check);
+  finish_fitted_model(image.model, finish);
+
+  for (const std::string& out : files.outputs) write_model(image.model, out, o.overwrite);
+  image.outputs = files.outputs;
+  image.report_json = format_fit_report_json(image.report);
+  if (files.report) write_file_atomically(*files.report, image.report_json, o.overwrite);
+  image.report_path = files.report;
+  return image;
+}
+
+}  // namespace
+
+SensorFitResult run_sensor_fit(const SensorFitOptions& o) {
+  require_complete_options(o);
+  const std::vector<NamedSensorModel> models = read_models(o);
+  SensorFitResult result;
+  result.batch = models.size() > 1;
+  if (result.batch) require_name_placeholders(o, models.size());
+  // Everything that can be refused is refused before the work starts.
+  for (const NamedSensorModel& m : models)
+    require_writable_files(files_of(o, m.name, result.batch), o.overwrite);
+
+  const double count = static_cast<double>(models.size());
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const NamedSensorModel& m = models[i];
+    void* scaled = o.progress ? GDALCreateScaledProgress(static_cast<double>(i) / count,
+                                                         static_cast<double>(i + 1) / count,
+                                                         o.progress, o.progress_data)
+                              : nullptr;
+    struct ScaledProgressCloser {
+      void* p;
+      ~ScaledProgressCloser() {
+        if (p) GDALDestroyScaledProgress(p);
+      }
+    } closer{scaled};
+    const std::string title = result.batch ? m.name : o.model_path;
+    result.images.push_back(fit_image(*m.model, m.name, title, o, files_of(o, m.name, result.batch),
+                                      o.progress ? GDALScaledProgress : nullptr, scaled));
+    const SensorFitImage& image = result.images.back();
+    result.written.insert(result.written.end(), image.outputs.begin(), image.outputs.end());
+    if (image.report_path) result.written.push_back(*image.report_path);
+    for (const std::string& w : image.chosen.diagnostics.warnings)
+      result.warnings.push_back(title + ": " + w);
+  }
+  return result;
+}
+
+}  // namespace rfm
