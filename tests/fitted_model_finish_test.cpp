@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -93,6 +94,10 @@ TEST(FittedModelFinish, GcpsAcrossTheAntimeridianGiveABoxAFewKilometresWide) {
   EXPECT_LT(b.min_lon, 180.0);
   EXPECT_GT(b.max_lon, 180.0);
   expect_box_holds(b.min_lon, b.max_lon, m.norm.lon_off, gcps);
+  std::printf(
+      "GCPs across the antimeridian: validity box lon %.4f .. %.4f (%.1f km)\n", b.min_lon,
+      b.max_lon,
+      (b.max_lon - b.min_lon) * 111.32 * std::cos(0.5 * (b.min_lat + b.max_lat) * M_PI / 180));
   // The box is the GCPs' own: image box too.
   ASSERT_TRUE(m.image_validity.has_value());
   EXPECT_EQ(m.image_validity->min_col, image_box_of_points(gcps).min_col);
