@@ -148,7 +148,8 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
   const GDALDatasetUniquePtr owned = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
-  if (!owned) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+  if (!owned)
+    throw Error(path, "cannot open the DEM with GDAL: " + std::string(CPLGetLastErrorMsg()));
   const GDALDatasetH ds = detail::handle_of(owned);
   if (options_.band < 1 || options_.band > GDALGetRasterCount(ds))
     throw Error(path, "no band " + std::to_string(options_.band) + " (the DEM has " +
