@@ -175,41 +175,43 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
 }  // namespace
 
 namespace {
-// What the solution adds to the diagnostics prepare() filled.
-void take_solution_diagnostics(const detail::RationalFitOutput& out, FitDiagnostics& d) {
+// The steps both forms share (eq. 10-13): the normalization of the points,
+// the system `make_input` builds in it, its solution, the diagnostics.
+template <class MakeInput>
+detail::RationalFitOutput solve_rational(const FitPoints& control, const FitOptions& options,
+                                         MakeInput make_input, Normalization& norm,
+                                         FitDiagnostics& d) {
+  norm = normalization_from_points(control, options.rpc00b_normalization);
+  detail::RationalFitInput in = make_input(control, norm);
+  prepare(in, control.size(), options, "height", d);
+  detail::RationalFitOutput out = detail::fit_rational(in, options);
   d.systems = out.systems;
   d.min_denominator = out.min_denominator;
   d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  return out;
 }
 }  // namespace
 
 FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   FitResult result;
   RfmModel& m = result.model;
-  m.norm = normalization_from_points(control, options.rpc00b_normalization);
-  detail::RationalFitInput in = forward_input(control, m.norm);
-  prepare(in, control.size(), options, "height", result.diagnostics);
-  detail::RationalFitOutput out = detail::fit_rational(in, options);
+  const detail::RationalFitOutput out =
+      solve_rational(control, options, forward_input, m.norm, result.diagnostics);
   m.line_num = out.num[0];
   m.line_den = out.den[0];
   m.samp_num = out.num[1];
   m.samp_den = out.den[1];
-  take_solution_diagnostics(out, result.diagnostics);
   return result;
 }
 
 InverseFitResult fit_inverse_rfm(const FitPoints& control, const FitOptions& options) {
   InverseFitResult result;
-  InverseRfm& m = result.inverse;
-  result.norm = normalization_from_points(control, options.rpc00b_normalization);
-  detail::RationalFitInput in = inverse_input(control, result.norm);
-  prepare(in, control.size(), options, "height", result.diagnostics);
-  detail::RationalFitOutput out = detail::fit_rational(in, options);
-  m.lon_num = out.num[0];
-  m.lon_den = out.den[0];
-  m.lat_num = out.num[1];
-  m.lat_den = out.den[1];
-  take_solution_diagnostics(out, result.diagnostics);
+  const detail::RationalFitOutput out =
+      solve_rational(control, options, inverse_input, result.norm, result.diagnostics);
+  result.inverse.lon_num = out.num[0];
+  result.inverse.lon_den = out.den[0];
+  result.inverse.lat_num = out.num[1];
+  result.inverse.lat_den = out.den[1];
   return result;
 }
 
