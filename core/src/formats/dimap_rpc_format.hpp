@@ -15,7 +15,6 @@
 #include <string>
 
 #include "rfm/model/inverse_rfm.hpp"
-#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {

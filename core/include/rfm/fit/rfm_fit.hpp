@@ -23,7 +23,6 @@
 #include "rfm/fit/tikhonov_regularization.hpp"
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/inverse_rfm.hpp"
-#include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
 
 namespace rfm {
