@@ -173,278 +173,401 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   return arg;
 }
 
-OrthoResult orthorectify(const OrthoOptions& opt) {
+namespace {
+
+// Option checks that need no file: they fail before anything is opened.
+void check_options(const OrthoOptions& opt) {
   if (opt.format != "GTiff" && opt.format != "VRT")
     throw Error("-of", "expected GTiff or VRT, found '" + opt.format + "'");
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(opt.output_path, "the output exists; give -overwrite to replace it");
   if (!(opt.max_error >= 0.0)) throw Error("-et", "the error threshold must be >= 0");
-  const GDALResampleAlg alg = resample_alg(opt.resampling);
-  GDALAllRegister();
+}
 
-  // The image.
-  CPLErrorReset();
-  GDALDatasetH src = GDALOpen(absolute(opt.image_path).c_str(), GA_ReadOnly);
-  if (!src) throw Error(opt.image_path, "GDAL cannot open the image: " + last_gdal_error());
-  struct SrcCloser {
-    GDALDatasetH ds;
-    ~SrcCloser() { GDALClose(ds); }
-  } src_closer{src};
-  const int src_w = GDALGetRasterXSize(src), src_h = GDALGetRasterYSize(src);
-  const int bands = GDALGetRasterCount(src);
-  if (bands < 1) throw Error(opt.image_path, "the image has no raster band");
-
-  // The model and the heights.
-  RfmModel model;
-  if (!opt.model_path.empty()) {
-    model = read_model(opt.model_path);
-  } else {
-    try {
-      model = read_model(opt.image_path, ModelFormat::GdalDataset);
-    } catch (const Error& e) {
-      throw Error(opt.image_path,
-                  std::string("no RPC found for the image (give --model MODEL): ") + e.what());
+// The image to warp, open for reading, with what the warp needs of it.
+class SourceImage {
+ public:
+  explicit SourceImage(const std::string& path) {
+    CPLErrorReset();
+    ds_ = GDALOpen(absolute(path).c_str(), GA_ReadOnly);
+    if (!ds_) throw Error(path, "GDAL cannot open the image: " + last_gdal_error());
+    width = GDALGetRasterXSize(ds_);
+    height = GDALGetRasterYSize(ds_);
+    bands = GDALGetRasterCount(ds_);
+    if (bands < 1) {
+      GDALClose(ds_);
+      throw Error(path, "the image has no raster band");
     }
+    GDALRasterBandH first = GDALGetRasterBand(ds_, 1);
+    int has = 0;
+    nodata = GDALGetRasterNoDataValue(first, &has);
+    has_nodata = has != 0;
+    type = GDALGetRasterDataType(first);
   }
+  ~SourceImage() { GDALClose(ds_); }
+  SourceImage(const SourceImage&) = delete;
+  SourceImage& operator=(const SourceImage&) = delete;
+  GDALDatasetH handle() const { return ds_; }
+
+  int width = 0, height = 0, bands = 0;
+  bool has_nodata = false;
+  double nodata = 0.0;
+  GDALDataType type = GDT_Unknown;
+
+ private:
+  GDALDatasetH ds_ = nullptr;
+};
+
+// The model file given, else the RPC GDAL finds for the image.
+RfmModel resolve_model(const OrthoOptions& opt) {
+  if (!opt.model_path.empty()) return read_model(opt.model_path);
+  try {
+    return read_model(opt.image_path, ModelFormat::GdalDataset);
+  } catch (const Error& e) {
+    throw Error(opt.image_path,
+                std::string("no RPC found for the image (give --model MODEL): ") + e.what());
+  }
+}
+
+RfmTransformer make_rfm_transformer(const RfmModel& model, const HeightSource& heights) {
   RfmTransformerOptions topt;
-  topt.heights = opt.heights;
+  topt.heights = heights;
   if (!topt.heights.dem_path.empty()) topt.heights.dem_path = absolute(topt.heights.dem_path);
-  const RfmTransformer transformer(model, topt);
+  return RfmTransformer(model, topt);
+}
 
-  // Output CRS and the transformations between it and lon/lat.
-  SrsPtr target = make_srs(opt.target_srs, "-t_srs");
-  SrsPtr wgs84 = make_srs("EPSG:4326", "EPSG:4326");
-  const std::string target_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(target.get()));
-  CtPtr to_target(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(wgs84.get()),
-                                                 static_cast<OGRSpatialReferenceH>(target.get())));
-  CtPtr to_lonlat(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(target.get()),
-                                                 static_cast<OGRSpatialReferenceH>(wgs84.get())));
-  if (!to_target || !to_lonlat)
-    throw Error("-t_srs", "no transformation between EPSG:4326 and '" + opt.target_srs + "'");
+// The output CRS and the transformations between it and lon/lat.
+struct TargetCrs {
+  SrsPtr srs, wgs84;
+  std::string wkt;
+  CtPtr to_target, to_lonlat;
+};
 
-  // The footprint: the image border on the heights (21 points a side).
-  std::vector<double> fx, fy;
-  const int steps = 20;
-  for (int i = 0; i <= steps; ++i) {
-    const double t = static_cast<double>(i) / steps;
-    const double pts[4][2] = {
-        {t * src_w, 0.0}, {t * src_w, 1.0 * src_h}, {0.0, t * src_h}, {1.0 * src_w, t * src_h}};
-    for (const auto& p : pts) {
-      GroundPoint g;
-      if (!transformer.image_to_ground(p[0], p[1], 0.0, g)) {
-        if (transformer.dem())
-          throw Error(transformer.dem()->path(),
-                      "the DEM does not cover the image footprint: the line of sight of image "
-                      "point (" +
-                          std::to_string(p[0]) + ", " + std::to_string(p[1]) +
-                          ") does not meet it (give a DEM that covers the scene, or a fallback "
-                          "height)");
-        throw Error(model.source_path, "the model cannot map image point (" + std::to_string(p[0]) +
-                                           ", " + std::to_string(p[1]) + ") to the ground");
-      }
-      fx.push_back(g.lon);
-      fy.push_back(g.lat);
-    }
+TargetCrs make_target_crs(const std::string& target_srs) {
+  TargetCrs crs;
+  crs.srs = make_srs(target_srs, "-t_srs");
+  crs.wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  const auto target = static_cast<OGRSpatialReferenceH>(crs.srs.get());
+  const auto wgs84 = static_cast<OGRSpatialReferenceH>(crs.wgs84.get());
+  crs.wkt = wkt_of(target);
+  crs.to_target.reset(OCTNewCoordinateTransformation(wgs84, target));
+  crs.to_lonlat.reset(OCTNewCoordinateTransformation(target, wgs84));
+  if (!crs.to_target || !crs.to_lonlat)
+    throw Error("-t_srs", "no transformation between EPSG:4326 and '" + target_srs + "'");
+  return crs;
+}
+
+// Transforms points in place; false when any of them fails.
+bool transform_points(const CtPtr& ct, std::vector<double>& x, std::vector<double>& y,
+                      std::vector<int>& ok) {
+  ok.assign(x.size(), 0);
+  return OCTTransformEx(static_cast<OGRCoordinateTransformationH>(ct.get()),
+                        static_cast<int>(x.size()), x.data(), y.data(), nullptr, ok.data()) &&
+         std::find(ok.begin(), ok.end(), 0) == ok.end();
+}
+
+struct Extent {
+  double minx = 0, miny = 0, maxx = 0, maxy = 0;
+};
+
+// Visits kSideSteps + 1 points along each of the four sides of a rectangle.
+constexpr int kSideSteps = 20;
+
+template <typename Visit>
+void for_each_border_point(double x0, double y0, double x1, double y1, Visit visit) {
+  for (int i = 0; i <= kSideSteps; ++i) {
+    const double t = static_cast<double>(i) / kSideSteps;
+    const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+    visit(x, y0);
+    visit(x, y1);
+    visit(x0, y);
+    visit(x1, y);
   }
-  std::vector<double> tx = fx, ty = fy;
-  std::vector<int> ok(fx.size(), 0);
-  if (!OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_target.get()),
-                      static_cast<int>(tx.size()), tx.data(), ty.data(), nullptr, ok.data()) ||
-      std::find(ok.begin(), ok.end(), 0) != ok.end())
-    throw Error("-t_srs", "the image footprint cannot be transformed to '" + opt.target_srs + "'");
-  const double fminx = *std::min_element(tx.begin(), tx.end());
-  const double fmaxx = *std::max_element(tx.begin(), tx.end());
-  const double fminy = *std::min_element(ty.begin(), ty.end());
-  const double fmaxy = *std::max_element(ty.begin(), ty.end());
+}
 
-  // Pixel size: the image's ground sampling at its centre (area preserving).
-  double resx = 0, resy = 0;
+// The image border on the heights (21 points a side), in the output CRS.
+Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer,
+                       const RfmModel& model, const TargetCrs& crs, const std::string& target_srs) {
+  std::vector<double> tx, ty;
+  for_each_border_point(0.0, 0.0, 1.0 * src.width, 1.0 * src.height, [&](double px, double py) {
+    GroundPoint g;
+    if (!transformer.image_to_ground(px, py, 0.0, g)) {
+      if (transformer.dem())
+        throw Error(transformer.dem()->path(),
+                    "the DEM does not cover the image footprint: the line of sight of image "
+                    "point (" +
+                        std::to_string(px) + ", " + std::to_string(py) +
+                        ") does not meet it (give a DEM that covers the scene, or a fallback "
+                        "height)");
+      throw Error(model.source_path, "the model cannot map image point (" + std::to_string(px) +
+                                         ", " + std::to_string(py) + ") to the ground");
+    }
+    tx.push_back(g.lon);
+    ty.push_back(g.lat);
+  });
+  std::vector<int> ok;
+  if (!transform_points(crs.to_target, tx, ty, ok))
+    throw Error("-t_srs", "the image footprint cannot be transformed to '" + target_srs + "'");
+  return {*std::min_element(tx.begin(), tx.end()), *std::min_element(ty.begin(), ty.end()),
+          *std::max_element(tx.begin(), tx.end()), *std::max_element(ty.begin(), ty.end())};
+}
+
+// The given -tr, else the image's ground sampling at its centre (area
+// preserving): the square root of the area one source pixel covers.
+std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceImage& src,
+                                        const RfmTransformer& transformer, const TargetCrs& crs) {
   if (opt.resolution) {
-    resx = (*opt.resolution)[0];
-    resy = (*opt.resolution)[1];
-    if (!(resx > 0) || !(resy > 0)) throw Error("-tr", "the resolution must be positive");
-  } else {
-    GroundPoint g[3];
-    const double c[3][2] = {
-        {src_w / 2.0, src_h / 2.0}, {src_w / 2.0 + 1, src_h / 2.0}, {src_w / 2.0, src_h / 2.0 + 1}};
-    double x[3], y[3];
-    int s[3];
-    for (int i = 0; i < 3; ++i) {
-      if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g[i]))
-        throw Error(opt.image_path, "cannot map the image centre to the ground");
-      x[i] = g[i].lon;
-      y[i] = g[i].lat;
-    }
-    OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_target.get()), 3, x, y, nullptr, s);
-    const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
-    resx = resy = std::sqrt(area);
-    if (!(resx > 0) || !std::isfinite(resx))
-      throw Error(opt.image_path, "cannot derive a pixel size; give -tr");
+    const std::array<double, 2> res = *opt.resolution;
+    if (!(res[0] > 0) || !(res[1] > 0)) throw Error("-tr", "the resolution must be positive");
+    return res;
   }
-  double minx = fminx, miny = fminy, maxx = fmaxx, maxy = fmaxy;
-  if (opt.extent) {
-    minx = (*opt.extent)[0];
-    miny = (*opt.extent)[1];
-    maxx = (*opt.extent)[2];
-    maxy = (*opt.extent)[3];
-    if (!(maxx > minx) || !(maxy > miny))
-      throw Error("-te", "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
+  const double cx = src.width / 2.0, cy = src.height / 2.0;
+  const double c[3][2] = {{cx, cy}, {cx + 1, cy}, {cx, cy + 1}};
+  double x[3], y[3];
+  int s[3];
+  for (int i = 0; i < 3; ++i) {
+    GroundPoint g;
+    if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g))
+      throw Error(opt.image_path, "cannot map the image centre to the ground");
+    x[i] = g.lon;
+    y[i] = g.lat;
   }
-  const double wd = (maxx - minx) / resx, hd = (maxy - miny) / resy;
-  OrthoResult result;
+  OCTTransformEx(static_cast<OGRCoordinateTransformationH>(crs.to_target.get()), 3, x, y, nullptr,
+                 s);
+  const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
+  const double res = std::sqrt(area);
+  if (!(res > 0) || !std::isfinite(res))
+    throw Error(opt.image_path, "cannot derive a pixel size; give -tr");
+  return {res, res};
+}
+
+// The given -te, else the footprint.
+Extent output_extent(const OrthoOptions& opt, const Extent& footprint) {
+  if (!opt.extent) return footprint;
+  const Extent e{(*opt.extent)[0], (*opt.extent)[1], (*opt.extent)[2], (*opt.extent)[3]};
+  if (!(e.maxx > e.minx) || !(e.maxy > e.miny))
+    throw Error("-te", "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
+  return e;
+}
+
+// The output grid: size and geotransform of `area` at pixel size `res`.
+OrthoResult output_grid(const OrthoOptions& opt, const Extent& area,
+                        const std::array<double, 2>& res, const std::string& target_wkt) {
+  const double wd = (area.maxx - area.minx) / res[0], hd = (area.maxy - area.miny) / res[1];
+  OrthoResult grid;
   // As gdalwarp: -te and -tr together give round(extent / resolution).
-  result.width = static_cast<int>(opt.extent ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
-  result.height = static_cast<int>(opt.extent ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
-  if (result.width < 1 || result.height < 1 || wd > 1e6 || hd > 1e6)
+  grid.width = static_cast<int>(opt.extent ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
+  grid.height = static_cast<int>(opt.extent ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
+  if (grid.width < 1 || grid.height < 1 || wd > 1e6 || hd > 1e6)
     throw Error("-te/-tr", "the output grid would be " + std::to_string(wd) + " x " +
                                std::to_string(hd) + " pixels");
-  result.geotransform = {minx, resx, 0.0, maxy, 0.0, -resy};
-  result.srs_wkt = target_wkt;
+  grid.geotransform = {area.minx, res[0], 0.0, area.maxy, 0.0, -res[1]};
+  grid.srs_wkt = target_wkt;
+  return grid;
+}
 
-  // The output area must meet the model's domain and the image footprint.
-  {
-    std::vector<double> ox, oy;
-    for (int i = 0; i <= steps; ++i) {
-      const double t = static_cast<double>(i) / steps;
-      const double px[4] = {minx + t * (maxx - minx), minx + t * (maxx - minx), minx, maxx};
-      const double py[4] = {miny, maxy, miny + t * (maxy - miny), miny + t * (maxy - miny)};
-      for (int k = 0; k < 4; ++k) {
-        ox.push_back(px[k]);
-        oy.push_back(py[k]);
-      }
+// The output area must meet the model's domain and the image footprint.
+void check_output_area(const OrthoOptions& opt, const Extent& area, const Extent& footprint,
+                       const RfmTransformer& transformer, const RfmModel& model,
+                       const TargetCrs& crs) {
+  std::vector<double> ox, oy;
+  for_each_border_point(area.minx, area.miny, area.maxx, area.maxy, [&](double x, double y) {
+    ox.push_back(x);
+    oy.push_back(y);
+  });
+  std::vector<int> s;
+  transform_points(crs.to_lonlat, ox, oy, s);
+  double lo0 = 1e300, lo1 = -1e300, la0 = 1e300, la1 = -1e300;
+  for (std::size_t i = 0; i < ox.size(); ++i)
+    if (s[i]) {
+      lo0 = std::min(lo0, ox[i]);
+      lo1 = std::max(lo1, ox[i]);
+      la0 = std::min(la0, oy[i]);
+      la1 = std::max(la1, oy[i]);
     }
-    std::vector<int> s(ox.size(), 0);
-    OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_lonlat.get()),
-                   static_cast<int>(ox.size()), ox.data(), oy.data(), nullptr, s.data());
-    double lo0 = 1e300, lo1 = -1e300, la0 = 1e300, la1 = -1e300;
-    for (std::size_t i = 0; i < ox.size(); ++i)
-      if (s[i]) {
-        lo0 = std::min(lo0, ox[i]);
-        lo1 = std::max(lo1, ox[i]);
-        la0 = std::min(la0, oy[i]);
-        la1 = std::max(la1, oy[i]);
-      }
-    const GroundBox d = transformer.lonlat_domain();
-    auto text = [](double a, double b, double c, double e) {
-      return "lon " + std::to_string(a) + " .. " + std::to_string(b) + ", lat " +
-             std::to_string(c) + " .. " + std::to_string(e);
-    };
-    if (lo0 > lo1 || lo1 < d.min_lon || lo0 > d.max_lon || la1 < d.min_lat || la0 > d.max_lat)
-      throw Error(model.source_path.empty() ? opt.image_path : model.source_path,
-                  "the model's ground domain (" + text(d.min_lon, d.max_lon, d.min_lat, d.max_lat) +
-                      ") misses the output area (" + text(lo0, lo1, la0, la1) + ")");
-    if (maxx < fminx || minx > fmaxx || maxy < fminy || miny > fmaxy)
-      throw Error("-te", "the output area does not overlap the image footprint");
+  const GroundBox d = transformer.lonlat_domain();
+  auto text = [](double a, double b, double c, double e) {
+    return "lon " + std::to_string(a) + " .. " + std::to_string(b) + ", lat " + std::to_string(c) +
+           " .. " + std::to_string(e);
+  };
+  if (lo0 > lo1 || lo1 < d.min_lon || lo0 > d.max_lon || la1 < d.min_lat || la0 > d.max_lat)
+    throw Error(model.source_path.empty() ? opt.image_path : model.source_path,
+                "the model's ground domain (" + text(d.min_lon, d.max_lon, d.min_lat, d.max_lat) +
+                    ") misses the output area (" + text(lo0, lo1, la0, la1) + ")");
+  if (area.maxx < footprint.minx || area.minx > footprint.maxx || area.maxy < footprint.miny ||
+      area.miny > footprint.maxy)
+    throw Error("-te", "the output area does not overlap the image footprint");
+}
+
+// The warp transformer and options; destroys both unless a warped VRT has
+// taken the transformer.
+class WarpSetup {
+ public:
+  WarpSetup(GDALTransformerFunc function, void* transformer)
+      : transformer_(transformer), options_(GDALCreateWarpOptions()) {
+    options_->pfnTransformer = function;
+    options_->pTransformerArg = transformer;
+  }
+  ~WarpSetup() { destroy(); }
+  WarpSetup(const WarpSetup&) = delete;
+  WarpSetup& operator=(const WarpSetup&) = delete;
+  GDALWarpOptions* options() const { return options_; }
+  void transformer_taken() { transformer_ = nullptr; }
+  void destroy() {
+    if (transformer_) GDALDestroyTransformer(transformer_);
+    transformer_ = nullptr;
+    if (options_) GDALDestroyWarpOptions(options_);
+    options_ = nullptr;
   }
 
-  // The warp.
-  GDALTransformerFunc func = nullptr;
-  void* targ = create_ortho_transformer(transformer, target_wkt, result.geotransform, opt.max_error,
-                                        opt.knot_spacing > 0           ? opt.knot_spacing
-                                        : opt.heights.dem_path.empty() ? 64
-                                                                       : 16,
-                                        &func, opt.terrain_approx);
-  GDALWarpOptions* wo = GDALCreateWarpOptions();
+ private:
+  void* transformer_;
+  GDALWarpOptions* options_;
+};
+
+int default_knot_spacing(const OrthoOptions& opt) {
+  if (opt.knot_spacing > 0) return opt.knot_spacing;
+  // A DEM's cell edges bend the mapping.
+  return opt.heights.dem_path.empty() ? 64 : 16;
+}
+
+// All bands, the source no-data value on both sides, the -wo options.
+void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampleAlg alg,
+                       const SourceImage& src) {
+  const int bands = src.bands;
   wo->eResampleAlg = alg;
-  wo->hSrcDS = src;
+  wo->hSrcDS = src.handle();
   wo->nBandCount = bands;
   wo->panSrcBands = static_cast<int*>(CPLMalloc(sizeof(int) * bands));
   wo->panDstBands = static_cast<int*>(CPLMalloc(sizeof(int) * bands));
   for (int b = 0; b < bands; ++b) wo->panSrcBands[b] = wo->panDstBands[b] = b + 1;
-  int has_nodata = 0;
-  const double nodata = GDALGetRasterNoDataValue(GDALGetRasterBand(src, 1), &has_nodata);
-  if (has_nodata) {
+  if (src.has_nodata) {
     wo->padfSrcNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * bands));
     wo->padfDstNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * bands));
-    for (int b = 0; b < bands; ++b) wo->padfSrcNoDataReal[b] = wo->padfDstNoDataReal[b] = nodata;
+    for (int b = 0; b < bands; ++b)
+      wo->padfSrcNoDataReal[b] = wo->padfDstNoDataReal[b] = src.nodata;
   }
   wo->papszWarpOptions =
-      CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", has_nodata ? "NO_DATA" : "0");
+      CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", src.has_nodata ? "NO_DATA" : "0");
   wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "SAMPLE_GRID", "YES");
   for (const std::string& kv : opt.warp_options) {
     char* key = nullptr;
     const char* value = CPLParseNameValue(kv.c_str(), &key);
     if (!key || !value) {
       CPLFree(key);
-      GDALDestroyTransformer(targ);
-      GDALDestroyWarpOptions(wo);
       throw Error("-wo", "expected KEY=VALUE, found '" + kv + "'");
     }
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
     CPLFree(key);
   }
-  wo->pfnTransformer = func;
-  wo->pTransformerArg = targ;
   wo->pfnProgress = opt.progress ? opt.progress : GDALDummyProgress;
   wo->pProgressArg = opt.progress_arg;
-  const GDALDataType type = GDALGetRasterDataType(GDALGetRasterBand(src, 1));
-  wo->eWorkingDataType = type;
+  wo->eWorkingDataType = src.type;
+}
 
-  TemporaryOutput tmp(temporary_path(opt.output_path));
-  std::error_code ec;
-  fs::remove(tmp.path(), ec);
+// A warped VRT: the warp itself happens whenever the VRT is read.
+void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                      WarpSetup& warp) {
   double gt[6];
-  std::copy(result.geotransform.begin(), result.geotransform.end(), gt);
-  const gdal::ApproxCounters before = gdal::approx_counters();
-  CPLErrorReset();
-  if (opt.format == "VRT") {
-    // The warped VRT owns the transformer from here on.
-    GDALDatasetH vrt = GDALCreateWarpedVRT(src, result.width, result.height, gt, wo);
-    GDALDestroyWarpOptions(wo);
-    if (!vrt)
-      throw Error(opt.output_path, "GDAL cannot create the warped VRT: " + last_gdal_error());
-    GDALSetProjection(vrt, target_wkt.c_str());
-    if (has_nodata)
-      for (int b = 1; b <= bands; ++b) GDALSetRasterNoDataValue(GDALGetRasterBand(vrt, b), nodata);
-    // Paths in the VRT are relative to where it will be.
-    GDALSetDescription(vrt, absolute(opt.output_path).c_str());
-    char** xml = GDALGetMetadata(vrt, "xml:VRT");
-    const std::string text = (xml && xml[0]) ? xml[0] : "";
-    GDALSetDescription(vrt, "");
-    GDALClose(vrt);
-    if (text.empty()) throw Error(opt.output_path, "GDAL did not serialize the warped VRT");
-    write_file_atomically(opt.output_path, text, opt.overwrite);
-    return result;
-  }
+  std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
+  GDALDatasetH vrt = GDALCreateWarpedVRT(src.handle(), grid.width, grid.height, gt, warp.options());
+  // The warped VRT owns the transformer from here on.
+  warp.transformer_taken();
+  warp.destroy();
+  if (!vrt) throw Error(opt.output_path, "GDAL cannot create the warped VRT: " + last_gdal_error());
+  GDALSetProjection(vrt, grid.srs_wkt.c_str());
+  if (src.has_nodata)
+    for (int b = 1; b <= src.bands; ++b)
+      GDALSetRasterNoDataValue(GDALGetRasterBand(vrt, b), src.nodata);
+  // Paths in the VRT are relative to where it will be.
+  GDALSetDescription(vrt, absolute(opt.output_path).c_str());
+  char** xml = GDALGetMetadata(vrt, "xml:VRT");
+  const std::string text = (xml && xml[0]) ? xml[0] : "";
+  GDALSetDescription(vrt, "");
+  GDALClose(vrt);
+  if (text.empty()) throw Error(opt.output_path, "GDAL did not serialize the warped VRT");
+  write_file_atomically(opt.output_path, text, opt.overwrite);
+}
 
+// A GeoTIFF with the output grid, the source's band colours and no-data.
+GDALDatasetH create_gtiff(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                          const std::string& path) {
   GDALDriverH drv = GDALGetDriverByName("GTiff");
   char** co = nullptr;
   for (const std::string& kv : opt.creation_options) co = CSLAddString(co, kv.c_str());
   GDALDatasetH dst =
-      GDALCreate(drv, tmp.path().c_str(), result.width, result.height, bands, type, co);
+      GDALCreate(drv, path.c_str(), grid.width, grid.height, src.bands, src.type, co);
   CSLDestroy(co);
-  if (!dst) {
-    GDALDestroyTransformer(targ);
-    GDALDestroyWarpOptions(wo);
-    throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
-  }
+  if (!dst) throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
+  double gt[6];
+  std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
   GDALSetGeoTransform(dst, gt);
-  GDALSetProjection(dst, target_wkt.c_str());
-  for (int b = 1; b <= bands; ++b) {
-    GDALRasterBandH sb = GDALGetRasterBand(src, b), db = GDALGetRasterBand(dst, b);
-    if (has_nodata) GDALSetRasterNoDataValue(db, nodata);
+  GDALSetProjection(dst, grid.srs_wkt.c_str());
+  for (int b = 1; b <= src.bands; ++b) {
+    GDALRasterBandH sb = GDALGetRasterBand(src.handle(), b), db = GDALGetRasterBand(dst, b);
+    if (src.has_nodata) GDALSetRasterNoDataValue(db, src.nodata);
     GDALSetRasterColorInterpretation(db, GDALGetRasterColorInterpretation(sb));
   }
-  wo->hDstDS = dst;
-  GDALWarpOperationH op = GDALCreateWarpOperation(wo);
+  return dst;
+}
+
+// Warps into a temporary GeoTIFF and renames it into place.
+void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                        WarpSetup& warp) {
+  TemporaryOutput tmp(temporary_path(opt.output_path));
+  std::error_code ec;
+  fs::remove(tmp.path(), ec);
+  GDALDatasetH dst = create_gtiff(opt, src, grid, tmp.path());
+  warp.options()->hDstDS = dst;
+  GDALWarpOperationH op = GDALCreateWarpOperation(warp.options());
   CPLErr err = CE_Failure;
   if (op) {
-    err = opt.multi ? GDALChunkAndWarpMulti(op, 0, 0, result.width, result.height)
-                    : GDALChunkAndWarpImage(op, 0, 0, result.width, result.height);
+    err = opt.multi ? GDALChunkAndWarpMulti(op, 0, 0, grid.width, grid.height)
+                    : GDALChunkAndWarpImage(op, 0, 0, grid.width, grid.height);
     GDALDestroyWarpOperation(op);
   }
   const std::string warp_error = last_gdal_error();
-  GDALDestroyTransformer(targ);
-  GDALDestroyWarpOptions(wo);
+  warp.destroy();
   GDALFlushCache(dst);
   GDALClose(dst);
   if (err != CE_None) throw Error(opt.output_path, "the warp failed: " + warp_error);
-  const gdal::ApproxCounters after = gdal::approx_counters();
-  result.points = after.points - before.points;
-  result.exact_points = after.exact - before.exact;
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(opt.output_path, "the output appeared meanwhile; give -overwrite to replace it");
   tmp.commit(opt.output_path);
+}
+
+}  // namespace
+
+OrthoResult orthorectify(const OrthoOptions& opt) {
+  check_options(opt);
+  const GDALResampleAlg alg = resample_alg(opt.resampling);
+  GDALAllRegister();
+  const SourceImage src(opt.image_path);
+  const RfmModel model = resolve_model(opt);
+  const RfmTransformer transformer = make_rfm_transformer(model, opt.heights);
+  const TargetCrs crs = make_target_crs(opt.target_srs);
+
+  const Extent footprint = image_footprint(src, transformer, model, crs, opt.target_srs);
+  const std::array<double, 2> res = output_pixel_size(opt, src, transformer, crs);
+  const Extent area = output_extent(opt, footprint);
+  OrthoResult result = output_grid(opt, area, res, crs.wkt);
+  check_output_area(opt, area, footprint, transformer, model, crs);
+
+  GDALTransformerFunc func = nullptr;
+  void* targ = create_ortho_transformer(transformer, crs.wkt, result.geotransform, opt.max_error,
+                                        default_knot_spacing(opt), &func, opt.terrain_approx);
+  WarpSetup warp(func, targ);
+  fill_warp_options(warp.options(), opt, alg, src);
+  const gdal::ApproxCounters before = gdal::approx_counters();
+  CPLErrorReset();
+  if (opt.format == "VRT") {
+    write_warped_vrt(opt, src, result, warp);
+    return result;
+  }
+  write_warped_gtiff(opt, src, result, warp);
+  const gdal::ApproxCounters after = gdal::approx_counters();
+  result.points = after.points - before.points;
+  result.exact_points = after.exact - before.exact;
   return result;
 }
 
