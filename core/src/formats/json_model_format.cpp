@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "formats/rpc_text_support.hpp"
 #include "rfm/util/atomic_file.hpp"
@@ -157,13 +158,10 @@ std::string last_key_before(const std::string& text, std::size_t pos) {
   return "";
 }
 
-}  // namespace
-
-RfmModel parse_json_model(const std::string& text, const std::string& where) {
-  detail::require_text(text, where, "an rfm-model JSON document");
-  json doc;
+/// The document as JSON; a syntax error names the key it is in.
+json parse_json_document(const std::string& text, const std::string& where) {
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {
     // nlohmann's message says where (line, column) and what it expected; a
     // number overflow (1e999) says neither, so find the literal.
@@ -184,7 +182,10 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
     }
     throw Error(at, "not valid JSON (expected an rfm-model JSON document): " + what);
   }
-  const Reader r(where);
+}
+
+/// A JSON object with only the keys of version 1, "format" and "version".
+void check_document_header(const Reader& r, const json& doc) {
   if (!doc.is_object())
     r.fail("",
            std::string("expected a JSON object (an rfm-model document), found ") + type_name(doc));
@@ -205,22 +206,25 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
 
   if (doc.contains("comment") && !doc["comment"].is_string())
     r.fail("comment", std::string("expected a string, found ") + type_name(doc["comment"]));
+}
 
-  std::string ground_crs;
-  if (doc.contains("ground_crs")) {
-    const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
-    // Another CRS is allowed when PROJ knows it as a horizontal geographic or
-    // projected CRS (RfmTransformer converts; docs/plugin.md).
-    if (crs != kGroundCrs) {
-      const std::string problem = check_ground_crs(crs);
-      if (!problem.empty())
-        r.fail("ground_crs",
-               "expected \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) or a "
-               "horizontal geographic or projected CRS PROJ knows; \"" +
-                   Reader::excerpt(crs) + "\" " + problem);
-      ground_crs = crs;
-    }
-  }
+/// "ground_crs": "" for the default EPSG:4979, else the CRS given.
+std::string read_ground_crs(const Reader& r, const json& doc) {
+  if (!doc.contains("ground_crs")) return "";
+  const std::string crs = r.string(doc, "", "ground_crs", "\"EPSG:4979\"");
+  if (crs == kGroundCrs) return "";
+  // Another CRS is allowed when PROJ knows it as a horizontal geographic or
+  // projected CRS (RfmTransformer converts; docs/plugin.md).
+  const std::string problem = check_ground_crs(crs);
+  if (!problem.empty())
+    r.fail("ground_crs",
+           "expected \"EPSG:4979\" (WGS84 longitude, latitude, ellipsoidal height) or a "
+           "horizontal geographic or projected CRS PROJ knows; \"" +
+               Reader::excerpt(crs) + "\" " + problem);
+  return crs;
+}
+
+void check_pixel_convention(const Reader& r, const json& doc) {
   const std::string pixels =
       r.string(doc, "", "pixel_convention", "\"rpc00b-center\": (0,0) is the first pixel's centre");
   if (pixels != kPixelConvention)
@@ -228,122 +232,146 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
            "expected \"rpc00b-center\" ((0,0) is the centre of the first pixel, as in NITF "
            "RPC00B), found \"" +
                Reader::excerpt(pixels) + "\"");
+}
 
-  RfmModel m;
-  m.ground_crs = ground_crs;
+Normalization read_normalization(const Reader& r, const json& doc) {
   const json& n = r.object(doc, "", "normalization");
-  r.only_keys(n, "normalization",
+  const char* p = "normalization";
+  r.only_keys(n, p,
               {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
                "samp_scale", "lat_scale", "lon_scale", "height_scale"});
-  m.norm.line_off = r.number(n, "normalization", "line_off");
-  m.norm.samp_off = r.number(n, "normalization", "samp_off");
-  m.norm.lat_off = r.number(n, "normalization", "lat_off");
-  m.norm.lon_off = r.number(n, "normalization", "lon_off");
-  m.norm.height_off = r.number(n, "normalization", "height_off");
-  m.norm.line_scale = r.number(n, "normalization", "line_scale");
-  m.norm.samp_scale = r.number(n, "normalization", "samp_scale");
-  m.norm.lat_scale = r.number(n, "normalization", "lat_scale");
-  m.norm.lon_scale = r.number(n, "normalization", "lon_scale");
-  m.norm.height_scale = r.number(n, "normalization", "height_scale");
+  Normalization norm;
+  norm.line_off = r.number(n, p, "line_off");
+  norm.samp_off = r.number(n, p, "samp_off");
+  norm.lat_off = r.number(n, p, "lat_off");
+  norm.lon_off = r.number(n, p, "lon_off");
+  norm.height_off = r.number(n, p, "height_off");
+  norm.line_scale = r.number(n, p, "line_scale");
+  norm.samp_scale = r.number(n, p, "samp_scale");
+  norm.lat_scale = r.number(n, p, "lat_scale");
+  norm.lon_scale = r.number(n, p, "lon_scale");
+  norm.height_scale = r.number(n, p, "height_scale");
   for (const auto& [key, value] :
-       {std::pair{"line_scale", m.norm.line_scale}, std::pair{"samp_scale", m.norm.samp_scale},
-        std::pair{"lat_scale", m.norm.lat_scale}, std::pair{"lon_scale", m.norm.lon_scale},
-        std::pair{"height_scale", m.norm.height_scale}})
+       {std::pair{"line_scale", norm.line_scale}, std::pair{"samp_scale", norm.samp_scale},
+        std::pair{"lat_scale", norm.lat_scale}, std::pair{"lon_scale", norm.lon_scale},
+        std::pair{"height_scale", norm.height_scale}})
     if (value == 0.0) r.fail(std::string("normalization.") + key, "a scale must not be zero");
+  return norm;
+}
 
+std::optional<GroundBox> read_ground_validity(const Reader& r, const json& doc) {
+  if (!doc.contains("ground_validity")) return std::nullopt;
+  const json& g = r.object(doc, "", "ground_validity");
+  const char* p = "ground_validity";
+  r.only_keys(g, p, {"min_lon", "max_lon", "min_lat", "max_lat", "min_height", "max_height"});
+  GroundBox b;
+  b.min_lon = r.number(g, p, "min_lon");
+  b.max_lon = r.number(g, p, "max_lon");
+  b.min_lat = r.number(g, p, "min_lat");
+  b.max_lat = r.number(g, p, "max_lat");
+  b.min_height = r.number(g, p, "min_height");
+  b.max_height = r.number(g, p, "max_height");
+  return b;
+}
+
+std::optional<ImageBox> read_image_validity(const Reader& r, const json& doc) {
+  if (!doc.contains("image_validity")) return std::nullopt;
+  const json& g = r.object(doc, "", "image_validity");
+  const char* p = "image_validity";
+  r.only_keys(g, p, {"min_col", "max_col", "min_row", "max_row"});
+  // The file is centre based; RfmModel's box uses GDAL's corner convention.
+  ImageBox b;
+  b.min_col = r.number(g, p, "min_col") + kRpcToGdalPixelShift;
+  b.max_col = r.number(g, p, "max_col") + kRpcToGdalPixelShift;
+  b.min_row = r.number(g, p, "min_row") + kRpcToGdalPixelShift;
+  b.max_row = r.number(g, p, "max_row") + kRpcToGdalPixelShift;
+  return b;
+}
+
+/// The variant is informational, but it must agree with the coefficients.
+void check_variant(const Reader& r, const json& doc, const RfmModel& m) {
+  if (!doc.contains("variant")) return;
+  const json& v = r.object(doc, "", "variant");
+  r.only_keys(v, "variant", {"order", "denominator"});
+  if (v.contains("order")) {
+    const json& o = v["order"];
+    if (!o.is_number_integer() && !o.is_number_unsigned())
+      r.fail("variant.order", "expected an integer 1, 2 or 3, found " + Reader::excerpt(o.dump()));
+    if (o.get<long long>() != m.order())
+      r.fail("variant.order", "says " + o.dump() + " but the coefficients are of order " +
+                                  std::to_string(m.order()));
+  }
+  if (v.contains("denominator")) {
+    const std::string d =
+        r.string(v, "variant", "denominator", "\"separate\", \"common\" or \"none\"");
+    if (d != "separate" && d != "common" && d != "none")
+      r.fail("variant.denominator",
+             "expected \"separate\", \"common\" or \"none\", found \"" + Reader::excerpt(d) + "\"");
+    if (d != to_string(m.denominator()))
+      r.fail("variant.denominator",
+             "says \"" + d + "\" but the coefficients give \"" + to_string(m.denominator()) + "\"");
+  }
+}
+
+/// The affine-corrected RFM (affine_correction.hpp, docs/plugin.md):
+/// {"row": [u1, v1, w1], "col": [u2, v2, w2]}, RPC00B pixels.
+std::optional<AffineCorrection> read_affine_correction(const Reader& r, const json& doc) {
+  if (!doc.contains("affine_correction")) return std::nullopt;
+  const json& a = r.object(doc, "", "affine_correction");
+  r.only_keys(a, "affine_correction", {"row", "col"});
+  AffineCorrection c;
+  for (const auto& [key, target] : {std::pair{"row", &c.row}, std::pair{"col", &c.col}}) {
+    const std::string path = std::string("affine_correction.") + key;
+    const json& v = r.member(a, "affine_correction", key, "an array of 3 numbers");
+    if (!v.is_array() || v.size() != 3)
+      r.fail(path, "expected an array of 3 numbers [u, v, w] (RFM = u*row + v*col + w), found " +
+                       Reader::excerpt(v.dump()));
+    for (std::size_t i = 0; i < 3; ++i)
+      (*target)[i] = r.number(v[i], path + "[" + std::to_string(i) + "]");
+  }
+  if (!(std::fabs(c.determinant()) > 1e-12))
+    r.fail("affine_correction", "the 2x2 part [[u1, v1], [u2, v2]] is singular (determinant " +
+                                    std::to_string(c.determinant()) + ")");
+  return c;
+}
+
+/// The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
+/// coefficients; an empty object is accepted as "none".
+std::optional<InverseRfm> read_inverse(const Reader& r, const json& doc) {
+  if (!doc.contains("inverse")) return std::nullopt;
+  const json& v = r.object(doc, "", "inverse");
+  if (v.empty()) return std::nullopt;
+  r.only_keys(v, "inverse", {"lon_num_coeff", "lon_den_coeff", "lat_num_coeff", "lat_den_coeff"});
+  InverseRfm inv;
+  inv.lon_num = r.coefficients(v, "inverse", "lon_num_coeff");
+  inv.lon_den = r.coefficients(v, "inverse", "lon_den_coeff");
+  inv.lat_num = r.coefficients(v, "inverse", "lat_num_coeff");
+  inv.lat_den = r.coefficients(v, "inverse", "lat_den_coeff");
+  return inv;
+}
+
+}  // namespace
+
+RfmModel parse_json_model(const std::string& text, const std::string& where) {
+  detail::require_text(text, where, "an rfm-model JSON document");
+  const json doc = parse_json_document(text, where);
+  const Reader r(where);
+  check_document_header(r, doc);
+  RfmModel m;
+  m.ground_crs = read_ground_crs(r, doc);
+  check_pixel_convention(r, doc);
+  m.norm = read_normalization(r, doc);
   m.line_num = r.coefficients(doc, "line_num_coeff");
   m.line_den = r.coefficients(doc, "line_den_coeff");
   m.samp_num = r.coefficients(doc, "samp_num_coeff");
   m.samp_den = r.coefficients(doc, "samp_den_coeff");
-
   if (doc.contains("err_bias")) m.err_bias = r.number(doc, "", "err_bias");
   if (doc.contains("err_rand")) m.err_rand = r.number(doc, "", "err_rand");
-
-  if (doc.contains("ground_validity")) {
-    const json& g = r.object(doc, "", "ground_validity");
-    const char* p = "ground_validity";
-    r.only_keys(g, p, {"min_lon", "max_lon", "min_lat", "max_lat", "min_height", "max_height"});
-    GroundBox b;
-    b.min_lon = r.number(g, p, "min_lon");
-    b.max_lon = r.number(g, p, "max_lon");
-    b.min_lat = r.number(g, p, "min_lat");
-    b.max_lat = r.number(g, p, "max_lat");
-    b.min_height = r.number(g, p, "min_height");
-    b.max_height = r.number(g, p, "max_height");
-    m.ground_validity = b;
-  }
-  if (doc.contains("image_validity")) {
-    const json& g = r.object(doc, "", "image_validity");
-    const char* p = "image_validity";
-    r.only_keys(g, p, {"min_col", "max_col", "min_row", "max_row"});
-    // The file is centre based; RfmModel's box uses GDAL's corner convention.
-    ImageBox b;
-    b.min_col = r.number(g, p, "min_col") + kRpcToGdalPixelShift;
-    b.max_col = r.number(g, p, "max_col") + kRpcToGdalPixelShift;
-    b.min_row = r.number(g, p, "min_row") + kRpcToGdalPixelShift;
-    b.max_row = r.number(g, p, "max_row") + kRpcToGdalPixelShift;
-    m.image_validity = b;
-  }
-
-  // The variant is informational, but it must agree with the coefficients.
-  if (doc.contains("variant")) {
-    const json& v = r.object(doc, "", "variant");
-    r.only_keys(v, "variant", {"order", "denominator"});
-    if (v.contains("order")) {
-      const json& o = v["order"];
-      if (!o.is_number_integer() && !o.is_number_unsigned())
-        r.fail("variant.order",
-               "expected an integer 1, 2 or 3, found " + Reader::excerpt(o.dump()));
-      if (o.get<long long>() != m.order())
-        r.fail("variant.order", "says " + o.dump() + " but the coefficients are of order " +
-                                    std::to_string(m.order()));
-    }
-    if (v.contains("denominator")) {
-      const std::string d =
-          r.string(v, "variant", "denominator", "\"separate\", \"common\" or \"none\"");
-      if (d != "separate" && d != "common" && d != "none")
-        r.fail("variant.denominator", "expected \"separate\", \"common\" or \"none\", found \"" +
-                                          Reader::excerpt(d) + "\"");
-      if (d != to_string(m.denominator()))
-        r.fail("variant.denominator", "says \"" + d + "\" but the coefficients give \"" +
-                                          to_string(m.denominator()) + "\"");
-    }
-  }
-  // The affine-corrected RFM (affine_correction.hpp, docs/plugin.md):
-  // {"row": [u1, v1, w1], "col": [u2, v2, w2]}, RPC00B pixels.
-  if (doc.contains("affine_correction")) {
-    const json& a = r.object(doc, "", "affine_correction");
-    r.only_keys(a, "affine_correction", {"row", "col"});
-    AffineCorrection c;
-    for (const auto& [key, target] : {std::pair{"row", &c.row}, std::pair{"col", &c.col}}) {
-      const std::string path = std::string("affine_correction.") + key;
-      const json& v = r.member(a, "affine_correction", key, "an array of 3 numbers");
-      if (!v.is_array() || v.size() != 3)
-        r.fail(path, "expected an array of 3 numbers [u, v, w] (RFM = u*row + v*col + w), found " +
-                         Reader::excerpt(v.dump()));
-      for (std::size_t i = 0; i < 3; ++i)
-        (*target)[i] = r.number(v[i], path + "[" + std::to_string(i) + "]");
-    }
-    if (!(std::fabs(c.determinant()) > 1e-12))
-      r.fail("affine_correction", "the 2x2 part [[u1, v1], [u2, v2]] is singular (determinant " +
-                                      std::to_string(c.determinant()) + ")");
-    m.affine_correction = c;
-  }
-  // The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
-  // coefficients; an empty object is accepted as "none".
-  if (doc.contains("inverse")) {
-    const json& v = r.object(doc, "", "inverse");
-    if (!v.empty()) {
-      r.only_keys(v, "inverse",
-                  {"lon_num_coeff", "lon_den_coeff", "lat_num_coeff", "lat_den_coeff"});
-      InverseRfm inv;
-      inv.lon_num = r.coefficients(v, "inverse", "lon_num_coeff");
-      inv.lon_den = r.coefficients(v, "inverse", "lon_den_coeff");
-      inv.lat_num = r.coefficients(v, "inverse", "lat_num_coeff");
-      inv.lat_den = r.coefficients(v, "inverse", "lat_den_coeff");
-      m.inverse = inv;
-    }
-  }
+  m.ground_validity = read_ground_validity(r, doc);
+  m.image_validity = read_image_validity(r, doc);
+  check_variant(r, doc, m);
+  m.affine_correction = read_affine_correction(r, doc);
+  m.inverse = read_inverse(r, doc);
   // "fit_report" is reserved for later versions of this reader and ignored.
 
   m.validate(where);
