@@ -220,6 +220,105 @@ void attach_terrain(ApproxArg* a) {
   CPLDestroyXMLNode(tree);
 }
 
+// ---- The checked approximation along a unit row ----------------------------
+
+// The columns of a unit row the approximation works on. Knots and midpoints
+// sit at absolute columns (multiples of knot_spacing, then halves), whatever
+// part of the row is asked for, so that every chunking of a warp (blocks,
+// threads, VRT tiles) gives the same values.
+struct RowKnots {
+  RowKnots(const double* x, int n, long long knot_spacing) : k(knot_spacing) {
+    const double first = std::floor(x[0]);
+    frac = x[0] - first;
+    j0 = static_cast<long long>(first);
+    j1 = j0 + n - 1;
+    auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+    ka = floor_div(j0, k) * k;
+    kb = std::max(ka + k, -floor_div(-j1, k) * k);
+    m = static_cast<std::size_t>(kb - ka + 1);
+  }
+  /// The input x of column `c` (an offset from ka).
+  double x_at(long long c) const { return frac + static_cast<double>(ka + c); }
+
+  double frac;       ///< x[0] minus its column
+  long long j0, j1;  ///< the columns asked for
+  long long k;       ///< knot spacing
+  long long ka, kb;  ///< the knots around them
+  std::size_t m;     ///< columns ka..kb
+};
+
+// The square of half the error threshold: a midpoint's tolerance.
+double half_error_squared(const ApproxOptions& o) {
+  const double half = 0.5 * o.max_error;
+  return half * half;
+}
+
+// What the bisection of one row needs besides the per-column values.
+struct BisectionScratch {
+  std::vector<double> bx, by, bz;
+  std::vector<int> bs;
+  std::vector<long long> cols;
+  std::vector<std::pair<long long, long long>> pending, next, accepted;
+};
+
+// One call of `func` at the listed columns (offsets from ka) of the row at
+// (y0, z0); the results are in sc.bx, sc.by, sc.bs.
+bool evaluate_columns(GDALTransformerFunc func, void* arg, int dst_to_src, const RowKnots& row,
+                      const std::vector<long long>& at, double y0, double z0,
+                      BisectionScratch& sc) {
+  const std::size_t c = at.size();
+  sc.bx.resize(c);
+  sc.by.assign(c, y0);
+  sc.bz.assign(c, z0);
+  sc.bs.assign(c, 0);
+  for (std::size_t q = 0; q < c; ++q) sc.bx[q] = row.x_at(at[q]);
+  g_exact += c;
+  return func(arg, dst_to_src, static_cast<int>(c), sc.bx.data(), sc.by.data(), sc.bz.data(),
+              sc.bs.data()) != 0;
+}
+
+// The bisection schedule: exact values at the knots, then at the midpoint
+// of every interval, splitting it in two until the midpoint passes
+// `within_tolerance(lo, mid, hi)` (both ends and the midpoint must be `ok`).
+// `evaluate(columns)` computes exact values and `ok`; false when it fails.
+// Leaves the intervals that passed in sc.accepted.
+template <typename Evaluate, typename WithinTolerance>
+bool bisect_row(const RowKnots& row, const std::vector<int>& ok, BisectionScratch& sc,
+                Evaluate evaluate, WithinTolerance within_tolerance) {
+  auto& cols = sc.cols;
+  auto &pending = sc.pending, &next = sc.next;
+  cols.clear();
+  for (long long c = 0; c <= row.kb - row.ka; c += row.k) cols.push_back(c);
+  if (!evaluate(cols)) return false;
+  pending.clear();
+  sc.accepted.clear();
+  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
+  while (!pending.empty()) {
+    cols.clear();
+    for (const auto& [lo, hi] : pending)
+      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
+    if (!evaluate(cols)) return false;
+    next.clear();
+    for (const auto& [lo, hi] : pending) {
+      if (hi - lo < 2) continue;  // both ends exact
+      const long long mid = (lo + hi) / 2;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
+                 md = static_cast<std::size_t>(mid);
+      const bool split = !ok[l] || !ok[h] || !ok[md] || !within_tolerance(l, md, h);
+      if (split) {
+        next.emplace_back(lo, mid);
+        next.emplace_back(mid, hi);
+      } else {
+        sc.accepted.emplace_back(lo, hi);
+      }
+    }
+    pending.swap(next);
+  }
+  return true;
+}
+
+// ---- Terrain mode ------------------------------------------------------------
+
 // Terrain mode, output -> image along a unit row (see approx_transform): the
 // DEM cell edges put kinks into the mapping, so instead of interpolating the
 // image position, interpolate the RFM's value F at the interpolated height
@@ -227,157 +326,248 @@ void attach_terrain(ApproxArg* a) {
 // from the DEM:  F(i) ~ lerp(F) + lerp(F_h) * (h(i) - lerp(h)).
 // lon/lat are interpolated too (the output grid -> lon/lat map is smooth).
 // Every interval is checked at its midpoint against the exact mapping.
-int approx_terrain(ApproxArg* a, int n, double* x, double* y, int* success) {
-  const RfmTransformer& t = *a->rfm;
-  const double first = std::floor(x[0]);
-  const double frac = x[0] - first;
-  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
-  const long long k = a->options.knot_spacing;
-  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
-  const long long ka = floor_div(j0, k) * k;
-  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
-  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
-  const double y0 = y[0];
-  const double half = 0.5 * a->options.max_error, half2 = half * half;
+class TerrainRow {
+ public:
+  TerrainRow(const ApproxArg& a, const RowKnots& row, double y0)
+      : a_(a),
+        t_(*a.rfm),
+        row_(row),
+        y0_(y0),
+        half2_(half_error_squared(a.options)),
+        dem_(t_.dem()),
+        constant_(t_.options().heights.constant),
+        sc_(scratch()) {
+    for (auto* v :
+         {&sc_.lon, &sc_.lat, &sc_.dpx, &sc_.dpy, &sc_.hh, &sc_.fx, &sc_.fy, &sc_.fhx, &sc_.fhy})
+      v->resize(row.m);
+    sc_.ok.assign(row.m, 0);
+    sc_.known.assign(row.m, 0);
+  }
+
+  int run(int n, double* x, double* y, int* success) {
+    const bool done = bisect_row(
+        row_, sc_.ok, sc_.bisection,
+        [this](const std::vector<long long>& c) { return evaluate(c); },
+        [this](std::size_t l, std::size_t md, std::size_t h) {
+          return within_tolerance(l, md, h);
+        });
+    if (!done) return FALSE;
+    write(n, x, y, success);
+    return TRUE;
+  }
+
+ private:
   // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
-  // Scratch per thread, bound once (a thread_local in a shared library costs
-  // a call per access).
   struct Scratch {
-    std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy, bx, by, bz;
-    std::vector<int> ok, bs;
+    std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy;
+    std::vector<int> ok;
     std::vector<char> known;
-    std::vector<long long> cols;
-    std::vector<std::pair<long long, long long>> pending, next, accepted;
+    BisectionScratch bisection;
   };
-  thread_local Scratch scratch;
-  Scratch& sc = scratch;
-  auto &lon = sc.lon, &lat = sc.lat, &dpx = sc.dpx, &dpy = sc.dpy, &hh = sc.hh, &fx = sc.fx,
-       &fy = sc.fy, &fhx = sc.fhx, &fhy = sc.fhy, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
-  auto &ok = sc.ok, &bs = sc.bs;
-  auto& known = sc.known;
-  auto& cols = sc.cols;
-  auto &pending = sc.pending, &next = sc.next, &accepted = sc.accepted;
-  for (auto* v : {&lon, &lat, &dpx, &dpy, &hh, &fx, &fy, &fhx, &fhy}) v->resize(m);
-  ok.assign(m, 0);
-  known.assign(m, 0);
-  const Dem* dem = t.dem();
-  const double constant = t.options().heights.constant;
+  // Per thread, bound once (a thread_local in a shared library costs a call
+  // per access).
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+
   // Heights at DEM pixel positions; the positions are exact at evaluated
   // columns and interpolated in between (lon/lat -> DEM pixel is smooth).
-  auto height = [&](double px, double py, double& h) {
-    if (!dem) {
-      h = constant;
+  bool height(double px, double py, double& h) const {
+    if (!dem_) {
+      h = constant_;
       return true;
     }
-    const DemSample d = dem->sample_pixel(px, py);
+    const DemSample d = dem_->sample_pixel(px, py);
     h = d.height;
     return d.ok();
-  };
+  }
+
   // Exact lon/lat (one ground-transformer call), height, F and F_h.
-  auto evaluate = [&](const std::vector<long long>& c) -> bool {
+  bool evaluate(const std::vector<long long>& c) {
     if (c.empty()) return true;
-    const std::size_t q = c.size();
-    bx.resize(q);
-    by.assign(q, y0);
-    bz.assign(q, 0.0);
-    bs.assign(q, 0);
-    for (std::size_t i = 0; i < q; ++i) bx[i] = frac + static_cast<double>(ka + c[i]);
-    g_exact += q;
-    if (!GDALGenImgProjTransform(a->ground_arg, TRUE, static_cast<int>(q), bx.data(), by.data(),
-                                 bz.data(), bs.data()))
+    BisectionScratch& b = sc_.bisection;
+    if (!evaluate_columns(GDALGenImgProjTransform, a_.ground_arg, TRUE, row_, c, y0_, 0.0, b))
       return false;
-    for (std::size_t i = 0; i < q; ++i) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
       const auto o = static_cast<std::size_t>(c[i]);
-      known[o] = 1;
-      lon[o] = bx[i];
-      lat[o] = by[i];
+      sc_.known[o] = 1;
+      sc_.lon[o] = b.bx[i];
+      sc_.lat[o] = b.by[i];
       double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
-      const bool at = !dem || dem->to_pixel(bx[i], by[i], dx, dy);
-      dpx[o] = dx;
-      dpy[o] = dy;
-      ok[o] = bs[i] && at && height(dx, dy, h) && t.ground_to_image_at(bx[i], by[i], h, px, py) &&
-              t.ground_to_image_at(bx[i], by[i], h + 1.0, px1, py1);
-      hh[o] = h;
-      fx[o] = px;
-      fy[o] = py;
-      fhx[o] = px1 - px;
-      fhy[o] = py1 - py;
+      const bool at = !dem_ || dem_->to_pixel(b.bx[i], b.by[i], dx, dy);
+      sc_.dpx[o] = dx;
+      sc_.dpy[o] = dy;
+      sc_.ok[o] = b.bs[i] && at && height(dx, dy, h) &&
+                  t_.ground_to_image_at(b.bx[i], b.by[i], h, px, py) &&
+                  t_.ground_to_image_at(b.bx[i], b.by[i], h + 1.0, px1, py1);
+      sc_.hh[o] = h;
+      sc_.fx[o] = px;
+      sc_.fy[o] = py;
+      sc_.fhx[o] = px1 - px;
+      sc_.fhy[o] = py1 - py;
     }
     return true;
-  };
+  }
+
   // The approximation at column o inside the interval (lo, hi).
-  auto approximate = [&](std::size_t lo, std::size_t hi, std::size_t o, double& px,
-                         double& py) -> bool {
+  bool approximate(std::size_t lo, std::size_t hi, std::size_t o, double& px, double& py) const {
     const double s = static_cast<double>(o - lo) / static_cast<double>(hi - lo);
+    const auto lerp = [&](const std::vector<double>& v) { return v[lo] + s * (v[hi] - v[lo]); };
     double h = 0;
-    if (!height(dpx[lo] + s * (dpx[hi] - dpx[lo]), dpy[lo] + s * (dpy[hi] - dpy[lo]), h))
-      return false;
-    const double dh = h - (hh[lo] + s * (hh[hi] - hh[lo]));
-    px = fx[lo] + s * (fx[hi] - fx[lo]) + (fhx[lo] + s * (fhx[hi] - fhx[lo])) * dh;
-    py = fy[lo] + s * (fy[hi] - fy[lo]) + (fhy[lo] + s * (fhy[hi] - fhy[lo])) * dh;
+    if (!height(lerp(sc_.dpx), lerp(sc_.dpy), h)) return false;
+    const double dh = h - lerp(sc_.hh);
+    px = lerp(sc_.fx) + lerp(sc_.fhx) * dh;
+    py = lerp(sc_.fy) + lerp(sc_.fhy) * dh;
     return true;
-  };
-  cols.clear();
-  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
-  if (!evaluate(cols)) return FALSE;
-  pending.clear();
-  accepted.clear();
-  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
-  while (!pending.empty()) {
-    cols.clear();
-    for (const auto& [lo, hi] : pending)
-      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
-    if (!evaluate(cols)) return FALSE;
-    next.clear();
-    for (const auto& [lo, hi] : pending) {
-      if (hi - lo < 2) continue;  // both ends exact
-      const long long mid = (lo + hi) / 2;
-      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
-                 md = static_cast<std::size_t>(mid);
-      bool split = !ok[l] || !ok[h] || !ok[md];
-      if (!split) {
-        double px = 0, py = 0;
-        split = !approximate(l, h, md, px, py);
-        if (!split) {
-          const double dx = fx[md] - px, dy = fy[md] - py;
-          split = dx * dx + dy * dy > half2;
-        }
-      }
-      if (split) {
-        next.emplace_back(lo, mid);
-        next.emplace_back(mid, hi);
-      } else {
-        accepted.emplace_back(lo, hi);
-      }
-    }
-    pending.swap(next);
   }
-  for (int i = 0; i < n; ++i) success[i] = 0;
+
+  bool within_tolerance(std::size_t l, std::size_t md, std::size_t h) const {
+    double px = 0, py = 0;
+    if (!approximate(l, h, md, px, py)) return false;
+    const double dx = sc_.fx[md] - px, dy = sc_.fy[md] - py;
+    return !(dx * dx + dy * dy > half2_);
+  }
+
   // Exact columns first, then the inside of every accepted interval.
-  for (std::size_t o = 0; o < m; ++o) {
-    const long long col = ka + static_cast<long long>(o);
-    if (!known[o] || col < j0 || col > j1) continue;
-    const auto out = static_cast<std::size_t>(col - j0);
-    x[out] = ok[o] ? fx[o] : HUGE_VAL;
-    y[out] = ok[o] ? fy[o] : HUGE_VAL;
-    success[out] = ok[o];
-  }
-  for (const auto& [lo, hi] : accepted) {
-    const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
-    for (long long c = from; c <= to; ++c) {
-      const auto o = static_cast<std::size_t>(c);
-      if (known[o]) continue;
-      const auto out = static_cast<std::size_t>(ka + c - j0);
-      double px = 0, py = 0;
-      const bool good =
-          approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
-      x[out] = good ? px : HUGE_VAL;
-      y[out] = good ? py : HUGE_VAL;
-      success[out] = good;
+  void write(int n, double* x, double* y, int* success) const {
+    const long long ka = row_.ka, j0 = row_.j0, j1 = row_.j1;
+    for (int i = 0; i < n; ++i) success[i] = 0;
+    for (std::size_t o = 0; o < row_.m; ++o) {
+      const long long col = ka + static_cast<long long>(o);
+      if (!sc_.known[o] || col < j0 || col > j1) continue;
+      const auto out = static_cast<std::size_t>(col - j0);
+      x[out] = sc_.ok[o] ? sc_.fx[o] : HUGE_VAL;
+      y[out] = sc_.ok[o] ? sc_.fy[o] : HUGE_VAL;
+      success[out] = sc_.ok[o];
+    }
+    for (const auto& [lo, hi] : sc_.bisection.accepted) {
+      const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+      for (long long c = from; c <= to; ++c) {
+        const auto o = static_cast<std::size_t>(c);
+        if (sc_.known[o]) continue;
+        const auto out = static_cast<std::size_t>(ka + c - j0);
+        double px = 0, py = 0;
+        const bool good =
+            approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
+        x[out] = good ? px : HUGE_VAL;
+        y[out] = good ? py : HUGE_VAL;
+        success[out] = good;
+      }
     }
   }
-  return TRUE;
-}
+
+  const ApproxArg& a_;
+  const RfmTransformer& t_;
+  const RowKnots& row_;
+  const double y0_;
+  const double half2_;
+  const Dem* dem_;
+  const double constant_;
+  Scratch& sc_;
+};
+
+// ---- The generic approximation --------------------------------------------------
+
+// Exact values of the base at the knots and midpoints, linear in between.
+class LinearRow {
+ public:
+  LinearRow(const ApproxArg& a, int dst_to_src, const RowKnots& row, double y0, double z0)
+      : a_(a),
+        dst_to_src_(dst_to_src),
+        row_(row),
+        y0_(y0),
+        z0_(z0),
+        half2_(half_error_squared(a.options)),
+        sc_(scratch()) {
+    sc_.ex.resize(row.m);
+    sc_.ey.resize(row.m);
+    sc_.ok.assign(row.m, 0);
+    sc_.known.assign(row.m, 0);
+  }
+
+  int run(double* x, double* y, int* success) {
+    const bool done = bisect_row(
+        row_, sc_.ok, sc_.bisection,
+        [this](const std::vector<long long>& c) { return evaluate(c); },
+        [this](std::size_t l, std::size_t md, std::size_t h) {
+          return within_tolerance(l, md, h);
+        });
+    if (!done) return FALSE;
+    write(x, y, success);
+    return TRUE;
+  }
+
+ private:
+  // Per column (offset from ka): the exact values where known.
+  struct Scratch {
+    std::vector<double> ex, ey;
+    std::vector<int> ok;
+    std::vector<char> known;
+    BisectionScratch bisection;
+  };
+  // Per thread (a warp calls this for every row), bound once: thread_local
+  // access is a call in a shared library.
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+
+  // Exact values at the listed columns (offsets from ka), one base call.
+  bool evaluate(const std::vector<long long>& at) {
+    if (at.empty()) return true;
+    BisectionScratch& b = sc_.bisection;
+    if (!evaluate_columns(a_.base, a_.base_arg, dst_to_src_, row_, at, y0_, z0_, b)) return false;
+    for (std::size_t q = 0; q < at.size(); ++q) {
+      const std::size_t i = static_cast<std::size_t>(at[q]);
+      sc_.ex[i] = b.bx[q];
+      sc_.ey[i] = b.by[q];
+      sc_.ok[i] = b.bs[q] && std::isfinite(b.bx[q]) && std::isfinite(b.by[q]);
+      sc_.known[i] = 1;
+    }
+    return true;
+  }
+
+  bool within_tolerance(std::size_t l, std::size_t md, std::size_t h) const {
+    const auto &ex = sc_.ex, &ey = sc_.ey;
+    const double t = static_cast<double>(md - l) / static_cast<double>(h - l);
+    const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
+    const double dx = ex[md] - ix, dy = ey[md] - iy;
+    return !(dx * dx + dy * dy > half2_);
+  }
+
+  // Every other column lies between two known ones of an accepted interval.
+  void write(double* x, double* y, int* success) const {
+    const auto &ex = sc_.ex, &ey = sc_.ey;
+    const auto& known = sc_.known;
+    std::size_t prev = 0, nxt = 0;
+    for (std::size_t i = 0; i < row_.m; ++i) {
+      if (known[i]) prev = i;
+      const long long col = row_.ka + static_cast<long long>(i);
+      if (col < row_.j0 || col > row_.j1) continue;
+      const std::size_t out = static_cast<std::size_t>(col - row_.j0);
+      if (known[i]) {
+        x[out] = sc_.ok[i] ? ex[i] : HUGE_VAL;
+        y[out] = sc_.ok[i] ? ey[i] : HUGE_VAL;
+        success[out] = sc_.ok[i];
+        continue;
+      }
+      if (nxt <= i)  // the next known column, found once per segment
+        for (nxt = i + 1; !known[nxt];) ++nxt;
+      const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
+      x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
+      y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);
+      success[out] = 1;
+    }
+  }
+
+  const ApproxArg& a_;
+  const int dst_to_src_;
+  const RowKnots& row_;
+  const double y0_, z0_;
+  const double half2_;
+  Scratch& sc_;
+};
 
 }  // namespace
 
@@ -497,112 +687,10 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
     g_exact += static_cast<unsigned long long>(n > 0 ? n : 0);
     return a->base(a->base_arg, dst_to_src, n, x, y, z, success);
   }
-  if (a->rfm && dst_to_src && (!z || z[0] == 0.0)) return approx_terrain(a, n, x, y, success);
-  // Knots and midpoints sit at absolute columns (multiples of knot_spacing,
-  // then halves), whatever part of the row is asked for, so that every
-  // chunking of a warp (blocks, threads, VRT tiles) gives the same values.
-  const double first = std::floor(x[0]);
-  const double frac = x[0] - first;
-  const long long j0 = static_cast<long long>(first), j1 = j0 + n - 1;
-  const long long k = a->options.knot_spacing;
-  auto floor_div = [](long long v, long long d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
-  const long long ka = floor_div(j0, k) * k;
-  const long long kb = std::max(ka + k, -floor_div(-j1, k) * k);
-  const std::size_t m = static_cast<std::size_t>(kb - ka + 1);
-  const double y0 = y[0], z0 = z ? z[0] : 0.0;
-  const double half = 0.5 * a->options.max_error, half2 = half * half;
-  // Scratch per thread (a warp calls this for every row).
-  struct Scratch {
-    std::vector<double> ex, ey, bx, by, bz;
-    std::vector<int> ok, bs;
-    std::vector<char> known;
-    std::vector<long long> cols;
-    std::vector<std::pair<long long, long long>> pending, next;
-  };
-  thread_local Scratch scratch;
-  Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
-  auto &ex = sc.ex, &ey = sc.ey, &bx = sc.bx, &by = sc.by, &bz = sc.bz;
-  auto &ok = sc.ok, &bs = sc.bs;
-  auto& known = sc.known;
-  auto& cols = sc.cols;
-  auto &pending = sc.pending, &next = sc.next;
-  ex.resize(m);
-  ey.resize(m);
-  ok.assign(m, 0);
-  known.assign(m, 0);
-  // Exact values at the listed columns (offsets from ka), one base call.
-  auto evaluate = [&](const std::vector<long long>& at) -> bool {
-    if (at.empty()) return true;
-    const std::size_t c = at.size();
-    bx.resize(c);
-    by.assign(c, y0);
-    bz.assign(c, z0);
-    bs.assign(c, 0);
-    for (std::size_t q = 0; q < c; ++q) bx[q] = frac + static_cast<double>(ka + at[q]);
-    g_exact += c;
-    if (!a->base(a->base_arg, dst_to_src, static_cast<int>(c), bx.data(), by.data(), bz.data(),
-                 bs.data()))
-      return false;
-    for (std::size_t q = 0; q < c; ++q) {
-      const std::size_t i = static_cast<std::size_t>(at[q]);
-      ex[i] = bx[q];
-      ey[i] = by[q];
-      ok[i] = bs[q] && std::isfinite(bx[q]) && std::isfinite(by[q]);
-      known[i] = 1;
-    }
-    return true;
-  };
-  cols.clear();
-  for (long long c = 0; c <= kb - ka; c += k) cols.push_back(c);
-  if (!evaluate(cols)) return FALSE;
-  pending.clear();
-  for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
-  while (!pending.empty()) {
-    cols.clear();
-    for (const auto& [lo, hi] : pending)
-      if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
-    if (!evaluate(cols)) return FALSE;
-    next.clear();
-    for (const auto& [lo, hi] : pending) {
-      if (hi - lo < 2) continue;  // both ends exact
-      const long long mid = (lo + hi) / 2;
-      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
-                 md = static_cast<std::size_t>(mid);
-      bool split = !ok[l] || !ok[h] || !ok[md];
-      if (!split) {
-        const double t = static_cast<double>(mid - lo) / static_cast<double>(hi - lo);
-        const double ix = ex[l] + t * (ex[h] - ex[l]), iy = ey[l] + t * (ey[h] - ey[l]);
-        const double dx = ex[md] - ix, dy = ey[md] - iy;
-        split = dx * dx + dy * dy > half2;
-      }
-      if (split) {
-        next.emplace_back(lo, mid);
-        next.emplace_back(mid, hi);
-      }
-    }
-    pending.swap(next);
-  }
-  // Every other column lies between two known ones of an accepted interval.
-  std::size_t prev = 0, nxt = 0;
-  for (std::size_t i = 0; i < m; ++i) {
-    if (known[i]) prev = i;
-    const long long col = ka + static_cast<long long>(i);
-    if (col < j0 || col > j1) continue;
-    const std::size_t out = static_cast<std::size_t>(col - j0);
-    if (known[i]) {
-      x[out] = ok[i] ? ex[i] : HUGE_VAL;
-      y[out] = ok[i] ? ey[i] : HUGE_VAL;
-      success[out] = ok[i];
-      continue;
-    }
-    if (nxt <= i)  // the next known column, found once per segment
-      for (nxt = i + 1; !known[nxt];) ++nxt;
-    const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
-    x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
-    y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);
-    success[out] = 1;
-  }
-  return TRUE;
+  const RowKnots row(x, n, a->options.knot_spacing);
+  if (a->rfm && dst_to_src && (!z || z[0] == 0.0))
+    return TerrainRow(*a, row, y[0]).run(n, x, y, success);
+  return LinearRow(*a, dst_to_src, row, y[0], z ? z[0] : 0.0).run(x, y, success);
 }
 
 ApproxCounters approx_counters() {
