@@ -8,6 +8,7 @@
 #include "formats/dg_xml_rpc_format.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "sensors/readers/pushbroom_metadata.hpp"
 #include "sensors/readers/sensor_metadata_support.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
@@ -38,11 +39,9 @@ TimedList read_timed_list(const CPLXMLNode* isd, const char* block, const char* 
   const std::string b(block);
   const CPLXMLNode* node = required_node(isd, block, where, b);
   TimedList out;
-  out.start = parse_utc_time(required_text(node, "STARTTIME", where, b + ".STARTTIME"),
-                             element_where(where, b + ".STARTTIME"));
-  out.interval = required_number(node, "TIMEINTERVAL", where, b + ".TIMEINTERVAL");
-  if (!(out.interval > 0.0))
-    throw Error(element_where(where, b + ".TIMEINTERVAL"), "expected a positive interval");
+  out.start = detail::required_utc_time(node, "STARTTIME", where, b + ".STARTTIME");
+  out.interval = detail::required_positive_number(node, "TIMEINTERVAL", where, b + ".TIMEINTERVAL",
+                                                  "interval");
   const double declared = required_number(node, "NUMPOINTS", where, b + ".NUMPOINTS");
   const std::string list_label = b + "." + list;
   const CPLXMLNode* lst = required_node(node, list, where, list_label);
@@ -77,33 +76,18 @@ Quaternion attitude_near(const std::vector<AttitudeSample>& att, double t) {
   return slerp(att[k].body_to_ecef, att[k + 1].body_to_ecef, std::clamp(s, 0.0, 1.0));
 }
 
-}  // namespace
+CartesianPoint rotate(const Matrix3& m, const CartesianPoint& v) {
+  return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+          m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+          m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
 
-OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std::string& where) {
-  const detail::XmlDocument doc(text, where);
-  const CPLXMLNode* isd = doc.root();
-  if (!isd || !is_dg_xml_root_element(isd->pszValue))
-    throw Error(where, std::string("expected a DigitalGlobe <isd> document, found <") +
-                           (isd ? isd->pszValue : "") + ">");
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = "EPH.EPHEMLISTList";
-  d.attitude_element = "ATT.ATTLISTList";
-  d.line_time_element = "IMD.IMAGE.TLCLISTList";
-  d.look_element = "GEO.DETECTOR_MOUNTING";
-
-  // Image size and line dating.
-  const CPLXMLNode* imd = required_node(isd, "IMD", where, "IMD");
-  d.width = static_cast<int>(required_number(imd, "NUMCOLUMNS", where, "IMD.NUMCOLUMNS"));
-  d.height = static_cast<int>(required_number(imd, "NUMROWS", where, "IMD.NUMROWS"));
-  const CPLXMLNode* image = required_node(imd, "IMAGE", where, "IMD.IMAGE");
-  const TimedList eph = read_timed_list(isd, "EPH", "EPHEMLISTList", "EPHEMLIST", 7, where);
-  const TimedList att = read_timed_list(isd, "ATT", "ATTLISTList", "ATTLIST", 5, where);
-  const UtcTime epoch = eph.start;
-
-  const double line_rate = required_number(image, "AVGLINERATE", where, "IMD.IMAGE.AVGLINERATE");
-  if (!(line_rate > 0.0))
-    throw Error(element_where(where, "IMD.IMAGE.AVGLINERATE"), "expected a positive line rate");
+// Line dating: the TLC list (line, seconds from TLCTIME) when there is one,
+// else FIRSTLINETIME and the average line rate.
+void read_line_times(const CPLXMLNode* image, const UtcTime& epoch, const std::string& where,
+                     OrbitalPushbroomData& d) {
+  const double line_rate = detail::required_positive_number(image, "AVGLINERATE", where,
+                                                            "IMD.IMAGE.AVGLINERATE", "line rate");
   if (const char* tlc_time = detail::xml_text(image, "TLCTIME")) {
     const double t0 =
         seconds_between(epoch, parse_utc_time(tlc_time, element_where(where, "IMD.IMAGE.TLCTIME")));
@@ -121,56 +105,57 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
   }
   if (d.line_times.empty()) {
     const double t0 = seconds_between(
-        epoch,
-        parse_utc_time(required_text(image, "FIRSTLINETIME", where, "IMD.IMAGE.FIRSTLINETIME"),
-                       element_where(where, "IMD.IMAGE.FIRSTLINETIME")));
+        epoch, detail::required_utc_time(image, "FIRSTLINETIME", where, "IMD.IMAGE.FIRSTLINETIME"));
     d.line_times = {{0.5, t0}, {0.5 + line_rate, t0 + 1.0}};
     d.line_time_element = "IMD.IMAGE.FIRSTLINETIME";
   }
+}
 
-  // Attitude: body -> ECEF, q4 the scalar.
-  const double att_t0 = seconds_between(epoch, att.start);
-  for (const auto& r : att.rows)
-    d.attitude.push_back({att_t0 + (r[0] - 1.0) * att.interval, {r[4], r[1], r[2], r[3]}});
-
-  // Camera geometry.
-  const CPLXMLNode* geo = required_node(isd, "GEO", where, "GEO");
-  const double pd =
-      required_number(geo, "PRINCIPAL_DISTANCE.PD", where, "GEO.PRINCIPAL_DISTANCE.PD");
-  if (!(pd > 0.0))
-    throw Error(element_where(where, "GEO.PRINCIPAL_DISTANCE.PD"),
-                "expected a positive principal distance (mm)");
-  if (const CPLXMLNode* dist = detail::xml_child(geo, "OPTICAL_DISTORTION")) {
-    const double order =
-        detail::optional_number(dist, "POLYORDER", -1.0, where, "GEO.OPTICAL_DISTORTION.POLYORDER");
-    if (order > 0.0) {
-      for (const char* list : {"ALISTList", "BLISTList", "ALIST", "BLIST"}) {
-        const CPLXMLNode* l = detail::xml_child(dist, list);
-        for (const CPLXMLNode* c = l ? l->psChild : nullptr; c; c = c->psNext) {
-          if (c->eType != CXT_Element && c->eType != CXT_Text) continue;
-          const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
-          for (double v : parse_numbers(t, where, "GEO.OPTICAL_DISTORTION"))
-            if (v != 0.0)
-              throw Error(element_where(where, "GEO.OPTICAL_DISTORTION"),
-                          "non-zero optical distortion is not supported");
-        }
-      }
+// Only a distortion-free camera is modelled: every coefficient must be zero.
+void check_no_optical_distortion(const CPLXMLNode* geo, const std::string& where) {
+  const CPLXMLNode* dist = detail::xml_child(geo, "OPTICAL_DISTORTION");
+  if (!dist) return;
+  const double order =
+      detail::optional_number(dist, "POLYORDER", -1.0, where, "GEO.OPTICAL_DISTORTION.POLYORDER");
+  if (!(order > 0.0)) return;
+  for (const char* list : {"ALISTList", "BLISTList", "ALIST", "BLIST"}) {
+    const CPLXMLNode* l = detail::xml_child(dist, list);
+    for (const CPLXMLNode* c = l ? l->psChild : nullptr; c; c = c->psNext) {
+      if (c->eType != CXT_Element && c->eType != CXT_Text) continue;
+      const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
+      for (double v : parse_numbers(t, where, "GEO.OPTICAL_DISTORTION"))
+        if (v != 0.0)
+          throw Error(element_where(where, "GEO.OPTICAL_DISTORTION"),
+                      "non-zero optical distortion is not supported");
     }
   }
-  const double cx = detail::optional_number(geo, "PERSPECTIVE_CENTER.CX", 0.0, where,
-                                            "GEO.PERSPECTIVE_CENTER.CX");
-  const double cy = detail::optional_number(geo, "PERSPECTIVE_CENTER.CY", 0.0, where,
-                                            "GEO.PERSPECTIVE_CENTER.CY");
-  const double cz = detail::optional_number(geo, "PERSPECTIVE_CENTER.CZ", 0.0, where,
-                                            "GEO.PERSPECTIVE_CENTER.CZ");
+}
+
+CartesianPoint perspective_centre(const CPLXMLNode* geo, const std::string& where) {
+  return {detail::optional_number(geo, "PERSPECTIVE_CENTER.CX", 0.0, where,
+                                  "GEO.PERSPECTIVE_CENTER.CX"),
+          detail::optional_number(geo, "PERSPECTIVE_CENTER.CY", 0.0, where,
+                                  "GEO.PERSPECTIVE_CENTER.CY"),
+          detail::optional_number(geo, "PERSPECTIVE_CENTER.CZ", 0.0, where,
+                                  "GEO.PERSPECTIVE_CENTER.CZ")};
+}
+
+// CAMERA_ATTITUDE (q4 the scalar), identity when absent.
+Matrix3 camera_to_body(const CPLXMLNode* geo, const std::string& where) {
   Quaternion qcs{1, 0, 0, 0};
   if (const CPLXMLNode* ca = detail::xml_child(geo, "CAMERA_ATTITUDE"))
     qcs = {required_number(ca, "QCS4", where, "GEO.CAMERA_ATTITUDE.QCS4"),
            required_number(ca, "QCS1", where, "GEO.CAMERA_ATTITUDE.QCS1"),
            required_number(ca, "QCS2", where, "GEO.CAMERA_ATTITUDE.QCS2"),
            required_number(ca, "QCS3", where, "GEO.CAMERA_ATTITUDE.QCS3")};
-  const Matrix3 camera_to_body = rotation_matrix(qcs);
+  return rotation_matrix(qcs);
+}
 
+// The detector array of the image's band: a straight line of detectors in
+// the focal plane (origin, rotation, pitch), at the principal distance.
+void read_look_directions(const CPLXMLNode* imd, const CPLXMLNode* geo, double principal_distance,
+                          const Matrix3& camera_to_body, const std::string& where,
+                          OrbitalPushbroomData& d) {
   const std::string band = required_text(imd, "BANDID", where, "IMD.BANDID");
   const std::string mounting_label = "GEO.DETECTOR_MOUNTING.BAND_" + band;
   const CPLXMLNode* mounting =
@@ -184,35 +169,77 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
   const double oy = required_number(arrays[0], "DETORIGINY", where, al + ".DETORIGINY");
   const double rot =
       required_number(arrays[0], "DETROTANGLE", where, al + ".DETROTANGLE") * kPi / 180.0;
-  const double pitch = required_number(arrays[0], "DETPITCH", where, al + ".DETPITCH");
-  if (!(pitch > 0.0))
-    throw Error(element_where(where, al + ".DETPITCH"), "expected a positive pitch (mm)");
+  const double pitch = detail::required_positive_number(arrays[0], "DETPITCH", where,
+                                                        al + ".DETPITCH", "pitch (mm)");
   d.look_element = al;
   d.first_detector_col = 0.5;
   d.look_directions.reserve(static_cast<std::size_t>(std::max(d.width, 0)));
   for (int c = 0; c < d.width; ++c) {
-    const CartesianPoint cam{ox + c * pitch * std::sin(rot), oy - c * pitch * std::cos(rot), pd};
-    const auto& m = camera_to_body;
-    d.look_directions.push_back({m[0][0] * cam.x + m[0][1] * cam.y + m[0][2] * cam.z,
-                                 m[1][0] * cam.x + m[1][1] * cam.y + m[1][2] * cam.z,
-                                 m[2][0] * cam.x + m[2][1] * cam.y + m[2][2] * cam.z});
+    const CartesianPoint cam{ox + c * pitch * std::sin(rot), oy - c * pitch * std::cos(rot),
+                             principal_distance};
+    d.look_directions.push_back(rotate(camera_to_body, cam));
   }
+}
 
-  // Ephemeris, moved to the perspective centre.
+// Ephemeris, moved to the perspective centre.
+std::vector<EphemerisSample> ephemeris_at_centre(const TimedList& eph, const CartesianPoint& centre,
+                                                 const std::vector<AttitudeSample>& attitude) {
+  std::vector<EphemerisSample> out;
   const double eph_t0 = 0.0;
   for (const auto& r : eph.rows) {
     EphemerisSample e;
     e.time = eph_t0 + (r[0] - 1.0) * eph.interval;
     e.position = {r[1], r[2], r[3]};
     e.velocity = {r[4], r[5], r[6]};
-    if ((cx != 0.0 || cy != 0.0 || cz != 0.0) && d.attitude.size() >= 2) {
-      const Matrix3 m = rotation_matrix(attitude_near(d.attitude, e.time));
-      e.position.x += m[0][0] * cx + m[0][1] * cy + m[0][2] * cz;
-      e.position.y += m[1][0] * cx + m[1][1] * cy + m[1][2] * cz;
-      e.position.z += m[2][0] * cx + m[2][1] * cy + m[2][2] * cz;
+    if ((centre.x != 0.0 || centre.y != 0.0 || centre.z != 0.0) && attitude.size() >= 2) {
+      const CartesianPoint offset =
+          rotate(rotation_matrix(attitude_near(attitude, e.time)), centre);
+      e.position.x += offset.x;
+      e.position.y += offset.y;
+      e.position.z += offset.z;
     }
-    d.ephemeris.push_back(e);
+    out.push_back(e);
   }
+  return out;
+}
+
+}  // namespace
+
+OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std::string& where) {
+  const detail::XmlDocument doc(text, where);
+  const CPLXMLNode* isd =
+      detail::required_root(doc, is_dg_xml_root_element, "a DigitalGlobe <isd> document", where);
+  OrbitalPushbroomData d;
+  d.where = where;
+  d.ephemeris_element = "EPH.EPHEMLISTList";
+  d.attitude_element = "ATT.ATTLISTList";
+  d.line_time_element = "IMD.IMAGE.TLCLISTList";
+  d.look_element = "GEO.DETECTOR_MOUNTING";
+
+  // Image size and line dating.
+  const CPLXMLNode* imd = required_node(isd, "IMD", where, "IMD");
+  d.width = static_cast<int>(required_number(imd, "NUMCOLUMNS", where, "IMD.NUMCOLUMNS"));
+  d.height = static_cast<int>(required_number(imd, "NUMROWS", where, "IMD.NUMROWS"));
+  const CPLXMLNode* image = required_node(imd, "IMAGE", where, "IMD.IMAGE");
+  const TimedList eph = read_timed_list(isd, "EPH", "EPHEMLISTList", "EPHEMLIST", 7, where);
+  const TimedList att = read_timed_list(isd, "ATT", "ATTLISTList", "ATTLIST", 5, where);
+  const UtcTime epoch = eph.start;
+  read_line_times(image, epoch, where, d);
+
+  // Attitude: body -> ECEF, q4 the scalar.
+  const double att_t0 = seconds_between(epoch, att.start);
+  for (const auto& r : att.rows)
+    d.attitude.push_back({att_t0 + (r[0] - 1.0) * att.interval, {r[4], r[1], r[2], r[3]}});
+
+  // Camera geometry.
+  const CPLXMLNode* geo = required_node(isd, "GEO", where, "GEO");
+  const double pd = detail::required_positive_number(
+      geo, "PRINCIPAL_DISTANCE.PD", where, "GEO.PRINCIPAL_DISTANCE.PD", "principal distance (mm)");
+  check_no_optical_distortion(geo, where);
+  const CartesianPoint centre = perspective_centre(geo, where);
+  read_look_directions(imd, geo, pd, camera_to_body(geo, where), where, d);
+
+  d.ephemeris = ephemeris_at_centre(eph, centre, d.attitude);
   d.velocity_aberration = true;
   d.atmospheric_refraction = true;
   return d;

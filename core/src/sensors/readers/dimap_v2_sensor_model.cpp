@@ -5,6 +5,7 @@
 
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "sensors/readers/pushbroom_metadata.hpp"
 #include "sensors/readers/sensor_metadata_support.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
@@ -15,10 +16,8 @@ namespace {
 
 using detail::children_named;
 using detail::element_where;
-using detail::parse_numbers;
 using detail::required_node;
 using detail::required_number;
-using detail::required_text;
 
 std::vector<double> coefficients(const CPLXMLNode* node, const std::string& prefix,
                                  const std::string& where, const std::string& label) {
@@ -41,70 +40,33 @@ bool is_dimap_v2_physical(const std::string& text) {
          text.find("<Polynomial_Look_Angles>") != std::string::npos;
 }
 
-OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const std::string& where) {
-  const detail::XmlDocument doc(text, where);
-  const CPLXMLNode* root = doc.root();
-  if (!root || std::string(root->pszValue) != "Dimap_Document")
-    throw Error(where, std::string("expected a <Dimap_Document>, found <") +
-                           (root ? root->pszValue : "") + ">");
-  const std::string base = "Geometric_Data.Refined_Model";
-  const CPLXMLNode* model = required_node(root, base.c_str(), where, base);
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = base + ".Ephemeris.Point_List";
-  d.attitude_element = base + ".Attitudes.Quaternion_List";
-  d.line_time_element = base + ".Time";
-  d.look_element = base + ".Geometric_Calibration";
-  d.width = static_cast<int>(required_number(root, "Raster_Data.Raster_Dimensions.NCOLS", where,
-                                             "Raster_Data.Raster_Dimensions.NCOLS"));
-  d.height = static_cast<int>(required_number(root, "Raster_Data.Raster_Dimensions.NROWS", where,
-                                              "Raster_Data.Raster_Dimensions.NROWS"));
-  const std::string start_label = base + ".Time.Time_Range.START";
-  const UtcTime start =
-      parse_utc_time(required_text(model, "Time.Time_Range.START", where, start_label),
-                     element_where(where, start_label));
-  const double period_us = required_number(model, "Time.Time_Stamp.LINE_PERIOD", where,
-                                           base + ".Time.Time_Stamp.LINE_PERIOD");
-  if (!(period_us > 0.0))
-    throw Error(element_where(where, base + ".Time.Time_Stamp.LINE_PERIOD"),
-                "expected a positive line period (microseconds)");
-  const double period = period_us * 1e-6;
-  const double row0 = 0.5;  // line 1 (row centre) at START
-  d.line_times = {{row0, 0.0}, {row0 + 1000.0, 1000.0 * period}};
+namespace {
 
-  const auto points = children_named(
-      required_node(model, "Ephemeris.Point_List", where, d.ephemeris_element), "Point");
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::string l = d.ephemeris_element + ".Point[" + std::to_string(i + 1) + "]";
-    const auto p =
-        parse_numbers(required_text(points[i], "LOCATION_XYZ", where, l + ".LOCATION_XYZ"), where,
-                      l + ".LOCATION_XYZ");
-    const auto v =
-        parse_numbers(required_text(points[i], "VELOCITY_XYZ", where, l + ".VELOCITY_XYZ"), where,
-                      l + ".VELOCITY_XYZ");
-    if (p.size() != 3 || v.size() != 3)
-      throw Error(element_where(where, l), "expected 3 location and 3 velocity values");
-    const double t =
-        seconds_between(start, parse_utc_time(required_text(points[i], "TIME", where, l + ".TIME"),
-                                              element_where(where, l + ".TIME")));
-    d.ephemeris.push_back({t, {p[0], p[1], p[2]}, {v[0], v[1], v[2]}});
-  }
-  d.ephemeris_interpolation = EphemerisInterpolation::Hermite;
+bool is_dimap_root(const std::string& name) {
+  return name == "Dimap_Document";
+}
 
+// Attitude quaternions Q0 (scalar) .. Q3 with their UTC TIME.
+void read_attitudes(const CPLXMLNode* model, const UtcTime& start, const std::string& where,
+                    OrbitalPushbroomData& d) {
   const auto quats = children_named(
       required_node(model, "Attitudes.Quaternion_List", where, d.attitude_element), "Quaternion");
   for (std::size_t i = 0; i < quats.size(); ++i) {
     const std::string l = d.attitude_element + ".Quaternion[" + std::to_string(i + 1) + "]";
     const double t =
-        seconds_between(start, parse_utc_time(required_text(quats[i], "TIME", where, l + ".TIME"),
-                                              element_where(where, l + ".TIME")));
+        seconds_between(start, detail::required_utc_time(quats[i], "TIME", where, l + ".TIME"));
     d.attitude.push_back({t,
                           {required_number(quats[i], "Q0", where, l + ".Q0"),
                            required_number(quats[i], "Q1", where, l + ".Q1"),
                            required_number(quats[i], "Q2", where, l + ".Q2"),
                            required_number(quats[i], "Q3", where, l + ".Q3")}});
   }
+}
 
+// The first band's polynomial look angles over its swath; instrument biases
+// must be zero.
+void read_look_directions(const CPLXMLNode* model, const std::string& where,
+                          OrbitalPushbroomData& d) {
   const std::string cal = d.look_element + ".Instrument_Calibration";
   const CPLXMLNode* ic =
       required_node(model, "Geometric_Calibration.Instrument_Calibration", where, cal);
@@ -115,24 +77,48 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
                     "non-zero instrument biases are not supported");
   const std::string bl = cal + ".Band_Calibration_List.Band_Calibration";
   const CPLXMLNode* band = required_node(ic, "Band_Calibration_List.Band_Calibration", where, bl);
-  const double first =
-      required_number(band, "Swath_Range.FIRST_COL", where, bl + ".Swath_Range.FIRST_COL");
-  const double last =
-      required_number(band, "Swath_Range.LAST_COL", where, bl + ".Swath_Range.LAST_COL");
-  if (!(last > first))
-    throw Error(element_where(where, bl + ".Swath_Range"), "expected LAST_COL > FIRST_COL");
+  const detail::ColumnRange range = detail::read_column_range(band, "Swath_Range", where, bl);
+  detail::check_column_range(range, where, bl + ".Swath_Range");
   const CPLXMLNode* los =
       required_node(band, "Polynomial_Look_Angles", where, bl + ".Polynomial_Look_Angles");
   const auto xlos = coefficients(los, "XLOS_", where, bl + ".Polynomial_Look_Angles");
   const auto ylos = coefficients(los, "YLOS_", where, bl + ".Polynomial_Look_Angles");
   // Tangents of the 0-based detector: with tan() applied, or a 1-based
   // index, the SPOT 6 Dataset_Extent corners are off by 6 m or 1.5 m.
-  for (double c = first; c <= last; c += 1.0) {
-    const double idx = c - first;
-    d.look_directions.push_back(
-        {detail::evaluate_polynomial(ylos, idx), -detail::evaluate_polynomial(xlos, idx), 1.0});
-  }
-  d.first_detector_col = first - 0.5;
+  d.look_directions = detail::polynomial_look_directions(xlos, ylos, range, range.first);
+  d.first_detector_col = range.first - 0.5;
+}
+
+}  // namespace
+
+OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const std::string& where) {
+  const detail::XmlDocument doc(text, where);
+  const CPLXMLNode* root = detail::required_root(doc, is_dimap_root, "a <Dimap_Document>", where);
+  const std::string base = "Geometric_Data.Refined_Model";
+  const CPLXMLNode* model = required_node(root, base.c_str(), where, base);
+  OrbitalPushbroomData d;
+  d.where = where;
+  d.ephemeris_element = base + ".Ephemeris.Point_List";
+  d.attitude_element = base + ".Attitudes.Quaternion_List";
+  d.line_time_element = base + ".Time";
+  d.look_element = base + ".Geometric_Calibration";
+  detail::read_raster_size(root, "Raster_Data.Raster_Dimensions", where, d);
+
+  // Line dating: line 1 (row centre) at START.
+  const UtcTime start = detail::required_utc_time(model, "Time.Time_Range.START", where,
+                                                  base + ".Time.Time_Range.START");
+  const double period_us = detail::required_positive_number(
+      model, "Time.Time_Stamp.LINE_PERIOD", where, base + ".Time.Time_Stamp.LINE_PERIOD",
+      "line period (microseconds)");
+  d.line_times = detail::constant_rate_line_times(0.5, period_us * 1e-6);
+
+  d.ephemeris = detail::read_state_vectors(
+      children_named(required_node(model, "Ephemeris.Point_List", where, d.ephemeris_element),
+                     "Point"),
+      {"LOCATION_XYZ", "VELOCITY_XYZ", "TIME"}, start, where, d.ephemeris_element);
+  d.ephemeris_interpolation = EphemerisInterpolation::Hermite;
+  read_attitudes(model, start, where, d);
+  read_look_directions(model, where, d);
   d.velocity_aberration = false;
   d.atmospheric_refraction = false;
   return d;

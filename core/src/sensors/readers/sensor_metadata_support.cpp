@@ -38,6 +38,18 @@ double required_number(const CPLXMLNode* node, const char* path, const std::stri
   return parse_number(required_text(node, path, where, label), where, label);
 }
 
+double required_positive_number(const CPLXMLNode* node, const char* path, const std::string& where,
+                                const std::string& label, const std::string& what) {
+  const double v = required_number(node, path, where, label);
+  if (!(v > 0.0)) throw Error(element_where(where, label), "expected a positive " + what);
+  return v;
+}
+
+UtcTime required_utc_time(const CPLXMLNode* node, const char* path, const std::string& where,
+                          const std::string& label) {
+  return parse_utc_time(required_text(node, path, where, label), element_where(where, label));
+}
+
 double optional_number(const CPLXMLNode* node, const char* path, double fallback,
                        const std::string& where, const std::string& label) {
   const char* v = xml_text(node, path);

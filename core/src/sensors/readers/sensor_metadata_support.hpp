@@ -9,6 +9,7 @@
 
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/utc_time.hpp"
 
 namespace rfm::detail {
 
@@ -32,6 +33,14 @@ double parse_number(const std::string& text, const std::string& where, const std
 /// The number at PATH below NODE.
 double required_number(const CPLXMLNode* node, const char* path, const std::string& where,
                        const std::string& label);
+
+/// The number at PATH, which must be > 0; throws "expected a positive WHAT".
+double required_positive_number(const CPLXMLNode* node, const char* path, const std::string& where,
+                                const std::string& label, const std::string& what);
+
+/// The UTC time stamp at PATH below NODE.
+UtcTime required_utc_time(const CPLXMLNode* node, const char* path, const std::string& where,
+                          const std::string& label);
 
 /// The number at PATH, or `fallback` when the element is absent.
 double optional_number(const CPLXMLNode* node, const char* path, double fallback,

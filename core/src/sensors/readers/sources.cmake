@@ -4,6 +4,7 @@ set(RFM_SENSORS_READERS_SOURCES
   src/sensors/readers/dimap_v2_sensor_model.cpp
   src/sensors/readers/frame_camera_readers.cpp
   src/sensors/readers/phr_dimap_sensor_model.cpp
+  src/sensors/readers/pushbroom_metadata.cpp
   src/sensors/readers/rigorous_model_json.cpp
   src/sensors/readers/sensor_metadata_support.cpp
   src/sensors/readers/sensor_model_io.cpp
@@ -14,6 +15,7 @@ set(RFM_SENSORS_READERS_PRIVATE_HEADERS
   src/sensors/readers/dg_xml_sensor_model.hpp
   src/sensors/readers/dimap_v2_sensor_model.hpp
   src/sensors/readers/phr_dimap_sensor_model.hpp
+  src/sensors/readers/pushbroom_metadata.hpp
   src/sensors/readers/sensor_metadata_support.hpp
   src/sensors/readers/spot_dimap_sensor_model.hpp
 )
