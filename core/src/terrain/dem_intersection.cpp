@@ -42,115 +42,114 @@ struct RayPoint {
   double f() const { return h - terrain.height; }  // > 0 above the terrain
 };
 
-}  // namespace
+// The line of sight of one image point, h -> ground point and the terrain
+// there; each inverse starts from the last ground point found.
+class LineOfSight {
+ public:
+  LineOfSight(const ImageToGround& inverse, const Dem& dem, const ImagePoint& image, double top,
+              int& solves)
+      : inverse_(inverse),
+        dem_(dem),
+        image_(image),
+        guess_(inverse.initial_guess(image, top)),
+        solves_(solves) {}
 
-DemIntersector::DemIntersector(const ImageToGround& inverse, const Dem& dem,
-                               IntersectionOptions options)
-    : inverse_(inverse), dem_(dem), options_(options) {
-  if (!(options_.height_tolerance_m > 0.0) || !(options_.step_dem_pixels > 0.0))
-    throw Error("IntersectionOptions", "height_tolerance_m and step_dem_pixels must be > 0");
-}
-
-IntersectionResult DemIntersector::intersect(const ImagePoint& image) const {
-  IntersectionResult res;
-  res.ground = {kNaN, kNaN, kNaN};
-  if (!std::isfinite(image.col) || !std::isfinite(image.row)) {
-    res.status = IntersectionStatus::InvalidInput;
-    return res;
-  }
-  const double top = options_.max_height.value_or(dem_.max_height() + 1.0);
-  const double bottom = options_.min_height.value_or(dem_.min_height() - 1.0);
-  if (!std::isfinite(top) || !std::isfinite(bottom) || !(top > bottom)) {
-    res.status = IntersectionStatus::NoData;  // a DEM without any valid height
-    return res;
-  }
-
-  GroundPoint guess = inverse_.initial_guess(image, top);
-  auto at = [&](double h) {
+  RayPoint at(double h) {
     RayPoint r;
     r.h = h;
-    r.inverse = inverse_.solve_from(image, h, guess);
-    ++res.inverse_solves;
+    r.inverse = inverse_.solve_from(image_, h, guess_);
+    ++solves_;
     if (r.inverse.ok()) {
       r.ground = r.inverse.ground;
-      guess = r.ground;  // warm start for the next height
+      guess_ = r.ground;  // warm start for the next height
       r.terrain = dem_.sample(r.ground.lon, r.ground.lat);
     }
     return r;
-  };
-
-  // Scan step from the horizontal movement of the line of sight across the
-  // height range, measured in DEM pixels.
-  RayPoint upper = at(top);
-  const RayPoint lowest = at(bottom);
-  if (!upper.inverse.ok() || !lowest.inverse.ok()) {
-    res.status = IntersectionStatus::InverseFailed;
-    return res;
   }
-  int steps = 1000;  // when the DEM pixel positions are unknown
-  {
-    double x0, y0, x1, y1;
-    if (dem_.to_pixel(upper.ground.lon, upper.ground.lat, x0, y0) &&
-        dem_.to_pixel(lowest.ground.lon, lowest.ground.lat, x1, y1)) {
-      const double d = std::hypot(x1 - x0, y1 - y0) / options_.step_dem_pixels;
-      steps = static_cast<int>(std::min<double>(std::ceil(d), options_.max_scan_steps));
-      steps = std::max(steps, 1);
-    }
-  }
-  guess = upper.ground;
+  /// The next inverse starts from `ground`.
+  void start_from(const GroundPoint& ground) { guess_ = ground; }
 
+ private:
+  const ImageToGround& inverse_;
+  const Dem& dem_;
+  const ImagePoint image_;
+  GroundPoint guess_;
+  int& solves_;
+};
+
+// Scan steps from the horizontal movement of the line of sight across the
+// height range, measured in DEM pixels.
+int scan_steps(const Dem& dem, const IntersectionOptions& options, const RayPoint& upper,
+               const RayPoint& lowest) {
+  double x0, y0, x1, y1;
+  if (!dem.to_pixel(upper.ground.lon, upper.ground.lat, x0, y0) ||
+      !dem.to_pixel(lowest.ground.lon, lowest.ground.lat, x1, y1))
+    return 1000;  // the DEM pixel positions are unknown
+  const double d = std::hypot(x1 - x0, y1 - y0) / options.step_dem_pixels;
+  const int steps = static_cast<int>(std::min<double>(std::ceil(d), options.max_scan_steps));
+  return std::max(steps, 1);
+}
+
+// The first pair of scan points, from above, with the line of sight above
+// the terrain at `upper` and on or below it at `lower`.
+struct Bracket {
+  RayPoint upper, lower;
+};
+
+// Scans down from `upper` (at top) to `lowest` (at bottom) in `steps`
+// steps. Converged when a bracket is found, else why not.
+IntersectionStatus find_bracket(LineOfSight& line, const RayPoint& upper, const RayPoint& lowest,
+                                int steps, Bracket& bracket) {
+  const double top = upper.h, bottom = lowest.h;
   bool saw_valid = upper.valid(), saw_nodata = upper.terrain.status == DemStatus::NoData;
-  RayPoint lower;
-  bool bracketed = false;
   RayPoint prev = upper;
-  for (int k = 1; k <= steps && !bracketed; ++k) {
+  for (int k = 1; k <= steps; ++k) {
     const double h = k == steps ? bottom : top + (bottom - top) * k / steps;
-    const RayPoint cur = k == steps ? lowest : at(h);
-    if (!cur.inverse.ok()) {
-      res.status = IntersectionStatus::InverseFailed;
-      return res;
-    }
+    const RayPoint cur = k == steps ? lowest : line.at(h);
+    if (!cur.inverse.ok()) return IntersectionStatus::InverseFailed;
     saw_valid = saw_valid || cur.valid();
     saw_nodata = saw_nodata || cur.terrain.status == DemStatus::NoData;
     if (prev.valid() && cur.valid() && prev.f() > 0.0 && cur.f() <= 0.0) {
-      upper = prev;
-      lower = cur;
-      bracketed = true;
+      bracket = {prev, cur};
+      return IntersectionStatus::Converged;
     }
     prev = cur;
   }
-  if (!bracketed) {
-    res.status = saw_nodata  ? IntersectionStatus::NoData
-                 : saw_valid ? IntersectionStatus::Missed
-                             : IntersectionStatus::Outside;
-    return res;
-  }
+  return saw_nodata  ? IntersectionStatus::NoData
+         : saw_valid ? IntersectionStatus::Missed
+                     : IntersectionStatus::Outside;
+}
 
-  // Illinois regula falsi on f(h) = h - DEM(h) in [lower.h, upper.h], with
-  // bisection when the DEM has no data inside the bracket.
-  RayPoint best = std::fabs(lower.f()) < std::fabs(upper.f()) ? lower : upper;
-  // Done when the height matches the DEM to height_tolerance_m and replacing
-  // the height by the DEM's would move the image point by at most the
-  // inverse's pixel tolerance (so the result is "on the image point" both as
-  // (lon, lat, h) and as (lon, lat, DEM(lon, lat))).
+// Done when the height matches the DEM to height_tolerance_m and replacing
+// the height by the DEM's would move the image point by at most the
+// inverse's pixel tolerance (so the result is "on the image point" both as
+// (lon, lat, h) and as (lon, lat, DEM(lon, lat))).
+double refinement_tolerance(const ImageToGround& inverse, const IntersectionOptions& options,
+                            const GroundPoint& ground) {
   ImageJacobian jac;
-  ground_to_image(inverse_.model(), upper.ground, jac);
+  ground_to_image(inverse.model(), ground, jac);
   const double px_per_m = std::hypot(jac.dcol_dh, jac.drow_dh);
-  const double tol = std::min(
-      options_.height_tolerance_m,
-      px_per_m > 0.0 ? inverse_.options().pixel_tolerance / px_per_m : options_.height_tolerance_m);
+  return std::min(options.height_tolerance_m, px_per_m > 0.0
+                                                  ? inverse.options().pixel_tolerance / px_per_m
+                                                  : options.height_tolerance_m);
+}
+
+// Illinois regula falsi on f(h) = h - DEM(h) in [lower.h, upper.h], with
+// bisection when the DEM has no data inside the bracket. `best` is the
+// point of smallest |f| seen; false when an inverse fails.
+bool refine(LineOfSight& line, const Bracket& bracket, double tol, int max_iterations,
+            RayPoint& best) {
+  const RayPoint &upper = bracket.upper, &lower = bracket.lower;
+  best = std::fabs(lower.f()) < std::fabs(upper.f()) ? lower : upper;
   double fa = upper.f(), fb = lower.f();  // fa > 0 >= fb
   double ha = upper.h, hb = lower.h;
-  guess = lower.ground;
+  line.start_from(lower.ground);
   int side = 0;
-  for (int it = 0; it < options_.max_refinement_iterations && std::fabs(best.f()) > tol; ++it) {
+  for (int it = 0; it < max_iterations && std::fabs(best.f()) > tol; ++it) {
     double h = (ha * fb - hb * fa) / (fb - fa);
     if (!(h > std::min(ha, hb) && h < std::max(ha, hb))) h = 0.5 * (ha + hb);
-    const RayPoint r = at(h);
-    if (!r.inverse.ok()) {
-      res.status = IntersectionStatus::InverseFailed;
-      return res;
-    }
+    const RayPoint r = line.at(h);
+    if (!r.inverse.ok()) return false;
     if (!r.valid()) {
       // No data inside the bracket: bisect towards the upper end.
       hb = 0.5 * (ha + hb);
@@ -172,12 +171,50 @@ IntersectionResult DemIntersector::intersect(const ImagePoint& image) const {
     }
     if (std::fabs(ha - hb) <= 1e-15 * (1.0 + std::fabs(ha))) break;
   }
+  return true;
+}
+
+}  // namespace
+
+DemIntersector::DemIntersector(const ImageToGround& inverse, const Dem& dem,
+                               IntersectionOptions options)
+    : inverse_(inverse), dem_(dem), options_(options) {
+  if (!(options_.height_tolerance_m > 0.0) || !(options_.step_dem_pixels > 0.0))
+    throw Error("IntersectionOptions", "height_tolerance_m and step_dem_pixels must be > 0");
+}
+
+IntersectionResult DemIntersector::intersect(const ImagePoint& image) const {
+  IntersectionResult res;
+  res.ground = {kNaN, kNaN, kNaN};
+  const auto failed = [&res](IntersectionStatus status) {
+    res.status = status;
+    return res;
+  };
+  if (!std::isfinite(image.col) || !std::isfinite(image.row))
+    return failed(IntersectionStatus::InvalidInput);
+  const double top = options_.max_height.value_or(dem_.max_height() + 1.0);
+  const double bottom = options_.min_height.value_or(dem_.min_height() - 1.0);
+  if (!std::isfinite(top) || !std::isfinite(bottom) || !(top > bottom))
+    return failed(IntersectionStatus::NoData);  // a DEM without any valid height
+
+  LineOfSight line(inverse_, dem_, image, top, res.inverse_solves);
+  const RayPoint upper = line.at(top);
+  const RayPoint lowest = line.at(bottom);
+  if (!upper.inverse.ok() || !lowest.inverse.ok()) return failed(IntersectionStatus::InverseFailed);
+  const int steps = scan_steps(dem_, options_, upper, lowest);
+  line.start_from(upper.ground);
+  Bracket bracket;
+  const IntersectionStatus scanned = find_bracket(line, upper, lowest, steps, bracket);
+  if (scanned != IntersectionStatus::Converged) return failed(scanned);
+
+  const double tol = refinement_tolerance(inverse_, options_, bracket.upper.ground);
+  RayPoint best;
+  if (!refine(line, bracket, tol, options_.max_refinement_iterations, best))
+    return failed(IntersectionStatus::InverseFailed);
   res.residual_px = best.inverse.residual_px;
   res.height_error_m = best.f();
-  if (!(std::fabs(best.f()) <= options_.height_tolerance_m)) {
-    res.status = IntersectionStatus::NotConverged;
-    return res;
-  }
+  if (!(std::fabs(best.f()) <= options_.height_tolerance_m))
+    return failed(IntersectionStatus::NotConverged);
   res.ground = {best.ground.lon, best.ground.lat, best.h};
   res.status = IntersectionStatus::Converged;
   return res;
