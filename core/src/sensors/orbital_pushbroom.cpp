@@ -134,98 +134,152 @@ Quaternion slerp(const Quaternion& a, const Quaternion& bi, double s) {
   return {q.w / n, q.x / n, q.y / n, q.z / n};
 }
 
-OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
-    : SensorModel(resolve_cartesian_crs("EPSG:4978", data.where), data.width, data.height),
-      data_(std::move(data)) {
-  const std::string& where = data_.where;
-  auto fail = [&](const std::string& element, const std::string& what) {
-    return Error(where + ", element " + element, what);
-  };
-  // Ephemeris.
-  const std::size_t min_eph = data_.ephemeris_interpolation == EphemerisInterpolation::Lagrange
-                                  ? static_cast<std::size_t>(std::max(2, data_.lagrange_points))
+namespace {
+
+// An error naming the file and the element of `d`.
+Error fail(const OrbitalPushbroomData& d, const std::string& element, const std::string& what) {
+  return Error(d.where + ", element " + element, what);
+}
+
+// Enough points for the interpolation, finite, increasing times, orbit radii.
+void check_ephemeris(const OrbitalPushbroomData& d) {
+  const std::size_t min_eph = d.ephemeris_interpolation == EphemerisInterpolation::Lagrange
+                                  ? static_cast<std::size_t>(std::max(2, d.lagrange_points))
                                   : 2;
-  if (data_.ephemeris.size() < min_eph)
-    throw fail(data_.ephemeris_element, "expected at least " + std::to_string(min_eph) +
-                                            " ephemeris points, found " +
-                                            std::to_string(data_.ephemeris.size()));
-  for (std::size_t i = 0; i < data_.ephemeris.size(); ++i) {
-    const EphemerisSample& e = data_.ephemeris[i];
+  if (d.ephemeris.size() < min_eph)
+    throw fail(d, d.ephemeris_element,
+               "expected at least " + std::to_string(min_eph) + " ephemeris points, found " +
+                   std::to_string(d.ephemeris.size()));
+  for (std::size_t i = 0; i < d.ephemeris.size(); ++i) {
+    const EphemerisSample& e = d.ephemeris[i];
     if (!std::isfinite(e.time) || !finite(e.position) || !finite(e.velocity))
-      throw fail(data_.ephemeris_element,
+      throw fail(d, d.ephemeris_element,
                  "ephemeris point " + std::to_string(i + 1) + " has a non-finite value");
-    if (i > 0 && !(e.time > data_.ephemeris[i - 1].time))
-      throw fail(data_.ephemeris_element,
+    if (i > 0 && !(e.time > d.ephemeris[i - 1].time))
+      throw fail(d, d.ephemeris_element,
                  "ephemeris times out of order: point " + std::to_string(i + 1) +
                      " (t = " + number(e.time) + " s) is not after point " + std::to_string(i) +
-                     " (t = " + number(data_.ephemeris[i - 1].time) + " s)");
+                     " (t = " + number(d.ephemeris[i - 1].time) + " s)");
     if (norm(e.position) < 6.0e6)
-      throw fail(data_.ephemeris_element,
+      throw fail(d, d.ephemeris_element,
                  "ephemeris point " + std::to_string(i + 1) + " is not an orbit position (|P| = " +
                      number(norm(e.position)) + " m); expected ECEF metres");
   }
-  // Attitude.
-  if (data_.attitude.size() < 2)
-    throw fail(data_.attitude_element, "expected at least 2 attitude samples, found " +
-                                           std::to_string(data_.attitude.size()));
-  for (std::size_t i = 0; i < data_.attitude.size(); ++i) {
-    AttitudeSample& a = data_.attitude[i];
+}
+
+// At least 2 samples of near-unit quaternions (normalized here), increasing times.
+void check_and_normalize_attitude(OrbitalPushbroomData& d) {
+  if (d.attitude.size() < 2)
+    throw fail(d, d.attitude_element,
+               "expected at least 2 attitude samples, found " + std::to_string(d.attitude.size()));
+  for (std::size_t i = 0; i < d.attitude.size(); ++i) {
+    AttitudeSample& a = d.attitude[i];
     const Quaternion& q = a.body_to_ecef;
     const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     if (!std::isfinite(a.time) || !std::isfinite(n) || n < 0.5 || n > 1.5)
-      throw fail(data_.attitude_element, "attitude sample " + std::to_string(i + 1) +
-                                             " is not a unit quaternion (norm " + number(n) + ")");
+      throw fail(d, d.attitude_element,
+                 "attitude sample " + std::to_string(i + 1) + " is not a unit quaternion (norm " +
+                     number(n) + ")");
     a.body_to_ecef = {q.w / n, q.x / n, q.y / n, q.z / n};
-    if (i > 0 && !(a.time > data_.attitude[i - 1].time))
-      throw fail(data_.attitude_element, "attitude times out of order: sample " +
-                                             std::to_string(i + 1) + " (t = " + number(a.time) +
-                                             " s) is not after sample " + std::to_string(i) +
-                                             " (t = " + number(data_.attitude[i - 1].time) + " s)");
+    if (i > 0 && !(a.time > d.attitude[i - 1].time))
+      throw fail(d, d.attitude_element,
+                 "attitude times out of order: sample " + std::to_string(i + 1) +
+                     " (t = " + number(a.time) + " s) is not after sample " + std::to_string(i) +
+                     " (t = " + number(d.attitude[i - 1].time) + " s)");
   }
-  // Line dating.
-  if (data_.line_times.size() < 2)
-    throw fail(data_.line_time_element, "expected at least 2 (row, time) entries");
-  // Rows increase; times increase (forward scan) or decrease (reverse scan).
-  times_increase_ = data_.line_times[1].time > data_.line_times[0].time;
-  for (std::size_t i = 1; i < data_.line_times.size(); ++i) {
-    const LineTime& a = data_.line_times[i - 1];
-    const LineTime& b = data_.line_times[i];
-    if (!(b.row > a.row) || !(times_increase_ ? b.time > a.time : b.time < a.time))
-      throw fail(data_.line_time_element, "line dating entries out of order: entry " +
-                                              std::to_string(i + 1) + " (row " + number(b.row) +
-                                              ", t = " + number(b.time) + " s) after (row " +
-                                              number(a.row) + ", t = " + number(a.time) +
-                                              " s); expected increasing rows and monotonic times");
+}
+
+// Rows increase; times increase (forward scan) or decrease (reverse scan).
+// Returns whether they increase.
+bool check_line_times(const OrbitalPushbroomData& d) {
+  if (d.line_times.size() < 2)
+    throw fail(d, d.line_time_element, "expected at least 2 (row, time) entries");
+  const bool times_increase = d.line_times[1].time > d.line_times[0].time;
+  for (std::size_t i = 1; i < d.line_times.size(); ++i) {
+    const LineTime& a = d.line_times[i - 1];
+    const LineTime& b = d.line_times[i];
+    if (!(b.row > a.row) || !(times_increase ? b.time > a.time : b.time < a.time))
+      throw fail(d, d.line_time_element,
+                 "line dating entries out of order: entry " + std::to_string(i + 1) + " (row " +
+                     number(b.row) + ", t = " + number(b.time) + " s) after (row " + number(a.row) +
+                     ", t = " + number(a.time) +
+                     " s); expected increasing rows and monotonic times");
   }
-  // Look directions and the detector frame: z the mean look, x across the array.
-  const auto& looks = data_.look_directions;
+  return times_increase;
+}
+
+// The detector frame (z the mean look, x across the array) and each look
+// direction's tangents in it.
+struct DetectorGeometry {
+  Matrix3 frame;
+  std::vector<double> cross_ratio, along_ratio;
+  bool cross_increasing = false;
+};
+
+DetectorGeometry detector_geometry(const OrbitalPushbroomData& d) {
+  const auto& looks = d.look_directions;
   if (looks.size() < 2)
-    throw fail(data_.look_element,
+    throw fail(d, d.look_element,
                "expected at least 2 detectors, found " + std::to_string(looks.size()));
   for (std::size_t i = 0; i < looks.size(); ++i)
     if (!finite(looks[i]) || norm(looks[i]) == 0.0)
-      throw fail(data_.look_element,
+      throw fail(d, d.look_element,
                  "look direction of detector " + std::to_string(i) + " is zero or not finite");
   const CartesianPoint first = unit(looks.front()), last = unit(looks.back());
   const CartesianPoint z = unit(add(first, last));
   const CartesianPoint x = unit(perpendicular(sub(last, first), z));
   const CartesianPoint y = cross(z, x);
-  detector_frame_ = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
-  cross_ratio_.resize(looks.size());
-  along_ratio_.resize(looks.size());
+  DetectorGeometry g;
+  g.frame = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
+  g.cross_ratio.resize(looks.size());
+  g.along_ratio.resize(looks.size());
   for (std::size_t i = 0; i < looks.size(); ++i) {
-    const CartesianPoint d = apply_transposed(detector_frame_, looks[i]);
-    if (!(d.z > 0.0))
-      throw fail(data_.look_element,
+    const CartesianPoint v = apply_transposed(g.frame, looks[i]);
+    if (!(v.z > 0.0))
+      throw fail(d, d.look_element,
                  "look direction of detector " + std::to_string(i) + " points backwards");
-    cross_ratio_[i] = d.x / d.z;
-    along_ratio_[i] = d.y / d.z;
+    g.cross_ratio[i] = v.x / v.z;
+    g.along_ratio[i] = v.y / v.z;
   }
-  cross_increasing_ = cross_ratio_.back() > cross_ratio_.front();
+  g.cross_increasing = g.cross_ratio.back() > g.cross_ratio.front();
   for (std::size_t i = 1; i < looks.size(); ++i)
-    if ((cross_ratio_[i] > cross_ratio_[i - 1]) != cross_increasing_)
-      throw fail(data_.look_element,
+    if ((g.cross_ratio[i] > g.cross_ratio[i - 1]) != g.cross_increasing)
+      throw fail(d, d.look_element,
                  "the cross-track look angle is not monotonic at detector " + std::to_string(i));
+  return g;
+}
+
+// The times ti0 .. ti1 of the image's row centres must lie in the ephemeris
+// and attitude spans.
+void check_image_in_spans(const OrbitalPushbroomData& d, int height, double ti0, double ti1) {
+  const double eps = 1e-6;  // s
+  if (ti0 < d.ephemeris.front().time - eps || ti1 > d.ephemeris.back().time + eps)
+    throw fail(d, d.ephemeris_element,
+               "image rows 0.5 .. " + number(height - 0.5) + " (row centres, t = " + number(ti0) +
+                   " .. " + number(ti1) +
+                   " s) are outside the ephemeris span (t = " + number(d.ephemeris.front().time) +
+                   " .. " + number(d.ephemeris.back().time) + " s)");
+  if (ti0 < d.attitude.front().time - eps || ti1 > d.attitude.back().time + eps)
+    throw fail(d, d.attitude_element,
+               "image rows 0.5 .. " + number(height - 0.5) + " (row centres, t = " + number(ti0) +
+                   " .. " + number(ti1) +
+                   " s) are outside the attitude span (t = " + number(d.attitude.front().time) +
+                   " .. " + number(d.attitude.back().time) + " s)");
+}
+
+}  // namespace
+
+OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
+    : SensorModel(resolve_cartesian_crs("EPSG:4978", data.where), data.width, data.height),
+      data_(std::move(data)) {
+  check_ephemeris(data_);
+  check_and_normalize_attitude(data_);
+  times_increase_ = check_line_times(data_);
+  DetectorGeometry g = detector_geometry(data_);
+  detector_frame_ = g.frame;
+  cross_ratio_ = std::move(g.cross_ratio);
+  along_ratio_ = std::move(g.along_ratio);
+  cross_increasing_ = g.cross_increasing;
 
   // The rows the orbit data cover, and the image inside them.
   const double t0 = std::max(data_.ephemeris.front().time, data_.attitude.front().time);
@@ -235,20 +289,7 @@ OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
   min_row_ = std::min(row_of_time(t0), row_of_time(t1)) - 1.0;
   max_row_ = std::max(row_of_time(t0), row_of_time(t1)) + 1.0;
   const double ta = time_of_row(0.5), tb = time_of_row(static_cast<double>(height()) - 0.5);
-  const double ti0 = std::min(ta, tb), ti1 = std::max(ta, tb);
-  const double eps = 1e-6;  // s
-  if (ti0 < data_.ephemeris.front().time - eps || ti1 > data_.ephemeris.back().time + eps)
-    throw fail(data_.ephemeris_element,
-               "image rows 0.5 .. " + number(height() - 0.5) + " (row centres, t = " + number(ti0) +
-                   " .. " + number(ti1) + " s) are outside the ephemeris span (t = " +
-                   number(data_.ephemeris.front().time) + " .. " +
-                   number(data_.ephemeris.back().time) + " s)");
-  if (ti0 < data_.attitude.front().time - eps || ti1 > data_.attitude.back().time + eps)
-    throw fail(data_.attitude_element,
-               "image rows 0.5 .. " + number(height() - 0.5) + " (row centres, t = " + number(ti0) +
-                   " .. " + number(ti1) +
-                   " s) are outside the attitude span (t = " + number(data_.attitude.front().time) +
-                   " .. " + number(data_.attitude.back().time) + " s)");
+  check_image_in_spans(data_, height(), std::min(ta, tb), std::max(ta, tb));
 }
 
 double OrbitalPushbroom::time_of_row(double row) const {
