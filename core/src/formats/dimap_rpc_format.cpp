@@ -140,58 +140,64 @@ std::optional<ImageBox> image_validity(const CPLXMLNode* domain, const std::stri
   return b;
 }
 
-DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
-  DimapRpc out;
-  if (const char* p = xml_text(doc.root(), "Metadata_Identification.METADATA_PROFILE"))
-    out.profile = p;
-  // GDAL reads the children of Global_RFM (or of Rational_Function_Model).
+// GDAL reads the children of Global_RFM (or of Rational_Function_Model).
+const CPLXMLNode* find_global_rfm(const XmlDocument& doc, const std::string& where) {
   const CPLXMLNode* rfm = doc.find("Global_RFM");
   if (!rfm) rfm = doc.find("Rational_Function_Model");
   if (!rfm)
     throw Error(where,
                 "no Global_RFM element: this DIMAP document holds no RPC (expected an "
                 "RPC_*.XML file of the product, not the DIM_*.XML)");
-  const std::string ctx = rfm->pszValue;
+  return rfm;
+}
 
+// The ground-to-image RPC: Inverse_Model in DIMAP v2, GroundtoImage_Values
+// in v3; sets the flavour and the element's name for messages.
+const CPLXMLNode* find_ground_to_image(const CPLXMLNode* rfm, const std::string& ctx,
+                                       const std::string& where, DimapFlavour& flavour,
+                                       std::string& inverse_ctx) {
   const CPLXMLNode* inverse = xml_child(rfm, "Inverse_Model");
-  std::string inverse_ctx = ctx + ".Inverse_Model";
-  out.flavour = DimapFlavour::DimapV2;
+  inverse_ctx = ctx + ".Inverse_Model";
+  flavour = DimapFlavour::DimapV2;
   if (!inverse) {
     inverse = xml_child(rfm, "GroundtoImage_Values");
     inverse_ctx = ctx + ".GroundtoImage_Values";
-    out.flavour = DimapFlavour::DimapV3;
+    flavour = DimapFlavour::DimapV3;
   }
   if (!inverse)
     throw Error(where, "missing element " + ctx +
                            ".Inverse_Model (DIMAP v2) or .GroundtoImage_Values (DIMAP v3): the "
                            "ground-to-image RPC is required");
-  const CPLXMLNode* validity = xml_child(rfm, "RFM_Validity");
-  if (!validity) throw Error(where, "missing element " + ctx + ".RFM_Validity");
-  const std::string vctx = ctx + ".RFM_Validity";
+  return inverse;
+}
 
-  // Pixel convention, as GDAL 3.6.2 (reader_pleiades.cpp): Pleiades 1A/1B and
-  // SPOT 6/7 DIMAP v2 count pixels from 1 (first pixel centre = 1,1), so 1 is
-  // subtracted. When an ImagetoGround_Validity_Domain exists (DIMAP v3,
-  // Pleiades Neo), GDAL 3.6.2 subtracts its FIRST_COL instead, from BOTH
-  // LINE_OFF and SAMP_OFF (0 in the known samples, so no shift).
-  // DOUBT: Airbus documents PNEO as 0-based pixel centre, which matches GDAL,
-  // but CNES shareloc treats DIMAP v3 as corner-based (subtracts 0.5); and
-  // using FIRST_COL for the line offset is GDAL's simplification. We replicate
-  // GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses. (GDAL also
-  // prints the shifted offsets with %.15g; we keep the exact difference, so
-  // e.g. Ventoux's 21110.49999999999 - 1 differs from GDAL's 21109.5 by 1e-11.)
+// Pixel convention, as GDAL 3.6.2 (reader_pleiades.cpp): Pleiades 1A/1B and
+// SPOT 6/7 DIMAP v2 count pixels from 1 (first pixel centre = 1,1), so 1 is
+// subtracted. When an ImagetoGround_Validity_Domain exists (DIMAP v3,
+// Pleiades Neo), GDAL 3.6.2 subtracts its FIRST_COL instead, from BOTH
+// LINE_OFF and SAMP_OFF (0 in the known samples, so no shift).
+// DOUBT: Airbus documents PNEO as 0-based pixel centre, which matches GDAL,
+// but CNES shareloc treats DIMAP v3 as corner-based (subtracts 0.5); and
+// using FIRST_COL for the line offset is GDAL's simplification. We replicate
+// GDAL 3.6.2 so that our model equals what gdalwarp -rpc uses. (GDAL also
+// prints the shifted offsets with %.15g; we keep the exact difference, so
+// e.g. Ventoux's 21110.49999999999 - 1 differs from GDAL's 21109.5 by 1e-11.)
+double v2_v3_offset_shift(const XmlDocument& doc, const std::string& where) {
   const CPLXMLNode* i2g_domain = doc.find("ImagetoGround_Validity_Domain");
-  out.offset_shift = 1.0;
   if (i2g_domain) {
     if (const auto fc =
             optional_number(i2g_domain, where, "ImagetoGround_Validity_Domain", "FIRST_COL"))
-      out.offset_shift = *fc;
+      return *fc;
   }
+  return 1.0;
+}
 
-  RfmModel& m = out.model;
-  Normalization& n = m.norm;
-  n.line_off = required_number(validity, where, vctx, "LINE_OFF") - out.offset_shift;
-  n.samp_off = required_number(validity, where, vctx, "SAMP_OFF") - out.offset_shift;
+// The offsets and scales of RFM_Validity, image offsets shifted by `shift`.
+Normalization v2_v3_normalization(const CPLXMLNode* validity, const std::string& where,
+                                  const std::string& vctx, double shift) {
+  Normalization n;
+  n.line_off = required_number(validity, where, vctx, "LINE_OFF") - shift;
+  n.samp_off = required_number(validity, where, vctx, "SAMP_OFF") - shift;
   n.lat_off = required_number(validity, where, vctx, "LAT_OFF");
   n.lon_off = required_number(validity, where, vctx, "LONG_OFF");
   n.height_off = required_number(validity, where, vctx, "HEIGHT_OFF");
@@ -200,6 +206,49 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   n.lat_scale = required_number(validity, where, vctx, "LAT_SCALE");
   n.lon_scale = required_number(validity, where, vctx, "LONG_SCALE");
   n.height_scale = required_number(validity, where, vctx, "HEIGHT_SCALE");
+  return n;
+}
+
+// The direct model: v2 tags its outputs SAMP_* (= longitude) and LINE_*
+// (= latitude); v3 says LON_* / LAT_*. GDAL ignores it; we keep it when it
+// is complete and well formed.
+void read_v2_v3_direct_model(const CPLXMLNode* rfm, const std::string& ctx, bool v3,
+                             const std::string& where, DimapRpc& out) {
+  const CPLXMLNode* direct = xml_child(rfm, v3 ? "ImagetoGround_Values" : "Direct_Model");
+  if (!direct) return;
+  const std::string dctx = ctx + "." + direct->pszValue;
+  const std::string lon = v3 ? "LON" : "SAMP";
+  const std::string lat = v3 ? "LAT" : "LINE";
+  out.direct_present = has_numbered_coefficients(direct, lon + "_NUM_COEFF");
+  if (!out.direct_present) return;
+  try {
+    DimapDirectModel d;
+    d.norm = out.model.norm;
+    d.lon_num = numbered_coefficients(direct, where, dctx, lon + "_NUM_COEFF");
+    d.lon_den = numbered_coefficients(direct, where, dctx, lon + "_DEN_COEFF");
+    d.lat_num = numbered_coefficients(direct, where, dctx, lat + "_NUM_COEFF");
+    d.lat_den = numbered_coefficients(direct, where, dctx, lat + "_DEN_COEFF");
+    out.direct = d;
+  } catch (const Error& e) {
+    out.direct_problem = e.what();
+  }
+}
+
+DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
+  DimapRpc out;
+  if (const char* p = xml_text(doc.root(), "Metadata_Identification.METADATA_PROFILE"))
+    out.profile = p;
+  const CPLXMLNode* rfm = find_global_rfm(doc, where);
+  const std::string ctx = rfm->pszValue;
+  std::string inverse_ctx;
+  const CPLXMLNode* inverse = find_ground_to_image(rfm, ctx, where, out.flavour, inverse_ctx);
+  const CPLXMLNode* validity = xml_child(rfm, "RFM_Validity");
+  if (!validity) throw Error(where, "missing element " + ctx + ".RFM_Validity");
+  const std::string vctx = ctx + ".RFM_Validity";
+  out.offset_shift = v2_v3_offset_shift(doc, where);
+
+  RfmModel& m = out.model;
+  m.norm = v2_v3_normalization(validity, where, vctx, out.offset_shift);
   m.line_num = numbered_coefficients(inverse, where, inverse_ctx, "LINE_NUM_COEFF");
   m.line_den = numbered_coefficients(inverse, where, inverse_ctx, "LINE_DEN_COEFF");
   m.samp_num = numbered_coefficients(inverse, where, inverse_ctx, "SAMP_NUM_COEFF");
@@ -209,34 +258,11 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   const char* g_domain_name =
       v3 ? "GroundtoImage_Validity_Domain" : "Inverse_Model_Validity_Domain";
   const char* i_domain_name = v3 ? "ImagetoGround_Validity_Domain" : "Direct_Model_Validity_Domain";
-  m.ground_validity =
-      ground_validity(xml_child(validity, g_domain_name), where, vctx + "." + g_domain_name, n);
+  m.ground_validity = ground_validity(xml_child(validity, g_domain_name), where,
+                                      vctx + "." + g_domain_name, m.norm);
   m.image_validity = image_validity(xml_child(validity, i_domain_name), where,
                                     vctx + "." + i_domain_name, out.offset_shift);
-
-  // The direct model: v2 tags its outputs SAMP_* (= longitude) and LINE_*
-  // (= latitude); v3 says LON_* / LAT_*. GDAL ignores it; we keep it when it
-  // is complete and well formed.
-  const CPLXMLNode* direct = xml_child(rfm, v3 ? "ImagetoGround_Values" : "Direct_Model");
-  if (direct) {
-    const std::string dctx = ctx + "." + direct->pszValue;
-    const char* lon = v3 ? "LON" : "SAMP";
-    const char* lat = v3 ? "LAT" : "LINE";
-    out.direct_present = has_numbered_coefficients(direct, std::string(lon) + "_NUM_COEFF");
-    if (out.direct_present) {
-      try {
-        DimapDirectModel d;
-        d.norm = n;
-        d.lon_num = numbered_coefficients(direct, where, dctx, std::string(lon) + "_NUM_COEFF");
-        d.lon_den = numbered_coefficients(direct, where, dctx, std::string(lon) + "_DEN_COEFF");
-        d.lat_num = numbered_coefficients(direct, where, dctx, std::string(lat) + "_NUM_COEFF");
-        d.lat_den = numbered_coefficients(direct, where, dctx, std::string(lat) + "_DEN_COEFF");
-        out.direct = d;
-      } catch (const Error& e) {
-        out.direct_problem = e.what();
-      }
-    }
-  }
+  read_v2_v3_direct_model(rfm, ctx, v3, where, out);
   return out;
 }
 
