@@ -253,6 +253,15 @@ double half_error_squared(const ApproxOptions& o) {
   return half * half;
 }
 
+// The scratch arrays of the calling thread: a warp calls the approximation
+// for every row, so they are allocated once per thread. Bound once per row
+// (a thread_local in a shared library costs a call per access).
+template <typename Scratch>
+Scratch& thread_scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 // What the bisection of one row needs besides the per-column values.
 struct BisectionScratch {
   std::vector<double> bx, by, bz;
@@ -336,7 +345,7 @@ class TerrainRow {
         half2_(half_error_squared(a.options)),
         dem_(t_.dem()),
         constant_(t_.options().heights.constant),
-        sc_(scratch()) {
+        sc_(thread_scratch<Scratch>()) {
     for (auto* v :
          {&sc_.lon, &sc_.lat, &sc_.dpx, &sc_.dpy, &sc_.hh, &sc_.fx, &sc_.fy, &sc_.fhx, &sc_.fhy})
       v->resize(row.m);
@@ -364,12 +373,6 @@ class TerrainRow {
     std::vector<char> known;
     BisectionScratch bisection;
   };
-  // Per thread, bound once (a thread_local in a shared library costs a call
-  // per access).
-  static Scratch& scratch() {
-    thread_local Scratch s;
-    return s;
-  }
 
   // Heights at DEM pixel positions; the positions are exact at evaluated
   // columns and interpolated in between (lon/lat -> DEM pixel is smooth).
@@ -479,7 +482,7 @@ class LinearRow {
         y0_(y0),
         z0_(z0),
         half2_(half_error_squared(a.options)),
-        sc_(scratch()) {
+        sc_(thread_scratch<Scratch>()) {
     sc_.ex.resize(row.m);
     sc_.ey.resize(row.m);
     sc_.ok.assign(row.m, 0);
@@ -506,12 +509,6 @@ class LinearRow {
     std::vector<char> known;
     BisectionScratch bisection;
   };
-  // Per thread (a warp calls this for every row), bound once: thread_local
-  // access is a call in a shared library.
-  static Scratch& scratch() {
-    thread_local Scratch s;
-    return s;
-  }
 
   // Exact values at the listed columns (offsets from ka), one base call.
   bool evaluate(const std::vector<long long>& at) {

@@ -249,22 +249,17 @@ DetectorGeometry detector_geometry(const OrbitalPushbroomData& d) {
   return g;
 }
 
-// The times ti0 .. ti1 of the image's row centres must lie in the ephemeris
-// and attitude spans.
-void check_image_in_spans(const OrbitalPushbroomData& d, int height, double ti0, double ti1) {
+// The times ti0 .. ti1 of the image's row centres must lie in the span
+// t_first .. t_last of the ephemeris or attitude samples (`what`).
+void check_image_in_span(const OrbitalPushbroomData& d, const std::string& element,
+                         const char* what, double t_first, double t_last, int height, double ti0,
+                         double ti1) {
   const double eps = 1e-6;  // s
-  if (ti0 < d.ephemeris.front().time - eps || ti1 > d.ephemeris.back().time + eps)
-    throw fail(d, d.ephemeris_element,
+  if (ti0 < t_first - eps || ti1 > t_last + eps)
+    throw fail(d, element,
                "image rows 0.5 .. " + number(height - 0.5) + " (row centres, t = " + number(ti0) +
-                   " .. " + number(ti1) +
-                   " s) are outside the ephemeris span (t = " + number(d.ephemeris.front().time) +
-                   " .. " + number(d.ephemeris.back().time) + " s)");
-  if (ti0 < d.attitude.front().time - eps || ti1 > d.attitude.back().time + eps)
-    throw fail(d, d.attitude_element,
-               "image rows 0.5 .. " + number(height - 0.5) + " (row centres, t = " + number(ti0) +
-                   " .. " + number(ti1) +
-                   " s) are outside the attitude span (t = " + number(d.attitude.front().time) +
-                   " .. " + number(d.attitude.back().time) + " s)");
+                   " .. " + number(ti1) + " s) are outside the " + what +
+                   " span (t = " + number(t_first) + " .. " + number(t_last) + " s)");
 }
 
 }  // namespace
@@ -289,7 +284,11 @@ OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
   min_row_ = std::min(row_of_time(t0), row_of_time(t1)) - 1.0;
   max_row_ = std::max(row_of_time(t0), row_of_time(t1)) + 1.0;
   const double ta = time_of_row(0.5), tb = time_of_row(static_cast<double>(height()) - 0.5);
-  check_image_in_spans(data_, height(), std::min(ta, tb), std::max(ta, tb));
+  const double ti0 = std::min(ta, tb), ti1 = std::max(ta, tb);
+  check_image_in_span(data_, data_.ephemeris_element, "ephemeris", data_.ephemeris.front().time,
+                      data_.ephemeris.back().time, height(), ti0, ti1);
+  check_image_in_span(data_, data_.attitude_element, "attitude", data_.attitude.front().time,
+                      data_.attitude.back().time, height(), ti0, ti1);
 }
 
 double OrbitalPushbroom::time_of_row(double row) const {
