@@ -288,17 +288,17 @@ bool evaluate_columns(GDALTransformerFunc func, void* arg, int dst_to_src, const
 
 // The bisection schedule: exact values at the knots, then at the midpoint
 // of every interval, splitting it in two until the midpoint passes
-// `within_tolerance(lo, mid, hi)` (both ends and the midpoint must be `ok`).
-// `evaluate(columns)` computes exact values and `ok`; false when it fails.
-// Leaves the intervals that passed in sc.accepted.
-template <typename Evaluate, typename WithinTolerance>
+// `approx.within_tolerance(lo, mid, hi)` (both ends and the midpoint must be
+// `ok`). `approx.evaluate(columns)` computes exact values and `ok`; false
+// when it fails. Leaves the intervals that passed in sc.accepted.
+template <typename Approximation>
 bool bisect_row(const RowKnots& row, const std::vector<int>& ok, BisectionScratch& sc,
-                Evaluate evaluate, WithinTolerance within_tolerance) {
+                Approximation& approx) {
   auto& cols = sc.cols;
   auto &pending = sc.pending, &next = sc.next;
   cols.clear();
   for (long long c = 0; c <= row.kb - row.ka; c += row.k) cols.push_back(c);
-  if (!evaluate(cols)) return false;
+  if (!approx.evaluate(cols)) return false;
   pending.clear();
   sc.accepted.clear();
   for (std::size_t q = 0; q + 1 < cols.size(); ++q) pending.emplace_back(cols[q], cols[q + 1]);
@@ -306,14 +306,14 @@ bool bisect_row(const RowKnots& row, const std::vector<int>& ok, BisectionScratc
     cols.clear();
     for (const auto& [lo, hi] : pending)
       if (hi - lo >= 2) cols.push_back((lo + hi) / 2);
-    if (!evaluate(cols)) return false;
+    if (!approx.evaluate(cols)) return false;
     next.clear();
     for (const auto& [lo, hi] : pending) {
       if (hi - lo < 2) continue;  // both ends exact
       const long long mid = (lo + hi) / 2;
       const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi),
                  md = static_cast<std::size_t>(mid);
-      const bool split = !ok[l] || !ok[h] || !ok[md] || !within_tolerance(l, md, h);
+      const bool split = !ok[l] || !ok[h] || !ok[md] || !approx.within_tolerance(l, md, h);
       if (split) {
         next.emplace_back(lo, mid);
         next.emplace_back(mid, hi);
@@ -337,6 +337,11 @@ bool bisect_row(const RowKnots& row, const std::vector<int>& ok, BisectionScratc
 // Every interval is checked at its midpoint against the exact mapping.
 class TerrainRow {
  public:
+  // bisect_row() calls evaluate() and within_tolerance().
+  template <typename Approximation>
+  friend bool bisect_row(const RowKnots&, const std::vector<int>&, BisectionScratch&,
+                         Approximation&);
+
   TerrainRow(const ApproxArg& a, const RowKnots& row, double y0)
       : a_(a),
         t_(*a.rfm),
@@ -354,13 +359,7 @@ class TerrainRow {
   }
 
   int run(int n, double* x, double* y, int* success) {
-    const bool done = bisect_row(
-        row_, sc_.ok, sc_.bisection,
-        [this](const std::vector<long long>& c) { return evaluate(c); },
-        [this](std::size_t l, std::size_t md, std::size_t h) {
-          return within_tolerance(l, md, h);
-        });
-    if (!done) return FALSE;
+    if (!bisect_row(row_, sc_.ok, sc_.bisection, *this)) return FALSE;
     write(n, x, y, success);
     return TRUE;
   }
@@ -475,6 +474,11 @@ class TerrainRow {
 // Exact values of the base at the knots and midpoints, linear in between.
 class LinearRow {
  public:
+  // bisect_row() calls evaluate() and within_tolerance().
+  template <typename Approximation>
+  friend bool bisect_row(const RowKnots&, const std::vector<int>&, BisectionScratch&,
+                         Approximation&);
+
   LinearRow(const ApproxArg& a, int dst_to_src, const RowKnots& row, double y0, double z0)
       : a_(a),
         dst_to_src_(dst_to_src),
@@ -490,13 +494,7 @@ class LinearRow {
   }
 
   int run(double* x, double* y, int* success) {
-    const bool done = bisect_row(
-        row_, sc_.ok, sc_.bisection,
-        [this](const std::vector<long long>& c) { return evaluate(c); },
-        [this](std::size_t l, std::size_t md, std::size_t h) {
-          return within_tolerance(l, md, h);
-        });
-    if (!done) return FALSE;
+    if (!bisect_row(row_, sc_.ok, sc_.bisection, *this)) return FALSE;
     write(x, y, success);
     return TRUE;
   }

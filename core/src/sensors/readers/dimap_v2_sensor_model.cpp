@@ -42,10 +42,6 @@ bool is_dimap_v2_physical(const std::string& text) {
 
 namespace {
 
-bool is_dimap_root(const std::string& name) {
-  return name == "Dimap_Document";
-}
-
 // Attitude quaternions Q0 (scalar) .. Q3 with their UTC TIME.
 void read_attitudes(const CPLXMLNode* model, const UtcTime& start, const std::string& where,
                     OrbitalPushbroomData& d) {
@@ -93,7 +89,8 @@ void read_look_directions(const CPLXMLNode* model, const std::string& where,
 
 OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const std::string& where) {
   const detail::XmlDocument doc(text, where);
-  const CPLXMLNode* root = detail::required_root(doc, is_dimap_root, "a <Dimap_Document>", where);
+  const CPLXMLNode* root =
+      detail::required_root(doc, detail::is_dimap_document_root, "a <Dimap_Document>", where);
   const std::string base = "Geometric_Data.Refined_Model";
   const CPLXMLNode* model = required_node(root, base.c_str(), where, base);
   OrbitalPushbroomData d;

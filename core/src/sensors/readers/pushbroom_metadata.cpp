@@ -5,6 +5,10 @@
 
 namespace rfm::detail {
 
+bool is_dimap_document_root(const std::string& name) {
+  return name == "Dimap_Document";
+}
+
 const CPLXMLNode* required_root(const XmlDocument& doc, bool (*accepts)(const std::string&),
                                 const char* description, const std::string& where) {
   const CPLXMLNode* root = doc.root();

@@ -14,6 +14,9 @@
 
 namespace rfm::detail {
 
+/// True for <Dimap_Document>, the root of DIMAP v1 and v2 documents.
+bool is_dimap_document_root(const std::string& name);
+
 /// The root element of DOC; throws "expected DESCRIPTION, found <name>"
 /// unless `accepts(name)`.
 const CPLXMLNode* required_root(const XmlDocument& doc, bool (*accepts)(const std::string&),

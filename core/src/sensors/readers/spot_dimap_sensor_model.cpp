@@ -45,10 +45,6 @@ bool is_spot5_dimap(const std::string& text) {
 
 namespace {
 
-bool is_dimap_root(const std::string& name) {
-  return name == "Dimap_Document";
-}
-
 // Line dating: SCENE_CENTER_LINE at SCENE_CENTER_TIME (the epoch), then one
 // LINE_PERIOD a line.
 UtcTime read_line_times(const CPLXMLNode* strip, const std::string& where,
@@ -172,7 +168,8 @@ void read_look_angles(const CPLXMLNode* strip, const std::string& where, Orbital
 OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
                                                    const std::string& where) {
   const detail::XmlDocument doc(text, where);
-  const CPLXMLNode* root = detail::required_root(doc, is_dimap_root, "a <Dimap_Document>", where);
+  const CPLXMLNode* root =
+      detail::required_root(doc, detail::is_dimap_document_root, "a <Dimap_Document>", where);
   OrbitalPushbroomData d;
   d.where = where;
   d.ephemeris_element = "Data_Strip.Ephemeris.Points";
