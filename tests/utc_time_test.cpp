@@ -26,6 +26,15 @@ TEST(UtcTime, DifferencesAreExactToTheMicrosecond) {
   EXPECT_NEAR(c.fraction, 0.449, 1e-12);
 }
 
+// The fraction is read by the one number reader, correctly rounded: summing
+// digit * 0.1^k gave 0.30000000000000004 for ".3".
+TEST(UtcTime, FractionIsTheNearestDouble) {
+  EXPECT_EQ(parse_utc_time("2017-05-25T13:37:33.3Z", "t").fraction, 0.3);
+  EXPECT_EQ(parse_utc_time("2017-05-25T13:37:33.982103Z", "t").fraction, 0.982103);
+  EXPECT_EQ(parse_utc_time("  2017-05-25T13:37:33.123456789 ", "t").fraction, 0.123456789);
+  EXPECT_EQ(parse_utc_time("2017-05-25T13:37:33Z", "t").fraction, 0.0);
+}
+
 TEST(UtcTime, BadTextNamesWhereAndWhat) {
   try {
     parse_utc_time("2017-13-25T13:37:39Z", "f.xml, element IMD.IMAGE.TLCTIME");

@@ -1,9 +1,11 @@
 #include "util/utc_time.hpp"
 
 #include <cctype>
-#include <cstdlib>
+#include <string_view>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
+#include "util/text.hpp"
 
 namespace rfm {
 
@@ -22,11 +24,7 @@ std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
 }  // namespace
 
 UtcTime parse_utc_time(const std::string& text_in, const std::string& where) {
-  std::string text = text_in;
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-  std::size_t b = 0;
-  while (b < text.size() && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
-  text = text.substr(b);
+  const std::string text = detail::trim(text_in);
   auto bad = [&]() {
     return Error(where, "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
   };
@@ -49,15 +47,11 @@ UtcTime parse_utc_time(const std::string& text_in, const std::string& where) {
   double fraction = 0.0;
   std::size_t i = 19;
   if (i < text.size() && text[i] == '.') {
-    double place = 0.1;
-    ++i;
-    const std::size_t start = i;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) {
-      fraction += (text[i] - '0') * place;
-      place *= 0.1;
-      ++i;
-    }
-    if (i == start) throw bad();
+    const std::size_t point = i++;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    if (i == point + 1) throw bad();
+    // ".ffffff" read correctly rounded, not summed digit by digit.
+    fraction = *parse_double(std::string_view(text).substr(point, i - point));
   }
   if (i < text.size() && text[i] == 'Z') ++i;
   if (i != text.size()) throw bad();
