@@ -1,13 +1,14 @@
-// rfm eval MODEL [--inverse] [--height H | --dem DEM]: like gdaltransform.
+// rfm eval MODEL [--inverse] [--height H | --dem DEM] [--json]: like gdaltransform.
 // Reads points on standard input, one per line, and prints one line per point.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
-#include "arguments.hpp"
+#include "option_table.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
@@ -19,9 +20,15 @@
 
 namespace {
 
-void print_help() {
-  std::printf(
-      "Usage: rfm eval MODEL [--inverse] [--height H | --dem DEM]\n\n"
+using rfm::cli::CommandSpec;
+using rfm::cli::flag;
+using rfm::cli::number;
+using rfm::cli::text;
+
+const CommandSpec& eval_spec() {
+  static const CommandSpec spec{
+      "eval",
+      {"MODEL [--inverse] [--height H | --dem DEM] [--json] < POINTS"},
       "Evaluates MODEL on points read from standard input, one point per line.\n\n"
       "Forward (default): reads 'lon lat [h]' (degrees, metres above the WGS84 ellipsoid)\n"
       "and prints 'col row' in GDAL's pixel convention ((0,0) = top-left corner of the image),\n"
@@ -29,10 +36,20 @@ void print_help() {
       "Inverse (--inverse): reads 'col row [h]' and prints 'lon lat h'; the height comes from the\n"
       "line, from --height, or from the intersection of the line of sight with --dem.\n\n"
       "A point that cannot be computed prints 'failed: REASON' on its line, so output lines\n"
-      "always match input lines. A line that is not numbers is an error (exit code 1).\n\n"
-      "  --inverse     image -> ground\n"
-      "  --height H    height for points given without one\n"
-      "  --dem DEM     any GDAL raster of ellipsoidal heights (see docs/conventions.md)\n");
+      "always match input lines. A line that is not numbers is an error (exit code 1).\n"
+      "MODEL may be a GDAL virtual file (/vsizip/..., /vsicurl/...), but not '-': standard\n"
+      "input holds the points.",
+      {{"Options",
+        {flag({"-i", "--inverse"}, "image -> ground"),
+         number({"--height"}, "H", "height for points given without one"),
+         text({"--dem"}, "DEM", "any GDAL raster of ellipsoidal heights (see docs/conventions.md)"),
+         flag({"--json"},
+              "print one JSON object per point instead (JSON Lines): {\"line\": N, \"col\": ..., "
+              "\"row\": ...}, {\"line\": N, \"lon\": ..., \"lat\": ..., \"height\": ...} or "
+              "{\"line\": N, \"failed\": REASON}; empty lines are skipped"),
+         flag({"-q", "--quiet"}, "accepted for symmetry: eval prints only the points")}}},
+      ""};
+  return spec;
 }
 
 /// Splits a line into numbers; throws naming the line when it is not numbers.
@@ -50,17 +67,49 @@ std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) 
   return v;
 }
 
-/// Reads the next input line into `v` (2 or 3 numbers); an empty line is
-/// echoed as an empty output line and skipped. False at the end of input.
 /// Standard input is read once per process, so the line count lives here.
 std::size_t line_no = 0;
-bool next_point(bool inverse, std::vector<double>& v) {
+
+/// One output line per input line: text like gdaltransform, or JSON Lines.
+struct PointOutput {
+  bool json = false;
+
+  void image(double col, double row) const {
+    if (json)
+      std::printf("{\"line\": %zu, \"col\": %s, \"row\": %s}\n", line_no,
+                  rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
+    else
+      std::printf("%s %s\n", rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
+  }
+  void ground(const rfm::GroundPoint& g) const {
+    if (json)
+      std::printf("{\"line\": %zu, \"lon\": %s, \"lat\": %s, \"height\": %s}\n", line_no,
+                  rfm::format_double(g.lon).c_str(), rfm::format_double(g.lat).c_str(),
+                  rfm::format_double(g.height).c_str());
+    else
+      std::printf("%s %s %s\n", rfm::format_double(g.lon).c_str(),
+                  rfm::format_double(g.lat).c_str(), rfm::format_double(g.height).c_str());
+  }
+  void failed(const std::string& why) const {
+    if (json)
+      std::printf("{\"line\": %zu, \"failed\": %s}\n", line_no, nlohmann::json(why).dump().c_str());
+    else
+      std::printf("failed: %s\n", why.c_str());
+  }
+  void blank() const {
+    if (!json) std::printf("\n");
+  }
+};
+
+/// Reads the next input line into `v` (2 or 3 numbers); an empty line is
+/// echoed as an empty output line and skipped. False at the end of input.
+bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
   std::string line;
   while (std::getline(std::cin, line)) {
     ++line_no;
     v = parse_numbers(line, line_no);
     if (v.empty()) {
-      std::printf("\n");
+      out.blank();
       continue;
     }
     if (v.size() < 2 || v.size() > 3)
@@ -73,19 +122,18 @@ bool next_point(bool inverse, std::vector<double>& v) {
 }
 
 /// One output line of the inverse: "lon lat h", or the failure marker.
-void print_ground(bool ok, const char* why, const rfm::GroundPoint& g) {
+void print_ground(const PointOutput& out, bool ok, const char* why, const rfm::GroundPoint& g) {
   if (!ok)
-    std::printf("failed: %s\n", why);
+    out.failed(why);
   else
-    std::printf("%s %s %s\n", rfm::format_double(g.lon).c_str(), rfm::format_double(g.lat).c_str(),
-                rfm::format_double(g.height).c_str());
+    out.ground(g);
 }
 
 /// Models GDAL's RPC cannot hold (an affine correction, another ground CRS)
 /// go through rfm::RfmTransformer, which applies them; failures have no
 /// finer reason there.
 int eval_extended(const rfm::RfmModel& model, bool inverse, std::optional<double> height,
-                  const std::optional<std::string>& dem_path) {
+                  const std::optional<std::string>& dem_path, const PointOutput& out) {
   rfm::RfmTransformerOptions fixed_options;
   const rfm::RfmTransformer fixed(model, fixed_options);
   std::unique_ptr<rfm::RfmTransformer> on_dem;
@@ -95,10 +143,10 @@ int eval_extended(const rfm::RfmModel& model, bool inverse, std::optional<double
     on_dem = std::make_unique<rfm::RfmTransformer>(model, o);
   }
   std::vector<double> v;
-  while (next_point(inverse, v)) {
+  while (next_point(inverse, out, v)) {
     const std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
     if (!h && !on_dem) {
-      std::printf("failed: no height (give it on the line, --height or --dem)\n");
+      out.failed("no height (give it on the line, --height or --dem)");
       continue;
     }
     if (!inverse) {
@@ -106,34 +154,33 @@ int eval_extended(const rfm::RfmModel& model, bool inverse, std::optional<double
       const bool ok = h ? fixed.ground_to_image_at(v[0], v[1], *h, col, row)
                         : on_dem->ground_to_image(v[0], v[1], 0.0, col, row);
       if (!ok)
-        std::printf("failed: no image position (outside the DEM or the model)\n");
+        out.failed("no image position (outside the DEM or the model)");
       else
-        std::printf("%s %s\n", rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
+        out.image(col, row);
     } else {
       rfm::GroundPoint g;
       const bool ok = h ? fixed.image_to_ground(v[0], v[1], *h, g)
                         : on_dem->image_to_ground(v[0], v[1], 0.0, g);
-      print_ground(ok, "no ground position (outside the DEM or the model)", g);
+      print_ground(out, ok, "no ground position (outside the DEM or the model)", g);
     }
   }
   return 0;
 }
 
-int run_eval(const std::vector<std::string>& argv) {
-  rfm::cli::Arguments args(argv);
-  if (args.flag({"--help", "-h"})) {
-    print_help();
-    return 0;
-  }
-  const bool inverse = args.flag({"--inverse", "-i"});
-  const std::optional<double> height = args.number({"--height"});
-  const std::optional<std::string> dem_path = args.value({"--dem"});
-  const std::vector<std::string> pos = args.positionals();
+int run_eval(const rfm::cli::ParsedArgs& args) {
+  const bool inverse = args.flag("--inverse");
+  const std::optional<double> height = args.number("--height");
+  const std::optional<std::string> dem_path = args.value("--dem");
+  const PointOutput out{args.flag("--json")};
+  const std::vector<std::string>& pos = args.positionals();
   if (pos.size() != 1) throw rfm::cli::UsageError("expected exactly one MODEL");
+  if (pos[0] == "-")
+    throw rfm::cli::UsageError(
+        "MODEL cannot be '-': standard input holds the points; give the model as a file");
   if (height && dem_path) throw rfm::cli::UsageError("give --height or --dem, not both");
   const rfm::RfmModel model = rfm::read_model(pos[0]);
   if (model.affine_correction || !model.ground_crs.empty())
-    return eval_extended(model, inverse, height, dem_path);
+    return eval_extended(model, inverse, height, dem_path, out);
   std::unique_ptr<rfm::ImageToGround> solver;
   if (inverse) solver = std::make_unique<rfm::ImageToGround>(model);
   std::unique_ptr<rfm::Dem> dem;
@@ -144,35 +191,34 @@ int run_eval(const std::vector<std::string>& argv) {
   }
 
   std::vector<double> v;
-  while (next_point(inverse, v)) {
+  while (next_point(inverse, out, v)) {
     std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
     if (!h && dem && !inverse) {
       const rfm::DemSample s = dem->sample(v[0], v[1]);
       if (!s.ok()) {
-        std::printf("failed: DEM %s\n", rfm::to_string(s.status));
+        out.failed(std::string("DEM ") + rfm::to_string(s.status));
         continue;
       }
       h = s.height;
     }
     if (!h && intersector) {
       const rfm::IntersectionResult r = intersector->intersect({v[0], v[1]});
-      print_ground(r.ok(), rfm::to_string(r.status), r.ground);
+      print_ground(out, r.ok(), rfm::to_string(r.status), r.ground);
       continue;
     }
     if (!h) {
-      std::printf("failed: no height (give it on the line, --height or --dem)\n");
+      out.failed("no height (give it on the line, --height or --dem)");
       continue;
     }
     if (!inverse) {
       const rfm::ImagePoint p = rfm::ground_to_image(model, {v[0], v[1], *h});
       if (!std::isfinite(p.col) || !std::isfinite(p.row))
-        std::printf("failed: a denominator is zero at this point\n");
+        out.failed("a denominator is zero at this point");
       else
-        std::printf("%s %s\n", rfm::format_double(p.col).c_str(),
-                    rfm::format_double(p.row).c_str());
+        out.image(p.col, p.row);
     } else {
       const rfm::InverseResult r = solver->solve({v[0], v[1]}, *h);
-      print_ground(r.ok(), rfm::to_string(r.status), r.ground);
+      print_ground(out, r.ok(), rfm::to_string(r.status), r.ground);
     }
   }
   return 0;
@@ -180,4 +226,5 @@ int run_eval(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-RFM_REGISTER_COMMAND(eval, "eval", "evaluate a model on points (like gdaltransform)", &run_eval);
+RFM_REGISTER_COMMAND(eval, "eval", "evaluate a model on points (like gdaltransform)",
+                     {&eval_spec, &run_eval});

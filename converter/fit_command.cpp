@@ -12,9 +12,9 @@
 #include <optional>
 #include <sstream>
 
-#include "arguments.hpp"
 #include "commands.hpp"
 #include "fit_gcps.hpp"
+#include "option_table.hpp"
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
@@ -28,58 +28,70 @@
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
+#include "standard_input.hpp"
 
 namespace rfm::cli {
 namespace {
 
-const char* const kUsage =
-    "Usage: rfm fit --model MODEL -o OUT [-o OUT2 ...] [--model-format F] [--interior FILE]\n"
-    "               [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]\n"
-    "               [--check-grid 18x18] [--check-dem DEM]\n"
-    "               [--order 1|2|3] [--denominator separate|common|none]\n"
-    "               [--regularization none|auto|VALUE] [--all-variants] [--inverse]\n"
-    "               [--pixel-size-mm MM] [--report FILE.json] [--json] [--quiet] [--overwrite]\n"
-    "       rfm fit --gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)\n"
-    "\n"
-    "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
-    "pushbroom or DLT; JSON, docs/rigorous-model-json.md) by the terrain-independent\n"
-    "scheme of Gong & Zhang (2003): control points on a G x G image grid intersected\n"
-    "with L height layers, check points on a denser grid offset from it (at DEM heights\n"
-    "with --dem/--check-dem, otherwise between the layers).\n"
-    "\n"
-    "  --model FILE         the rigorous model: rfm JSON (docs/rigorous-model-json.md), or\n"
-    "                       vendor/photogrammetry metadata (docs/sensor-metadata.md):\n"
-    "                       DigitalGlobe XML, Pleiades PHR DIMAP v1, SPOT5 METADATA.DIM,\n"
-    "                       SPOT6/7 DIMAP v2, CNES location grid, OpenSfM/ODM\n"
-    "                       reconstruction.json, orthority exterior CSV/GeoJSON\n"
-    "  --model-format F     auto (default), json, dg-xml, phr-dimap, spot5-dimap,\n"
-    "                       dimap-v2, location-grid, opensfm\n"
-    "  --interior FILE      with an orthority exterior file: its interior parameters\n"
-    "                       (orthority YAML or OpenSfM cameras)\n"
-    "  -o, --output FILE    output model; the format follows the name: .RPB, _RPC.TXT\n"
-    "                       (or _rpc.txt), .json. Repeatable. A file with several\n"
-    "                       images gives one RPC per image: put {name} in FILE\n"
-    "                       (and in --report), e.g. -o out/{name}.RPB\n"
-    "  --grid GxG           control grid (default 10x10)\n"
-    "  --layers L           height layers (default 5)\n"
-    "  --height-range MIN MAX  ellipsoidal heights of the layers, metres\n"
-    "  --dem DEM            height range from the DEM under the footprint; check heights\n"
-    "  --check-grid GxG     check grid (default 2 (G - 1) per side)\n"
-    "  --check-dem DEM      check-point heights from this DEM\n"
-    "  --order N            polynomial order 1, 2 or 3 (default 3)\n"
-    "  --denominator D      separate (p2 != p4, default), common (p2 = p4) or none\n"
-    "  --regularization R   none, auto (default: lambda by GCV, raised if a denominator\n"
-    "                       would change sign) or a fixed lambda >= 0\n"
-    "  --all-variants       also fit the other eight variants for the report (Tables 2-5)\n"
-    "  --inverse            also fit the image -> ground form (eq. 4); stored in .json\n"
-    "                       outputs as the start of the exact inverse\n"
-    "  --pixel-size-mm MM   pixel size for the report in mm (default: from the model)\n"
-    "  --report FILE.json   write the accuracy report as JSON\n"
-    "  --json               print the report as JSON instead of text\n"
-    "  --quiet              no progress\n"
-    "  --overwrite          replace existing outputs\n"
-    "\n"
-    "ERR_RAND of the written model is the check-point RMS per horizontal axis (metres).\n";
+const CommandSpec& fit_spec() {
+  static const CommandSpec spec{
+      "fit",
+      {"--model MODEL -o OUT [-o OUT2 ...] [--model-format F] [--interior FILE]",
+       "        [--grid 10x10] [--layers 5] [--height-range MIN MAX | --dem DEM]",
+       "        [--check-grid 18x18] [--check-dem DEM]",
+       "        [--order 1|2|3] [--denominator separate|common|none]",
+       "        [--regularization none|auto|VALUE] [--all-variants] [--inverse]",
+       "        [--pixel-size-mm MM] [--report FILE.json] [--json] [-q] [-overwrite]",
+       "--gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)"},
+      "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
+      "pushbroom or DLT; JSON, docs/rigorous-model-json.md) by the terrain-independent\n"
+      "scheme of Gong & Zhang (2003): control points on a G x G image grid intersected\n"
+      "with L height layers, check points on a denser grid offset from it (at DEM heights\n"
+      "with --dem/--check-dem, otherwise between the layers).",
+      {{"Options",
+        {text({"--model"}, "FILE",
+              "the rigorous model: rfm JSON (docs/rigorous-model-json.md), or "
+              "vendor/photogrammetry metadata (docs/sensor-metadata.md): DigitalGlobe XML, "
+              "Pleiades PHR DIMAP v1, SPOT5 METADATA.DIM, SPOT6/7 DIMAP v2, CNES location grid, "
+              "OpenSfM/ODM reconstruction.json, orthority exterior CSV/GeoJSON; '-' reads it "
+              "from standard input"),
+         choice({"--model-format"}, "F",
+                {"auto", "json", "dg-xml", "phr-dimap", "spot5-dimap", "dimap-v2", "location-grid",
+                 "opensfm"},
+                "auto (default), json, dg-xml, phr-dimap, spot5-dimap, dimap-v2, location-grid, "
+                "opensfm"),
+         text({"--interior"}, "FILE",
+              "with an orthority exterior file: its interior parameters (orthority YAML or "
+              "OpenSfM cameras)"),
+         repeated(text({"-o", "--output"}, "FILE",
+                       "output model; the format follows the name: .RPB, _RPC.TXT (or _rpc.txt), "
+                       ".json. Repeatable. A file with several images gives one RPC per image: "
+                       "put {name} in FILE (and in --report), e.g. -o out/{name}.RPB")),
+         text({"--grid"}, "GxG", "control grid (default 10x10)"),
+         number({"--layers"}, "L", "height layers (default 5)"),
+         numbers({"--height-range"}, "MIN MAX", 2, "ellipsoidal heights of the layers, metres"),
+         text({"--dem"}, "DEM", "height range from the DEM under the footprint; check heights"),
+         text({"--check-grid"}, "GxG", "check grid (default 2 (G - 1) per side)"),
+         text({"--check-dem"}, "DEM", "check-point heights from this DEM"),
+         number({"--order"}, "N", "polynomial order 1, 2 or 3 (default 3)"),
+         choice({"--denominator"}, "D", {"separate", "common", "none"},
+                "separate (p2 != p4, default), common (p2 = p4) or none"),
+         text({"--regularization"}, "R",
+              "none, auto (default: lambda by GCV, raised if a denominator would change sign) "
+              "or a fixed lambda >= 0"),
+         flag({"--all-variants"}, "also fit the other eight variants for the report (Tables 2-5)"),
+         flag({"--inverse"},
+              "also fit the image -> ground form (eq. 4); stored in .json outputs as the start "
+              "of the exact inverse"),
+         number({"--pixel-size-mm"}, "MM",
+                "pixel size for the report in mm (default: from the model)"),
+         text({"--report"}, "FILE.json", "write the accuracy report as JSON"),
+         flag({"--json"}, "print the report as JSON instead of text (and no progress bar)"),
+         flag({"-q", "--quiet"}, "no progress bar"),
+         flag({"-overwrite", "--overwrite"}, "replace existing outputs")}}},
+      "ERR_RAND of the written model is the check-point RMS per horizontal axis (metres)."};
+  return spec;
+}
 
 int parse_grid(const std::string& text, const char* option) {
   // "10", "10x10": the grid is square.
@@ -95,28 +107,6 @@ int parse_grid(const std::string& text, const char* option) {
     throw UsageError(std::string(option) + " expects a whole number of points per side, got '" +
                      text + "'");
   return static_cast<int>(n);
-}
-
-// Takes "--height-range MIN MAX" out of the arguments (two values).
-std::optional<HeightRange> take_height_range(std::vector<std::string>& args) {
-  std::optional<HeightRange> range;
-  for (std::size_t i = 0; i < args.size();) {
-    if (args[i] != "--height-range") {
-      ++i;
-      continue;
-    }
-    if (range) throw UsageError("--height-range given more than once");
-    if (i + 2 >= args.size()) throw UsageError("--height-range expects two values, MIN MAX");
-    HeightRange r;
-    r.min = parse_number(args[i + 1], "--height-range MIN");
-    r.max = parse_number(args[i + 2], "--height-range MAX");
-    if (r.max < r.min)
-      throw UsageError("--height-range expects MIN <= MAX, got " + args[i + 1] + " " + args[i + 2]);
-    range = r;
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
-               args.begin() + static_cast<std::ptrdiff_t>(i + 3));
-  }
-  return range;
 }
 
 std::string json_string(const std::string& s) {
@@ -296,37 +286,35 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
   return os.str();
 }
 
-int run_fit(const std::vector<std::string>& raw) {
-  // The terrain-dependent fit from GCPs has its own options (fit_gcps.cpp).
-  if (has_gcps_option(raw)) return run_fit_gcps(raw);
-  std::vector<std::string> args = raw;
+int run_fit(const ParsedArgs& a) {
   FitJob job;
-  job.height_range = take_height_range(args);
-  Arguments a(args);
-  if (a.flag({"--help", "-h"})) {
-    std::fputs(kUsage, stdout);
-    return 0;
+  if (a.given("--height-range")) {
+    const std::vector<double> r = a.numbers("--height-range");
+    if (r[1] < r[0])
+      throw UsageError("--height-range expects MIN <= MAX, got " + format_double(r[0]) + " " +
+                       format_double(r[1]));
+    job.height_range = HeightRange{r[0], r[1]};
   }
-  const std::optional<std::string> model_path = a.value({"--model"});
-  const std::optional<std::string> model_format = a.value({"--model-format"});
-  const std::optional<std::string> interior = a.value({"--interior"});
-  const std::vector<std::string> outputs = a.values({"-o", "--output"});
-  const std::optional<std::string> grid = a.value({"--grid"});
-  const std::optional<double> layers = a.number({"--layers"});
-  job.dem = a.value({"--dem"});
-  const std::optional<std::string> check_grid = a.value({"--check-grid"});
-  job.check_dem = a.value({"--check-dem"});
-  const std::optional<double> order = a.number({"--order"});
-  const std::optional<std::string> denominator = a.value({"--denominator"});
-  const std::optional<std::string> regularization = a.value({"--regularization"});
-  job.all_variants = a.flag({"--all-variants"});
-  job.inverse = a.flag({"--inverse"});
-  job.pixel_size = a.number({"--pixel-size-mm"});
-  const std::optional<std::string> report_path = a.value({"--report"});
-  job.json = a.flag({"--json"});
-  const bool quiet = a.flag({"--quiet", "-q"});
-  job.overwrite = a.flag({"--overwrite"});
-  const std::vector<std::string> rest = a.positionals();
+  std::optional<std::string> model_path = a.value("--model");
+  const std::optional<std::string> model_format = a.value("--model-format");
+  const std::optional<std::string> interior = a.value("--interior");
+  const std::vector<std::string> outputs = a.values("-o");
+  const std::optional<std::string> grid = a.value("--grid");
+  const std::optional<double> layers = a.number("--layers");
+  job.dem = a.value("--dem");
+  const std::optional<std::string> check_grid = a.value("--check-grid");
+  job.check_dem = a.value("--check-dem");
+  const std::optional<double> order = a.number("--order");
+  const std::optional<std::string> denominator = a.value("--denominator");
+  const std::optional<std::string> regularization = a.value("--regularization");
+  job.all_variants = a.flag("--all-variants");
+  job.inverse = a.flag("--inverse");
+  job.pixel_size = a.number("--pixel-size-mm");
+  const std::optional<std::string> report_path = a.value("--report");
+  job.json = a.flag("--json");
+  const bool quiet = a.flag("--quiet");
+  job.overwrite = a.flag("--overwrite");
+  const std::vector<std::string>& rest = a.positionals();
   if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
   if (!model_path) throw UsageError("--model MODEL is required");
   if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
@@ -341,22 +329,14 @@ int run_fit(const std::vector<std::string>& raw) {
       throw UsageError("--order expects 1, 2 or 3, got " + format_double(*order));
     fit.order = static_cast<int>(*order);
   }
-  SensorModelFormat format = SensorModelFormat::Auto;
+  if (denominator) fit.denominator = denominator_from_string(*denominator);
   try {
-    if (denominator) fit.denominator = denominator_from_string(*denominator);
     if (regularization) fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string(denominator && e.where() == "denominator" ? "--denominator"
-                                                                           : "--regularization") +
-                     ": " + e.what());
+    throw UsageError(std::string("--regularization: ") + e.what());
   }
-  if (model_format) {
-    try {
-      format = sensor_model_format_from_string(*model_format);
-    } catch (const Error& e) {
-      throw UsageError(std::string("--model-format: ") + e.what());
-    }
-  }
+  const SensorModelFormat format =
+      model_format ? sensor_model_format_from_string(*model_format) : SensorModelFormat::Auto;
   if (job.pixel_size && !(*job.pixel_size > 0.0))
     throw UsageError("--pixel-size-mm expects a positive number");
   if (grid) job.points.control_grid = parse_grid(*grid, "--grid");
@@ -370,6 +350,7 @@ int run_fit(const std::vector<std::string>& raw) {
     throw UsageError("give the heights of the layers: --height-range MIN MAX or --dem DEM");
 
   // One file may hold several images (OpenSfM, orthority): one fit each.
+  model_path = input_path(*model_path, StandardInputKind::Sensor, "--model");
   std::vector<NamedSensorModel> models;
   if (interior) {
     for (NamedFrameCamera& c : read_orthority_frame_cameras(*model_path, *interior))
@@ -377,12 +358,12 @@ int run_fit(const std::vector<std::string>& raw) {
   } else {
     models = read_sensor_models(*model_path, format);
   }
-  if (models.empty()) throw Error(*model_path, "holds no image model");
+  if (models.empty()) throw Error(display_name(*model_path), "holds no image model");
   const bool batch = models.size() > 1;
   if (batch) {
     for (const std::string& out : outputs)
       if (out.find("{name}") == std::string::npos)
-        throw UsageError(*model_path + " holds " + std::to_string(models.size()) +
+        throw UsageError(display_name(*model_path) + " holds " + std::to_string(models.size()) +
                          " images: put {name} in every -o (e.g. -o out/{name}.RPB) to get one "
                          "RPC per image");
     if (report_path && report_path->find("{name}") == std::string::npos)
@@ -422,7 +403,7 @@ int run_fit(const std::vector<std::string>& raw) {
                                                        static_cast<double>(i + 1) / count,
                                                        GDALTermProgress, nullptr)
                             : nullptr;
-    const std::string title = batch ? m.name : *model_path;
+    const std::string title = batch ? m.name : display_name(*model_path);
     summaries.push_back(fit_one(*m.model, title, job, outputs_of(m.name), report_of(m.name),
                                 progress ? GDALScaledProgress : nullptr, scaled));
     if (scaled) GDALDestroyScaledProgress(scaled);
@@ -442,7 +423,8 @@ int run_fit(const std::vector<std::string>& raw) {
 
 }  // namespace
 
+// --gcps selects the fit to GCPs (fit_gcps.cpp), with its own options.
 RFM_REGISTER_COMMAND(fit, "fit", "fit an RFM to a rigorous sensor model or to GCPs (--gcps)",
-                     &run_fit);
+                     {&fit_gcps_spec, &run_fit_gcps, "--gcps"}, {&fit_spec, &run_fit});
 
 }  // namespace rfm::cli

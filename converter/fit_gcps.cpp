@@ -6,40 +6,51 @@
 #include <filesystem>
 #include <sstream>
 
-#include "arguments.hpp"
 #include "gcp_options.hpp"
+#include "option_table.hpp"
 #include "rfm/fit/gcp_fit.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "standard_input.hpp"
 
 namespace rfm::cli {
-namespace {
 
-const char* const kUsage =
-    "Usage: rfm fit --gcps GCPS -o OUT [-o OUT2 ...] [--dem DEM] [--gcp-srs CRS]\n"
-    "               [--order 1|2|3|auto] [--denominator separate|common|none|auto]\n"
-    "               [--regularization none|auto|VALUE] [--folds K]\n"
-    "               [--check-fraction F] [--outlier-threshold PX] [--image IMAGE]\n"
-    "               [--report FILE.json] [--json] [--overwrite]\n"
-    "\n"
-    "Fits a Rational Function Model to ground control points (the terrain-dependent\n"
-    "scheme of Gong & Zhang 2003). With --order auto and/or --denominator auto the\n"
-    "variant and the regularization are chosen by cross-validation (leave-one-out\n"
-    "up to 40 points, else 10-fold); the report shows each candidate's score. GCPs\n"
-    "whose residual exceeds --outlier-threshold are removed, worst first, and listed.\n"
-    "GCPs at one height are refused (no 3D model); at two or three heights the\n"
-    "height terms they cannot determine are dropped and the report says so.\n"
-    "\n"
-    "  -o, --output FILE    output model (.RPB, _RPC.TXT, .json); repeatable\n"
-    "  --order N|auto       polynomial order (default 3)\n"
-    "  --denominator D|auto separate (default), common, none\n"
-    "  --regularization R   none, auto (default, GCV) or a lambda\n"
-    "  --folds K            cross-validation folds (default: leave-one-out <= 40 points)\n"
-    "  --report FILE.json   the accuracy report as JSON\n"
-    "  --json               print the report as JSON\n"
-    "  --overwrite          replace existing outputs\n";
+const CommandSpec& fit_gcps_spec() {
+  static const CommandSpec spec{
+      "fit",
+      {"--gcps GCPS -o OUT [-o OUT2 ...] [--dem DEM] [--gcp-srs CRS]",
+       "        [--order 1|2|3|auto] [--denominator separate|common|none|auto]",
+       "        [--regularization none|auto|VALUE] [--folds K]",
+       "        [--check-fraction F] [--outlier-threshold PX] [--image IMAGE]",
+       "        [--report FILE.json] [--json] [-overwrite]"},
+      "Fits a Rational Function Model to ground control points (the terrain-dependent\n"
+      "scheme of Gong & Zhang 2003). With --order auto and/or --denominator auto the\n"
+      "variant and the regularization are chosen by cross-validation (leave-one-out\n"
+      "up to 40 points, else 10-fold); the report shows each candidate's score. GCPs\n"
+      "whose residual exceeds --outlier-threshold are removed, worst first, and listed.\n"
+      "GCPs at one height are refused (no 3D model); at two or three heights the\n"
+      "height terms they cannot determine are dropped and the report says so.",
+      {{"Options",
+        {repeated(
+             text({"-o", "--output"}, "FILE", "output model (.RPB, _RPC.TXT, .json); repeatable")),
+         text({"--order"}, "1|2|3|auto", "polynomial order (default 3)"),
+         choice({"--denominator"}, "D|auto", {"separate", "common", "none", "auto"},
+                "separate (default), common, none, or auto (by cross-validation)"),
+         text({"--regularization"}, "R", "none, auto (default, GCV) or a lambda"),
+         number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 40 points)"),
+         text({"--report"}, "FILE.json", "the accuracy report as JSON"),
+         flag({"--json"}, "print the report as JSON"),
+         flag({"-q", "--quiet"},
+              "no progress (the fit to GCPs has none; the report is its output)"),
+         flag({"-overwrite", "--overwrite"}, "replace existing outputs")}},
+       gcp_option_group()},
+      ""};
+  return spec;
+}
+
+namespace {
 
 std::string json_quote(const std::string& s) {
   std::string o = "\"";
@@ -53,31 +64,19 @@ std::string json_quote(const std::string& s) {
 
 }  // namespace
 
-bool has_gcps_option(const std::vector<std::string>& args) {
-  return std::find(args.begin(), args.end(), "--gcps") != args.end();
-}
-
-int run_fit_gcps(const std::vector<std::string>& raw) {
-  Arguments a(raw);
-  if (a.flag({"--help", "-h"})) {
-    std::fputs(kUsage, stdout);
-    std::fputs(kGcpOptionsUsage, stdout);
-    return 0;
-  }
-  if (a.value({"--model"})) throw UsageError("give either --model or --gcps, not both");
-  const std::vector<std::string> outputs = a.values({"-o", "--output"});
-  const std::optional<std::string> order = a.value({"--order"});
-  const std::optional<std::string> denominator = a.value({"--denominator"});
-  const std::optional<std::string> regularization = a.value({"--regularization"});
-  const std::optional<double> folds = a.number({"--folds"});
-  const std::optional<std::string> report_path = a.value({"--report"});
-  const bool json = a.flag({"--json"});
-  a.flag({"--quiet", "-q"});
-  const bool overwrite = a.flag({"--overwrite"});
-  GcpCommandOptions g = take_gcp_options(a);
-  const std::vector<std::string> rest = a.positionals();
+int run_fit_gcps(const ParsedArgs& a) {
+  const std::vector<std::string> outputs = a.values("-o");
+  const std::optional<std::string> order = a.value("--order");
+  const std::optional<std::string> denominator = a.value("--denominator");
+  const std::optional<std::string> regularization = a.value("--regularization");
+  const std::optional<double> folds = a.number("--folds");
+  const std::optional<std::string> report_path = a.value("--report");
+  const bool json = a.flag("--json");
+  const bool overwrite = a.flag("--overwrite");
+  const std::vector<std::string>& rest = a.positionals();
   if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
   if (outputs.empty()) throw UsageError("at least one -o OUTPUT is required");
+  GcpCommandOptions g = gcp_options_from(a);
 
   GcpFitOptions opt;
   opt.outlier_threshold_px = g.outlier_threshold;
@@ -91,14 +90,14 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
       opt.fit.order = static_cast<int>(o);
     }
   }
+  if (denominator && *denominator == "auto")
+    opt.auto_denominator = true;
+  else if (denominator)
+    opt.fit.denominator = denominator_from_string(*denominator);
   try {
-    if (denominator && *denominator == "auto")
-      opt.auto_denominator = true;
-    else if (denominator)
-      opt.fit.denominator = denominator_from_string(*denominator);
     if (regularization) opt.fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string("--denominator/--regularization: ") + e.what());
+    throw UsageError(std::string("--regularization: ") + e.what());
   }
   if (folds) {
     if (*folds < 2 || *folds != std::floor(*folds))
@@ -144,7 +143,7 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
   for (const std::string& out : outputs) write_model(m, out, overwrite);
 
   FitReport report;
-  report.title = g.path;
+  report.title = display_name(g.path);
   report.variants.push_back(r.report);
   const std::string report_json = "{\n\"fit\": " + format_fit_report_json(report) +
                                   ",\n\"gcps\": " + format_gcp_fit_json(r) + "\n}\n";
@@ -160,8 +159,8 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
        << ",\n\"report\": " << report_json << "}\n";
     std::fputs(os.str().c_str(), stdout);
   } else {
-    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(), g.path.c_str(),
-                control.size(), check.size());
+    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(),
+                display_name(g.path).c_str(), control.size(), check.size());
     std::fputs(format_gcp_fit_text(r).c_str(), stdout);
     std::fputs(format_fit_report_text(report).c_str(), stdout);
     for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());

@@ -1,14 +1,13 @@
 // `rfm fit --gcps`: the terrain-dependent fit (Gong & Zhang 2003, section
-// 3.2) of `rfm fit`; fit_command.cpp hands the arguments over when --gcps is
-// given.
+// 3.2), the mode of `rfm fit` that --gcps selects (fit_command.cpp registers
+// both modes).
 #pragma once
 
-#include <string>
-#include <vector>
+#include "option_table.hpp"
 
 namespace rfm::cli {
 
-bool has_gcps_option(const std::vector<std::string>& args);
-int run_fit_gcps(const std::vector<std::string>& args);
+const CommandSpec& fit_gcps_spec();
+int run_fit_gcps(const ParsedArgs& args);
 
 }  // namespace rfm::cli

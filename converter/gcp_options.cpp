@@ -6,52 +6,56 @@
 #include <mutex>
 
 #include "rfm/util/error.hpp"
+#include "standard_input.hpp"
 
 namespace rfm::cli {
 
-const char* const kGcpOptionsUsage =
-    "  --gcps FILE          GCPs: CSV (.csv/.txt, header col,row or pixel,line and\n"
-    "                       lon,lat[,h] or x,y[,z]; optional id, sigma, check), QGIS\n"
-    "                       georeferencer .points, orthority .geojson, or any GDAL\n"
-    "                       dataset with GCPs (docs/gcps.md)\n"
-    "  --gcp-srs CRS        CRS of the GCP ground coordinates (x,y,z CSV; overrides\n"
-    "                       the file's); heights must end up ellipsoidal\n"
-    "  --dem DEM            heights for GCPs without one (ellipsoidal; a DEM with a\n"
-    "                       vertical CRS is converted by PROJ)\n"
-    "  --geoid CRS          vertical CRS of a DEM that does not declare one (EPSG:5773)\n"
-    "  --pixel-convention corner|center  override the file's pixel convention\n"
-    "  --image IMAGE        the image: GCPs outside it are an error\n"
-    "  --allow-outside      accept GCPs outside the image\n"
-    "  --check-fraction F   withhold this share of the GCPs as check points\n"
-    "  --outlier-threshold PX  remove GCPs whose residual exceeds PX, worst first\n"
-    "                       (default 3; 0 disables)\n";
+const OptionGroup& gcp_option_group() {
+  static const OptionGroup group{
+      "GCP options",
+      {text({"--gcps"}, "FILE",
+            "GCPs: CSV (.csv/.txt, header col,row or pixel,line and lon,lat[,h] or x,y[,z]; "
+            "optional id, sigma, check), QGIS georeferencer .points, orthority .geojson, or any "
+            "GDAL dataset with GCPs (docs/gcps.md); '-' reads a CSV (or GeoJSON) from standard "
+            "input"),
+       text({"--gcp-srs"}, "CRS",
+            "CRS of the GCP ground coordinates (x,y,z CSV; overrides the file's); heights must "
+            "end up ellipsoidal"),
+       text({"--dem"}, "DEM",
+            "heights for GCPs without one (ellipsoidal; a DEM with a vertical CRS is converted by "
+            "PROJ)"),
+       text({"--geoid"}, "CRS", "vertical CRS of a DEM that does not declare one (EPSG:5773)"),
+       choice({"--pixel-convention"}, "", {"corner", {"center", {"centre"}}},
+              "override the file's pixel convention"),
+       text({"--image"}, "IMAGE", "the image: GCPs outside it are an error"),
+       flag({"--allow-outside"}, "accept GCPs outside the image"),
+       number({"--check-fraction"}, "F", "withhold this share of the GCPs as check points"),
+       number({"--outlier-threshold"}, "PX",
+              "remove GCPs whose residual exceeds PX, worst first (default 3; 0 disables)")}};
+  return group;
+}
 
-GcpCommandOptions take_gcp_options(Arguments& a) {
+GcpCommandOptions gcp_options_from(const ParsedArgs& a) {
   GcpCommandOptions o;
-  const std::optional<std::string> gcps = a.value({"--gcps"});
+  const std::optional<std::string> gcps = a.value("--gcps");
   if (!gcps) throw UsageError("--gcps FILE is required");
-  o.path = *gcps;
-  if (auto s = a.value({"--gcp-srs"})) o.read.srs = *s;
-  if (auto d = a.value({"--dem"})) o.read.dem_path = *d;
-  if (auto g = a.value({"--geoid"})) o.read.dem.vertical_crs = *g;
-  if (auto p = a.value({"--pixel-convention"})) {
-    try {
-      o.read.pixel_convention = pixel_convention_from_string(*p);
-    } catch (const Error& e) {
-      throw UsageError(std::string("--pixel-convention: ") + e.what());
-    }
-  }
-  o.image = a.value({"--image"});
-  o.read.allow_outside = a.flag({"--allow-outside"});
-  if (auto f = a.number({"--check-fraction"})) {
+  if (auto s = a.value("--gcp-srs")) o.read.srs = *s;
+  if (auto d = a.value("--dem")) o.read.dem_path = *d;
+  if (auto g = a.value("--geoid")) o.read.dem.vertical_crs = *g;
+  if (auto p = a.value("--pixel-convention"))
+    o.read.pixel_convention = pixel_convention_from_string(*p);
+  o.image = a.value("--image");
+  o.read.allow_outside = a.flag("--allow-outside");
+  if (auto f = a.number("--check-fraction")) {
     if (!(*f >= 0.0 && *f < 1.0)) throw UsageError("--check-fraction expects a number in [0, 1)");
     o.check_fraction = *f;
   }
-  if (auto t = a.number({"--outlier-threshold"})) {
+  if (auto t = a.number("--outlier-threshold")) {
     if (*t < 0.0) throw UsageError("--outlier-threshold expects pixels >= 0 (0 disables)");
     o.outlier_threshold = *t;
   }
   if (o.image) o.read.image_box = image_box_of(*o.image);
+  o.path = input_path(*gcps, StandardInputKind::GcpTable, "--gcps");
   return o;
 }
 

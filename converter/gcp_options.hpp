@@ -5,25 +5,26 @@
 #include <optional>
 #include <string>
 
-#include "arguments.hpp"
+#include "option_table.hpp"
 #include "rfm/gcps/gcp_io.hpp"
 
 namespace rfm::cli {
 
 struct GcpCommandOptions {
-  std::string path;  ///< --gcps
+  std::string path;  ///< --gcps (for '-', the in-memory copy of standard input)
   GcpReadOptions read;
   double check_fraction = 0.0;       ///< --check-fraction
   double outlier_threshold = 3.0;    ///< --outlier-threshold (0: off)
   std::optional<std::string> image;  ///< --image: its size bounds the GCPs
 };
 
-/// Takes --gcps, --gcp-srs, --dem, --geoid, --pixel-convention, --image,
-/// --allow-outside, --check-fraction and --outlier-threshold out of `a`.
-GcpCommandOptions take_gcp_options(Arguments& a);
+/// --gcps, --gcp-srs, --dem, --geoid, --pixel-convention, --image,
+/// --allow-outside, --check-fraction and --outlier-threshold.
+const OptionGroup& gcp_option_group();
 
-/// The usage lines of these options.
-extern const char* const kGcpOptionsUsage;
+/// The GCP options of `args` (UsageError when --gcps is missing or a value
+/// is out of range); `--gcps -` reads the GCPs from standard input.
+GcpCommandOptions gcp_options_from(const ParsedArgs& args);
 
 /// Reads the GCPs (rfm::Error on bad files) and withholds check points.
 Gcps read_command_gcps(const GcpCommandOptions& o);

@@ -5,78 +5,77 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "arguments.hpp"
 #include "commands.hpp"
 #include "gcp_options.hpp"
+#include "option_table.hpp"
 #include "rfm/fit/rpc_refinement.hpp"
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "standard_input.hpp"
 
 namespace rfm::cli {
 namespace {
 
-const char* const kUsage =
-    "Usage: rfm refine SOURCE --gcps GCPS [--correction shift|shift-drift|affine]\n"
-    "                  -o OUT [-o OUT2 ...] [--attach IMAGE [--as rpb|rpctxt|aux]]\n"
-    "                  [--check-fraction F] [--outlier-threshold PX]\n"
-    "                  [--report FILE.json] [--json] [--overwrite]\n"
-    "\n"
-    "Refines the RPC of SOURCE (any model rfm reads) with GCPs: the correction maps\n"
-    "the RPC's image coordinates to the measured ones (affine-corrected RFM,\n"
-    "u1*r + v1*c + w1 = p1/p2, u2*r + v2*c + w2 = p3/p4). shift: 2 parameters,\n"
-    ">= 1 GCP; shift-drift: shift plus a drift along the lines, 4, >= 2; affine\n"
-    "(default): 6, >= 3. Residuals before and after at the control points, held out\n"
-    "one at a time, and at check points.\n"
-    "\n"
-    "  -o, --output FILE    .json: the exact corrected model (\"affine_correction\");\n"
-    "                       .RPB, _RPC.TXT: a standard RPC with the correction folded\n"
-    "                       into the coefficients (exact for a shift, or when line and\n"
-    "                       sample share the denominator; otherwise refitted, the\n"
-    "                       approximation error is reported). Repeatable.\n"
-    "  --attach IMAGE       also write the standard RPC where GDAL reads it for IMAGE\n"
-    "  --as rpb|rpctxt|aux  the sidecar kind for --attach (default rpb)\n"
-    "  --report FILE.json   the report as JSON\n"
-    "  --json               print the report as JSON\n"
-    "  --overwrite          replace existing outputs\n"
-    "GCP options:\n";
+const CommandSpec& refine_spec() {
+  static const CommandSpec spec{
+      "refine",
+      {"SOURCE --gcps GCPS [--correction shift|shift-drift|affine]",
+       "           -o OUT [-o OUT2 ...] [--attach IMAGE [--as rpb|rpctxt|aux]]",
+       "           [--check-fraction F] [--outlier-threshold PX]",
+       "           [--report FILE.json] [--json] [-overwrite]"},
+      "Refines the RPC of SOURCE (any model rfm reads; '-' for standard input) with GCPs: the\n"
+      "correction maps the RPC's image coordinates to the measured ones (affine-corrected RFM,\n"
+      "u1*r + v1*c + w1 = p1/p2, u2*r + v2*c + w2 = p3/p4). shift: 2 parameters, >= 1 GCP;\n"
+      "shift-drift: shift plus a drift along the lines, 4, >= 2; affine (default): 6, >= 3.\n"
+      "Residuals before and after at the control points, held out one at a time, and at\n"
+      "check points.",
+      {{"Options",
+        {repeated(text({"-o", "--output"}, "FILE",
+                       ".json: the exact corrected model (\"affine_correction\"); .RPB, _RPC.TXT: "
+                       "a standard RPC with the correction folded into the coefficients (exact "
+                       "for a shift, or when line and sample share the denominator; otherwise "
+                       "refitted, the approximation error is reported). Repeatable.")),
+         choice({"--correction"}, "", {"shift", {"shift-drift", {"shift_drift"}}, "affine"},
+                "the correction (default affine)"),
+         text({"--attach"}, "IMAGE", "also write the standard RPC where GDAL reads it for IMAGE"),
+         choice(
+             {"--as"}, "",
+             {{"rpb", {}}, {"rpctxt", {"rpc-txt", "rpc_txt", "txt"}}, {"aux", {"aux.xml", "pam"}}},
+             "the sidecar kind for --attach (default rpb)"),
+         text({"--report"}, "FILE.json", "the report as JSON"),
+         flag({"--json"}, "print the report as JSON"),
+         flag({"-q", "--quiet"}, "no progress (refine has none; the report is its output)"),
+         flag({"-overwrite", "--overwrite"}, "replace existing outputs")}},
+       gcp_option_group()},
+      ""};
+  return spec;
+}
 
-int run_refine(const std::vector<std::string>& raw) {
-  Arguments a(raw);
-  if (a.flag({"--help", "-h"})) {
-    std::fputs(kUsage, stdout);
-    std::fputs(kGcpOptionsUsage, stdout);
-    return 0;
-  }
-  const std::vector<std::string> outputs = a.values({"-o", "--output"});
-  const std::optional<std::string> correction = a.value({"--correction"});
-  const std::optional<std::string> attach = a.value({"--attach"});
-  const std::optional<std::string> as = a.value({"--as"});
-  const std::optional<std::string> report_path = a.value({"--report"});
-  const bool json = a.flag({"--json"});
-  a.flag({"--quiet", "-q"});
-  const bool overwrite = a.flag({"--overwrite"});
-  GcpCommandOptions g = take_gcp_options(a);
-  const std::vector<std::string> pos = a.positionals();
+int run_refine(const ParsedArgs& a) {
+  const std::vector<std::string> outputs = a.values("-o");
+  const std::optional<std::string> correction = a.value("--correction");
+  const std::optional<std::string> attach = a.value("--attach");
+  const std::optional<std::string> as = a.value("--as");
+  const std::optional<std::string> report_path = a.value("--report");
+  const bool json = a.flag("--json");
+  const bool overwrite = a.flag("--overwrite");
+  const std::vector<std::string>& pos = a.positionals();
   if (pos.size() != 1) throw UsageError("give exactly one SOURCE model");
   if (outputs.empty() && !attach) throw UsageError("give -o OUTPUT and/or --attach IMAGE");
+  GcpCommandOptions g = gcp_options_from(a);
   RefineOptions opt;
   opt.outlier_threshold_px = g.outlier_threshold;
-  AttachAs attach_as = AttachAs::Rpb;
-  try {
-    if (correction) opt.kind = correction_from_string(*correction);
-    if (as) attach_as = attach_as_from_string(*as);
-  } catch (const Error& e) {
-    throw UsageError(e.what());
-  }
+  if (correction) opt.kind = correction_from_string(*correction);
+  const AttachAs attach_as = as ? attach_as_from_string(*as) : AttachAs::Rpb;
   for (const std::string& out : outputs) {
     format_for_destination(out);
     if (!overwrite && std::filesystem::exists(out))
       throw Error(out, "the output exists; use --overwrite to replace it");
   }
 
-  const RfmModel source = read_model(pos.front());
+  const RfmModel source = read_model(input_path(pos.front(), StandardInputKind::Model, "SOURCE"));
   if (!g.read.image_box) g.read.image_box = source.image_domain();
   const Gcps gcps = read_command_gcps(g);
   FitPoints control, check;
@@ -99,8 +98,8 @@ int run_refine(const std::vector<std::string>& raw) {
   if (json) {
     std::fputs((report_json + "\n").c_str(), stdout);
   } else {
-    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(), g.path.c_str(),
-                control.size(), check.size());
+    std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.size(),
+                display_name(g.path).c_str(), control.size(), check.size());
     std::fputs(format_refine_text(r).c_str(), stdout);
     for (const std::string& out : outputs)
       std::printf("wrote %s (%s)\n", out.c_str(),
@@ -114,6 +113,6 @@ int run_refine(const std::vector<std::string>& raw) {
 }  // namespace
 
 RFM_REGISTER_COMMAND(refine, "refine", "refine an RPC with GCPs (shift, shift-drift, affine)",
-                     &run_refine);
+                     {&refine_spec, &run_refine});
 
 }  // namespace rfm::cli

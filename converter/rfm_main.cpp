@@ -1,5 +1,6 @@
 // `rfm`: the command-line front end. Sub-commands register themselves in
-// commands.hpp; this file only dispatches and turns errors into exit codes.
+// commands.hpp and parse their options with option_table.hpp; this file only
+// dispatches and turns errors into exit codes.
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -17,15 +18,24 @@ void print_usage(FILE* out) {
                "Commands:\n");
   for (const rfm::cli::Command& c : rfm::cli::commands())
     std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
-  std::fprintf(out, "\nRun 'rfm <command> --help' for the options of a command.\n");
+  std::fprintf(out,
+               "\nRun 'rfm <command> --help' for the options of a command. Options follow\n"
+               "GDAL's conventions (-overwrite or --overwrite, --opt=value, -- ends the\n"
+               "options, -q, --json); '-' reads standard input; /vsizip/, /vsicurl/ and the\n"
+               "other GDAL virtual file systems work for every input (docs/cli.md).\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    print_usage(argc < 2 ? stderr : stdout);
-    return argc < 2 ? 1 : 0;
+  // No command is a usage error (exit 2), like an unknown one.
+  if (argc < 2) {
+    print_usage(stderr);
+    return 2;
+  }
+  if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    print_usage(stdout);
+    return 0;
   }
   if (!std::strcmp(argv[1], "--version")) {
     std::printf("rfm %s\n", rfm::library_version());
@@ -36,7 +46,7 @@ int main(int argc, char** argv) {
   for (const rfm::cli::Command& c : rfm::cli::commands()) {
     if (name != c.name) continue;
     try {
-      return c.run(args);
+      return rfm::cli::run_command(c, args);
     } catch (const rfm::cli::UsageError& e) {
       std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
                    c.name);

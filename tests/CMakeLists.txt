@@ -7,7 +7,8 @@ file(GLOB RFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 add_executable(rfm_tests ${RFM_TEST_SOURCES})
 # White-box tests may include the library's private headers.
 target_include_directories(rfm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${RFM_CORE_PRIVATE_INCLUDE_DIR})
-target_link_libraries(rfm_tests PRIVATE rfmcore GTest::gtest GTest::gtest_main PROJ::proj
+# rfmcli: the commands' option tables, checked directly (cli_grammar_test.cpp).
+target_link_libraries(rfm_tests PRIVATE rfmcli rfmcore GTest::gtest GTest::gtest_main PROJ::proj
                       Eigen3::Eigen nlohmann_json::nlohmann_json rfm_warnings)
 # The real data lives beside the clone (../shared/data), as in CI.
 get_filename_component(RFM_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)

@@ -9,7 +9,6 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +19,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/text_compare.hpp"
+#include "util/vsi_input.hpp"
 
 namespace fs = std::filesystem;
 
@@ -69,16 +69,11 @@ std::optional<std::string> existing_nocase(const std::string& wanted) {
 }
 
 bool file_starts_with_isd(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head.find("<isd>") != std::string::npos;
+  return detail::read_file_head(path, 1024).find("<isd>") != std::string::npos;
 }
 
 std::optional<std::string> read_if_exists(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return std::nullopt;
+  if (!detail::input_exists(path)) return std::nullopt;
   return read_text_file(path);
 }
 

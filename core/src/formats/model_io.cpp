@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <string_view>
 
 #include "formats/alos_rpc_format.hpp"
@@ -15,6 +14,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/vsi_input.hpp"
 
 namespace fs = std::filesystem;
 
@@ -62,15 +62,6 @@ std::string lower(std::string s) {
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// The first bytes of a regular file (enough to sniff every text format).
-std::string file_head(const std::string& path, std::size_t n) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(n, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(n));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head;
 }
 
 bool looks_binary(std::string_view head) {
@@ -130,7 +121,7 @@ ModelFormat sniff_content(std::string_view head) {
 }
 
 ModelFormat guess_from_name(const std::string& path) {
-  const std::string name = lower(fs::path(path).filename().string());
+  const std::string name = lower(detail::format_file_name(path));
   if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
   if (ends_with(name, "_rpc.txt") || ends_with(name, ".rpc")) return ModelFormat::RpcTxt;
   if (name.rfind("rpc-", 0) == 0 && ends_with(name, ".txt")) return ModelFormat::AlosTxt;
@@ -174,15 +165,17 @@ RfmModel read_as(const std::string& source, ModelFormat format) {
 
 RfmModel read_model(const std::string& source, ModelFormat format) {
   if (format != ModelFormat::Auto) return read_as(source, format);
-  std::error_code ec;
-  // Not a local file: a GDAL connection string (/vsicurl/..., NITF_IM:...).
-  if (!fs::is_regular_file(source, ec)) {
-    if (!fs::exists(source, ec) && source.find(':') == std::string::npos &&
+  // Files are looked at through GDAL's virtual file system, so a model inside
+  // a zip (/vsizip/), gzip stream (/vsigzip/) or bucket (/vsicurl/, /vsis3/)
+  // is sniffed like a local one. Anything else is a GDAL dataset name
+  // (a folder, NITF_IM:..., a connection string).
+  if (!detail::is_input_file(source)) {
+    if (!detail::input_exists(source) && source.find(':') == std::string::npos &&
         source.rfind("/vsi", 0) != 0)
       throw Error(source, "no such file");
     return read_gdal_rpc_model(source);
   }
-  const std::string head = file_head(source, 64 * 1024);
+  const std::string head = detail::read_file_head(source, 64 * 1024);
   // A GDAL .aux.xml on its own: GDAL cannot open it, its RPC domain is read.
   if (detail::xml_root_element(head) == "PAMDataset") return read_pam_rpc_model(source);
   ModelFormat f = sniff_content(head);

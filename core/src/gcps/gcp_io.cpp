@@ -16,6 +16,7 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "util/vsi_input.hpp"
 
 namespace rfm {
 namespace {
@@ -99,9 +100,12 @@ const char* to_string(GcpFormat f) {
 }
 
 GcpFormat gcp_format_for(const std::string& path) {
-  if (ends_with_ci(path, ".csv") || ends_with_ci(path, ".txt")) return GcpFormat::Csv;
-  if (ends_with_ci(path, ".points")) return GcpFormat::QgisPoints;
-  if (ends_with_ci(path, ".geojson") || ends_with_ci(path, ".json")) return GcpFormat::GeoJson;
+  // By the last path component: "/vsizip/g.zip/gcps.csv" is a CSV,
+  // "/vsigzip/gcps.csv.gz" too.
+  const std::string name = detail::format_file_name(path);
+  if (ends_with_ci(name, ".csv") || ends_with_ci(name, ".txt")) return GcpFormat::Csv;
+  if (ends_with_ci(name, ".points")) return GcpFormat::QgisPoints;
+  if (ends_with_ci(name, ".geojson") || ends_with_ci(name, ".json")) return GcpFormat::GeoJson;
   return GcpFormat::GdalDataset;
 }
 

@@ -118,7 +118,11 @@ class TemporaryOutput {
   std::string path_;
 };
 
+// Local paths become absolute (a warped VRT must find its sources from
+// anywhere); GDAL virtual file system paths (/vsizip/, /vsicurl/...) and
+// connection strings (NITF_IM:0:x.ntf) are left exactly as given.
 std::string absolute(const std::string& path) {
+  if (path.rfind("/vsi", 0) == 0 || path.find(':') != std::string::npos) return path;
   return fs::absolute(path).lexically_normal().string();
 }
 

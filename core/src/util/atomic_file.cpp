@@ -1,12 +1,12 @@
 #include "rfm/util/atomic_file.hpp"
 
+#include <cpl_vsi.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 
 #include "rfm/util/error.hpp"
 
@@ -131,26 +131,53 @@ void write_file_atomically(const std::string& path, const std::string& content, 
 }
 
 std::string read_text_file(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw Error(path, "cannot read the file: " + system_error_text(errno));
-  if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file");
+  // Through GDAL's virtual file system, so /vsizip/, /vsigzip/, /vsicurl/,
+  // /vsis3/ and /vsimem/ paths are read like local files.
+  VSIStatBufL st;
+  errno = 0;
+  if (VSIStatExL(path.c_str(), &st,
+                 VSI_STAT_EXISTS_FLAG | VSI_STAT_NATURE_FLAG | VSI_STAT_SIZE_FLAG) != 0) {
+    const int err = errno;
+    throw Error(ErrorKind::Io, ErrorLocation(path),
+                "cannot read the file: " +
+                    (err != 0 ? system_error_text(err) : std::string("no such file")));
+  }
+  if (VSI_ISDIR(st.st_mode))
+    throw Error(ErrorKind::Io, ErrorLocation(path), "is a directory, expected a file");
   // Model files are small; refusing huge inputs keeps a mistaken argument
   // (an image instead of its RPC file, /dev/zero) from exhausting memory.
   constexpr std::size_t kMaxBytes = std::size_t{256} * 1024 * 1024;
   const std::string too_large = "is larger than 256 MiB; expected a model file";
-  if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
-    throw Error(path, too_large);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot open the file for reading: " + system_error_text(errno));
+  if (VSI_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
+    throw Error(ErrorKind::Io, ErrorLocation(path), too_large);
+  errno = 0;
+  VSILFILE* file = VSIFOpenL(path.c_str(), "rb");
+  if (!file) {
+    const int err = errno;
+    throw Error(ErrorKind::Io, ErrorLocation(path),
+                "cannot open the file for reading" +
+                    (err != 0 ? ": " + system_error_text(err) : std::string()));
+  }
+  // Read in pieces rather than by the size stat() gave: pipes, /dev/stdin
+  // and some network files have no size.
   std::string content;
   char buffer[65536];
-  while (in) {
-    in.read(buffer, sizeof buffer);
-    content.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (content.size() > kMaxBytes) throw Error(path, too_large);
+  for (;;) {
+    const std::size_t n = VSIFReadL(buffer, 1, sizeof buffer, file);
+    content.append(buffer, n);
+    if (content.size() > kMaxBytes) {
+      VSIFCloseL(file);
+      throw Error(ErrorKind::Io, ErrorLocation(path), too_large);
+    }
+    if (n < sizeof buffer) break;
   }
-  if (in.bad()) throw Error(path, "error while reading the file");
+  // Some virtual file systems do not flag the end after a short read; the
+  // size they reported then tells that nothing is missing.
+  const bool complete =
+      VSIFEofL(file) != 0 ||
+      (VSI_ISREG(st.st_mode) && content.size() == static_cast<std::size_t>(st.st_size));
+  VSIFCloseL(file);
+  if (!complete) throw Error(ErrorKind::Io, ErrorLocation(path), "error while reading the file");
   return content;
 }
 

@@ -6,6 +6,7 @@ set(RFM_UTIL_SOURCES
   src/util/metres_per_degree.cpp
   src/util/number_text.cpp
   src/util/utc_time.cpp
+  src/util/vsi_input.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_UTIL_PRIVATE_HEADERS
@@ -13,6 +14,7 @@ set(RFM_UTIL_PRIVATE_HEADERS
   src/util/proj_handles.hpp
   src/util/text_compare.hpp
   src/util/utc_time.hpp
+  src/util/vsi_input.hpp
 )
 # The public API of util: installed.
 set(RFM_UTIL_HEADERS

@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -12,6 +11,7 @@
 
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/vsi_input.hpp"
 
 namespace rfm {
 
@@ -238,11 +238,9 @@ std::string crs_beside(const std::string& csv) {
   const std::string stem = dot != std::string::npos && (slash == std::string::npos || dot > slash)
                                ? csv.substr(0, dot)
                                : csv;
-  std::ifstream in(stem + ".prj");
-  if (!in) return "";
-  std::ostringstream s;
-  s << in.rdbuf();
-  return trim(s.str());
+  const std::string prj = stem + ".prj";
+  if (!detail::is_input_file(prj)) return "";
+  return trim(read_text_file(prj));
 }
 
 // A PROJ string as a CRS definition PROJ accepts ("+no_defs=True" is how

@@ -1,15 +1,14 @@
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "rfm/sensors/dlt_camera.hpp"
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/linear_pushbroom.hpp"
+#include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm {
@@ -233,12 +232,7 @@ std::unique_ptr<SensorModel> parse_rigorous_model(const std::string& text,
 }
 
 std::unique_ptr<SensorModel> read_rigorous_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot open the rigorous-model file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(path, "cannot read the rigorous-model file");
-  return parse_rigorous_model(text.str(), path);
+  return parse_rigorous_model(read_text_file(path), path);
 }
 
 std::string format_rigorous_model(const SensorModel& model, const std::string& description) {
