@@ -42,6 +42,19 @@ const CommandSpec& convert_spec() {
   return spec;
 }
 
+/// The written sidecar's format, named as `convert` names the files it writes.
+const char* attached_format(AttachAs kind) {
+  switch (kind) {
+    case AttachAs::Rpb:
+      return to_string(ModelFormat::Rpb);
+    case AttachAs::RpcTxt:
+      return to_string(ModelFormat::RpcTxt);
+    case AttachAs::Aux:
+      return "PAM_AUX_XML";
+  }
+  return "";
+}
+
 nlohmann::ordered_json variant_json(const RfmModel& model) {
   const ModelDescription d = describe_model(model);
   return {{"order", d.order}, {"denominator", to_string(d.denominator)}};
@@ -61,14 +74,14 @@ int run_convert(const ParsedArgs& args) {
   RfmModel model = read_model(source);
   model.source_path = display_name(model.source_path);
   nlohmann::ordered_json report = {{"source", display_name(source)},
-                           {"source_format", model.source_format},
-                           {"variant", variant_json(model)}};
+                                   {"source_format", model.source_format},
+                                   {"variant", variant_json(model)}};
   if (attach) {
     const AttachAs kind = as ? attach_as_from_string(*as) : AttachAs::Rpb;
     const AttachResult r = attach_model(model, *attach, kind, overwrite);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "Warning: %s\n", w.c_str());
     report["outputs"] = {{{"path", r.written_path},
-                          {"format", to_string(kind)},
+                          {"format", attached_format(kind)},
                           {"attached_to", *attach},
                           {"gdal_driver", r.driver}}};
     report["warnings"] = r.warnings;
