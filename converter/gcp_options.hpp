@@ -6,6 +6,7 @@
 #include <string>
 
 #include "option_table.hpp"
+#include "rfm/fit/gcp_source.hpp"
 #include "rfm/gcps/gcp_io.hpp"
 
 namespace rfm::cli {
@@ -26,8 +27,8 @@ const OptionGroup& gcp_option_group();
 /// is out of range); `--gcps -` reads the GCPs from standard input.
 GcpCommandOptions gcp_options_from(const ParsedArgs& args);
 
-/// Reads the GCPs (rfm::Error on bad files) and withholds check points.
-Gcps read_command_gcps(const GcpCommandOptions& o);
+/// Where the library's GCP jobs read the GCPs from (rfm/fit/gcp_source.hpp).
+GcpSource gcp_source(const GcpCommandOptions& o);
 
 /// Image size of a GDAL dataset as a box (GDAL convention); UsageError when
 /// GDAL cannot open it.

@@ -90,7 +90,7 @@ bool StandardInputScope::used() const {
   return !stdin_path().empty();
 }
 
-std::string StandardInputScope::named(std::string text) const {
+std::string with_display_names(std::string text) {
   const std::string& path = stdin_path();
   if (path.empty()) return text;
   for (std::size_t at = text.find(path); at != std::string::npos;

@@ -23,6 +23,10 @@ std::string input_path(const std::string& arg, StandardInputKind kind, const std
 /// "standard input" for the path input_path() gave for "-", else `path`.
 std::string display_name(const std::string& path);
 
+/// `text` with every occurrence of that path replaced by "standard input"
+/// (reports and messages the library made from the path).
+std::string with_display_names(std::string text);
+
 /// While a command runs: afterwards the in-memory copy is freed.
 class StandardInputScope {
  public:
@@ -33,8 +37,8 @@ class StandardInputScope {
 
   /// True when the command read standard input through input_path().
   bool used() const;
-  /// `text` with the temporary path replaced by "standard input".
-  std::string named(std::string text) const;
+  /// with_display_names(text).
+  std::string named(std::string text) const { return with_display_names(std::move(text)); }
 };
 
 }  // namespace rfm::cli

@@ -185,13 +185,16 @@ TEST(CliInputs, FitAndRefineReadGcpsFromStandardInput) {
       run_command(kCli + " fit --gcps " + dir.file("g.csv") + " -o " + dir.file("file.RPB"), &out),
       0)
       << out;
-  ASSERT_EQ(
-      run_command(kCli + " fit --gcps - -o " + dir.file("stdin.RPB") + " < " + dir.file("g.csv"),
-                  &out),
-      0)
+  ASSERT_EQ(run_command(kCli + " fit --gcps - -o " + dir.file("stdin.RPB") + " --report " +
+                            dir.file("stdin.json") + " < " + dir.file("g.csv"),
+                        &out),
+            0)
       << out;
   EXPECT_NE(out.find(std::to_string(count) + " GCPs read from standard input"), std::string::npos)
       << out;
+  // The report names standard input, not its temporary file.
+  const nlohmann::json report = nlohmann::json::parse(read_all(dir.file("stdin.json")));
+  EXPECT_EQ(report["fit"]["title"], "standard input");
   // The same GCPs give the same model, byte for byte.
   EXPECT_EQ(read_all(dir.file("stdin.RPB")), read_all(dir.file("file.RPB")));
   // The fitted model reproduces the IKONOS RPC at a GCP.
@@ -235,6 +238,13 @@ TEST(CliInputs, FitReadsTheRigorousModelFromStandardInputAndFromAZip) {
       << out;
   EXPECT_EQ(read_all(dir.file("b.RPB")), read_all(dir.file("a.RPB")));
   EXPECT_EQ(read_all(dir.file("c.RPB")), read_all(dir.file("a.RPB")));
+  // The report of the model read from standard input names it so.
+  ASSERT_EQ(run_command(kCli + " fit --model - " + common + dir.file("d.RPB") + " --report " +
+                            dir.file("d.json") + " < " + frame,
+                        &out),
+            0)
+      << out;
+  EXPECT_EQ(nlohmann::json::parse(read_all(dir.file("d.json")))["title"], "standard input");
 }
 
 TEST(CliInputs, OrthoTakesItsModelFromStandardInput) {
