@@ -34,7 +34,7 @@ GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
     r.written.push_back(out);
   }
 
-  r.report.title = o.gcps.path;
+  r.report.title = o.gcps.name.empty() ? o.gcps.path : o.gcps.name;
   r.report.variants.push_back(r.fit.report);
   r.report_json = "{\n\"fit\": " + format_fit_report_json(r.report) +
                   ",\n\"gcps\": " + format_gcp_fit_json(r.fit) + "\n}\n";

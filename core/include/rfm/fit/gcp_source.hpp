@@ -13,6 +13,8 @@ namespace rfm {
 
 struct GcpSource {
   std::string path;
+  /// How reports name the file; empty: path.
+  std::string name;
   GcpReadOptions read;
   /// This share of the control points becomes check points (a fixed-seed
   /// shuffle: the same file gives the same split); 0: only the file's.
