@@ -19,9 +19,9 @@
 #include "rfm/util/json_text.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
+#include "rfm/util/text.hpp"
 #include "rfm/util/vec3.hpp"
 #include "util/proj_handles.hpp"
-#include "util/text.hpp"
 
 namespace rfm {
 namespace {
@@ -144,19 +144,19 @@ TEST(JsonText, KeysAndPathsRoundTripThroughAJsonParser) {
 // ---- text ------------------------------------------------------------------
 
 TEST(Text, AsciiHelpers) {
-  EXPECT_EQ(detail::trim(" \t\r\n\v\fKEY: v \t\r"), "KEY: v");
-  EXPECT_EQ(detail::trim("   "), "");
-  EXPECT_EQ(detail::to_lower("Scene_RPC.TXT"), "scene_rpc.txt");
-  EXPECT_EQ(detail::to_upper("lineOffset"), "LINEOFFSET");
+  EXPECT_EQ(trim(" \t\r\n\v\fKEY: v \t\r"), "KEY: v");
+  EXPECT_EQ(trim("   "), "");
+  EXPECT_EQ(to_lower("Scene_RPC.TXT"), "scene_rpc.txt");
+  EXPECT_EQ(to_upper("lineOffset"), "LINEOFFSET");
   // Bytes outside ASCII are left alone (no locale-dependent folding).
-  EXPECT_EQ(detail::to_lower("\xc3\x89T\xc3\x89"), "\xc3\x89t\xc3\x89");
-  EXPECT_TRUE(detail::iequals("LINE_NUM_COEFF", "line_num_coeff"));
-  EXPECT_FALSE(detail::iequals("LINE_OFF", "LINE_OFF_"));
-  EXPECT_FALSE(detail::iequals("a", "b"));
-  EXPECT_TRUE(detail::iends_with("scene.RPB", ".rpb"));
-  EXPECT_TRUE(detail::iends_with(".rpb", ".RPB"));
-  EXPECT_FALSE(detail::iends_with("rpb", ".rpb"));
-  EXPECT_FALSE(detail::iends_with("scene.rpb.txt", ".rpb"));
+  EXPECT_EQ(to_lower("\xc3\x89T\xc3\x89"), "\xc3\x89t\xc3\x89");
+  EXPECT_TRUE(iequals("LINE_NUM_COEFF", "line_num_coeff"));
+  EXPECT_FALSE(iequals("LINE_OFF", "LINE_OFF_"));
+  EXPECT_FALSE(iequals("a", "b"));
+  EXPECT_TRUE(iends_with("scene.RPB", ".rpb"));
+  EXPECT_TRUE(iends_with(".rpb", ".RPB"));
+  EXPECT_FALSE(iends_with("rpb", ".rpb"));
+  EXPECT_FALSE(iends_with("scene.rpb.txt", ".rpb"));
 }
 
 // ---- geodesy ---------------------------------------------------------------

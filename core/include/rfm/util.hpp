@@ -8,4 +8,5 @@
 #include "rfm/util/json_text.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
+#include "rfm/util/text.hpp"
 #include "rfm/util/vec3.hpp"

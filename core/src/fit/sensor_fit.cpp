@@ -207,7 +207,7 @@ SensorFitResult run_sensor_fit(const SensorFitOptions& o) {
         if (p) GDALDestroyScaledProgress(p);
       }
     } closer{scaled};
-    const std::string title = result.batch ? m.name : o.model_path;
+    const std::string title = result.batch ? m.name : (o.title.empty() ? o.model_path : o.title);
     result.images.push_back(fit_image(*m.model, m.name, title, o, files_of(o, m.name, result.batch),
                                       o.progress ? GDALScaledProgress : nullptr, scaled));
     const SensorFitImage& image = result.images.back();

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -18,8 +17,9 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/text.hpp"
 #include "util/gdal_handles.hpp"
-#include "util/text.hpp"
+#include "util/vsi_input.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,7 +38,7 @@ const char* to_string(AttachAs as) {
 }
 
 AttachAs attach_as_from_string(const std::string& s) {
-  const std::string l = detail::to_lower(s);
+  const std::string l = to_lower(s);
   if (l == "rpb") return AttachAs::Rpb;
   if (l == "rpc-txt" || l == "rpctxt" || l == "txt" || l == "rpc_txt") return AttachAs::RpcTxt;
   if (l == "aux" || l == "aux.xml" || l == "pam") return AttachAs::Aux;
@@ -54,8 +54,6 @@ std::string path_without_extension(const std::string& image_path) {
   return (p.parent_path() / p.stem()).string();
 }
 
-using detail::iequals;
-
 // GDAL matches sidecar names case-insensitively against the directory
 // listing (CPLCheckForFile), so "scene.rpb" counts for "scene.RPB".
 std::optional<std::string> existing_nocase(const std::string& wanted) {
@@ -68,16 +66,11 @@ std::optional<std::string> existing_nocase(const std::string& wanted) {
 }
 
 bool file_starts_with_isd(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head.find("<isd>") != std::string::npos;
+  return detail::read_file_head(path, 1024).find("<isd>") != std::string::npos;
 }
 
 std::optional<std::string> read_if_exists(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return std::nullopt;
+  if (!detail::input_exists(path)) return std::nullopt;
   return read_text_file(path);
 }
 

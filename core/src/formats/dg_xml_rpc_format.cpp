@@ -3,8 +3,8 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/text.hpp"
 #include "util/cpl_xml_document.hpp"
-#include "util/text.hpp"
 
 namespace rfm {
 
@@ -43,7 +43,7 @@ constexpr KeyMap kRpbElements[] = {
 const CPLXMLNode* child_nocase(const CPLXMLNode* node, const std::string& name) {
   for (const CPLXMLNode* c = node ? node->psChild : nullptr; c; c = c->psNext) {
     if (c->eType != CXT_Element) continue;
-    if (detail::iequals(c->pszValue, name)) return c;
+    if (iequals(c->pszValue, name)) return c;
   }
   return nullptr;
 }

@@ -54,7 +54,7 @@ class KeywordReader {
       if (name.empty())
         fail(name_line, "expected a keyword name, found '" + detail::excerpt(rest_of_line()) + "'");
       skip_white();
-      if (detail::iequals(name, "END")) {
+      if (iequals(name, "END")) {
         if (!groups.empty())
           fail(name_line, "'END' inside group " + groups.back() +
                               "; expected 'END_GROUP = " + groups.back() + "' first");
@@ -68,12 +68,12 @@ class KeywordReader {
       Keyword kw;
       kw.line = name_line;
       read_value(kw, name);
-      if (detail::iequals(name, "BEGIN_GROUP") || detail::iequals(name, "BEGIN_OBJECT")) {
+      if (iequals(name, "BEGIN_GROUP") || iequals(name, "BEGIN_OBJECT")) {
         if (kw.is_list || kw.value.empty()) fail(name_line, "expected a group name after '='");
         groups.push_back(kw.value);
         continue;
       }
-      if (detail::iequals(name, "END_GROUP") || detail::iequals(name, "END_OBJECT")) {
+      if (iequals(name, "END_GROUP") || iequals(name, "END_OBJECT")) {
         if (groups.empty()) fail(name_line, "END_GROUP without a matching BEGIN_GROUP");
         groups.pop_back();
         continue;
@@ -81,7 +81,7 @@ class KeywordReader {
       std::string path;
       for (const std::string& g : groups) path += g + ".";
       kw.name = path + name;
-      out[detail::to_upper(kw.name)] = kw;
+      out[to_upper(kw.name)] = kw;
     }
   }
 
@@ -240,7 +240,7 @@ RfmModel parse_rpb(const std::string& text, const std::string& where) {
   KeyValues items;
   std::map<std::string, std::string> located;  // RPC key -> "line N, key lineOffset"
   for (const RpbKey& k : kRpbKeys) {
-    const auto it = keywords.find(detail::to_upper(std::string("IMAGE.") + k.rpb));
+    const auto it = keywords.find(to_upper(std::string("IMAGE.") + k.rpb));
     if (it == keywords.end()) {
       if (!k.required) continue;
       throw Error(where, std::string("missing key ") + k.rpb + " in group IMAGE (" +

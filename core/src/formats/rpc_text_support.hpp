@@ -9,7 +9,7 @@
 
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/rfm_model.hpp"
-#include "util/text.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm::detail {
 

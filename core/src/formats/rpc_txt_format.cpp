@@ -29,8 +29,6 @@ const char* const kSingleKeys[] = {"ERR_BIAS",   "ERR_RAND",  "LINE_OFF",   "SAM
 const char* const kListKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF",
                                  "SAMP_DEN_COEFF"};
 
-using detail::trim;
-
 struct Entry {
   std::string key;  // as written
   std::string value;
@@ -77,10 +75,10 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
                           kTxtExpected);
     Entry e{trim(t.substr(0, sep)), trim(t.substr(sep + 1)), line_no};
     for (char c : e.key)
-      if (detail::is_ascii_space(c))
+      if (is_ascii_space(c))
         throw Error(at, "expected 'KEY: value' with a key without spaces, found '" +
                             detail::excerpt(e.key) + "'");
-    const std::string upper = detail::to_upper(e.key);
+    const std::string upper = to_upper(e.key);
     const auto [it, inserted] = entries.emplace(upper, e);
     if (!inserted)
       throw Error(at + ", key " + e.key, "the key appears twice (first on line " +

@@ -9,7 +9,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm::detail {
 namespace {

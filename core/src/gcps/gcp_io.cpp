@@ -16,12 +16,11 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text.hpp"
+#include "rfm/util/text.hpp"
+#include "util/vsi_input.hpp"
 
 namespace rfm {
 namespace {
-
-using detail::iends_with;
 
 // PROJ's message, without the WKT it may quote at length.
 std::string brief(const std::string& msg) {
@@ -97,9 +96,12 @@ const char* to_string(GcpFormat f) {
 }
 
 GcpFormat gcp_format_for(const std::string& path) {
-  if (iends_with(path, ".csv") || iends_with(path, ".txt")) return GcpFormat::Csv;
-  if (iends_with(path, ".points")) return GcpFormat::QgisPoints;
-  if (iends_with(path, ".geojson") || iends_with(path, ".json")) return GcpFormat::GeoJson;
+  // By the last path component: "/vsizip/g.zip/gcps.csv" is a CSV,
+  // "/vsigzip/gcps.csv.gz" too.
+  const std::string name = detail::format_file_name(path);
+  if (iends_with(name, ".csv") || iends_with(name, ".txt")) return GcpFormat::Csv;
+  if (iends_with(name, ".points")) return GcpFormat::QgisPoints;
+  if (iends_with(name, ".geojson") || iends_with(name, ".json")) return GcpFormat::GeoJson;
   return GcpFormat::GdalDataset;
 }
 

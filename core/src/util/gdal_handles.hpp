@@ -9,6 +9,7 @@
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <cpl_vsi.h>
 #include <gdal.h>
 #include <gdal_alg.h>
 #include <gdal_priv.h>
@@ -36,6 +37,8 @@ using GenImgProjTransformerPtr =
     std::unique_ptr<void, DestroyWith<GDALDestroyGenImgProjTransformer>>;
 using WarpOptionsPtr = std::unique_ptr<GDALWarpOptions, DestroyWith<GDALDestroyWarpOptions>>;
 using WarpOperationPtr = std::unique_ptr<void, DestroyWith<GDALDestroyWarpOperation>>;
+/// A file opened through GDAL's virtual file system (VSIFOpenL).
+using VsiFilePtr = std::unique_ptr<VSILFILE, DestroyWith<VSIFCloseL>>;
 
 /// Takes ownership of a dataset handle from GDAL's C API (GDALOpen...).
 inline GDALDatasetUniquePtr own_dataset(GDALDatasetH handle) {

@@ -8,14 +8,15 @@ set(RFM_UTIL_SOURCES
   src/util/metres_per_degree.cpp
   src/util/number_text.cpp
   src/util/utc_time.cpp
+  src/util/vsi_input.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
   src/util/gdal_handles.hpp
   src/util/proj_handles.hpp
-  src/util/text.hpp
   src/util/utc_time.hpp
+  src/util/vsi_input.hpp
 )
 # The public API of util: installed.
 set(RFM_UTIL_HEADERS
@@ -26,5 +27,6 @@ set(RFM_UTIL_HEADERS
   include/rfm/util/json_text.hpp
   include/rfm/util/metres_per_degree.hpp
   include/rfm/util/number_text.hpp
+  include/rfm/util/text.hpp
   include/rfm/util/vec3.hpp
 )

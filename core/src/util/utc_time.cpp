@@ -5,7 +5,7 @@
 
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm {
 
@@ -24,7 +24,7 @@ std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
 }  // namespace
 
 UtcTime parse_utc_time(const std::string& text_in, const std::string& where) {
-  const std::string text = detail::trim(text_in);
+  const std::string text = trim(text_in);
   auto bad = [&]() {
     return Error(where, "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
   };

@@ -30,6 +30,10 @@ struct SensorFitOptions {
   /// The interior parameters of an orthority exterior file (orthority YAML
   /// or OpenSfM cameras).
   std::optional<std::string> interior;
+  /// The report's title for a file with one image (a batch uses the image
+  /// names); empty: model_path. A front end reading standard input into a
+  /// temporary file names it here.
+  std::string title;
 
   int control_grid = 10;  ///< G: G x G image points per layer
   int layers = 5;         ///< L height layers

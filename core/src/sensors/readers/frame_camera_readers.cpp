@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -12,14 +11,12 @@
 #include "rfm/util/error.hpp"
 #include "rfm/util/geodesy.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text.hpp"
+#include "rfm/util/text.hpp"
+#include "util/vsi_input.hpp"
 
 namespace rfm {
 
 namespace {
-
-using detail::to_lower;
-using detail::trim;
 
 std::string unquote(const std::string& s) {
   const std::string t = trim(s);
@@ -56,7 +53,7 @@ std::map<std::string, YamlCamera> parse_interior_yaml(const std::string& text,
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
     if (trim(line).empty()) continue;
-    const bool indented = detail::is_ascii_space(line[0]);
+    const bool indented = is_ascii_space(line[0]);
     const std::size_t colon = line.find(':');
     const std::string at = where + ", line " + std::to_string(number);
     if (colon == std::string::npos) throw Error(at, "expected 'key: value'");
@@ -207,14 +204,14 @@ std::vector<std::string> split_fields(const std::string& line, bool comma) {
       had = true;
       continue;
     }
-    const bool sep = comma ? c == ',' : detail::is_ascii_space(c);
+    const bool sep = comma ? c == ',' : is_ascii_space(c);
     if (sep) {
       if (comma || had || !field.empty()) out.push_back(trim(field));
       field.clear();
       had = false;
     } else {
       field += c;
-      had = had || !detail::is_ascii_space(c);
+      had = had || !is_ascii_space(c);
     }
   }
   if (comma || had || !field.empty()) out.push_back(trim(field));
@@ -227,11 +224,9 @@ std::string crs_beside(const std::string& csv) {
   const std::string stem = dot != std::string::npos && (slash == std::string::npos || dot > slash)
                                ? csv.substr(0, dot)
                                : csv;
-  std::ifstream in(stem + ".prj");
-  if (!in) return "";
-  std::ostringstream s;
-  s << in.rdbuf();
-  return trim(s.str());
+  const std::string prj = stem + ".prj";
+  if (!detail::is_input_file(prj)) return "";
+  return trim(read_text_file(prj));
 }
 
 // A PROJ string as a CRS definition PROJ accepts ("+no_defs=True" is how
@@ -390,7 +385,7 @@ namespace {
 
 char first_char(const std::string& text) {
   for (char c : text)
-    if (!detail::is_ascii_space(c)) return c;
+    if (!is_ascii_space(c)) return c;
   return '\0';
 }
 

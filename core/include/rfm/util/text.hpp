@@ -1,13 +1,13 @@
 // ASCII text helpers of the readers: case-insensitive comparison (RPC keys
 // and XML element names are matched the way GDAL matches them), case
 // conversion and trimming. Locale-independent on purpose: a user's locale
-// must not change how a file is read. Internal header.
+// must not change how a file or an option is read.
 #pragma once
 
 #include <string>
 #include <string_view>
 
-namespace rfm::detail {
+namespace rfm {
 
 /// Space, tab, line feed, vertical tab, form feed, carriage return (what
 /// isspace() says in the C locale).
@@ -52,4 +52,4 @@ inline bool iends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && iequals(s.substr(s.size() - suffix.size()), suffix);
 }
 
-}  // namespace rfm::detail
+}  // namespace rfm
