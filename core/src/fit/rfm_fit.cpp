@@ -32,14 +32,22 @@ int FitDiagnostics::max_iterations() const {
 
 namespace {
 
-detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
+// A system of m points: the terms and both axes' targets and weights.
+detail::RationalFitInput sized_input(Eigen::Index m) {
   detail::RationalFitInput in;
-  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
   in.terms.resize(m, kTermCount);
   for (int q = 0; q < 2; ++q) {
     in.target[q].resize(m);
     in.weight[q].resize(m);
   }
+  return in;
+}
+
+// Normalized variables (lon, lat, height) and targets (line, sample) of the
+// forward model, weighed in pixels.
+detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
+  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
+  detail::RationalFitInput in = sized_input(m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const FitPoint& p = pts[i];
     const Terms t =
@@ -60,13 +68,8 @@ detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization
 // The inverse model's normalized variables (sample, line, height) and
 // targets (longitude, latitude), weighed in metres.
 detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization& n) {
-  detail::RationalFitInput in;
   const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
-  in.terms.resize(m, kTermCount);
-  for (int q = 0; q < 2; ++q) {
-    in.target[q].resize(m);
-    in.weight[q].resize(m);
-  }
+  detail::RationalFitInput in = sized_input(m);
   const MetresPerDegree mpd = metres_per_degree(n.lat_off);
   const double m_per_lon = std::fabs(n.lon_scale) * mpd.east;
   const double m_per_lat = std::fabs(n.lat_scale) * mpd.north;
@@ -86,8 +89,6 @@ detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization
   in.axis_name = {"lon", "lat"};
   return in;
 }
-
-// Normalized variables and targets of the forward model.
 
 std::string variant_name(int order, Denominator d) {
   return "order " + std::to_string(order) + " " + to_string(d);
