@@ -21,7 +21,7 @@ namespace {
 
 void write_csv(const std::string& path, const rfm::FitPoints& pts) {
   FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw rfm::Error(path, "cannot write");
+  if (!f) throw rfm::Error(rfm::ErrorKind::Io, path, "cannot write");
   std::fprintf(f, "lon,lat,h,col,row\n");
   for (const rfm::FitPoint& p : pts)
     std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g\n", p.lon, p.lat, p.height, p.col, p.row);

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "arguments.hpp"
+#include "error_output.hpp"
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/model_io.hpp"
 
@@ -41,8 +42,8 @@ int run_convert(const std::vector<std::string>& argv) {
     if (as) {
       try {
         kind = rfm::attach_as_from_string(*as);
-      } catch (const std::exception& e) {
-        throw rfm::cli::UsageError(std::string("--as: ") + e.what());
+      } catch (const rfm::Error& e) {
+        throw rfm::cli::usage_error("--as", e);
       }
     }
     const rfm::RfmModel model = rfm::read_model(pos[0]);

@@ -43,7 +43,8 @@ std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) 
   while (in >> token) {
     const std::optional<double> d = rfm::parse_double(token);
     if (!d)
-      throw rfm::Error("standard input, line " + std::to_string(line_no),
+      throw rfm::Error(rfm::ErrorKind::InvalidContent,
+                       rfm::ErrorLocation("standard input", static_cast<long>(line_no)),
                        "expected numbers, found '" + token + "'");
     v.push_back(*d);
   }
@@ -64,7 +65,8 @@ bool next_point(bool inverse, std::vector<double>& v) {
       continue;
     }
     if (v.size() < 2 || v.size() > 3)
-      throw rfm::Error("standard input, line " + std::to_string(line_no),
+      throw rfm::Error(rfm::ErrorKind::InvalidContent,
+                       rfm::ErrorLocation("standard input", static_cast<long>(line_no)),
                        std::string("expected ") + (inverse ? "'col row [h]'" : "'lon lat [h]'") +
                            ", found " + std::to_string(v.size()) + " numbers");
     return true;

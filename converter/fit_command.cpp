@@ -14,6 +14,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "error_output.hpp"
 #include "fit_gcps.hpp"
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/rfm_fit.hpp"
@@ -233,7 +234,7 @@ std::string fit_one(const SensorModel& sensor, const std::string& title, const F
   report.pixel_size_mm = job.pixel_size ? job.pixel_size : model_pixel_size_mm(sensor);
   RfmModel model;
   VariantReport chosen = fit_and_evaluate(points.control, points.check, fit, &model);
-  if (!chosen.fitted) throw Error(title, chosen.error);
+  if (!chosen.fitted) throw Error(ErrorKind::Numerical, title, chosen.error);
   if (job.all_variants) {
     for (const auto& [o, d] : all_fit_variants()) {
       if (o == fit.order && d == fit.denominator) {
@@ -346,15 +347,13 @@ int run_fit(const std::vector<std::string>& raw) {
     if (denominator) fit.denominator = denominator_from_string(*denominator);
     if (regularization) fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string(denominator && e.where() == "denominator" ? "--denominator"
-                                                                           : "--regularization") +
-                     ": " + e.what());
+    throw usage_error(flag_for_option(e.location().key), e);
   }
   if (model_format) {
     try {
       format = sensor_model_format_from_string(*model_format);
     } catch (const Error& e) {
-      throw UsageError(std::string("--model-format: ") + e.what());
+      throw usage_error("--model-format", e);
     }
   }
   if (job.pixel_size && !(*job.pixel_size > 0.0))
@@ -377,7 +376,7 @@ int run_fit(const std::vector<std::string>& raw) {
   } else {
     models = read_sensor_models(*model_path, format);
   }
-  if (models.empty()) throw Error(*model_path, "holds no image model");
+  if (models.empty()) throw Error(ErrorKind::NotAModel, *model_path, "holds no image model");
   const bool batch = models.size() > 1;
   if (batch) {
     for (const std::string& out : outputs)
@@ -404,13 +403,16 @@ int run_fit(const std::vector<std::string>& raw) {
       format_for_destination(out);
       const std::filesystem::path folder = std::filesystem::path(out).parent_path();
       if (!folder.empty() && !std::filesystem::is_directory(folder))
-        throw Error(out, "the folder " + folder.string() + " does not exist; create it first");
+        throw Error(ErrorKind::Io, out,
+                    "the folder " + folder.string() + " does not exist; create it first");
       if (!job.overwrite && std::filesystem::exists(out))
-        throw Error(out, "the output exists; use --overwrite to replace it");
+        throw Error(ErrorKind::Io, ErrorLocation(out).with_option("overwrite"),
+                    "the output exists; refusing to replace it");
     }
     const std::optional<std::string> rp = report_of(m.name);
     if (rp && !job.overwrite && std::filesystem::exists(*rp))
-      throw Error(*rp, "the report exists; use --overwrite to replace it");
+      throw Error(ErrorKind::Io, ErrorLocation(*rp).with_option("overwrite"),
+                  "the report exists; refusing to replace it");
   }
 
   const bool progress = !quiet && !job.json;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "arguments.hpp"
+#include "error_output.hpp"
 #include "gcp_options.hpp"
 #include "rfm/fit/gcp_fit.hpp"
 #include "rfm/formats/model_io.hpp"
@@ -98,7 +99,7 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
       opt.fit.denominator = denominator_from_string(*denominator);
     if (regularization) opt.fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string("--denominator/--regularization: ") + e.what());
+    throw usage_error(flag_for_option(e.location().key), e);
   }
   if (folds) {
     if (*folds < 2 || *folds != std::floor(*folds))
@@ -108,7 +109,8 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
   for (const std::string& out : outputs) {
     format_for_destination(out);
     if (!overwrite && std::filesystem::exists(out))
-      throw Error(out, "the output exists; use --overwrite to replace it");
+      throw Error(ErrorKind::Io, ErrorLocation(out).with_option("overwrite"),
+                  "the output exists; refusing to replace it");
   }
 
   const Gcps gcps = read_command_gcps(g);
@@ -118,7 +120,9 @@ int run_fit_gcps(const std::vector<std::string>& raw) {
   try {
     r = fit_rfm_to_gcps(control, check, opt);
   } catch (const Error& e) {
-    throw Error(g.path, e.what());
+    // The fit's errors are about these GCPs; they name no file.
+    if (!e.location().file.empty()) throw;
+    throw Error(e.kind(), e.location().with_file(g.path), e.message());
   }
 
   RfmModel& m = r.model;

@@ -3,8 +3,10 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
+#include <filesystem>
 #include <mutex>
 
+#include "error_output.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm::cli {
@@ -38,7 +40,7 @@ GcpCommandOptions take_gcp_options(Arguments& a) {
     try {
       o.read.pixel_convention = pixel_convention_from_string(*p);
     } catch (const Error& e) {
-      throw UsageError(std::string("--pixel-convention: ") + e.what());
+      throw usage_error("--pixel-convention", e);
     }
   }
   o.image = a.value({"--image"});
@@ -61,7 +63,11 @@ ImageBox image_box_of(const std::string& image) {
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(image.c_str(), GA_ReadOnly);
   CPLPopErrorHandler();
-  if (!ds) throw Error(image, "GDAL cannot open the image");
+  std::error_code ec;
+  if (!ds)
+    throw Error(
+        std::filesystem::is_regular_file(image, ec) ? ErrorKind::InvalidContent : ErrorKind::Io,
+        image, "GDAL cannot open the image");
   const ImageBox b{0.0, static_cast<double>(GDALGetRasterXSize(ds)), 0.0,
                    static_cast<double>(GDALGetRasterYSize(ds))};
   GDALClose(ds);

@@ -7,6 +7,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "error_output.hpp"
 #include "gcp_options.hpp"
 #include "rfm/fit/rpc_refinement.hpp"
 #include "rfm/formats/attach_model.hpp"
@@ -68,12 +69,13 @@ int run_refine(const std::vector<std::string>& raw) {
     if (correction) opt.kind = correction_from_string(*correction);
     if (as) attach_as = attach_as_from_string(*as);
   } catch (const Error& e) {
-    throw UsageError(e.what());
+    throw usage_error(flag_for_option(e.location().key), e);
   }
   for (const std::string& out : outputs) {
     format_for_destination(out);
     if (!overwrite && std::filesystem::exists(out))
-      throw Error(out, "the output exists; use --overwrite to replace it");
+      throw Error(ErrorKind::Io, ErrorLocation(out).with_option("overwrite"),
+                  "the output exists; refusing to replace it");
   }
 
   const RfmModel source = read_model(pos.front());
@@ -85,7 +87,9 @@ int run_refine(const std::vector<std::string>& raw) {
   try {
     r = refine_rpc(source, control, check, opt);
   } catch (const Error& e) {
-    throw Error(g.path, e.what());
+    // The refinement's errors are about these GCPs; they name no file.
+    if (!e.location().file.empty()) throw;
+    throw Error(e.kind(), e.location().with_file(g.path), e.message());
   }
   for (const std::string& out : outputs) {
     const bool exact = format_for_destination(out) == ModelFormat::Json;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "error_output.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/version.hpp"
 
@@ -38,12 +39,11 @@ int main(int argc, char** argv) {
     try {
       return c.run(args);
     } catch (const rfm::cli::UsageError& e) {
-      std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
-                   c.name);
-      return 2;
+      return rfm::cli::report_usage_error(c.name, e, rfm::cli::wants_json(args));
+    } catch (const rfm::Error& e) {
+      return rfm::cli::report_error(c.name, e, rfm::cli::wants_json(args));
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "rfm %s: error: %s\n", c.name, e.what());
-      return 1;
+      return rfm::cli::report_internal_error(c.name, e, rfm::cli::wants_json(args));
     }
   }
   std::fprintf(stderr, "rfm: unknown command '%s'\n\n", name.c_str());

@@ -28,7 +28,7 @@ constexpr double kPi = 3.14159265358979323846;
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
-  if (!out) throw Error(path, "cannot write");
+  if (!out) throw Error(ErrorKind::Io, path, "cannot write");
   std::printf("wrote %s\n", path.c_str());
 }
 
@@ -39,7 +39,7 @@ void write_dem(const std::string& path, const std::string& crs_wkt_or_name, doub
   const char* options[] = {"COMPRESS=DEFLATE", "PREDICTOR=3", "ZLEVEL=9", nullptr};
   GDALDatasetH ds =
       GDALCreate(drv, path.c_str(), nx, ny, 1, GDT_Float32, const_cast<char**>(options));
-  if (!ds) throw Error(path, "cannot create the DEM");
+  if (!ds) throw Error(ErrorKind::Io, path, "cannot create the DEM");
   double gt[6] = {x0, dx, 0.0, y0, 0.0, -dy};
   GDALSetGeoTransform(ds, gt);
   OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
@@ -50,7 +50,7 @@ void write_dem(const std::string& path, const std::string& crs_wkt_or_name, doub
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   if (GDALRasterIO(band, GF_Write, 0, 0, nx, ny, const_cast<float*>(values.data()), nx, ny,
                    GDT_Float32, 0, 0) != CE_None)
-    throw Error(path, "cannot write the DEM values");
+    throw Error(ErrorKind::Io, path, "cannot write the DEM values");
   GDALClose(ds);
   std::printf("wrote %s\n", path.c_str());
 }

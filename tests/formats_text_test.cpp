@@ -110,7 +110,7 @@ RfmModel read_with(Reader r, const std::string& path) {
     case Reader::Alos:
       return read_alos_rpc(path);
   }
-  throw Error("test", "unknown reader");
+  throw Error(ErrorKind::Usage, {}, "test: unknown reader");
 }
 
 /// The RPC domain GDAL reads from `sidecars` staged next to a blank GeoTIFF.
@@ -642,7 +642,18 @@ TEST(AtomicFile, RefusesExistingTargetUnlessOverwrite) {
   EXPECT_EQ(read_text_file(target), "first\n");
 
   expect_error([&] { write_file_atomically(target, "second\n", false); },
-               {target, "already exists", "--overwrite"});
+               {target, "already exists"});
+  // The library names the option that would replace it; the CLI prints its
+  // flag, --overwrite (cli_exit_codes_test.cpp).
+  try {
+    write_file_atomically(target, "second\n", false);
+    ADD_FAILURE() << "replaced without overwrite";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Io);
+    EXPECT_EQ(e.location().file, target);
+    EXPECT_EQ(e.location().key_label, "option");
+    EXPECT_EQ(e.location().key, "overwrite");
+  }
   EXPECT_EQ(read_text_file(target), "first\n");
   EXPECT_EQ(folder_entries(dir.path()), std::vector<std::string>{"model.RPB"});
 

@@ -41,6 +41,17 @@ std::string expect_error(const std::string& path, const GcpReadOptions& o = {}) 
   return "";
 }
 
+// The option field an error of read_gcps names (the CLI prints its flag,
+// tests/cli_exit_codes_test.cpp).
+std::string option_of_error(const std::string& path, const GcpReadOptions& o = {}) {
+  try {
+    read_gcps(path, o);
+  } catch (const Error& e) {
+    return e.location().key_label == "option" ? e.location().key : "(no option)";
+  }
+  return "(no error)";
+}
+
 TEST(GcpIo, CsvWithIdsSigmasAndCheckPoints) {
   TempDir d;
   write(d.file("g.csv"),
@@ -110,10 +121,11 @@ TEST(GcpIo, CsvProjectedCoordinatesGoThroughProj) {
         std::string::npos)
         << e.what();
   }
-  // Without --gcp-srs the x,y columns are refused.
+  // Without --gcp-srs the x,y columns are refused: the library names the
+  // option field, the CLI its flag (--gcp-srs, cli_exit_codes_test.cpp).
   const std::string m = expect_error(d.file("utm.csv"));
   EXPECT_NE(m.find("utm.csv, line 1"), std::string::npos) << m;
-  EXPECT_NE(m.find("--gcp-srs"), std::string::npos) << m;
+  EXPECT_EQ(option_of_error(d.file("utm.csv")), "GcpReadOptions.srs") << m;
 }
 
 // A constant-height DEM in EPSG:4326.
@@ -150,7 +162,8 @@ TEST(GcpIo, QgisPointsNegativeSourceYAndDemHeights) {
   // Without a DEM: no heights.
   const std::string m = expect_error(d.file("g.points"));
   EXPECT_NE(m.find("no heights"), std::string::npos) << m;
-  EXPECT_NE(m.find("--dem"), std::string::npos) << m;
+  // The field of --dem (the flag itself: cli_exit_codes_test.cpp).
+  EXPECT_EQ(option_of_error(d.file("g.points")), "GcpReadOptions.dem_path") << m;
 }
 
 TEST(GcpIo, OrthorityGeoJsonIsCentreBasedAndEllipsoidal) {

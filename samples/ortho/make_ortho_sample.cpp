@@ -92,11 +92,11 @@ void write_image(const std::string& path) {
   const char* options[] = {"COMPRESS=DEFLATE", "ZLEVEL=9", nullptr};
   GDALDatasetH ds =
       GDALCreate(drv, path.c_str(), kWidth, kHeight, 1, GDT_Byte, const_cast<char**>(options));
-  if (!ds) throw Error(path, "cannot create the image");
+  if (!ds) throw Error(ErrorKind::Io, path, "cannot create the image");
   if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, kWidth, kHeight,
                    const_cast<unsigned char*>(img.data()), kWidth, kHeight, GDT_Byte, 0,
                    0) != CE_None)
-    throw Error(path, "cannot write the pixels");
+    throw Error(ErrorKind::Io, path, "cannot write the pixels");
   GDALClose(ds);
   std::printf("wrote %s\n", path.c_str());
 }
@@ -117,7 +117,7 @@ void write_dem(const std::string& path) {
   const char* options[] = {"COMPRESS=DEFLATE", "PREDICTOR=3", "ZLEVEL=9", nullptr};
   GDALDatasetH ds =
       GDALCreate(drv, path.c_str(), nx, ny, 1, GDT_Float32, const_cast<char**>(options));
-  if (!ds) throw Error(path, "cannot create the DEM");
+  if (!ds) throw Error(ErrorKind::Io, path, "cannot create the DEM");
   double gt[6] = {x0, dx, 0.0, y0, 0.0, -dy};
   GDALSetGeoTransform(ds, gt);
   OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
@@ -126,7 +126,7 @@ void write_dem(const std::string& path) {
   OSRDestroySpatialReference(srs);
   if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny, GDT_Float32,
                    0, 0) != CE_None)
-    throw Error(path, "cannot write the DEM values");
+    throw Error(ErrorKind::Io, path, "cannot write the DEM values");
   GDALClose(ds);
   std::printf("wrote %s\n", path.c_str());
 }

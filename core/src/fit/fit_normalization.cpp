@@ -43,22 +43,23 @@ void offset_and_scale(const Range& r, double steps, bool round, double& off, dou
 }
 
 [[noreturn]] void no_range(const char* what, double v) {
-  throw Error("control points", std::string("the points span no ") + what + " range (all at " +
-                                    format_double(v) +
-                                    "); a fit needs points spread over the scene");
+  throw Error(ErrorKind::InvalidContent, {},
+              std::string("control points: the points span no ") + what + " range (all at " +
+                  format_double(v) + "); a fit needs points spread over the scene");
 }
 
 }  // namespace
 
 Normalization normalization_from_points(const FitPoints& points, bool round) {
-  if (points.empty()) throw Error("control points", "no points given");
+  if (points.empty()) throw Error(ErrorKind::InvalidContent, {}, "control points: no points given");
   const double ref = points.front().lon;
   Range lon, lat, h, col, row;
   for (const FitPoint& p : points) {
     if (!std::isfinite(p.lon) || !std::isfinite(p.lat) || !std::isfinite(p.height) ||
         !std::isfinite(p.col) || !std::isfinite(p.row))
-      throw Error("control point " + (p.id.empty() ? std::string("?") : p.id),
-                  "expected finite coordinates");
+      throw Error(ErrorKind::InvalidContent, {},
+                  "control point " + (p.id.empty() ? std::string("?") : p.id) +
+                      ": expected finite coordinates");
     lon.add(ref + wrap180(p.lon - ref));  // unwrapped across the antimeridian
     lat.add(p.lat);
     h.add(p.height);

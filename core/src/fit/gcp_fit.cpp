@@ -94,11 +94,12 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
     hmax = std::max(hmax, p.height);
   }
   if (n > 0 && hmax - hmin < kOneHeightSpanM)
-    throw Error("GCPs", "all " + std::to_string(n) + " GCPs lie at one height (" +
-                            format_double(hmin) + " to " + format_double(hmax) +
-                            " m): they cannot determine how the image moves with height, so no "
-                            "3D RFM can be fitted; add GCPs at other heights (hills, roofs, "
-                            "valleys), or use the GCPs to refine an existing RPC (rfm refine)");
+    throw Error(ErrorKind::InvalidContent, {},
+                "GCPs: all " + std::to_string(n) + " GCPs lie at one height (" +
+                    format_double(hmin) + " to " + format_double(hmax) +
+                    " m): they cannot determine how the image moves with height, so no "
+                    "3D RFM can be fitted; add GCPs at other heights (hills, roofs, "
+                    "valleys), or use the GCPs to refine an existing RPC (rfm refine)");
 
   // Candidates.
   std::vector<int> orders =
@@ -125,8 +126,9 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
         asked += (asked.empty() ? "" : ", ") + variant_text(o, d) +
                  " needs >= " + std::to_string(r.minimum_points);
       }
-    throw Error("GCPs", "too few control points (" + std::to_string(n) + "): " + asked +
-                            " (Table 1); these points support: " + supported_variants(n));
+    throw Error(ErrorKind::InvalidContent, {},
+                "GCPs: too few control points (" + std::to_string(n) + "): " + asked +
+                    " (Table 1); these points support: " + supported_variants(n));
   }
 
   auto cross_validate = [&](const FitPoints& p) {
@@ -167,9 +169,10 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
       std::string why;
       for (const CandidateScore& s : scores)
         why += "\n  " + variant_text(s.order, s.denominator) + ": " + s.error;
-      throw Error("GCPs", "no candidate variant could be cross-validated with " +
-                              std::to_string(pts.size()) + " points; these points support: " +
-                              supported_variants(pts.size()) + why);
+      throw Error(ErrorKind::Numerical, {},
+                  "GCPs: no candidate variant could be cross-validated with " +
+                      std::to_string(pts.size()) +
+                      " points; these points support: " + supported_variants(pts.size()) + why);
     }
     const CandidateScore* pick = best;
     for (const CandidateScore& s : scores) {
@@ -230,7 +233,7 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control_in, const FitPoints& check
   }
 
   result.report = fit_and_evaluate(pts, check, chosen, &result.model);
-  if (!result.report.fitted) throw Error("GCPs", result.report.error);
+  if (!result.report.fitted) throw Error(ErrorKind::Numerical, {}, "GCPs: " + result.report.error);
   if (automatic)
     result.notes.push_back(
         "chosen by cross-validation: " + variant_text(chosen.order, chosen.denominator) +

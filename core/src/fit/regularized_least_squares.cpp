@@ -96,8 +96,9 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
   out.x = Eigen::VectorXd::Zero(n);
   if (n == 0) return out;
   if (m < n)
-    throw Error("least squares",
-                std::to_string(m) + " equations for " + std::to_string(n) + " unknowns");
+    throw Error(ErrorKind::Numerical, {},
+                "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
+                    " unknowns");
 
   Eigen::VectorXd scale = a.colwise().norm().transpose();
   for (Eigen::Index j = 0; j < n; ++j)

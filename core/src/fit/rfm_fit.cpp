@@ -103,10 +103,12 @@ std::string variant_name(int order, Denominator d) {
 void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions& opt,
              const char* height_name, FitDiagnostics& diag) {
   if (opt.order < 1 || opt.order > 3)
-    throw Error("order", "expected 1, 2 or 3, found " + std::to_string(opt.order));
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("FitOptions.order"),
+                "expected 1, 2 or 3, found " + std::to_string(opt.order));
   if (opt.regularization.mode == Regularization::Mode::Fixed &&
       !(opt.regularization.lambda >= 0.0 && std::isfinite(opt.regularization.lambda)))
-    throw Error("regularization", "lambda must be a finite number >= 0");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("FitOptions.regularization"),
+                "lambda must be a finite number >= 0");
   diag.order = opt.order;
   diag.denominator = opt.denominator;
   diag.regularization = opt.regularization;
@@ -161,7 +163,7 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
     for (std::size_t i = 0; i < alternatives.size(); ++i)
       msg += (i ? " or " : "") + alternatives[i];
     msg += alternatives.empty() ? "more points" : " or add points";
-    throw Error("control points", msg);
+    throw Error(ErrorKind::InvalidContent, {}, "control points: " + msg);
   }
   if (!diag.dropped_terms.empty()) {
     std::string list;

@@ -189,7 +189,8 @@ CorrectionKind correction_from_string(const std::string& s) {
   if (s == "shift") return CorrectionKind::Shift;
   if (s == "shift-drift" || s == "shift_drift") return CorrectionKind::ShiftDrift;
   if (s == "affine") return CorrectionKind::Affine;
-  throw Error("--correction", "expected shift, shift-drift or affine, found '" + s + "'");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineOptions.kind"),
+              "expected shift, shift-drift or affine, found '" + s + "'");
 }
 
 int correction_parameters(CorrectionKind k) {
@@ -309,11 +310,12 @@ RefineResult refine_rpc(const RfmModel& source, const FitPoints& control_in, con
   res.kind = opt.kind;
   const int need = correction_minimum_points(opt.kind);
   if (static_cast<int>(control_in.size()) < need)
-    throw Error("GCPs", std::string("the ") + to_string(opt.kind) + " correction (" +
-                            std::to_string(correction_parameters(opt.kind)) +
-                            " parameters) needs >= " + std::to_string(need) +
-                            " control points, got " + std::to_string(control_in.size()) +
-                            (control_in.size() >= 1 ? "; use --correction shift" : ""));
+    throw Error(ErrorKind::InvalidContent, ErrorLocation().with_option("RefineOptions.kind"),
+                std::string("GCPs: the ") + to_string(opt.kind) + " correction (" +
+                    std::to_string(correction_parameters(opt.kind)) +
+                    " parameters) needs >= " + std::to_string(need) + " control points, got " +
+                    std::to_string(control_in.size()) +
+                    (control_in.size() >= 1 ? "; use the shift correction" : ""));
   FitPoints control = control_in;
   std::vector<Obs> obs;
   for (const FitPoint& p : control) obs.push_back(observe(source, p));

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <new>
 
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 #include "util/proj_handles.hpp"
 
 namespace rfm {
@@ -26,23 +28,27 @@ using detail::proj_error;
 // order.
 class Transformation {
  public:
-  Transformation(const std::string& model_crs, const std::string& target, const std::string& where)
+  Transformation(const std::string& model_crs, const std::string& target,
+                 const ErrorLocation& where)
       : ctx_(proj_context_create()) {
     PjPtr src(proj_create(ctx_.get(), model_crs.c_str()));
     PjPtr dst(proj_create(ctx_.get(), target.c_str()));
     if (!src || !dst)
-      throw Error(where, "PROJ cannot read the CRS (" + proj_error(ctx_.get()) + ")");
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ cannot read the CRS (" + proj_error(ctx_.get()) + ")");
     if (proj_get_type(src.get()) == PJ_TYPE_PROJECTED_CRS) {
       PjPtr src3d(proj_crs_promote_to_3D(ctx_.get(), nullptr, src.get()));
       if (src3d) src = std::move(src3d);
     }
     PjPtr op(proj_create_crs_to_crs_from_pj(ctx_.get(), src.get(), dst.get(), nullptr, nullptr));
     if (!op)
-      throw Error(where, "PROJ finds no transformation from '" + model_crs + "' (" +
-                             proj_error(ctx_.get()) + ")");
+      throw Error(
+          ErrorKind::Unsupported, where,
+          "PROJ finds no transformation from '" + model_crs + "' (" + proj_error(ctx_.get()) + ")");
     op_.reset(proj_normalize_for_visualization(ctx_.get(), op.get()));
     if (!op_)
-      throw Error(where, "PROJ cannot normalize the axis order (" + proj_error(ctx_.get()) + ")");
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ cannot normalize the axis order (" + proj_error(ctx_.get()) + ")");
     where_ = where;
   }
 
@@ -55,14 +61,15 @@ class Transformation {
     proj_errno_reset(op_.get());
     const PJ_COORD r = proj_trans(op_.get(), dir, c);
     if (!std::isfinite(r.xyzt.x) || !std::isfinite(r.xyzt.y) || r.xyzt.x == HUGE_VAL)
-      throw Error(where_, "PROJ cannot transform the point (" + std::to_string(x) + ", " +
-                              std::to_string(y) + ", " + std::to_string(z) + ")");
+      throw Error(ErrorKind::Numerical, where_,
+                  "PROJ cannot transform the point (" + std::to_string(x) + ", " +
+                      std::to_string(y) + ", " + std::to_string(z) + ")");
     return {r.xyzt.x, r.xyzt.y, r.xyzt.z};
   }
 
   ContextPtr ctx_;
   PjPtr op_;
-  std::string where_;
+  ErrorLocation where_;
 };
 
 // A DEM in memory, sampled bilinearly between pixel centres.
@@ -72,7 +79,8 @@ class Dem {
     GDALAllRegister();
     GDALDatasetH ds =
         GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
-    if (!ds) throw Error(path, "cannot open the DEM as a GDAL raster");
+    if (!ds)
+      throw Error(detail::open_failure_kind(path), path, "cannot open the DEM as a GDAL raster");
     struct Closer {
       GDALDatasetH d;
       ~Closer() { GDALClose(d); }
@@ -80,24 +88,34 @@ class Dem {
     width_ = GDALGetRasterXSize(ds);
     height_ = GDALGetRasterYSize(ds);
     if (GDALGetRasterCount(ds) < 1 || width_ < 2 || height_ < 2)
-      throw Error(path, "the DEM must have a band of at least 2 x 2 pixels");
+      throw Error(ErrorKind::InvalidContent, path,
+                  "the DEM must have a band of at least 2 x 2 pixels");
     double gt[6];
     if (GDALGetGeoTransform(ds, gt) != CE_None)
-      throw Error(path, "the DEM has no geotransform; expected a georeferenced raster");
+      throw Error(ErrorKind::InvalidContent, path,
+                  "the DEM has no geotransform; expected a georeferenced raster");
     if (!GDALInvGeoTransform(gt, inv_.data()))
-      throw Error(path, "the DEM geotransform is not invertible");
+      throw Error(ErrorKind::InvalidContent, path, "the DEM geotransform is not invertible");
     const char* wkt = GDALGetProjectionRef(ds);
-    if (!wkt || !*wkt) throw Error(path, "the DEM has no CRS; expected a georeferenced raster");
+    if (!wkt || !*wkt)
+      throw Error(ErrorKind::InvalidContent, path,
+                  "the DEM has no CRS; expected a georeferenced raster");
     GDALRasterBandH band = GDALGetRasterBand(ds, 1);
     int has_nodata = 0;
     nodata_ = GDALGetRasterNoDataValue(band, &has_nodata);
     has_nodata_ = has_nodata != 0;
-    values_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+    try {
+      values_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+    } catch (const std::bad_alloc&) {
+      throw Error(ErrorKind::Io, path,
+                  "out of memory while reading the DEM (" + std::to_string(width_) + " x " +
+                      std::to_string(height_) + " pixels)");
+    }
     if (GDALRasterIO(band, GF_Read, 0, 0, width_, height_, values_.data(), width_, height_,
                      GDT_Float64, 0, 0) != CE_None)
-      throw Error(path, "cannot read the DEM values");
-    to_dem_ =
-        std::make_unique<Transformation>(model_crs.definition, wkt, path + " (CRS of the DEM)");
+      throw Error(ErrorKind::Io, path, "cannot read the DEM values");
+    to_dem_ = std::make_unique<Transformation>(model_crs.definition, wkt,
+                                               ErrorLocation(path).with_item("CRS of the DEM"));
   }
 
   /// DEM pixel/line (GDAL convention) of a model-CRS point.
@@ -122,9 +140,10 @@ class Dem {
   double sample(const CartesianPoint& p) const {
     const auto px = pixel_of(p);
     if (!(px[0] >= 0.0 && px[0] <= width_ && px[1] >= 0.0 && px[1] <= height_))
-      throw Error(path_, "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
-                             std::to_string(p.y) + ", " + std::to_string(p.z) +
-                             "); expected a DEM covering the image footprint");
+      throw Error(ErrorKind::Numerical, path_,
+                  "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
+                      std::to_string(p.y) + ", " + std::to_string(p.z) +
+                      "); expected a DEM covering the image footprint");
     const double fx = std::clamp(px[0] - 0.5, 0.0, width_ - 1.0);
     const double fy = std::clamp(px[1] - 0.5, 0.0, height_ - 1.0);
     const int i = std::min(static_cast<int>(fx), width_ - 2);
@@ -133,8 +152,9 @@ class Dem {
     const double v00 = value(i, j), v10 = value(i + 1, j), v01 = value(i, j + 1),
                  v11 = value(i + 1, j + 1);
     if (!valid(v00) || !valid(v10) || !valid(v01) || !valid(v11))
-      throw Error(path_, "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
-                             std::to_string(p.y) + ")");
+      throw Error(ErrorKind::Numerical, path_,
+                  "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
+                      std::to_string(p.y) + ")");
     return (1 - ay) * ((1 - ax) * v00 + ax * v10) + ay * ((1 - ax) * v01 + ax * v11);
   }
 
@@ -142,10 +162,11 @@ class Dem {
   HeightRange range_in(double c0, double c1, double r0, double r1) const {
     if (c1 < 0.0 || r1 < 0.0 || c0 > width_ || r0 > height_ || c0 < -0.5 || r0 < -0.5 ||
         c1 > width_ + 0.5 || r1 > height_ + 0.5)
-      throw Error(path_, "the DEM does not cover the image footprint (DEM pixels " +
-                             std::to_string(c0) + ".." + std::to_string(c1) + " x " +
-                             std::to_string(r0) + ".." + std::to_string(r1) + " of " +
-                             std::to_string(width_) + " x " + std::to_string(height_) + ")");
+      throw Error(ErrorKind::Numerical, path_,
+                  "the DEM does not cover the image footprint (DEM pixels " + std::to_string(c0) +
+                      ".." + std::to_string(c1) + " x " + std::to_string(r0) + ".." +
+                      std::to_string(r1) + " of " + std::to_string(width_) + " x " +
+                      std::to_string(height_) + ")");
     const int i0 = std::max(0, static_cast<int>(std::floor(c0 - 0.5)));
     const int i1 = std::min(width_ - 1, static_cast<int>(std::ceil(c1 + 0.5)));
     const int j0 = std::max(0, static_cast<int>(std::floor(r0 - 0.5)));
@@ -159,7 +180,9 @@ class Dem {
         r.min = std::min(r.min, v);
         r.max = std::max(r.max, v);
       }
-    if (!(r.min <= r.max)) throw Error(path_, "the DEM has no data across the image footprint");
+    if (!(r.min <= r.max))
+      throw Error(ErrorKind::InvalidContent, path_,
+                  "the DEM has no data across the image footprint");
     return r;
   }
 
@@ -190,9 +213,9 @@ HeightRange footprint_range(const SensorModel& model, const Dem& dem) {
           r0 = std::min(r0, px[1]), r1 = std::max(r1, px[1]);
         }
   } catch (const Error& e) {
-    throw Error(dem.path(), "cannot intersect the image with the DEM's height range [" +
-                                std::to_string(all.min) + ", " + std::to_string(all.max) +
-                                "] m: " + e.what());
+    throw Error(e.kind(), dem.path(),
+                "cannot intersect the image with the DEM's height range [" +
+                    std::to_string(all.min) + ", " + std::to_string(all.max) + "] m: " + e.what());
   }
   return dem.range_in(c0, c1, r0, r1);
 }
@@ -206,9 +229,10 @@ double ray_dem_height(const SensorModel& model, const Dem& dem, const ImagePoint
   if (flo == 0.0) return lo;
   if (fhi == 0.0) return hi;
   if ((flo < 0.0) == (fhi < 0.0))
-    throw Error(dem.path(), "the image ray at (" + std::to_string(ip.col) + ", " +
-                                std::to_string(ip.row) + ") does not meet the DEM between " +
-                                std::to_string(lo) + " and " + std::to_string(hi) + " m");
+    throw Error(ErrorKind::Numerical, dem.path(),
+                "the image ray at (" + std::to_string(ip.col) + ", " + std::to_string(ip.row) +
+                    ") does not meet the DEM between " + std::to_string(lo) + " and " +
+                    std::to_string(hi) + " m");
   int side = 0;
   double h = lo;
   for (int i = 0; i < 200; ++i) {
@@ -228,9 +252,14 @@ double ray_dem_height(const SensorModel& model, const Dem& dem, const ImagePoint
   return h;
 }
 
+// An option of TerrainPointOptions, for errors.
+ErrorLocation option(const char* key) {
+  return ErrorLocation().with_item("terrain-independent points").with_option(key);
+}
+
 void check_grid(const char* key, int value, int minimum) {
   if (value < minimum || value > 1000)
-    throw Error(std::string("terrain-independent points, option ") + key,
+    throw Error(ErrorKind::Usage, option(key),
                 "expected an integer in [" + std::to_string(minimum) + ", 1000], got " +
                     std::to_string(value));
 }
@@ -239,7 +268,8 @@ void check_grid(const char* key, int value, int minimum) {
 
 std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
                                              const std::vector<CartesianPoint>& points) {
-  const Transformation t(crs.definition, "EPSG:4979", "CRS " + crs.definition + " -> EPSG:4979");
+  const Transformation t(crs.definition, "EPSG:4979",
+                         ErrorLocation().with_item("CRS " + crs.definition + " -> EPSG:4979"));
   std::vector<GroundPoint> out;
   out.reserve(points.size());
   for (const CartesianPoint& p : points) {
@@ -251,7 +281,8 @@ std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
 
 std::vector<CartesianPoint> from_wgs84_geographic(const CartesianCrs& crs,
                                                   const std::vector<GroundPoint>& points) {
-  const Transformation t(crs.definition, "EPSG:4979", "CRS EPSG:4979 -> " + crs.definition);
+  const Transformation t(crs.definition, "EPSG:4979",
+                         ErrorLocation().with_item("CRS EPSG:4979 -> " + crs.definition));
   std::vector<CartesianPoint> out;
   out.reserve(points.size());
   for (const GroundPoint& g : points) {
@@ -285,21 +316,20 @@ TerrainIndependentPoints make_terrain_independent_points(const SensorModel& mode
   if (options.heights) {
     out.heights = *options.heights;
     if (!std::isfinite(out.heights.min) || !std::isfinite(out.heights.max))
-      throw Error("terrain-independent points, option heights", "expected finite heights");
+      throw Error(ErrorKind::Usage, option("heights"), "expected finite heights");
     if (out.heights.max < out.heights.min || (layers > 1 && out.heights.max == out.heights.min))
-      throw Error("terrain-independent points, option heights",
+      throw Error(ErrorKind::Usage, option("heights"),
                   "empty height range [" + std::to_string(out.heights.min) + ", " +
                       std::to_string(out.heights.max) + "] for " + std::to_string(layers) +
                       " layers; expected min < max");
   } else if (dem) {
     out.heights = dem_footprint;
     if (layers > 1 && !(out.heights.max > out.heights.min))
-      throw Error(options.dem_path,
+      throw Error(ErrorKind::Usage, ErrorLocation(options.dem_path).with_option("heights"),
                   "the DEM is flat across the footprint (" + std::to_string(out.heights.min) +
                       " m): give a height range for " + std::to_string(layers) + " layers");
   } else {
-    throw Error("terrain-independent points, option heights",
-                "give a height range (min < max) or a DEM");
+    throw Error(ErrorKind::Usage, option("heights"), "give a height range (min < max) or a DEM");
   }
   const double dh = layers > 1 ? (out.heights.max - out.heights.min) / (layers - 1) : 0.0;
   for (int k = 0; k < layers; ++k)
@@ -314,7 +344,8 @@ TerrainIndependentPoints make_terrain_independent_points(const SensorModel& mode
   auto report = [&]() {
     ++done;
     if (progress && !progress(double(done) / double(total), "", progress_data))
-      throw Error("terrain-independent points", "interrupted");
+      // The caller's progress function asked to stop.
+      throw Error(ErrorKind::Usage, {}, "terrain-independent points: interrupted");
   };
   // Each image point is intersected through the rigorous model, then
   // projected back: a model whose two directions disagree is an error.
@@ -324,13 +355,18 @@ TerrainIndependentPoints make_terrain_independent_points(const SensorModel& mode
       p = model.image_to_ground(ip, height);
       const ImagePoint back = model.ground_to_image(p);
       if (!(std::hypot(back.col - ip.col, back.row - ip.row) < 1e-6))
-        throw Error("rigorous model", "ground->image does not return to the image point (" +
-                                          std::to_string(back.col - ip.col) + ", " +
-                                          std::to_string(back.row - ip.row) + ") px");
+        throw Error(ErrorKind::Numerical, {},
+                    "rigorous model: ground->image does not return to the image point (" +
+                        std::to_string(back.col - ip.col) + ", " +
+                        std::to_string(back.row - ip.row) + ") px");
     } catch (const Error& e) {
-      throw Error("terrain-independent point " + id + " (col " + std::to_string(ip.col) + ", row " +
-                      std::to_string(ip.row) + ", height " + std::to_string(height) + " m)",
-                  e.what());
+      // The point that failed, around the model's own error.
+      throw Error(
+          e.kind(),
+          ErrorLocation().with_item("terrain-independent point " + id + " (col " +
+                                    std::to_string(ip.col) + ", row " + std::to_string(ip.row) +
+                                    ", height " + std::to_string(height) + " m)"),
+          e.what());
     }
     return CartesianFitPoint{p.x, p.y, p.z, ip.col, ip.row, id};
   };

@@ -14,7 +14,8 @@ Regularization regularization_from_string(const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || !end || *end != '\0' || !std::isfinite(v) || v < 0.0)
-    throw Error("regularization", "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("FitOptions.regularization"),
+                "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
   return Regularization::fixed(v);
 }
 

@@ -34,13 +34,16 @@ constexpr int required_length() {
 }
 constexpr int kRequiredLength = required_length();  // 1026
 
-std::string columns(std::size_t first, int width) {
-  return "columns " + std::to_string(first + 1) + "-" + std::to_string(first + width);
+// The field of `width` characters at 0-based `first` of the only line.
+ErrorLocation field_at(const ErrorLocation& where, std::size_t first, int width,
+                       const std::string& key) {
+  const long column = static_cast<long>(first) + 1;
+  return where.with_line(1).with_field(column, column + width - 1, key);
 }
 
 }  // namespace
 
-RfmModel parse_alos_rpc(const std::string& text, const std::string& where) {
+RfmModel parse_alos_rpc(const std::string& text, const ErrorLocation& where) {
   detail::require_text(text, where, kAlosExpected);
   // GDAL reads the first line only.
   std::size_t end = text.find_first_of("\r\n");
@@ -49,7 +52,7 @@ RfmModel parse_alos_rpc(const std::string& text, const std::string& where) {
   while (!line.empty() && (line.back() == ' ' || line.back() == '\t')) line.pop_back();
   if (line.size() != static_cast<std::size_t>(kRequiredLength))
     throw Error(
-        where + ", line 1",
+        ErrorKind::InvalidContent, where.with_line(1),
         "expected " + std::to_string(kRequiredLength) +
             " characters (10 offsets/scales and 80 coefficients of 12 characters), "
             "found " +
@@ -57,13 +60,13 @@ RfmModel parse_alos_rpc(const std::string& text, const std::string& where) {
             (line.size() < static_cast<std::size_t>(kRequiredLength) ? " (truncated?)" : ""));
 
   KeyValues items;
-  std::map<std::string, std::string> located;
+  std::map<std::string, ErrorLocation> located;
   std::size_t offset = 0;
   auto take = [&](const std::string& key, int width, bool allow_unit) {
     const std::string value = line.substr(offset, static_cast<std::size_t>(width));
-    const std::string location = columns(offset, width) + ", field " + key;
+    const ErrorLocation location = field_at(where, offset, width, key);
     if (!parse_double(value, allow_unit))
-      throw Error(where + ", " + location,
+      throw Error(ErrorKind::InvalidContent, location,
                   "expected a finite number, found '" + detail::excerpt(value) + "'");
     located[key] = location;
     offset += static_cast<std::size_t>(width);
@@ -77,15 +80,17 @@ RfmModel parse_alos_rpc(const std::string& text, const std::string& where) {
       if (!joined.empty()) joined += ' ';
       joined += take(std::string(list) + "_" + std::to_string(i), kCoefficientWidth, false);
     }
-    located[list] = columns(list_start, kTermCount * kCoefficientWidth) + ", field " + list;
+    located[list] = field_at(where, list_start, kTermCount * kCoefficientWidth, list);
     items.emplace_back(list, joined);
   }
 
-  RfmModel model = detail::model_from_items(items, where, [&](const std::string& rpc_key) {
-    const auto it = located.find(rpc_key);
-    return it == located.end() ? std::string() : it->second;
-  });
-  model.source_path = where;
+  RfmModel model = detail::model_from_items(
+      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
+        const auto it = located.find(rpc_key);
+        if (it == located.end()) return std::nullopt;
+        return it->second;
+      });
+  model.source_path = where.file;
   model.source_format = "ALOS_RPC";
   return model;
 }

@@ -15,7 +15,7 @@ namespace rfm {
 
 /// Parses the text of an ALOS RPC file. `where` (usually the path) prefixes
 /// every error message, which names the field and its columns.
-RfmModel parse_alos_rpc(const std::string& text, const std::string& where);
+RfmModel parse_alos_rpc(const std::string& text, const ErrorLocation& where);
 /// Reads an ALOS RPC-*.txt file.
 RfmModel read_alos_rpc(const std::string& path);
 

@@ -19,6 +19,7 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 #include "util/text_compare.hpp"
 
 namespace fs = std::filesystem;
@@ -43,7 +44,8 @@ AttachAs attach_as_from_string(const std::string& s) {
   if (l == "rpb") return AttachAs::Rpb;
   if (l == "rpc-txt" || l == "rpctxt" || l == "txt" || l == "rpc_txt") return AttachAs::RpcTxt;
   if (l == "aux" || l == "aux.xml" || l == "pam") return AttachAs::Aux;
-  throw Error("attach format", "expected 'rpb', 'rpc-txt' or 'aux', found '" + s + "'");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("as"),
+              "expected 'rpb', 'rpc-txt' or 'aux', found '" + s + "'");
 }
 
 namespace {
@@ -126,16 +128,18 @@ std::string merged_aux_xml(const std::optional<std::string>& existing, const Rfm
     tree.node = CPLParseXMLString(existing->c_str());
     CPLPopErrorHandler();
     if (!tree.node)
-      throw Error(aux_path, std::string("existing PAM file is not well-formed XML (") +
-                                CPLGetLastErrorMsg() + "); fix or remove it first");
+      throw Error(ErrorKind::InvalidContent, aux_path,
+                  std::string("existing PAM file is not well-formed XML (") + CPLGetLastErrorMsg() +
+                      "); fix or remove it first");
     root = find_pam_root(tree.node);
     if (!root)
-      throw Error(aux_path,
+      throw Error(ErrorKind::InvalidContent, aux_path,
                   "existing file has no <PAMDataset> root element; refusing to merge "
                   "into it");
     if (CPLXMLNode* old = find_rpc_metadata(root)) {
       if (!overwrite)
-        throw Error(aux_path, "already holds an RPC metadata domain; use overwrite to replace it");
+        throw Error(ErrorKind::Io, ErrorLocation(aux_path).with_option("overwrite"),
+                    "already holds an RPC metadata domain; refusing to replace it");
       CPLRemoveXMLChild(root, old);
       CPLDestroyXMLNode(old);
     }
@@ -186,8 +190,9 @@ OpenedState open_state(const std::string& image, bool without_pam) {
   CPLPopErrorHandler();
   if (without_pam) CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
   if (!ds)
-    throw Error(image, "GDAL cannot open the image" + (msg.empty() ? "" : " (" + msg + ")") +
-                           "; attach needs an image GDAL reads");
+    throw Error(detail::open_failure_kind(image), image,
+                "GDAL cannot open the image" + (msg.empty() ? "" : " (" + msg + ")") +
+                    "; attach needs an image GDAL reads");
   return st;
 }
 
@@ -240,8 +245,9 @@ std::vector<std::string> check_precedence(const std::string& image, AttachAs as,
   const std::string aux = image + ".aux.xml";
   const bool gtiff = with_pam.driver == "GTiff";
   auto shadowed = [&](const std::string& by, const std::string& why) {
-    throw Error(target, std::string("GDAL would not use this file: ") + by + " takes precedence " +
-                            why + " (see docs/attach.md); remove it or attach as another format");
+    throw Error(ErrorKind::Unsupported, target,
+                std::string("GDAL would not use this file: ") + by + " takes precedence " + why +
+                    " (see docs/attach.md); remove it or attach as another format");
   };
   switch (as) {
     case AttachAs::Rpb:
@@ -294,14 +300,14 @@ std::string attached_model_path(const std::string& image_path, AttachAs as) {
 
 AttachResult attach_model(const RfmModel& model, const std::string& image_path, AttachAs as,
                           bool overwrite) {
-  model.validate(model.source_path.empty() ? "model" : model.source_path);
+  model.validate(model.source_path);
   // GDAL's RPC transformer would silently ignore these (docs/plugin.md).
   if (model.affine_correction || !model.ground_crs.empty())
-    throw Error(model.source_path.empty() ? "model" : model.source_path,
+    throw Error(ErrorKind::Unsupported, model.source_path,
                 std::string("GDAL's RPC cannot hold ") +
                     (model.affine_correction ? "an affine correction"
                                              : "a ground CRS other than EPSG:4979") +
-                    "; use rfm ortho or a warped VRT of it (rfm ortho -of VRT) instead");
+                    "; orthorectify with rfm ortho (or write a warped VRT with it) instead");
   const OpenedState before = open_state(image_path, false);
   const OpenedState before_no_pam = open_state(image_path, true);
 
@@ -316,7 +322,8 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
 
   const std::optional<std::string> previous = read_if_exists(target);
   if (previous && !overwrite && as != AttachAs::Aux)
-    throw Error(target, "already exists; use overwrite to replace it");
+    throw Error(ErrorKind::Io, ErrorLocation(target).with_option("overwrite"),
+                "already exists; refusing to replace it");
   result.warnings = check_precedence(image_path, as, target, before, before_no_pam);
 
   std::string content;
@@ -351,8 +358,9 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
       write_file_atomically(target, *previous, true);
     else
       fs::remove(target, ec);
-    throw Error(target, problem + "; the file was " + (previous ? "restored" : "removed") +
-                            ". See docs/attach.md for what each driver reads");
+    throw Error(ErrorKind::Unsupported, target,
+                problem + "; the file was " + (previous ? "restored" : "removed") +
+                    ". See docs/attach.md for what each driver reads");
   }
   return result;
 }

@@ -39,6 +39,12 @@ constexpr KeyMap kRpbElements[] = {
     {"SAMP_DEN_COEFF", "SAMPDENCOEFList.SAMPDENCOEF"},
 };
 
+const KeyMap* element_of(const std::string& rpc_key) {
+  for (const KeyMap& k : kRpbElements)
+    if (rpc_key == k.key) return &k;
+  return nullptr;
+}
+
 // Child element lookup ignoring case, as GDAL's CSLFetchNameValue does on the
 // flattened list (DG files spell LINENUMCOEFList with mixed case).
 const CPLXMLNode* child_nocase(const CPLXMLNode* node, const std::string& name) {
@@ -75,16 +81,16 @@ std::string element_text(const CPLXMLNode* node) {
 
 }  // namespace
 
-RfmModel parse_dg_xml_rpc(const std::string& text, const std::string& where) {
+RfmModel parse_dg_xml_rpc(const std::string& text, const ErrorLocation& where) {
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   const std::string name = root ? root->pszValue : "";
   if (!is_dg_xml_root_element(name))
-    throw Error(where,
+    throw Error(ErrorKind::NotAModel, where,
                 "root element is <" + name + ">, expected <isd> (DigitalGlobe/Maxar product XML)");
   const CPLXMLNode* image = path_nocase(root, "RPB.IMAGE");
   if (!image)
-    throw Error(where,
+    throw Error(ErrorKind::NotAModel, where,
                 "no RPB.IMAGE element: this DigitalGlobe XML holds no RPC (expected "
                 "<isd><RPB><IMAGE>...)");
   KeyValues items;
@@ -93,11 +99,23 @@ RfmModel parse_dg_xml_rpc(const std::string& text, const std::string& where) {
     if (e)
       items.emplace_back(k.key, element_text(e));
     else if (std::string(k.key).rfind("ERR_", 0) != 0)
-      throw Error(where, std::string("missing element RPB.IMAGE.") + k.element + " (RPC " + k.key +
-                             ", required)");
+      throw Error(
+          ErrorKind::InvalidContent,
+          where.with_key_in_message(std::string("RPB.IMAGE.") + k.element),
+          std::string("missing element RPB.IMAGE.") + k.element + " (RPC " + k.key + ", required)");
   }
-  RfmModel m = model_from_rpc_metadata(items, where + ", RPB.IMAGE");
-  m.source_path = where;
+  RfmModel m;
+  try {
+    m = model_from_rpc_metadata(items, where);
+  } catch (const Error& e) {
+    // Re-addressed to the element the value came from; the message keeps
+    // the RPC key it maps to.
+    const KeyMap* k = element_of(e.location().key);
+    if (!k || e.location().key_label.empty()) throw;
+    throw Error(e.kind(), where.with_element(std::string("RPB.IMAGE.") + k->element),
+                e.message() + " (RPC " + k->key + ")");
+  }
+  m.source_path = where.file;
   m.source_format = "DG_XML";
   return m;
 }

@@ -10,8 +10,8 @@
 
 namespace rfm {
 
-/// Parses DG XML text. `where` (usually the path) prefixes every error.
-RfmModel parse_dg_xml_rpc(const std::string& text, const std::string& where);
+/// Parses DG XML text. `where` (usually the path) is the location of every error.
+RfmModel parse_dg_xml_rpc(const std::string& text, const ErrorLocation& where);
 /// Reads a DG .XML file.
 RfmModel read_dg_xml_rpc(const std::string& path);
 

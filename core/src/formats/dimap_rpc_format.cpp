@@ -44,25 +44,27 @@ std::string excerpt(const char* s) {
 }
 
 // A required number at PATH below NODE; `context` names NODE in messages.
-double required_number(const CPLXMLNode* node, const std::string& where, const std::string& context,
-                       const std::string& path) {
+double required_number(const CPLXMLNode* node, const ErrorLocation& where,
+                       const std::string& context, const std::string& path) {
   const char* v = xml_text(node, path.c_str());
-  if (!v) throw Error(where, "missing element " + context + "." + path + " (a number is required)");
+  if (!v)
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(context + "." + path),
+                "missing element " + context + "." + path + " (a number is required)");
   const std::optional<double> d = parse_double(v, false);
   if (!d)
-    throw Error(where + ", element " + context + "." + path,
+    throw Error(ErrorKind::InvalidContent, where.with_element(context + "." + path),
                 "expected a finite number, found '" + excerpt(v) + "'");
   return *d;
 }
 
-std::optional<double> optional_number(const CPLXMLNode* node, const std::string& where,
+std::optional<double> optional_number(const CPLXMLNode* node, const ErrorLocation& where,
                                       const std::string& context, const std::string& path) {
   if (!xml_text(node, path.c_str())) return std::nullopt;
   return required_number(node, where, context, path);
 }
 
 // DIMAP v2/v3: twenty elements PREFIX_1 ... PREFIX_20.
-Coefficients numbered_coefficients(const CPLXMLNode* node, const std::string& where,
+Coefficients numbered_coefficients(const CPLXMLNode* node, const ErrorLocation& where,
                                    const std::string& context, const std::string& prefix) {
   Coefficients c{};
   for (int i = 0; i < kTermCount; ++i)
@@ -76,25 +78,26 @@ bool has_numbered_coefficients(const CPLXMLNode* node, const std::string& prefix
 
 // DIMAP v1: one element holding 40 numbers, 20 numerator then 20 denominator
 // coefficients (RPC00B order; checked against the CNES location grid).
-void forty_coefficients(const CPLXMLNode* node, const std::string& where,
+void forty_coefficients(const CPLXMLNode* node, const ErrorLocation& where,
                         const std::string& context, const char* name, Coefficients& num,
                         Coefficients& den) {
   const char* v = xml_text(node, name);
   if (!v)
-    throw Error(where, "missing element " + context + "." + name + " (40 numbers are required)");
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(context + "." + name),
+                "missing element " + context + "." + name + " (40 numbers are required)");
   std::istringstream in(v);
   std::string token;
   std::vector<double> values;
   while (in >> token) {
     const std::optional<double> d = parse_double(token, false);
     if (!d)
-      throw Error(where + ", element " + context + "." + name,
+      throw Error(ErrorKind::InvalidContent, where.with_element(context + "." + name),
                   "value " + std::to_string(values.size() + 1) + " is not a finite number: '" +
                       excerpt(token.c_str()) + "'");
     values.push_back(*d);
   }
   if (values.size() != 2 * kTermCount)
-    throw Error(where + ", element " + context + "." + name,
+    throw Error(ErrorKind::InvalidContent, where.with_element(context + "." + name),
                 "expected 40 numbers (20 numerator and 20 denominator coefficients), found " +
                     std::to_string(values.size()));
   std::copy(values.begin(), values.begin() + kTermCount, num.begin());
@@ -103,7 +106,7 @@ void forty_coefficients(const CPLXMLNode* node, const std::string& where,
 
 // Ground validity from FIRST_LON/FIRST_LAT/LAST_LON/LAST_LAT; heights from
 // offset +- scale (DIMAP gives no height range).
-std::optional<GroundBox> ground_validity(const CPLXMLNode* domain, const std::string& where,
+std::optional<GroundBox> ground_validity(const CPLXMLNode* domain, const ErrorLocation& where,
                                          const std::string& context, const Normalization& n) {
   if (!domain) return std::nullopt;
   const auto lon0 = optional_number(domain, where, context, "FIRST_LON");
@@ -124,7 +127,7 @@ std::optional<GroundBox> ground_validity(const CPLXMLNode* domain, const std::st
 // Image validity: FIRST_/LAST_ROW/COL are indices of the first and last pixel
 // in the file's own convention; pixel i (after subtracting SHIFT) covers
 // [i, i+1] in GDAL's corner convention.
-std::optional<ImageBox> image_validity(const CPLXMLNode* domain, const std::string& where,
+std::optional<ImageBox> image_validity(const CPLXMLNode* domain, const ErrorLocation& where,
                                        const std::string& context, double shift) {
   if (!domain) return std::nullopt;
   const auto r0 = optional_number(domain, where, context, "FIRST_ROW");
@@ -140,7 +143,7 @@ std::optional<ImageBox> image_validity(const CPLXMLNode* domain, const std::stri
   return b;
 }
 
-DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
+DimapRpc parse_v2_v3(const XmlDocument& doc, const ErrorLocation& where) {
   DimapRpc out;
   if (const char* p = xml_text(doc.root(), "Metadata_Identification.METADATA_PROFILE"))
     out.profile = p;
@@ -148,7 +151,7 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   const CPLXMLNode* rfm = doc.find("Global_RFM");
   if (!rfm) rfm = doc.find("Rational_Function_Model");
   if (!rfm)
-    throw Error(where,
+    throw Error(ErrorKind::NotAModel, where,
                 "no Global_RFM element: this DIMAP document holds no RPC (expected an "
                 "RPC_*.XML file of the product, not the DIM_*.XML)");
   const std::string ctx = rfm->pszValue;
@@ -162,11 +165,14 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
     out.flavour = DimapFlavour::DimapV3;
   }
   if (!inverse)
-    throw Error(where, "missing element " + ctx +
-                           ".Inverse_Model (DIMAP v2) or .GroundtoImage_Values (DIMAP v3): the "
-                           "ground-to-image RPC is required");
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(ctx + ".Inverse_Model"),
+                "missing element " + ctx +
+                    ".Inverse_Model (DIMAP v2) or .GroundtoImage_Values (DIMAP v3): the "
+                    "ground-to-image RPC is required");
   const CPLXMLNode* validity = xml_child(rfm, "RFM_Validity");
-  if (!validity) throw Error(where, "missing element " + ctx + ".RFM_Validity");
+  if (!validity)
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(ctx + ".RFM_Validity"),
+                "missing element " + ctx + ".RFM_Validity");
   const std::string vctx = ctx + ".RFM_Validity";
 
   // Pixel convention, as GDAL 3.6.2 (reader_pleiades.cpp): Pleiades 1A/1B and
@@ -240,7 +246,7 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const std::string& where) {
   return out;
 }
 
-DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
+DimapRpc parse_v1(const XmlDocument& doc, const ErrorLocation& where) {
   DimapRpc out;
   out.flavour = DimapFlavour::PhrDimapV1;
   if (const char* p = xml_text(doc.root(), "Metadata_Identification.METADATA_PROFILE"))
@@ -248,15 +254,18 @@ DimapRpc parse_v1(const XmlDocument& doc, const std::string& where) {
   const CPLXMLNode* rfm = xml_child(doc.root(), "Geoposition.Rational_Sensor_Model.Global_RFM");
   if (!rfm) rfm = doc.find("Global_RFM");
   if (!rfm)
-    throw Error(where,
+    throw Error(ErrorKind::NotAModel, where,
                 "missing element Geoposition.Rational_Sensor_Model.Global_RFM: this PHR DIMAP "
                 "document holds no rational function model");
   const std::string ctx = "Global_RFM";
   const CPLXMLNode* inverse = xml_child(rfm, "Inverse_Model");
   if (!inverse)
-    throw Error(where, "missing element Global_RFM.Inverse_Model (F_COL and F_ROW are required)");
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message("Global_RFM.Inverse_Model"),
+                "missing element Global_RFM.Inverse_Model (F_COL and F_ROW are required)");
   const CPLXMLNode* validity = xml_child(rfm, "RFM_Validity");
-  if (!validity) throw Error(where, "missing element Global_RFM.RFM_Validity");
+  if (!validity)
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message("Global_RFM.RFM_Validity"),
+                "missing element Global_RFM.RFM_Validity");
   const std::string vctx = ctx + ".RFM_Validity";
 
   // DIMAP v1 counts pixels from 1 like v2 (Col.B = 20000.5 for 40000
@@ -304,7 +313,7 @@ GroundPoint direct_model_image_to_ground(const DimapDirectModel& d, const ImageP
   return evaluate_inverse_rfm(d, d.norm, image, height);
 }
 
-DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where) {
+DimapRpc parse_dimap_rpc(const std::string& text, const ErrorLocation& where) {
   const XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   const std::string name = root ? root->pszValue : "";
@@ -314,11 +323,12 @@ DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where) {
   else if (name == "PHR_Dimap_Document")
     out = parse_v1(doc, where);
   else
-    throw Error(where, "root element is <" + name +
-                           ">, expected <Dimap_Document> (DIMAP v2/v3 RPC_*.XML) or "
-                           "<PHR_Dimap_Document> (CNES PHR DIMAP v1)");
+    throw Error(ErrorKind::NotAModel, where,
+                "root element is <" + name +
+                    ">, expected <Dimap_Document> (DIMAP v2/v3 RPC_*.XML) or "
+                    "<PHR_Dimap_Document> (CNES PHR DIMAP v1)");
   out.model.validate(where);
-  out.model.source_path = where;
+  out.model.source_path = where.file;
   out.model.source_format = out.flavour == DimapFlavour::PhrDimapV1 ? "DIMAP_V1"
                             : out.flavour == DimapFlavour::DimapV3  ? "DIMAP_V3"
                                                                     : "DIMAP_V2";

@@ -58,8 +58,8 @@ struct DimapRpc {
 /// found in DIM_*.XML when it opens the tile image: read the tile image
 /// itself (a GDAL source) to get that.
 ///
-/// Parses DIMAP XML text. `where` (usually the path) prefixes every error.
-DimapRpc parse_dimap_rpc(const std::string& text, const std::string& where);
+/// Parses DIMAP XML text. `where` (usually the path) is the location of every error.
+DimapRpc parse_dimap_rpc(const std::string& text, const ErrorLocation& where);
 /// Reads a DIMAP RPC file, with everything it holds.
 DimapRpc read_dimap_rpc_file(const std::string& path);
 /// Reads a DIMAP RPC file: the ground->image model only.

@@ -33,10 +33,12 @@ const char* type_name(const json& v) {
 
 class Reader {
  public:
-  explicit Reader(const std::string& where) : where_(where) {}
+  /// `kind` of every error: a document without the rfm-model tag is not a
+  /// model of this format at all.
+  Reader(const ErrorLocation& where, ErrorKind kind) : where_(where), kind_(kind) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw Error(key.empty() ? where_ : where_ + ", key " + key, what);
+    throw Error(kind_, key.empty() ? where_ : where_.with_key(key), what);
   }
 
   /// Rejects keys of `obj` that are not in `allowed` (catches typos).
@@ -61,7 +63,8 @@ class Reader {
                      const char* expected) const {
     const auto it = obj.find(key);
     if (it == obj.end())
-      fail(path, std::string("missing key ") + join(path, key) + " (" + expected + ")");
+      throw Error(kind_, where_.with_key_in_message(join(path, key)),
+                  std::string("missing key ") + join(path, key) + " (" + expected + ")");
     return *it;
   }
 
@@ -116,7 +119,8 @@ class Reader {
   }
 
  private:
-  const std::string& where_;
+  const ErrorLocation& where_;
+  ErrorKind kind_;
 };
 
 /// "" when PROJ knows `crs` as a horizontal geographic or projected CRS,
@@ -159,7 +163,7 @@ std::string last_key_before(const std::string& text, std::size_t pos) {
 
 }  // namespace
 
-RfmModel parse_json_model(const std::string& text, const std::string& where) {
+RfmModel parse_json_model(const std::string& text, const ErrorLocation& where) {
   detail::require_text(text, where, "an rfm-model JSON document");
   json doc;
   try {
@@ -177,14 +181,20 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
       const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
       byte = text.find(literal);
     }
-    std::string at = where;
+    ErrorLocation at = where;
+    if (byte != std::string::npos && byte > 0) {
+      const std::size_t end = std::min(byte - 1, text.size());
+      at = at.with_line(1 + static_cast<long>(std::count(text.begin(), text.begin() + end, '\n')));
+    }
     if (byte != std::string::npos) {
       const std::string key = last_key_before(text, byte);
-      if (!key.empty()) at += ", key " + Reader::excerpt(key);
+      if (!key.empty()) at = at.with_key(Reader::excerpt(key));
     }
-    throw Error(at, "not valid JSON (expected an rfm-model JSON document): " + what);
+    throw Error(ErrorKind::InvalidContent, at,
+                "not valid JSON (expected an rfm-model JSON document): " + what);
   }
-  const Reader r(where);
+  const bool tagged = doc.is_object() && doc.contains("format") && doc["format"] == kFormatTag;
+  const Reader r(where, tagged ? ErrorKind::InvalidContent : ErrorKind::NotAModel);
   if (!doc.is_object())
     r.fail("",
            std::string("expected a JSON object (an rfm-model document), found ") + type_name(doc));
@@ -347,7 +357,7 @@ RfmModel parse_json_model(const std::string& text, const std::string& where) {
   // "fit_report" is reserved for later versions of this reader and ignored.
 
   m.validate(where);
-  m.source_path = where;
+  m.source_path = where.file;
   m.source_format = "JSON";
   return m;
 }
@@ -359,7 +369,7 @@ RfmModel read_json_model(const std::string& path) {
 }
 
 std::string format_json_model(const RfmModel& m) {
-  m.validate("JSON output");
+  m.validate(m.source_path);
   ordered_json doc;
   doc["format"] = kFormatTag;
   doc["version"] = kFormatVersion;

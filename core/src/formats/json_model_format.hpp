@@ -10,7 +10,7 @@
 
 namespace rfm {
 
-RfmModel parse_json_model(const std::string& text, const std::string& where);
+RfmModel parse_json_model(const std::string& text, const ErrorLocation& where);
 RfmModel read_json_model(const std::string& path);
 std::string format_json_model(const RfmModel& model);
 

@@ -3,6 +3,8 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <optional>
 #include <string_view>
 
 #include "formats/alos_rpc_format.hpp"
@@ -86,7 +88,12 @@ bool has_rpb_group(std::string_view head) {
     if (i < head.size() && head[i] == '=') {
       ++i;
       while (i < head.size() && (head[i] == ' ' || head[i] == '\t')) ++i;
-      if (head.substr(i, 5) == "IMAGE") return true;
+      // IMAGE itself, not IMAGE_1 of a DigitalGlobe .IMD.
+      const std::size_t e = i + 5;
+      if (head.substr(i, 5) == "IMAGE" &&
+          (e == head.size() ||
+           !(std::isalnum(static_cast<unsigned char>(head[e])) || head[e] == '_')))
+        return true;
     }
     pos += 11;
   }
@@ -120,7 +127,10 @@ ModelFormat sniff_content(std::string_view head) {
     return ModelFormat::GdalDataset;  // VRT, PAM, other XML GDAL may read
   }
   if (i < head.size() && head[i] == '{') return ModelFormat::Json;
-  if (has_rpb_group(head) || head.find("lineOffset") != std::string_view::npos)
+  // RPB keys outside any group also make an RPB; inside other groups they
+  // are another vendor's keyword file (an OrbView .pvl), not an RPB.
+  if (has_rpb_group(head) || (head.find("lineOffset") != std::string_view::npos &&
+                              head.find("BEGIN_GROUP") == std::string_view::npos))
     return ModelFormat::Rpb;
   if (head.find("LINE_OFF:") != std::string_view::npos ||
       head.find("LINE_OFF :") != std::string_view::npos)
@@ -140,7 +150,7 @@ ModelFormat guess_from_name(const std::string& path) {
   return ModelFormat::Auto;
 }
 
-RfmModel read_as(const std::string& source, ModelFormat format) {
+RfmModel read_as_unguarded(const std::string& source, ModelFormat format) {
   RfmModel m;
   switch (format) {
     case ModelFormat::Rpb:
@@ -170,6 +180,19 @@ RfmModel read_as(const std::string& source, ModelFormat format) {
   return m;
 }
 
+RfmModel read_as(const std::string& source, ModelFormat format) {
+  try {
+    return read_as_unguarded(source, format);
+  } catch (const std::bad_alloc&) {
+    // Reading is capped at 256 MiB; a pathological file can still exhaust
+    // memory while it is parsed.
+    const std::string what = format == ModelFormat::Auto || format == ModelFormat::GdalDataset
+                                 ? std::string("the GDAL dataset's RPC")
+                                 : std::string("the ") + to_string(format) + " model";
+    throw Error(ErrorKind::Io, source, "out of memory while reading " + what);
+  }
+}
+
 }  // namespace
 
 RfmModel read_model(const std::string& source, ModelFormat format) {
@@ -179,8 +202,8 @@ RfmModel read_model(const std::string& source, ModelFormat format) {
   if (!fs::is_regular_file(source, ec)) {
     if (!fs::exists(source, ec) && source.find(':') == std::string::npos &&
         source.rfind("/vsi", 0) != 0)
-      throw Error(source, "no such file");
-    return read_gdal_rpc_model(source);
+      throw Error(ErrorKind::Io, source, "no such file");
+    return read_as(source, ModelFormat::GdalDataset);
   }
   const std::string head = file_head(source, 64 * 1024);
   // A GDAL .aux.xml on its own: GDAL cannot open it, its RPC domain is read.
@@ -188,15 +211,19 @@ RfmModel read_model(const std::string& source, ModelFormat format) {
   ModelFormat f = sniff_content(head);
   if (f == ModelFormat::Auto) f = guess_from_name(source);
   if (f != ModelFormat::Auto && f != ModelFormat::GdalDataset) return read_as(source, f);
+  std::optional<RfmModel> from_gdal;
   try {
-    return read_gdal_rpc_model(source);
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    if (msg.find("GDAL cannot open") == std::string::npos) throw;  // opened, but no RPC
-    throw Error(source, std::string("unknown format: not an RPC file this tool recognises, and "
-                                    "GDAL cannot open it; ") +
-                            kSupportedSources);
+    from_gdal = read_gdal_rpc_model_if_gdal_opens(source);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Io, source, "out of memory while reading the GDAL dataset's RPC");
   }
+  if (from_gdal) return std::move(*from_gdal);
+  // Text in none of the formats above is not a model; binary data is taken
+  // for a raster, which GDAL then cannot read (damaged, or no driver).
+  throw Error(looks_binary(head) ? ErrorKind::InvalidContent : ErrorKind::NotAModel, source,
+              std::string("unknown format: not an RPC file this tool recognises, and "
+                          "GDAL cannot open it; ") +
+                  kSupportedSources);
 }
 
 ModelFormat format_for_destination(const std::string& dest) {
@@ -205,7 +232,8 @@ ModelFormat format_for_destination(const std::string& dest) {
   if (ends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
   if (ends_with(name, ".json")) return ModelFormat::Json;
   throw Error(
-      dest, std::string("cannot tell the output format from this name; ") + kSupportedDestinations);
+      ErrorKind::Unsupported, dest,
+      std::string("cannot tell the output format from this name; ") + kSupportedDestinations);
 }
 
 void write_model(const RfmModel& model, const std::string& dest, bool overwrite) {
@@ -213,11 +241,13 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
   // Only the JSON format has a place for the affine correction; dropping it
   // would silently move the image by the correction.
   if (!model.ground_crs.empty() && f != ModelFormat::Json)
-    throw Error(dest, "this model's ground CRS is " + model.ground_crs +
-                          ", which only the JSON format can store; write a .json file");
+    throw Error(ErrorKind::Unsupported, dest,
+                "this model's ground CRS is " + model.ground_crs +
+                    ", which only the JSON format can store; write a .json file");
   if (model.affine_correction && f != ModelFormat::Json)
-    throw Error(dest, std::string("this model has an affine correction, which only the JSON format "
-                                  "can store; write a .json file"));
+    throw Error(ErrorKind::Unsupported, dest,
+                std::string("this model has an affine correction, which only the JSON format "
+                            "can store; write a .json file"));
   std::string content;
   switch (f) {
     case ModelFormat::Rpb:
@@ -230,7 +260,8 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
       content = format_json_model(model);
       break;
     default:
-      throw Error(dest, std::string("no writer for this format; ") + kSupportedDestinations);
+      throw Error(ErrorKind::Unsupported, dest,
+                  std::string("no writer for this format; ") + kSupportedDestinations);
   }
   write_file_atomically(dest, content, overwrite);
 }

@@ -35,7 +35,7 @@ struct Keyword {
 
 class KeywordReader {
  public:
-  KeywordReader(const std::string& text, const std::string& where) : s_(text), where_(where) {}
+  KeywordReader(const std::string& text, const ErrorLocation& where) : s_(text), where_(where) {}
 
   /// All keywords, keyed by the upper-case group path; the last one wins
   /// when a name repeats, as in GDAL.
@@ -87,11 +87,12 @@ class KeywordReader {
 
  private:
   [[noreturn]] void fail(int line, const std::string& what) const {
-    throw Error(where_ + ", line " + std::to_string(line), what);
+    throw Error(ErrorKind::InvalidContent, where_.with_line(line), what);
   }
 
   [[noreturn]] void fail_key(int line, const std::string& name, const std::string& what) const {
-    throw Error(where_ + ", line " + std::to_string(line) + ", key " + detail::excerpt(name), what);
+    throw Error(ErrorKind::InvalidContent, where_.with_line(line).with_key(detail::excerpt(name)),
+                what);
   }
 
   bool at_end() const { return pos_ >= s_.size(); }
@@ -208,7 +209,7 @@ class KeywordReader {
   }
 
   const std::string& s_;
-  const std::string& where_;
+  const ErrorLocation& where_;
   std::size_t pos_ = 0;
   int line_ = 1;
 };
@@ -233,41 +234,45 @@ constexpr RpbKey kRpbKeys[] = {
 
 }  // namespace
 
-RfmModel parse_rpb(const std::string& text, const std::string& where) {
+RfmModel parse_rpb(const std::string& text, const ErrorLocation& where) {
   detail::require_text(text, where, kRpbExpected);
   const std::map<std::string, Keyword> keywords = KeywordReader(text, where).read();
 
   KeyValues items;
-  std::map<std::string, std::string> located;  // RPC key -> "line N, key lineOffset"
+  std::map<std::string, ErrorLocation> located;  // RPC key -> line N, key lineOffset
   for (const RpbKey& k : kRpbKeys) {
     const auto it = keywords.find(detail::to_upper(std::string("IMAGE.") + k.rpb));
     if (it == keywords.end()) {
       if (!k.required) continue;
-      throw Error(where, std::string("missing key ") + k.rpb + " in group IMAGE (" +
-                             (k.list ? "a list of 20 numbers" : "a number") +
-                             " is required; GDAL's " + k.rpc + ")");
+      throw Error(ErrorKind::InvalidContent, where.with_key_in_message(k.rpb),
+                  std::string("missing key ") + k.rpb + " in group IMAGE (" +
+                      (k.list ? "a list of 20 numbers" : "a number") + " is required; GDAL's " +
+                      k.rpc + ")");
     }
     const Keyword& kw = it->second;
-    const std::string location = "line " + std::to_string(kw.line) + ", key " + k.rpb;
+    const ErrorLocation location = where.with_line(kw.line).with_key(k.rpb);
     if (k.list && !kw.is_list)
-      throw Error(where + ", " + location, "expected a list of 20 numbers in parentheses, found '" +
-                                               detail::excerpt(kw.value) + "'");
+      throw Error(ErrorKind::InvalidContent, location,
+                  "expected a list of 20 numbers in parentheses, found '" +
+                      detail::excerpt(kw.value) + "'");
     if (!k.list && kw.is_list)
-      throw Error(where + ", " + location, "expected a single number, found a list");
+      throw Error(ErrorKind::InvalidContent, location, "expected a single number, found a list");
     items.emplace_back(k.rpc, kw.value);
     located[k.rpc] = location;
   }
-  RfmModel model = detail::model_from_items(items, where, [&](const std::string& rpc_key) {
-    auto it = located.find(rpc_key);
-    if (it != located.end()) return it->second;
-    // LINE_NUM_COEFF_5 and the like: the list and the term.
-    const std::size_t us = rpc_key.find_last_of('_');
-    if (us == std::string::npos) return std::string();
-    it = located.find(rpc_key.substr(0, us));
-    if (it == located.end()) return std::string();
-    return it->second + " (coefficient " + rpc_key.substr(us + 1) + ")";
-  });
-  model.source_path = where;
+  RfmModel model = detail::model_from_items(
+      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
+        auto it = located.find(rpc_key);
+        if (it != located.end()) return it->second;
+        // LINE_NUM_COEFF_5 and the like: the list and the term.
+        const std::size_t us = rpc_key.find_last_of('_');
+        if (us == std::string::npos) return std::nullopt;
+        it = located.find(rpc_key.substr(0, us));
+        if (it == located.end()) return std::nullopt;
+        return it->second.with_key(it->second.key + " (coefficient " + rpc_key.substr(us + 1) +
+                                   ")");
+      });
+  model.source_path = where.file;
   model.source_format = "RPB";
   return model;
 }
@@ -279,7 +284,7 @@ RfmModel read_rpb(const std::string& path) {
 }
 
 std::string format_rpb(const RfmModel& model) {
-  model.validate("RPB output");
+  model.validate(model.source_path);
   const KeyValues items = rpc_metadata_from_model(model);
   std::string out;
   out += "SpecId = \"RPC00B\";\n";

@@ -8,8 +8,9 @@
 
 namespace rfm {
 
-/// Parses RPB text. `where` (usually the path) prefixes every error message.
-RfmModel parse_rpb(const std::string& text, const std::string& where);
+/// Parses RPB text. `where` (usually the path) is the location of every
+/// error, with the line and key where known.
+RfmModel parse_rpb(const std::string& text, const ErrorLocation& where);
 /// Reads an .RPB file.
 RfmModel read_rpb(const std::string& path);
 /// RPB text GDAL 3.6.2 reads: every key it requires, lines <= 100

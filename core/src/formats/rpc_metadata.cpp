@@ -20,29 +20,35 @@ std::string excerpt(const std::string& s) {
   return e;
 }
 
-double required_number(const KeyValues& items, const std::string& where, const char* key) {
+double required_number(const KeyValues& items, const ErrorLocation& where, const char* key) {
   const std::string* v = find_key(items, key);
-  if (!v) throw Error(where, std::string("missing key ") + key + " (a number is required)");
+  if (!v)
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(key),
+                std::string("missing key ") + key + " (a number is required)");
   const std::optional<double> d = parse_double(*v, true);
   if (!d)
-    throw Error(where + ", key " + key, "expected a finite number, found '" + excerpt(*v) + "'");
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                "expected a finite number, found '" + excerpt(*v) + "'");
   return *d;
 }
 
-std::optional<double> optional_number(const KeyValues& items, const std::string& where,
+std::optional<double> optional_number(const KeyValues& items, const ErrorLocation& where,
                                       const char* key) {
   const std::string* v = find_key(items, key);
   if (!v) return std::nullopt;
   const std::optional<double> d = parse_double(*v, true);
   if (!d)
-    throw Error(where + ", key " + key, "expected a finite number, found '" + excerpt(*v) + "'");
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                "expected a finite number, found '" + excerpt(*v) + "'");
   return d;
 }
 
-Coefficients required_coefficients(const KeyValues& items, const std::string& where,
+Coefficients required_coefficients(const KeyValues& items, const ErrorLocation& where,
                                    const char* key) {
   const std::string* v = find_key(items, key);
-  if (!v) throw Error(where, std::string("missing key ") + key + " (20 numbers are required)");
+  if (!v)
+    throw Error(ErrorKind::InvalidContent, where.with_key_in_message(key),
+                std::string("missing key ") + key + " (20 numbers are required)");
   std::istringstream in(*v);
   std::string token;
   Coefficients c{};
@@ -50,13 +56,15 @@ Coefficients required_coefficients(const KeyValues& items, const std::string& wh
   while (in >> token) {
     const std::optional<double> d = parse_double(token, false);
     if (!d)
-      throw Error(where + ", key " + key, "coefficient " + std::to_string(count + 1) +
-                                              " is not a finite number: '" + excerpt(token) + "'");
+      throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                  "coefficient " + std::to_string(count + 1) + " is not a finite number: '" +
+                      excerpt(token) + "'");
     if (count < kTermCount) c[count] = *d;
     ++count;
   }
   if (count != kTermCount)
-    throw Error(where + ", key " + key, "expected 20 coefficients, found " + std::to_string(count));
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                "expected 20 coefficients, found " + std::to_string(count));
   return c;
 }
 
@@ -68,7 +76,7 @@ const std::string* find_key(const KeyValues& items, const std::string& key) {
   return nullptr;
 }
 
-RfmModel model_from_rpc_metadata(const KeyValues& items, const std::string& where) {
+RfmModel model_from_rpc_metadata(const KeyValues& items, const ErrorLocation& where) {
   RfmModel m;
   Normalization& n = m.norm;
   n.line_off = required_number(items, where, "LINE_OFF");

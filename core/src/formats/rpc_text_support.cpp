@@ -6,17 +6,19 @@
 
 namespace rfm::detail {
 
-void require_text(const std::string& text, const std::string& where,
+void require_text(const std::string& text, const ErrorLocation& where,
                   const std::string& what_format) {
   bool blank = true;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v' || c == ' ') continue;
     if (c < 0x20 || c == 0x7f)
-      throw Error(where, "binary data at byte " + std::to_string(i) + "; expected " + what_format);
+      throw Error(ErrorKind::InvalidContent, where,
+                  "binary data at byte " + std::to_string(i) + "; expected " + what_format);
     blank = false;
   }
-  if (blank) throw Error(where, "the file is empty; expected " + what_format);
+  if (blank)
+    throw Error(ErrorKind::InvalidContent, where, "the file is empty; expected " + what_format);
 }
 
 std::string excerpt(const std::string& s, std::size_t max_chars) {
@@ -31,20 +33,18 @@ std::string to_upper(std::string s) {
   return s;
 }
 
-RfmModel model_from_items(const KeyValues& items, const std::string& where,
+RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
                           const KeyLocator& locate) {
   try {
     return model_from_rpc_metadata(items, where);
   } catch (const Error& e) {
-    const std::string prefix = where + ", key ";
-    if (e.where().compare(0, prefix.size(), prefix) != 0) throw;
-    const std::string rpc_key = e.where().substr(prefix.size());
-    const std::string location = locate ? locate(rpc_key) : std::string();
-    if (location.empty()) throw;
-    std::string message = e.what();
-    const std::string head = e.where() + ": ";
-    if (message.compare(0, head.size(), head) == 0) message = message.substr(head.size());
-    throw Error(where + ", " + location, message);
+    // Only errors at a key; a missing key (named by the message) has no
+    // place in the file.
+    const ErrorLocation& at = e.location();
+    if (at.key.empty() || at.key_label.empty() || !locate) throw;
+    const std::optional<ErrorLocation> in_file = locate(at.key);
+    if (!in_file) throw;
+    throw Error(e.kind(), *in_file, e.message());
   }
 }
 

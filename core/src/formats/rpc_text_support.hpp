@@ -5,31 +5,34 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/rfm_model.hpp"
+#include "rfm/util/error.hpp"
 #include "util/text_compare.hpp"
 
 namespace rfm::detail {
 
-/// Throws rfm::Error(where, ...) when `text` is empty or blank, or holds
-/// binary data (NUL or other control bytes); `what_format` names the format
-/// that was expected, e.g. "an RPB file (name = value; ...)".
-void require_text(const std::string& text, const std::string& where,
+/// Throws rfm::Error (invalid content at `where`: the caller expects this
+/// format) when `text` is empty or blank, or holds binary data (NUL or other
+/// control bytes); `what_format`
+/// names the format that was expected, e.g. "an RPB file (name = value; ...)".
+void require_text(const std::string& text, const ErrorLocation& where,
                   const std::string& what_format);
 
 /// A short, printable excerpt of `s` for error messages.
 std::string excerpt(const std::string& s, std::size_t max_chars = 40);
 
 /// Where a GDAL RPC key (LINE_OFF, LINE_NUM_COEFF, LINE_NUM_COEFF_5 ...)
-/// comes from in the source, e.g. "line 7, key lineOffset"; empty when
+/// comes from in the source, e.g. line 7, key lineOffset; std::nullopt when
 /// unknown.
-using KeyLocator = std::function<std::string(const std::string& rpc_key)>;
+using KeyLocator = std::function<std::optional<ErrorLocation>(const std::string& rpc_key)>;
 
 /// model_from_rpc_metadata(items, where), with any error about an RPC key
-/// re-addressed to `where + ", " + locate(key)`.
-RfmModel model_from_items(const KeyValues& items, const std::string& where,
+/// re-addressed to locate(key), keeping its kind and message.
+RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
                           const KeyLocator& locate);
 
 /// Upper-case copy of an ASCII key (iequals is in text_compare.hpp).

@@ -64,7 +64,7 @@ int coefficient_index(const std::string& upper_key, const std::string& list) {
 
 }  // namespace
 
-RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
+RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
   detail::require_text(text, where, kTxtExpected);
 
   // Every `KEY: value` line; keys upper-cased.
@@ -80,21 +80,23 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
     const std::string t = trim(line);
     if (t.empty()) continue;
     const std::size_t sep = t.find_first_of(":=");
-    const std::string at = where + ", line " + std::to_string(line_no);
+    const ErrorLocation at = where.with_line(line_no);
     if (sep == std::string::npos || sep == 0)
-      throw Error(at, "expected 'KEY: value', found '" + detail::excerpt(t) + "'; expected " +
-                          kTxtExpected);
+      throw Error(
+          ErrorKind::InvalidContent, at,
+          "expected 'KEY: value', found '" + detail::excerpt(t) + "'; expected " + kTxtExpected);
     Entry e{trim(t.substr(0, sep)), trim(t.substr(sep + 1)), line_no};
     for (char c : e.key)
       if (is_blank(c))
-        throw Error(at, "expected 'KEY: value' with a key without spaces, found '" +
-                            detail::excerpt(e.key) + "'");
+        throw Error(ErrorKind::InvalidContent, at,
+                    "expected 'KEY: value' with a key without spaces, found '" +
+                        detail::excerpt(e.key) + "'");
     const std::string upper = detail::to_upper(e.key);
     const auto [it, inserted] = entries.emplace(upper, e);
     if (!inserted)
-      throw Error(at + ", key " + e.key, "the key appears twice (first on line " +
-                                             std::to_string(it->second.line) +
-                                             "); expected each key once");
+      throw Error(ErrorKind::InvalidContent, at.with_key(e.key),
+                  "the key appears twice (first on line " + std::to_string(it->second.line) +
+                      "); expected each key once");
   }
 
   // Coefficient keys outside 1..20 (LINE_NUM_COEFF_21, _0, _x) are mistakes,
@@ -104,17 +106,15 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
       const int n = coefficient_index(upper, list);
       if (n == 0) continue;
       if (n < 0 || n > kTermCount)
-        throw Error(where + ", line " + std::to_string(e.line) + ", key " + e.key,
+        throw Error(ErrorKind::InvalidContent, where.with_line(e.line).with_key(e.key),
                     std::string("unexpected coefficient key; a list has exactly 20 terms, ") +
                         list + "_1 ... " + list + "_20");
     }
   }
 
   KeyValues items;
-  std::map<std::string, std::string> located;  // RPC key -> "line N, key K"
-  auto location = [](const Entry& e) {
-    return "line " + std::to_string(e.line) + ", key " + e.key;
-  };
+  std::map<std::string, ErrorLocation> located;  // RPC key -> line N, key K
+  auto location = [&where](const Entry& e) { return where.with_line(e.line).with_key(e.key); };
   for (const char* key : kSingleKeys) {
     const auto it = entries.find(key);
     if (it == entries.end()) continue;  // model_from_rpc_metadata names missing ones
@@ -127,12 +127,13 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
       const std::string key = std::string(list) + "_" + std::to_string(i);
       const auto it = entries.find(key);
       if (it == entries.end())
-        throw Error(where, "missing key " + key + " (a number is required; " + list + "_1 ... " +
-                               list + "_20 must all be present)");
+        throw Error(ErrorKind::InvalidContent, where.with_key_in_message(key),
+                    "missing key " + key + " (a number is required; " + list + "_1 ... " + list +
+                        "_20 must all be present)");
       const Entry& e = it->second;
       // One number per key: a space inside would shift the terms that follow.
       if (!parse_double(e.value, false))
-        throw Error(where + ", " + location(e),
+        throw Error(ErrorKind::InvalidContent, location(e),
                     "expected a finite number, found '" + detail::excerpt(e.value) + "'");
       if (!joined.empty()) joined += ' ';
       joined += e.value;
@@ -141,11 +142,13 @@ RfmModel parse_rpc_txt(const std::string& text, const std::string& where) {
     items.emplace_back(list, joined);
   }
 
-  RfmModel model = detail::model_from_items(items, where, [&](const std::string& rpc_key) {
-    const auto it = located.find(rpc_key);
-    return it == located.end() ? std::string() : it->second;
-  });
-  model.source_path = where;
+  RfmModel model = detail::model_from_items(
+      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
+        const auto it = located.find(rpc_key);
+        if (it == located.end()) return std::nullopt;
+        return it->second;
+      });
+  model.source_path = where.file;
   model.source_format = "RPC_TXT";
   return model;
 }
@@ -157,7 +160,7 @@ RfmModel read_rpc_txt(const std::string& path) {
 }
 
 std::string format_rpc_txt(const RfmModel& model) {
-  model.validate("RPC text output");
+  model.validate(model.source_path);
   const KeyValues items = rpc_metadata_from_model(model);
   std::string out;
   // GDALWriteRPCTXTFile's order: ERR_BIAS, ERR_RAND, offsets, scales, then

@@ -9,7 +9,7 @@
 
 namespace rfm {
 
-RfmModel parse_rpc_txt(const std::string& text, const std::string& where);
+RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where);
 RfmModel read_rpc_txt(const std::string& path);
 /// _RPC.TXT text as GDAL 3.6.2 reads it (GDALReadRPCTXTFile).
 std::string format_rpc_txt(const RfmModel& model);

@@ -78,7 +78,7 @@ double table_number(const std::string& text, const std::string& path, int line,
                     const std::string& column) {
   const std::optional<double> v = parse_double(trim(text));
   if (!v)
-    throw Error(path + ", line " + std::to_string(line) + ", column " + column,
+    throw Error(ErrorKind::InvalidContent, ErrorLocation(path, line).with_column(column),
                 "expected a number, found '" + text + "'");
   return *v;
 }
@@ -110,12 +110,13 @@ TextTable read_text_table(const std::string& text, const std::string& path) {
     }
     std::vector<std::string> fields = split(line, delimiter);
     if (fields.size() != t.columns.size())
-      throw Error(path + ", line " + std::to_string(number),
+      throw Error(ErrorKind::InvalidContent, ErrorLocation(path, number),
                   "expected " + std::to_string(t.columns.size()) +
                       " fields as in the header, found " + std::to_string(fields.size()));
     t.rows.push_back({number, std::move(fields)});
   }
-  if (t.columns.empty()) throw Error(path, "empty file: expected a header line and GCP rows");
+  if (t.columns.empty())
+    throw Error(ErrorKind::InvalidContent, path, "empty file: expected a header line and GCP rows");
   return t;
 }
 
@@ -124,7 +125,7 @@ RawGcpFile read_csv_gcps(const std::string& path, const GcpReadOptions& options)
   const int col = find_column(t.columns, {"col", "column", "pixel", "sample", "px"});
   const int row = find_column(t.columns, {"row", "line", "py"});
   if (col < 0 || row < 0)
-    throw Error(path + ", line 1",
+    throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 1),
                 "missing pixel columns: the header needs 'col,row' or 'pixel,line' (GDAL "
                 "convention, (0,0) = top-left corner)");
   int x = find_column(t.columns, {"lon", "long", "longitude"});
@@ -136,12 +137,12 @@ RawGcpFile read_csv_gcps(const std::string& path, const GcpReadOptions& options)
     y = find_column(t.columns, {"y", "northing"});
   }
   if (x < 0 || y < 0)
-    throw Error(path + ", line 1",
+    throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 1).with_option("GcpReadOptions.srs"),
                 "missing ground columns: the header needs 'lon,lat[,h]' (WGS84, ellipsoidal "
-                "heights) or 'x,y[,z]' with --gcp-srs");
+                "heights) or 'x,y[,z]' with their CRS");
   if (projected && options.srs.empty())
-    throw Error(path + ", line 1",
-                "the ground columns are x,y: give their CRS with --gcp-srs (e.g. EPSG:32633)");
+    throw Error(ErrorKind::Usage, ErrorLocation(path, 1).with_option("GcpReadOptions.srs"),
+                "the ground columns are x,y: give their CRS (e.g. EPSG:32633)");
   const int id = find_column(t.columns, {"id", "name", "gcp", "label"});
   const int sigma = find_column(t.columns, {"sigma", "sigma_px", "std"});
   const int check = find_column(t.columns, {"check", "is_check", "checkpoint"});
@@ -155,7 +156,7 @@ RawGcpFile read_csv_gcps(const std::string& path, const GcpReadOptions& options)
                           t.columns[static_cast<std::size_t>(c)]);
     };
     RawGcp g;
-    g.location = path + ", line " + std::to_string(r.line);
+    g.location = ErrorLocation(path, r.line);
     g.col = num(col);
     g.row = num(row);
     g.x = num(x);
@@ -165,11 +166,13 @@ RawGcpFile read_csv_gcps(const std::string& path, const GcpReadOptions& options)
     if (sigma >= 0) {
       g.sigma_px = num(sigma);
       if (!(g.sigma_px > 0.0))
-        throw Error(g.location + ", column " + t.columns[static_cast<std::size_t>(sigma)],
+        throw Error(ErrorKind::InvalidContent,
+                    g.location.with_column(t.columns[static_cast<std::size_t>(sigma)]),
                     "expected a positive sigma in pixels");
     }
     if (check >= 0 && !parse_flag(r.fields[static_cast<std::size_t>(check)], g.check))
-      throw Error(g.location + ", column " + t.columns[static_cast<std::size_t>(check)],
+      throw Error(ErrorKind::InvalidContent,
+                  g.location.with_column(t.columns[static_cast<std::size_t>(check)]),
                   "expected 0/1, true/false or yes/no, found '" +
                       r.fields[static_cast<std::size_t>(check)] + "'");
     if (g.id.empty()) g.id = "line " + std::to_string(r.line);
@@ -189,7 +192,7 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
   const int sy = find_column(t.columns, {"sourcey", "pixely"});
   const int enable = find_column(t.columns, {"enable"});
   if (mx < 0 || my < 0 || sx < 0 || sy < 0)
-    throw Error(path,
+    throw Error(ErrorKind::InvalidContent, path,
                 "not a QGIS georeferencer .points file: the header needs "
                 "mapX,mapY,sourceX,sourceY");
   RawGcpFile out;
@@ -198,7 +201,8 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
   for (const std::string& c : t.comments)
     if (out.srs.empty() && c.rfind("#CRS:", 0) == 0) out.srs = trim(c.substr(5));
   if (out.srs.empty())
-    throw Error(path, "the file has no '#CRS:' line: give the CRS of mapX,mapY with --gcp-srs");
+    throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.srs"),
+                "the file has no '#CRS:' line: give the CRS of mapX,mapY");
   for (const TextTable::Row& r : t.rows) {
     auto num = [&](int c) {
       return table_number(r.fields[static_cast<std::size_t>(c)], path, r.line,
@@ -206,7 +210,7 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
     };
     if (enable >= 0 && num(enable) == 0.0) continue;
     RawGcp g;
-    g.location = path + ", line " + std::to_string(r.line);
+    g.location = ErrorLocation(path, r.line);
     g.id = "line " + std::to_string(r.line);
     g.x = num(mx);
     g.y = num(my);

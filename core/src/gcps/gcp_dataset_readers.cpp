@@ -5,7 +5,9 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
+#include <filesystem>
 #include <mutex>
+#include <new>
 #include <nlohmann/json.hpp>
 
 #include "gcps/gcp_readers.hpp"
@@ -14,24 +16,27 @@
 
 namespace rfm::detail {
 
-RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& options) {
+namespace {
+
+RawGcpFile read_geojson_features(const std::string& path, const GcpReadOptions& options) {
   using nlohmann::json;
   json doc;
   try {
     doc = json::parse(read_text_file(path));
   } catch (const json::parse_error& e) {
-    throw Error(path, std::string("not valid JSON: ") + e.what());
+    throw Error(ErrorKind::InvalidContent, path, std::string("not valid JSON: ") + e.what());
   }
   if (!doc.is_object() || !doc.contains("features") || !doc["features"].is_array())
-    throw Error(path, "expected a GeoJSON FeatureCollection with a \"features\" array");
+    throw Error(ErrorKind::InvalidContent, path,
+                "expected a GeoJSON FeatureCollection with a \"features\" array");
   RawGcpFile out;
   out.convention = PixelConvention::Center;  // orthority: (0,0) = centre of the first pixel
   out.srs = options.srs;
   std::size_t i = 0;
   for (const json& f : doc["features"]) {
-    const std::string where = path + ", feature " + std::to_string(i++);
+    const ErrorLocation where = ErrorLocation(path).with_item("feature " + std::to_string(i++));
     auto fail = [&](const std::string& key, const std::string& what) {
-      throw Error(where + ", key " + key, what);
+      throw Error(ErrorKind::InvalidContent, where.with_key(key), what);
     };
     if (!f.is_object() || !f.contains("properties") || !f["properties"].is_object())
       fail("properties", "expected an object with \"ji\": [column, row]");
@@ -62,14 +67,31 @@ RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& opti
   return out;
 }
 
+}  // namespace
+
+RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& options) {
+  try {
+    return read_geojson_features(path, options);
+  } catch (const nlohmann::json::exception& e) {
+    // Every access is checked first; a value nlohmann still refuses (e.g.
+    // text that is not UTF-8) is bad content, not an internal error.
+    throw Error(ErrorKind::InvalidContent, path,
+                std::string("unexpected JSON content in the GeoJSON GCPs: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Io, path, "out of memory while reading the GeoJSON GCPs");
+  }
+}
+
 RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   CPLPopErrorHandler();
+  std::error_code ec;
   if (!ds)
-    throw Error(path,
+    throw Error(std::filesystem::is_regular_file(path, ec) ? ErrorKind::NotAModel : ErrorKind::Io,
+                path,
                 "cannot open it: not a CSV (.csv), QGIS (.points), GeoJSON (.geojson) "
                 "file, nor a dataset GDAL can read");
   RawGcpFile out;
@@ -82,7 +104,7 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
   for (int i = 0; i < n; ++i) all_zero = all_zero && gcps[i].dfGCPZ == 0.0;
   for (int i = 0; i < n; ++i) {
     RawGcp g;
-    g.location = path + ", GCP " + std::to_string(i);
+    g.location = ErrorLocation(path).with_item("GCP " + std::to_string(i));
     g.id = gcps[i].pszId && *gcps[i].pszId ? gcps[i].pszId : std::to_string(i);
     g.col = gcps[i].dfGCPPixel;
     g.row = gcps[i].dfGCPLine;
@@ -92,8 +114,10 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
     out.points.push_back(std::move(g));
   }
   GDALClose(ds);
-  if (n == 0) throw Error(path, "the dataset has no GCPs");
-  if (out.srs.empty()) throw Error(path, "the dataset's GCPs have no CRS: give it with --gcp-srs");
+  if (n == 0) throw Error(ErrorKind::NotAModel, path, "the dataset has no GCPs");
+  if (out.srs.empty())
+    throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.srs"),
+                "the dataset's GCPs have no CRS: give one");
   return out;
 }
 

@@ -37,13 +37,15 @@ std::string brief(const std::string& msg) {
 // Converts x, y, z in `srs` to lon, lat, ellipsoidal height (EPSG:4979).
 class ToWgs84 {
  public:
-  ToWgs84(const std::string& srs, const std::string& path) {
+  /// `where`: the file, with the option that gave the CRS when it did.
+  ToWgs84(const std::string& srs, const ErrorLocation& where) {
     CPLPushErrorHandler(CPLQuietErrorHandler);
     const OGRErr err = source_.SetFromUserInput(srs.c_str());
     CPLPopErrorHandler();
     if (err != OGRERR_NONE)
-      throw Error(path, "PROJ does not know the CRS '" + srs.substr(0, 80) +
-                            "' (expected e.g. EPSG:32633, a WKT or a PROJ string)");
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ does not know the CRS '" + srs.substr(0, 80) +
+                      "' (expected e.g. EPSG:32633, a WKT or a PROJ string)");
     source_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     target_.importFromEPSG(4979);
     target_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -57,12 +59,13 @@ class ToWgs84 {
     transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
     CPLPopErrorHandler();
     if (!transform_)
-      throw Error(path, "PROJ cannot transform from the CRS '" + srs.substr(0, 80) + "' to WGS84 " +
-                            "with ellipsoidal heights (EPSG:4979)" +
-                            (vertical ? " without ignoring the geoid (is the geoid grid "
-                                        "installed? projsync --file <grid>, or PROJ_NETWORK=ON)"
-                                      : "") +
-                            brief(CPLGetLastErrorMsg()));
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ cannot transform from the CRS '" + srs.substr(0, 80) + "' to WGS84 " +
+                      "with ellipsoidal heights (EPSG:4979)" +
+                      (vertical ? " without ignoring the geoid (is the geoid grid "
+                                  "installed? projsync --file <grid>, or PROJ_NETWORK=ON)"
+                                : "") +
+                      brief(CPLGetLastErrorMsg()));
   }
   bool transform(double& x, double& y, double& z) const {
     return transform_->Transform(1, &x, &y, &z) == TRUE && std::isfinite(x) && std::isfinite(y);
@@ -78,7 +81,7 @@ class ToWgs84 {
 PixelConvention pixel_convention_from_string(const std::string& s) {
   if (s == "corner") return PixelConvention::Corner;
   if (s == "center" || s == "centre") return PixelConvention::Center;
-  throw Error("pixel convention",
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("GcpReadOptions.pixel_convention"),
               "expected 'corner' (GDAL, (0,0) = top-left corner) or 'center' "
               "((0,0) = centre of the first pixel), found '" +
                   s + "'");
@@ -121,27 +124,30 @@ Gcps read_gcps(const std::string& path, const GcpReadOptions& options) {
       raw = detail::read_gdal_gcps(path, options);
       break;
   }
-  if (raw.points.empty()) throw Error(path, "no GCPs in the file");
+  if (raw.points.empty()) throw Error(ErrorKind::InvalidContent, path, "no GCPs in the file");
   const PixelConvention convention = options.pixel_convention.value_or(raw.convention);
   const double shift = convention == PixelConvention::Center ? 0.5 : 0.0;
 
   std::unique_ptr<ToWgs84> to_wgs84;
-  if (!raw.srs.empty()) to_wgs84 = std::make_unique<ToWgs84>(raw.srs, path);
+  if (!raw.srs.empty())
+    to_wgs84 = std::make_unique<ToWgs84>(
+        raw.srs, options.srs.empty() ? ErrorLocation(path)
+                                     : ErrorLocation(path).with_option("GcpReadOptions.srs"));
   std::unique_ptr<Dem> dem;
   const bool need_heights =
       std::any_of(raw.points.begin(), raw.points.end(), [](const auto& g) { return !g.z; });
   if (need_heights) {
     if (options.dem_path.empty())
       throw Error(
-          path,
+          ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.dem_path"),
           std::string("the GCPs have no heights (") + to_string(gcp_format_for(path)) +
               (gcp_format_for(path) == GcpFormat::Csv ? ": no h column or an empty cell" : "") +
-              "): give --dem DEM for ellipsoidal heights");
+              "): give a DEM for ellipsoidal heights");
     dem = std::make_unique<Dem>(options.dem_path, options.dem);
   }
 
   Gcps out;
-  std::map<std::string, std::string> seen;  // id -> location
+  std::map<std::string, ErrorLocation> seen;  // id -> location
   for (const detail::RawGcp& r : raw.points) {
     Gcp g;
     g.location = r.location;
@@ -153,37 +159,42 @@ Gcps read_gcps(const std::string& path, const GcpReadOptions& options) {
     p.row = r.row + shift;
     double x = r.x, y = r.y, z = r.z.value_or(0.0);
     if (to_wgs84 && !to_wgs84->transform(x, y, z))
-      throw Error(r.location, "PROJ cannot transform (" + format_double(r.x) + ", " +
-                                  format_double(r.y) + ") from the GCP CRS to WGS84");
+      throw Error(ErrorKind::InvalidContent, r.location,
+                  "PROJ cannot transform (" + format_double(r.x) + ", " + format_double(r.y) +
+                      ") from the GCP CRS to WGS84");
     if (!to_wgs84 && (std::fabs(y) > 90.0 || std::fabs(x) > 360.0))
-      throw Error(r.location, "lon " + format_double(x) + ", lat " + format_double(y) +
-                                  " are not WGS84 degrees; for projected x,y give --gcp-srs");
+      throw Error(ErrorKind::InvalidContent, r.location.with_option("GcpReadOptions.srs"),
+                  "lon " + format_double(x) + ", lat " + format_double(y) +
+                      " are not WGS84 degrees; for projected x,y give their CRS");
     p.lon = x;
     p.lat = y;
     p.height = z;
     if (!r.z) {
       const DemSample s = dem->sample(p.lon, p.lat);
       if (!s.ok())
-        throw Error(r.location, std::string("no height from the DEM ") + options.dem_path +
-                                    " at (" + format_double(p.lon) + ", " + format_double(p.lat) +
-                                    "): " + to_string(s.status));
+        throw Error(ErrorKind::InvalidContent, r.location,
+                    std::string("no height from the DEM ") + options.dem_path + " at (" +
+                        format_double(p.lon) + ", " + format_double(p.lat) +
+                        "): " + to_string(s.status));
       p.height = s.height;
     }
-    if (!std::isfinite(p.height)) throw Error(r.location, "the height is not a finite number");
+    if (!std::isfinite(p.height))
+      throw Error(ErrorKind::InvalidContent, r.location, "the height is not a finite number");
     if (!r.id.empty()) {
       const auto [it, inserted] = seen.emplace(r.id, r.location);
       if (!inserted)
-        throw Error(r.location, "duplicate id '" + r.id + "' (first at " + it->second + ")");
+        throw Error(ErrorKind::InvalidContent, r.location,
+                    "duplicate id '" + r.id + "' (first at " + it->second.text() + ")");
     }
     if (options.image_box && !options.allow_outside) {
       const ImageBox& b = *options.image_box;
       if (p.col < b.min_col || p.col > b.max_col || p.row < b.min_row || p.row > b.max_row)
-        throw Error(r.location, "GCP '" + r.id + "' at pixel (" + format_double(p.col) + ", " +
-                                    format_double(p.row) + ") is outside the image (columns " +
-                                    format_double(b.min_col) + ".." + format_double(b.max_col) +
-                                    ", rows " + format_double(b.min_row) + ".." +
-                                    format_double(b.max_row) +
-                                    "); check the pixel convention or use --allow-outside");
+        throw Error(
+            ErrorKind::InvalidContent, r.location.with_option("GcpReadOptions.allow_outside"),
+            "GCP '" + r.id + "' at pixel (" + format_double(p.col) + ", " + format_double(p.row) +
+                ") is outside the image (columns " + format_double(b.min_col) + ".." +
+                format_double(b.max_col) + ", rows " + format_double(b.min_row) + ".." +
+                format_double(b.max_row) + "); check the pixel convention or allow points outside");
     }
     out.push_back(std::move(g));
   }
@@ -198,7 +209,7 @@ void split_gcps(const Gcps& gcps, FitPoints& control, FitPoints& check) {
 
 void withhold_check_points(Gcps& gcps, double fraction, unsigned seed) {
   if (!(fraction >= 0.0 && fraction < 1.0))
-    throw Error("--check-fraction",
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("check_fraction"),
                 "expected a fraction in [0, 1), found " + format_double(fraction));
   std::vector<std::size_t> control;
   for (std::size_t i = 0; i < gcps.size(); ++i)

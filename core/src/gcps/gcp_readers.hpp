@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rfm/gcps/gcp_io.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm::detail {
 
@@ -17,7 +18,7 @@ struct RawGcp {
   std::string id;
   double sigma_px = 1.0;
   bool check = false;
-  std::string location;  ///< "file, line N"
+  ErrorLocation location;  ///< file and line, feature or GCP number
 };
 
 struct RawGcpFile {
@@ -46,7 +47,8 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
 RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& options);
 RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options);
 
-/// A number in a table cell, or rfm::Error naming file, line and column.
+/// A number in a table cell, or rfm::Error (invalid content) naming file,
+/// line and column.
 double table_number(const std::string& text, const std::string& path, int line,
                     const std::string& column);
 

@@ -141,11 +141,17 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   return approx;
 }
 
+// The serialized transformer `where` (an XML element of a VRT, no file of
+// its own) and its child `element`.
+ErrorLocation child_element(const char* where, const char* element) {
+  return ErrorLocation().with_item(where).with_element(element);
+}
+
 double parse_number(const CPLXMLNode* node, const char* element, const char* where) {
   const char* text = CPLGetXMLValue(node, element, nullptr);
   const std::optional<double> v = text ? parse_double(text) : std::nullopt;
   if (!v)
-    throw Error(std::string(where) + ", element " + element,
+    throw Error(ErrorKind::InvalidContent, child_element(where, element),
                 text ? std::string("expected a finite number, found '") + text + "'"
                      : std::string("missing"));
   return *v;
@@ -159,13 +165,13 @@ void* approx_deserialize(CPLXMLNode* node) {
       o.knot_spacing = static_cast<int>(parse_number(node, "KnotSpacing", kApproxElement));
     o.terrain = CPLTestBool(CPLGetXMLValue(node, "TerrainMode", "NO"));
     if (!(o.max_error >= 0.0) || o.knot_spacing < 1)
-      throw Error(std::string(kApproxElement),
+      throw Error(ErrorKind::InvalidContent, ErrorLocation().with_item(kApproxElement),
                   "MaxError must be >= 0 and KnotSpacing a positive integer");
     const CPLXMLNode* container = CPLGetXMLNode(node, "BaseTransformer");
     const CPLXMLNode* child = container ? container->psChild : nullptr;
     while (child && child->eType != CXT_Element) child = child->psNext;
     if (!child)
-      throw Error(std::string(kApproxElement) + ", element BaseTransformer",
+      throw Error(ErrorKind::InvalidContent, child_element(kApproxElement, "BaseTransformer"),
                   "missing the base transformer");
     GDALTransformerFunc func = nullptr;
     void* base = nullptr;
@@ -436,10 +442,12 @@ CPLXMLNode* serialize(const RfmTransformer& t) {
 }
 
 std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
-  const std::string where = kTransformerElement;
   const char* json = CPLGetXMLValue(node, "Model", nullptr);
-  if (!json) throw Error(where + ", element Model", "missing (the model as rfm-model JSON)");
-  RfmModel model = parse_json_model(json, where + ", element Model");
+  if (!json)
+    throw Error(ErrorKind::InvalidContent, child_element(kTransformerElement, "Model"),
+                "missing (the model as rfm-model JSON)");
+  RfmModel model = parse_json_model(
+      json, ErrorLocation().with_item(std::string(kTransformerElement) + ".Model"));
   RfmTransformerOptions o;
   if (CPLGetXMLValue(node, "Height", nullptr))
     o.heights.constant = parse_number(node, "Height", kTransformerElement);
@@ -450,7 +458,7 @@ std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
     if (EQUAL(interp.c_str(), "cubic"))
       d.interpolation = DemInterpolation::Cubic;
     else if (!EQUAL(interp.c_str(), "bilinear"))
-      throw Error(where + ", element DEMInterpolation",
+      throw Error(ErrorKind::InvalidContent, child_element(kTransformerElement, "DEMInterpolation"),
                   "expected bilinear or cubic, found '" + interp + "'");
     if (CPLGetXMLValue(node, "DEMBand", nullptr))
       d.band = static_cast<int>(parse_number(node, "DEMBand", kTransformerElement));

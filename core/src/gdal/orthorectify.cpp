@@ -19,6 +19,7 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,11 +39,11 @@ struct SrsDeleter {
 };
 using SrsPtr = std::unique_ptr<void, SrsDeleter>;
 
-SrsPtr make_srs(const std::string& text, const std::string& where) {
+SrsPtr make_srs(const std::string& text, const ErrorLocation& where) {
   OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
   if (OSRSetFromUserInput(s, text.c_str()) != OGRERR_NONE) {
     OSRDestroySpatialReference(s);
-    throw Error(where, "GDAL does not understand the CRS '" + text + "'");
+    throw Error(ErrorKind::Unsupported, where, "GDAL does not understand the CRS '" + text + "'");
   }
   OSRSetAxisMappingStrategy(s, OAMS_TRADITIONAL_GIS_ORDER);
   return SrsPtr(s);
@@ -81,9 +82,10 @@ GDALResampleAlg resample_alg(const std::string& name) {
                                                                   {"sum", GRA_Sum}};
   for (const auto& [n, a] : kAlgs)
     if (EQUAL(n, name.c_str())) return a;
-  throw Error("-r", "unknown resampling '" + name +
-                        "'; expected near, bilinear, cubic, cubicspline, lanczos, average, rms, "
-                        "mode, max, min, med, q1, q3 or sum");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resampling"),
+              "unknown resampling '" + name +
+                  "'; expected near, bilinear, cubic, cubicspline, lanczos, average, rms, "
+                  "mode, max, min, med, q1, q3 or sum");
 }
 
 // A temporary path next to `target` with the same extension.
@@ -109,7 +111,9 @@ class TemporaryOutput {
   void commit(const std::string& target) {
     std::error_code ec;
     fs::rename(path_, target, ec);
-    if (ec) throw Error(target, "cannot rename the temporary output into place: " + ec.message());
+    if (ec)
+      throw Error(ErrorKind::Io, target,
+                  "cannot rename the temporary output into place: " + ec.message());
     fs::remove(path_ + ".aux.xml", ec);
     path_.clear();
   }
@@ -140,10 +144,12 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   void* genimg =
       GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt);
   if (!genimg)
-    throw Error("GDAL", "cannot create the GenImgProj transformer: " + last_gdal_error());
+    throw Error(ErrorKind::Unsupported, {},
+                "GDAL: cannot create the GenImgProj transformer: " + last_gdal_error());
   CPLXMLNode* tree = GDALSerializeTransformer(GDALGenImgProjTransform, genimg);
   GDALDestroyGenImgProjTransformer(genimg);
-  if (!tree) throw Error("GDAL", "cannot serialize the GenImgProj transformer");
+  if (!tree)
+    throw Error(ErrorKind::Unsupported, {}, "GDAL: cannot serialize the GenImgProj transformer");
   for (const char* name : {"SrcGeoTransform", "SrcInvGeoTransform"})
     if (CPLXMLNode* n = CPLGetXMLNode(tree, name)) {
       CPLRemoveXMLChild(tree, n);
@@ -160,7 +166,8 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   const CPLErr err = GDALDeserializeTransformer(tree, &func, &arg);
   CPLDestroyXMLNode(tree);
   if (err != CE_None || !arg)
-    throw Error("GDAL", "cannot build GenImgProj with the RFM source: " + last_gdal_error());
+    throw Error(ErrorKind::Unsupported, {},
+                "GDAL: cannot build GenImgProj with the RFM source: " + last_gdal_error());
   if (max_error > 0.0) {
     gdal::ApproxOptions o;
     o.max_error = max_error;
@@ -175,24 +182,31 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
 
 OrthoResult orthorectify(const OrthoOptions& opt) {
   if (opt.format != "GTiff" && opt.format != "VRT")
-    throw Error("-of", "expected GTiff or VRT, found '" + opt.format + "'");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.format"),
+                "expected GTiff or VRT, found '" + opt.format + "'");
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(opt.output_path, "the output exists; give -overwrite to replace it");
-  if (!(opt.max_error >= 0.0)) throw Error("-et", "the error threshold must be >= 0");
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_option("overwrite"),
+                "the output exists; refusing to replace it");
+  if (!(opt.max_error >= 0.0))
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.max_error"),
+                "the error threshold must be >= 0");
   const GDALResampleAlg alg = resample_alg(opt.resampling);
   GDALAllRegister();
 
   // The image.
   CPLErrorReset();
   GDALDatasetH src = GDALOpen(absolute(opt.image_path).c_str(), GA_ReadOnly);
-  if (!src) throw Error(opt.image_path, "GDAL cannot open the image: " + last_gdal_error());
+  if (!src)
+    throw Error(detail::open_failure_kind(absolute(opt.image_path)), opt.image_path,
+                "GDAL cannot open the image: " + last_gdal_error());
   struct SrcCloser {
     GDALDatasetH ds;
     ~SrcCloser() { GDALClose(ds); }
   } src_closer{src};
   const int src_w = GDALGetRasterXSize(src), src_h = GDALGetRasterYSize(src);
   const int bands = GDALGetRasterCount(src);
-  if (bands < 1) throw Error(opt.image_path, "the image has no raster band");
+  if (bands < 1)
+    throw Error(ErrorKind::InvalidContent, opt.image_path, "the image has no raster band");
 
   // The model and the heights.
   RfmModel model;
@@ -202,8 +216,12 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     try {
       model = read_model(opt.image_path, ModelFormat::GdalDataset);
     } catch (const Error& e) {
-      throw Error(opt.image_path,
-                  std::string("no RPC found for the image (give --model MODEL): ") + e.what());
+      // The image is the input here, not a candidate model: an image
+      // without RPC needs the model option, whatever read_model called it.
+      const bool about_the_image = e.location().text() == opt.image_path;
+      throw Error(ErrorKind::InvalidContent,
+                  ErrorLocation(opt.image_path).with_option("OrthoOptions.model_path"),
+                  "no RPC found for the image: " + (about_the_image ? e.message() : e.what()));
     }
   }
   RfmTransformerOptions topt;
@@ -212,15 +230,16 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   const RfmTransformer transformer(model, topt);
 
   // Output CRS and the transformations between it and lon/lat.
-  SrsPtr target = make_srs(opt.target_srs, "-t_srs");
-  SrsPtr wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  SrsPtr target = make_srs(opt.target_srs, ErrorLocation().with_option("OrthoOptions.target_srs"));
+  SrsPtr wgs84 = make_srs("EPSG:4326", {});
   const std::string target_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(target.get()));
   CtPtr to_target(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(wgs84.get()),
                                                  static_cast<OGRSpatialReferenceH>(target.get())));
   CtPtr to_lonlat(OCTNewCoordinateTransformation(static_cast<OGRSpatialReferenceH>(target.get()),
                                                  static_cast<OGRSpatialReferenceH>(wgs84.get())));
   if (!to_target || !to_lonlat)
-    throw Error("-t_srs", "no transformation between EPSG:4326 and '" + opt.target_srs + "'");
+    throw Error(ErrorKind::Unsupported, ErrorLocation().with_option("OrthoOptions.target_srs"),
+                "no transformation between EPSG:4326 and '" + opt.target_srs + "'");
 
   // The footprint: the image border on the heights (21 points a side).
   std::vector<double> fx, fy;
@@ -233,14 +252,15 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
       GroundPoint g;
       if (!transformer.image_to_ground(p[0], p[1], 0.0, g)) {
         if (transformer.dem())
-          throw Error(transformer.dem()->path(),
+          throw Error(ErrorKind::Numerical, transformer.dem()->path(),
                       "the DEM does not cover the image footprint: the line of sight of image "
                       "point (" +
                           std::to_string(p[0]) + ", " + std::to_string(p[1]) +
                           ") does not meet it (give a DEM that covers the scene, or a fallback "
                           "height)");
-        throw Error(model.source_path, "the model cannot map image point (" + std::to_string(p[0]) +
-                                           ", " + std::to_string(p[1]) + ") to the ground");
+        throw Error(ErrorKind::Numerical, model.source_path,
+                    "the model cannot map image point (" + std::to_string(p[0]) + ", " +
+                        std::to_string(p[1]) + ") to the ground");
       }
       fx.push_back(g.lon);
       fy.push_back(g.lat);
@@ -251,7 +271,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   if (!OCTTransformEx(static_cast<OGRCoordinateTransformationH>(to_target.get()),
                       static_cast<int>(tx.size()), tx.data(), ty.data(), nullptr, ok.data()) ||
       std::find(ok.begin(), ok.end(), 0) != ok.end())
-    throw Error("-t_srs", "the image footprint cannot be transformed to '" + opt.target_srs + "'");
+    throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.target_srs"),
+                "the image footprint cannot be transformed to '" + opt.target_srs + "'");
   const double fminx = *std::min_element(tx.begin(), tx.end());
   const double fmaxx = *std::max_element(tx.begin(), tx.end());
   const double fminy = *std::min_element(ty.begin(), ty.end());
@@ -262,7 +283,9 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   if (opt.resolution) {
     resx = (*opt.resolution)[0];
     resy = (*opt.resolution)[1];
-    if (!(resx > 0) || !(resy > 0)) throw Error("-tr", "the resolution must be positive");
+    if (!(resx > 0) || !(resy > 0))
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resolution"),
+                  "the resolution must be positive");
   } else {
     GroundPoint g[3];
     const double c[3][2] = {
@@ -271,7 +294,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     int s[3];
     for (int i = 0; i < 3; ++i) {
       if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g[i]))
-        throw Error(opt.image_path, "cannot map the image centre to the ground");
+        throw Error(ErrorKind::Numerical, opt.image_path,
+                    "cannot map the image centre to the ground");
       x[i] = g[i].lon;
       y[i] = g[i].lat;
     }
@@ -279,7 +303,9 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
     resx = resy = std::sqrt(area);
     if (!(resx > 0) || !std::isfinite(resx))
-      throw Error(opt.image_path, "cannot derive a pixel size; give -tr");
+      throw Error(ErrorKind::Numerical,
+                  ErrorLocation(opt.image_path).with_option("OrthoOptions.resolution"),
+                  "cannot derive a pixel size; give one");
   }
   double minx = fminx, miny = fminy, maxx = fmaxx, maxy = fmaxy;
   if (opt.extent) {
@@ -288,7 +314,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     maxx = (*opt.extent)[2];
     maxy = (*opt.extent)[3];
     if (!(maxx > minx) || !(maxy > miny))
-      throw Error("-te", "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.extent"),
+                  "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
   }
   const double wd = (maxx - minx) / resx, hd = (maxy - miny) / resy;
   OrthoResult result;
@@ -296,8 +323,9 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   result.width = static_cast<int>(opt.extent ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
   result.height = static_cast<int>(opt.extent ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
   if (result.width < 1 || result.height < 1 || wd > 1e6 || hd > 1e6)
-    throw Error("-te/-tr", "the output grid would be " + std::to_string(wd) + " x " +
-                               std::to_string(hd) + " pixels");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resolution"),
+                "the output grid (extent / resolution) would be " + std::to_string(wd) + " x " +
+                    std::to_string(hd) + " pixels");
   result.geotransform = {minx, resx, 0.0, maxy, 0.0, -resy};
   result.srs_wkt = target_wkt;
 
@@ -330,11 +358,13 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
              std::to_string(c) + " .. " + std::to_string(e);
     };
     if (lo0 > lo1 || lo1 < d.min_lon || lo0 > d.max_lon || la1 < d.min_lat || la0 > d.max_lat)
-      throw Error(model.source_path.empty() ? opt.image_path : model.source_path,
+      throw Error(ErrorKind::Numerical,
+                  model.source_path.empty() ? opt.image_path : model.source_path,
                   "the model's ground domain (" + text(d.min_lon, d.max_lon, d.min_lat, d.max_lat) +
                       ") misses the output area (" + text(lo0, lo1, la0, la1) + ")");
     if (maxx < fminx || minx > fmaxx || maxy < fminy || miny > fmaxy)
-      throw Error("-te", "the output area does not overlap the image footprint");
+      throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.extent"),
+                  "the output area does not overlap the image footprint");
   }
 
   // The warp.
@@ -368,7 +398,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
       CPLFree(key);
       GDALDestroyTransformer(targ);
       GDALDestroyWarpOptions(wo);
-      throw Error("-wo", "expected KEY=VALUE, found '" + kv + "'");
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.warp_options"),
+                  "expected KEY=VALUE, found '" + kv + "'");
     }
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
     CPLFree(key);
@@ -392,7 +423,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     GDALDatasetH vrt = GDALCreateWarpedVRT(src, result.width, result.height, gt, wo);
     GDALDestroyWarpOptions(wo);
     if (!vrt)
-      throw Error(opt.output_path, "GDAL cannot create the warped VRT: " + last_gdal_error());
+      throw Error(ErrorKind::Io, opt.output_path,
+                  "GDAL cannot create the warped VRT: " + last_gdal_error());
     GDALSetProjection(vrt, target_wkt.c_str());
     if (has_nodata)
       for (int b = 1; b <= bands; ++b) GDALSetRasterNoDataValue(GDALGetRasterBand(vrt, b), nodata);
@@ -402,7 +434,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     const std::string text = (xml && xml[0]) ? xml[0] : "";
     GDALSetDescription(vrt, "");
     GDALClose(vrt);
-    if (text.empty()) throw Error(opt.output_path, "GDAL did not serialize the warped VRT");
+    if (text.empty())
+      throw Error(ErrorKind::Io, opt.output_path, "GDAL did not serialize the warped VRT");
     write_file_atomically(opt.output_path, text, opt.overwrite);
     return result;
   }
@@ -416,7 +449,8 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   if (!dst) {
     GDALDestroyTransformer(targ);
     GDALDestroyWarpOptions(wo);
-    throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the output: " + last_gdal_error());
   }
   GDALSetGeoTransform(dst, gt);
   GDALSetProjection(dst, target_wkt.c_str());
@@ -438,12 +472,13 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   GDALDestroyWarpOptions(wo);
   GDALFlushCache(dst);
   GDALClose(dst);
-  if (err != CE_None) throw Error(opt.output_path, "the warp failed: " + warp_error);
+  if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
   const gdal::ApproxCounters after = gdal::approx_counters();
   result.points = after.points - before.points;
   result.exact_points = after.exact - before.exact;
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(opt.output_path, "the output appeared meanwhile; give -overwrite to replace it");
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_option("overwrite"),
+                "the output appeared meanwhile; refusing to replace it");
   tmp.commit(opt.output_path);
   return result;
 }

@@ -79,10 +79,12 @@ bool evaluate_normalized(const RfmModel& m, double l, double p, double h, Normal
 
 ImageToGround::ImageToGround(const RfmModel& model, InverseOptions options)
     : model_(model), options_(options) {
-  if (!(options_.pixel_tolerance > 0.0) || options_.max_iterations < 1)
-    throw Error("InverseOptions", "pixel_tolerance must be > 0 and max_iterations >= 1 (found " +
-                                      std::to_string(options_.pixel_tolerance) + ", " +
-                                      std::to_string(options_.max_iterations) + ")");
+  if (!(options_.pixel_tolerance > 0.0))
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("InverseOptions.pixel_tolerance"),
+                "must be > 0, found " + std::to_string(options_.pixel_tolerance));
+  if (options_.max_iterations < 1)
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("InverseOptions.max_iterations"),
+                "must be >= 1, found " + std::to_string(options_.max_iterations));
   const Normalization& n = model_.norm;
   const GroundBox dom = model_.ground_domain();
   // A cubic least-squares fit of the inverse (u, v, h) -> (l, p) on a grid over

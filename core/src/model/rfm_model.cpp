@@ -23,7 +23,8 @@ Denominator denominator_from_string(const std::string& s) {
   if (s == "separate") return Denominator::Separate;
   if (s == "common") return Denominator::Common;
   if (s == "none") return Denominator::None;
-  throw Error("denominator", "expected 'separate', 'common' or 'none', found '" + s + "'");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("FitOptions.denominator"),
+              "expected 'separate', 'common' or 'none', found '" + s + "'");
 }
 
 namespace {
@@ -42,14 +43,16 @@ bool is_unit_polynomial(const Coefficients& c) {
   return true;
 }
 
-void require_finite(const std::string& where, const char* key, double v) {
+void require_finite(const ErrorLocation& where, const char* key, double v) {
   if (!std::isfinite(v))
-    throw Error(where + ", key " + key, "expected a finite number, found " + std::to_string(v));
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                "expected a finite number, found " + std::to_string(v));
 }
 
-void require_scale(const std::string& where, const char* key, double v) {
+void require_scale(const ErrorLocation& where, const char* key, double v) {
   require_finite(where, key, v);
-  if (v == 0.0) throw Error(where + ", key " + key, "a scale must not be zero");
+  if (v == 0.0)
+    throw Error(ErrorKind::InvalidContent, where.with_key(key), "a scale must not be zero");
 }
 
 }  // namespace
@@ -93,7 +96,7 @@ ImageBox RfmModel::image_domain() const {
   return b;
 }
 
-void RfmModel::validate(const std::string& where) const {
+void RfmModel::validate(const ErrorLocation& where) const {
   require_finite(where, "LINE_OFF", norm.line_off);
   require_finite(where, "SAMP_OFF", norm.samp_off);
   require_finite(where, "LAT_OFF", norm.lat_off);
@@ -111,17 +114,17 @@ void RfmModel::validate(const std::string& where) const {
   for (const auto& [key, c] : polys) {
     for (int i = 0; i < kTermCount; ++i) {
       if (!std::isfinite((*c)[i]))
-        throw Error(where + ", key " + key + "_" + std::to_string(i + 1),
+        throw Error(ErrorKind::InvalidContent, where.with_key(key + ("_" + std::to_string(i + 1))),
                     "expected a finite number, found " + std::to_string((*c)[i]));
     }
   }
   double line_d = 0.0, samp_d = 0.0;
   denominators_at(*this, {norm.lon_off, norm.lat_off, norm.height_off}, line_d, samp_d);
   if (line_d == 0.0)
-    throw Error(where + ", key LINE_DEN_COEFF",
+    throw Error(ErrorKind::InvalidContent, where.with_key("LINE_DEN_COEFF"),
                 "the line denominator is zero at the domain centre");
   if (samp_d == 0.0)
-    throw Error(where + ", key SAMP_DEN_COEFF",
+    throw Error(ErrorKind::InvalidContent, where.with_key("SAMP_DEN_COEFF"),
                 "the sample denominator is zero at the domain centre");
 }
 

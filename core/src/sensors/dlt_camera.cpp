@@ -21,16 +21,17 @@ double dot(const CartesianPoint& a, const CartesianPoint& b) {
 DltCamera::DltCamera(CartesianCrs crs, int width, int height, const DltParameters& parameters)
     : SensorModel(std::move(crs), width, height), l_(parameters) {
   for (double v : l_)
-    if (!std::isfinite(v)) throw Error("DLT camera", "every parameter must be finite");
+    if (!std::isfinite(v))
+      throw Error(ErrorKind::InvalidContent, {}, "DLT camera: every parameter must be finite");
   // Rows of M (the left 3x3 of P = [M | m4]); the centre C solves M C = -m4.
   const CartesianPoint r1{l_[0], l_[1], l_[2]}, r2{l_[4], l_[5], l_[6]}, r3{l_[8], l_[9], l_[10]};
   const CartesianPoint c23 = cross(r2, r3), c31 = cross(r3, r1), c12 = cross(r1, r2);
   const double det = dot(r1, c23);
   const double scale = std::sqrt(dot(r1, r1) * dot(r2, r2) * dot(r3, r3));
   if (!(std::abs(det) > 1e-12 * scale))
-    throw Error(
-        "DLT camera",
-        "the parameters L1-L3, L5-L7, L9-L11 are linearly dependent: no perspective centre");
+    throw Error(ErrorKind::InvalidContent, {},
+                "DLT camera: the parameters L1-L3, L5-L7, L9-L11 are linearly dependent: no "
+                "perspective centre");
   // Cramer: C = -(m4_1 c23 + m4_2 c31 + m4_3 c12) / det, m4 = (L4, L8, 1).
   const double a = l_[3], b = l_[7], c = 1.0;
   centre_ = {-(a * c23.x + b * c31.x + c * c12.x) / det, -(a * c23.y + b * c31.y + c * c12.y) / det,
@@ -39,7 +40,9 @@ DltCamera::DltCamera(CartesianCrs crs, int width, int height, const DltParameter
 
 ImagePoint DltCamera::ground_to_image(const CartesianPoint& g) const {
   const double den = l_[8] * g.x + l_[9] * g.y + l_[10] * g.z + 1.0;
-  if (den == 0.0) throw Error("DLT camera", "the ground point lies on the vanishing plane");
+  if (den == 0.0)
+    throw Error(ErrorKind::Numerical, {},
+                "DLT camera: the ground point lies on the vanishing plane");
   return {(l_[0] * g.x + l_[1] * g.y + l_[2] * g.z + l_[3]) / den,
           (l_[4] * g.x + l_[5] * g.y + l_[6] * g.z + l_[7]) / den};
 }

@@ -80,9 +80,9 @@ FrameCamera::FrameCamera(CartesianCrs crs, int width, int height, InteriorOrient
       exterior_(exterior),
       rotation_(rotation_from_angles(exterior.angles_deg, exterior.convention)) {
   if (!(interior_.focal_length_mm > 0.0))
-    throw Error("frame camera", "the focal length must be positive");
+    throw Error(ErrorKind::InvalidContent, {}, "frame camera: the focal length must be positive");
   if (!(interior_.pixel_size_mm > 0.0))
-    throw Error("frame camera", "the pixel size must be positive");
+    throw Error(ErrorKind::InvalidContent, {}, "frame camera: the pixel size must be positive");
 }
 
 ImagePlanePoint FrameCamera::distort(const ImagePlanePoint& ideal) const {
@@ -127,9 +127,10 @@ ImagePlanePoint FrameCamera::undistort(const ImagePlanePoint& observed) const {
   const ImagePlanePoint back = distort({interior_.x0_mm + f * xn, interior_.y0_mm + f * yn});
   if (std::hypot(back.x - observed.x, back.y - observed.y) < 1e-6 * interior_.pixel_size_mm)
     return {interior_.x0_mm + f * xn, interior_.y0_mm + f * yn};
-  throw Error("frame camera", "the lens distortion cannot be inverted at image-plane point (" +
-                                  std::to_string(observed.x) + ", " + std::to_string(observed.y) +
-                                  ") mm; expected a distortion that is monotonic over the image");
+  throw Error(ErrorKind::Numerical, {},
+              "frame camera: the lens distortion cannot be inverted at image-plane point (" +
+                  std::to_string(observed.x) + ", " + std::to_string(observed.y) +
+                  ") mm; expected a distortion that is monotonic over the image");
 }
 
 ImagePoint FrameCamera::ground_to_image(const CartesianPoint& ground) const {
@@ -138,7 +139,8 @@ ImagePoint FrameCamera::ground_to_image(const CartesianPoint& ground) const {
       collinearity(ground, exterior_.position, rotation_, interior_.focal_length_mm,
                    interior_.x0_mm, interior_.y0_mm, &w);
   if (!(w < 0.0))
-    throw Error("frame camera", "the ground point is not in front of the camera (w >= 0)");
+    throw Error(ErrorKind::Numerical, {},
+                "frame camera: the ground point is not in front of the camera (w >= 0)");
   return image_plane_to_pixel(distort(ideal), width(), height(), interior_.pixel_size_mm);
 }
 

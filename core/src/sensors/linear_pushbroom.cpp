@@ -15,11 +15,13 @@ LinearPushbroom::LinearPushbroom(CartesianCrs crs, int width, int height,
       exterior_(exterior),
       motion_(motion) {
   if (!(interior_.focal_length_mm > 0.0))
-    throw Error("linear pushbroom", "the focal length must be positive");
+    throw Error(ErrorKind::InvalidContent, {},
+                "linear pushbroom: the focal length must be positive");
   if (!(interior_.pixel_size_mm > 0.0))
-    throw Error("linear pushbroom", "the pixel size must be positive");
+    throw Error(ErrorKind::InvalidContent, {}, "linear pushbroom: the pixel size must be positive");
   if (!interior_.distortion.is_zero())
-    throw Error("linear pushbroom", "lens distortion is only supported for frame cameras");
+    throw Error(ErrorKind::Unsupported, {},
+                "linear pushbroom: lens distortion is only supported for frame cameras");
 }
 
 CartesianPoint LinearPushbroom::position_at(double t) const {
@@ -70,8 +72,9 @@ ImagePoint LinearPushbroom::ground_to_image(const CartesianPoint& ground) const 
     t_prev = t, g_prev = g, w_prev = w;
   }
   if (!found)
-    throw Error("linear pushbroom",
-                "no instant within three image heights of the image sees the ground point (" +
+    throw Error(ErrorKind::Numerical, {},
+                "linear pushbroom: no instant within three image heights of the image sees the "
+                "ground point (" +
                     std::to_string(ground.x) + ", " + std::to_string(ground.y) + ", " +
                     std::to_string(ground.z) + ") on the sensor line");
   // Illinois variant of regula falsi: superlinear, never leaves the bracket.

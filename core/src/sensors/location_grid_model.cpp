@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 
 namespace rfm {
 
@@ -36,23 +37,29 @@ LocationGridModel::LocationGridModel(LocationGrid grid, int width, int height,
       grid_(std::move(grid)),
       where_(where) {
   if (grid_.nx < 2 || grid_.ny < 2)
-    throw Error(where, "a location grid needs at least 2 x 2 nodes");
-  if (grid_.heights.size() < 2) throw Error(where, "a location grid needs at least 2 altitudes");
+    throw Error(ErrorKind::InvalidContent, where, "a location grid needs at least 2 x 2 nodes");
+  if (grid_.heights.size() < 2)
+    throw Error(ErrorKind::InvalidContent, where, "a location grid needs at least 2 altitudes");
   if (grid_.lon.size() != grid_.heights.size() || grid_.lat.size() != grid_.heights.size())
-    throw Error(where, "one longitude and one latitude grid are needed per altitude");
+    throw Error(ErrorKind::InvalidContent, where,
+                "one longitude and one latitude grid are needed per altitude");
   for (std::size_t k = 0; k < grid_.heights.size(); ++k) {
     if (k > 0 && !(grid_.heights[k] > grid_.heights[k - 1]))
-      throw Error(where, "altitudes out of order: " + std::to_string(grid_.heights[k]) +
-                             " m after " + std::to_string(grid_.heights[k - 1]) + " m");
+      throw Error(ErrorKind::InvalidContent, where,
+                  "altitudes out of order: " + std::to_string(grid_.heights[k]) + " m after " +
+                      std::to_string(grid_.heights[k - 1]) + " m");
     const std::size_t n = static_cast<std::size_t>(grid_.nx) * static_cast<std::size_t>(grid_.ny);
     if (grid_.lon[k].size() != n || grid_.lat[k].size() != n)
-      throw Error(where, "grid size mismatch at altitude " + std::to_string(grid_.heights[k]));
+      throw Error(ErrorKind::InvalidContent, where,
+                  "grid size mismatch at altitude " + std::to_string(grid_.heights[k]));
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(grid_.lon[k][i]) || !std::isfinite(grid_.lat[k][i]))
-        throw Error(where, "non-finite node at altitude " + std::to_string(grid_.heights[k]) +
-                               " m (node " + std::to_string(i) + ")");
+        throw Error(ErrorKind::InvalidContent, where,
+                    "non-finite node at altitude " + std::to_string(grid_.heights[k]) +
+                        " m (node " + std::to_string(i) + ")");
   }
-  if (!(grid_.dx != 0.0) || !(grid_.dy != 0.0)) throw Error(where, "zero node spacing");
+  if (!(grid_.dx != 0.0) || !(grid_.dy != 0.0))
+    throw Error(ErrorKind::InvalidContent, where, "zero node spacing");
 }
 
 CartesianPoint LocationGridModel::layer_point(const ImagePoint& image, std::size_t k) const {
@@ -139,7 +146,8 @@ ImagePoint LocationGridModel::ground_to_image(const CartesianPoint& ground) cons
   // The piecewise cubic's Jacobian jumps slightly at cell edges; a last
   // step this small is converged for any use.
   if (last < 1e-6) return p;
-  throw Error(where_, "the ground point is not imaged by the location grid (no convergence)");
+  throw Error(ErrorKind::Numerical, where_,
+              "the ground point is not imaged by the location grid (no convergence)");
 }
 
 bool is_location_grid(const std::string& path) {
@@ -156,16 +164,17 @@ std::unique_ptr<LocationGridModel> read_location_grid(const std::string& path, i
   CPLPushErrorHandler(CPLQuietErrorHandler);
   std::unique_ptr<void, DatasetCloser> ds(GDALOpen(path.c_str(), GA_ReadOnly));
   CPLPopErrorHandler();
-  if (!ds) throw Error(path, "GDAL cannot open the location grid");
+  if (!ds) throw Error(detail::open_failure_kind(path), path, "GDAL cannot open the location grid");
   const int bands = GDALGetRasterCount(ds.get());
   if (bands < 4 || bands % 2)
-    throw Error(path,
+    throw Error(ErrorKind::InvalidContent, path,
                 "expected an even number (>= 4) of bands (longitude, latitude per "
                 "altitude), found " +
                     std::to_string(bands));
   double gt[6];
   if (GDALGetGeoTransform(ds.get(), gt) != CE_None || gt[2] != 0.0 || gt[4] != 0.0)
-    throw Error(path, "expected a north-up geotransform placing the nodes in the image");
+    throw Error(ErrorKind::InvalidContent, path,
+                "expected a north-up geotransform placing the nodes in the image");
   LocationGrid grid;
   grid.nx = GDALGetRasterXSize(ds.get());
   grid.ny = GDALGetRasterYSize(ds.get());
@@ -179,20 +188,24 @@ std::unique_ptr<LocationGridModel> read_location_grid(const std::string& path, i
     const std::string key_lat = "ALTITUDE_B" + std::to_string(2 * k + 1);
     const char* a = GDALGetMetadataItem(ds.get(), key_lon.c_str(), nullptr);
     const char* b = GDALGetMetadataItem(ds.get(), key_lat.c_str(), nullptr);
-    if (!a || !b) throw Error(path + ", metadata " + (a ? key_lat : key_lon), "missing");
+    if (!a || !b)
+      throw Error(ErrorKind::InvalidContent,
+                  ErrorLocation(path, 0, a ? key_lat : key_lon, "metadata"), "missing");
     char* end = nullptr;
     const double ha = std::strtod(a, &end);
-    if (end == a || *end) throw Error(path + ", metadata " + key_lon, "expected a height");
+    if (end == a || *end)
+      throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 0, key_lon, "metadata"),
+                  "expected a height");
     const double hb = std::strtod(b, &end);
     if (end == b || *end || ha != hb)
-      throw Error(path + ", metadata " + key_lat,
+      throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 0, key_lat, "metadata"),
                   "expected the height of " + key_lon + " (" + a + "), found '" + b + "'");
     grid.heights.push_back(ha);
     for (int band = 0; band < 2; ++band) {
       std::vector<double> values(n);
       if (GDALRasterIO(GDALGetRasterBand(ds.get(), 2 * k + band + 1), GF_Read, 0, 0, grid.nx,
                        grid.ny, values.data(), grid.nx, grid.ny, GDT_Float64, 0, 0) != CE_None)
-        throw Error(path, "cannot read band " + std::to_string(2 * k + band + 1));
+        throw Error(ErrorKind::Io, path, "cannot read band " + std::to_string(2 * k + band + 1));
       (band == 0 ? grid.lon : grid.lat).push_back(std::move(values));
     }
   }

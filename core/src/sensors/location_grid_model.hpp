@@ -32,7 +32,7 @@ struct LocationGrid {
 
 class LocationGridModel : public SensorModel {
  public:
-  /// Throws rfm::Error(where, ...) on fewer than 2 x 2 nodes or 2 heights,
+  /// Throws rfm::Error (invalid content at `where`) on fewer than 2 x 2 nodes or 2 heights,
   /// heights not increasing, or non-finite values.
   LocationGridModel(LocationGrid grid, int width, int height, const std::string& where);
 

@@ -137,9 +137,9 @@ Quaternion slerp(const Quaternion& a, const Quaternion& bi, double s) {
 OrbitalPushbroom::OrbitalPushbroom(OrbitalPushbroomData data)
     : SensorModel(resolve_cartesian_crs("EPSG:4978", data.where), data.width, data.height),
       data_(std::move(data)) {
-  const std::string& where = data_.where;
+  const ErrorLocation where(data_.where);
   auto fail = [&](const std::string& element, const std::string& what) {
-    return Error(where + ", element " + element, what);
+    return Error(ErrorKind::InvalidContent, where.with_element(element), what);
   };
   // Ephemeris.
   const std::size_t min_eph = data_.ephemeris_interpolation == EphemerisInterpolation::Lagrange
@@ -473,17 +473,19 @@ ImagePoint OrbitalPushbroom::ground_to_image(const CartesianPoint& ground) const
     lo = hi;
     flo = fhi;
   }
-  throw Error(data_.where, "the ground point (" + number(ground.x) + ", " + number(ground.y) +
-                               ", " + number(ground.z) +
-                               ") is not imaged at any time of the ephemeris and attitude spans "
-                               "(rows " +
-                               number(min_row_) + " .. " + number(max_row_) + ")");
+  throw Error(ErrorKind::Numerical, data_.where,
+              "the ground point (" + number(ground.x) + ", " + number(ground.y) + ", " +
+                  number(ground.z) +
+                  ") is not imaged at any time of the ephemeris and attitude spans "
+                  "(rows " +
+                  number(min_row_) + " .. " + number(max_row_) + ")");
 }
 
 CartesianPoint OrbitalPushbroom::image_to_ground(const ImagePoint& image, double h) const {
   const double t = time_of_row(image.row);
   if (image.row < min_row_ || image.row > max_row_)
-    throw Error(data_.where + ", element " + data_.ephemeris_element,
+    throw Error(ErrorKind::Numerical,
+                ErrorLocation(data_.where).with_element(data_.ephemeris_element),
                 "image row " + number(image.row) + " (t = " + number(t) +
                     " s) is outside the ephemeris and attitude spans (rows " + number(min_row_) +
                     " .. " + number(max_row_) + ")");

@@ -11,10 +11,12 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <set>
 #include <vector>
 
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 #include "util/proj_handles.hpp"
 
 namespace rfm {
@@ -77,10 +79,11 @@ namespace {
 
 // The vertical conversion (DEM compound CRS -> WGS84 ellipsoidal heights)
 // that does not rely on a missing grid; throws naming the missing grids.
-PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const std::string& where,
+PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const ErrorLocation& where,
                               const double area[4]) {
   PjPtr target(proj_create(ctx, "EPSG:4979"));
-  if (!target) throw Error(where, "PROJ cannot create EPSG:4979: " + proj_error(ctx));
+  if (!target)
+    throw Error(ErrorKind::Unsupported, where, "PROJ cannot create EPSG:4979: " + proj_error(ctx));
   PJ_OPERATION_FACTORY_CONTEXT* fctx = proj_create_operation_factory_context(ctx, nullptr);
   proj_operation_factory_context_set_grid_availability_use(ctx, fctx,
                                                            PROJ_GRID_AVAILABILITY_USED_FOR_SORTING);
@@ -134,10 +137,10 @@ PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const std::stri
         ". Install the grid (Debian: apt install proj-data; or projsync --file <grid>; or "
         "download it into a directory on PROJ_DATA), or set assume_ellipsoidal if the heights "
         "are above the WGS84 ellipsoid";
-    throw Error(where, what);
+    throw Error(ErrorKind::Unsupported, where, what);
   }
   PjPtr normalized(proj_normalize_for_visualization(ctx, chosen.get()));
-  if (!normalized) throw Error(where, "PROJ: " + proj_error(ctx));
+  if (!normalized) throw Error(ErrorKind::Unsupported, where, "PROJ: " + proj_error(ctx));
   return normalized;
 }
 
@@ -147,34 +150,46 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
-  if (!ds) throw Error(path, "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+  if (!ds)
+    throw Error(detail::open_failure_kind(path), path,
+                "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
   struct Closer {
     GDALDatasetH h;
     ~Closer() { GDALClose(h); }
   } closer{ds};
   if (options_.band < 1 || options_.band > GDALGetRasterCount(ds))
-    throw Error(path, "no band " + std::to_string(options_.band) + " (the DEM has " +
-                          std::to_string(GDALGetRasterCount(ds)) + ")");
+    throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("DemOptions.band"),
+                "no band " + std::to_string(options_.band) + " (the DEM has " +
+                    std::to_string(GDALGetRasterCount(ds)) + ")");
   if (GDALGetGeoTransform(ds, raster->gt) != CE_None)
-    throw Error(path, "the DEM has no geotransform (a georeferenced raster is expected)");
+    throw Error(ErrorKind::InvalidContent, path,
+                "the DEM has no geotransform (a georeferenced raster is expected)");
   if (!GDALInvGeoTransform(raster->gt, raster->inv_gt))
-    throw Error(path, "the DEM's geotransform is not invertible");
+    throw Error(ErrorKind::InvalidContent, path, "the DEM's geotransform is not invertible");
   OGRSpatialReferenceH srs = GDALGetSpatialRef(ds);
-  if (!srs) throw Error(path, "the DEM has no CRS (expected e.g. EPSG:4326 or a UTM zone)");
+  if (!srs)
+    throw Error(ErrorKind::InvalidContent, path,
+                "the DEM has no CRS (expected e.g. EPSG:4326 or a UTM zone)");
   char* wkt = nullptr;
   const char* wkt_options[] = {"FORMAT=WKT2_2019", nullptr};
   if (OSRExportToWktEx(srs, &wkt, wkt_options) != OGRERR_NONE || !wkt)
-    throw Error(path, "cannot export the DEM's CRS as WKT");
+    throw Error(ErrorKind::Unsupported, path, "cannot export the DEM's CRS as WKT");
   raster->crs_wkt = wkt;
   CPLFree(wkt);
 
   raster->width = GDALGetRasterXSize(ds);
   raster->height = GDALGetRasterYSize(ds);
   GDALRasterBandH band = GDALGetRasterBand(ds, options_.band);
-  raster->values.resize(static_cast<std::size_t>(raster->width) * raster->height);
+  try {
+    raster->values.resize(static_cast<std::size_t>(raster->width) * raster->height);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Io, path,
+                "out of memory while reading the DEM (" + std::to_string(raster->width) + " x " +
+                    std::to_string(raster->height) + " pixels)");
+  }
   if (GDALRasterIO(band, GF_Read, 0, 0, raster->width, raster->height, raster->values.data(),
                    raster->width, raster->height, GDT_Float64, 0, 0) != CE_None)
-    throw Error(path,
+    throw Error(ErrorKind::Io, path,
                 "cannot read band " + std::to_string(options_.band) + ": " + CPLGetLastErrorMsg());
   int has_nodata = 0;
   double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
@@ -216,21 +231,24 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
   const Raster& r = *raster_;
   PJ_CONTEXT* ctx = projection_->ctx;
   PjPtr crs(proj_create(ctx, r.crs_wkt.c_str()));
-  if (!crs) throw Error(path_, "PROJ cannot read the DEM's CRS: " + proj_error(ctx));
+  if (!crs)
+    throw Error(ErrorKind::Unsupported, path_,
+                "PROJ cannot read the DEM's CRS: " + proj_error(ctx));
   PjPtr horizontal_crs;
   const bool compound = proj_get_type(crs.get()) == PJ_TYPE_COMPOUND_CRS;
   horizontal_crs.reset(compound ? proj_crs_get_sub_crs(ctx, crs.get(), 0)
                                 : proj_clone(ctx, crs.get()));
-  if (!horizontal_crs) throw Error(path_, "PROJ: " + proj_error(ctx));
+  if (!horizontal_crs) throw Error(ErrorKind::Unsupported, path_, "PROJ: " + proj_error(ctx));
   {
     PjPtr wgs84(proj_create(ctx, "EPSG:4326"));
     PjPtr op(
         proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), horizontal_crs.get(), nullptr, nullptr));
     if (!op)
-      throw Error(path_,
+      throw Error(ErrorKind::Unsupported, path_,
                   "PROJ cannot transform WGS84 lon/lat to the DEM's CRS: " + proj_error(ctx));
     projection_->horizontal.reset(proj_normalize_for_visualization(ctx, op.get()));
-    if (!projection_->horizontal) throw Error(path_, "PROJ: " + proj_error(ctx));
+    if (!projection_->horizontal)
+      throw Error(ErrorKind::Unsupported, path_, "PROJ: " + proj_error(ctx));
   }
 
   // The DEM's extent in lon/lat: the area of interest for the vertical
@@ -259,8 +277,9 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
     if (!options_.vertical_crs.empty()) {
       PjPtr vert(proj_create(ctx, options_.vertical_crs.c_str()));
       if (!vert || proj_get_type(vert.get()) != PJ_TYPE_VERTICAL_CRS)
-        throw Error(path_, "vertical CRS '" + options_.vertical_crs +
-                               "' is not a vertical CRS PROJ knows (e.g. EPSG:5773)");
+        throw Error(ErrorKind::Usage, ErrorLocation(path_).with_option("DemOptions.vertical_crs"),
+                    "vertical CRS '" + options_.vertical_crs +
+                        "' is not a vertical CRS PROJ knows (e.g. EPSG:5773)");
       vertical_source.reset(proj_create_compound_crs(ctx, "DEM", horizontal_crs.get(), vert.get()));
     } else if (compound) {
       vertical_source = std::move(crs);

@@ -47,8 +47,14 @@ struct RayPoint {
 DemIntersector::DemIntersector(const ImageToGround& inverse, const Dem& dem,
                                IntersectionOptions options)
     : inverse_(inverse), dem_(dem), options_(options) {
-  if (!(options_.height_tolerance_m > 0.0) || !(options_.step_dem_pixels > 0.0))
-    throw Error("IntersectionOptions", "height_tolerance_m and step_dem_pixels must be > 0");
+  if (!(options_.height_tolerance_m > 0.0))
+    throw Error(ErrorKind::Usage,
+                ErrorLocation().with_option("IntersectionOptions.height_tolerance_m"),
+                "must be > 0, found " + std::to_string(options_.height_tolerance_m));
+  if (!(options_.step_dem_pixels > 0.0))
+    throw Error(ErrorKind::Usage,
+                ErrorLocation().with_option("IntersectionOptions.step_dem_pixels"),
+                "must be > 0, found " + std::to_string(options_.step_dem_pixels));
 }
 
 IntersectionResult DemIntersector::intersect(const ImagePoint& image) const {

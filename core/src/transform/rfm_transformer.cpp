@@ -37,7 +37,7 @@ void RfmTransformer::set_up_ground_crs() {
   PJ* norm = raw ? proj_normalize_for_visualization(ground_->ctx, raw) : nullptr;
   if (raw) proj_destroy(raw);
   if (!norm)
-    throw Error(model_->source_path + ", ground_crs",
+    throw Error(ErrorKind::Unsupported, ErrorLocation(model_->source_path).with_key("ground_crs"),
                 "PROJ cannot transform EPSG:4979 to '" + model_->ground_crs + "'");
   ground_->pj = norm;
   eval_ = *model_;
@@ -132,14 +132,19 @@ bool RfmTransformer::intersect_by_iteration(double col, double row, GroundPoint&
 
 RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
     : options_(std::move(options)) {
-  model.validate(model.source_path.empty() ? "model" : model.source_path);
+  model.validate(model.source_path);
   if (model.affine_correction && !(std::fabs(model.affine_correction->determinant()) > 0.0))
-    throw Error(model.source_path, "the affine correction is singular");
+    throw Error(ErrorKind::InvalidContent,
+                ErrorLocation(model.source_path).with_key("affine_correction"),
+                "the affine correction is singular");
   if (!(options_.ratio_x > 0.0) || !(options_.ratio_y > 0.0) || !std::isfinite(options_.ratio_x) ||
       !std::isfinite(options_.ratio_y))
-    throw Error("RfmTransformer", "the overview ratios must be positive and finite");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("RfmTransformerOptions.ratio_x"),
+                "the overview ratios must be positive and finite");
   if (!std::isfinite(options_.heights.constant))
-    throw Error("RfmTransformer", "the constant height must be finite");
+    throw Error(ErrorKind::Usage,
+                ErrorLocation().with_option("RfmTransformerOptions.heights.constant"),
+                "the constant height must be finite");
   model_ = std::make_shared<const RfmModel>(std::move(model));
   set_up_ground_crs();
   inverse_ = std::make_shared<const ImageToGround>(eval(), options_.inverse);
@@ -166,7 +171,8 @@ RfmTransformer::~RfmTransformer() = default;
 
 std::unique_ptr<RfmTransformer> RfmTransformer::similar(double ratio_x, double ratio_y) const {
   if (!(ratio_x > 0.0) || !(ratio_y > 0.0) || !std::isfinite(ratio_x) || !std::isfinite(ratio_y))
-    throw Error("RfmTransformer::similar", "the overview ratios must be positive and finite");
+    throw Error(ErrorKind::Usage, {},
+                "RfmTransformer::similar: the overview ratios must be positive and finite");
   return std::unique_ptr<RfmTransformer>(new RfmTransformer(*this, ratio_x, ratio_y));
 }
 

@@ -63,15 +63,22 @@ void fsync_folder(const std::string& folder) {
   }
 }
 
+/// The target exists and the caller did not ask to replace it; the location
+/// names the option that would.
+Error already_exists(const std::string& path) {
+  return Error(ErrorKind::Io, ErrorLocation(path).with_option("overwrite"),
+               "already exists; refusing to replace it");
+}
+
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content, bool overwrite) {
-  if (path.empty()) throw Error("output", "the output path is empty");
+  if (path.empty()) throw Error(ErrorKind::Usage, {}, "the output path is empty");
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file name");
-    if (!overwrite)
-      throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+    if (S_ISDIR(st.st_mode))
+      throw Error(ErrorKind::Io, path, "is a directory, expected a file name");
+    if (!overwrite) throw already_exists(path);
   }
 
   const std::string folder = folder_of(path);
@@ -80,7 +87,7 @@ void write_file_atomically(const std::string& path, const std::string& content, 
   if (tmp.fd() < 0) {
     const int err = errno;
     tmp.commit();  // nothing was created
-    throw Error(path,
+    throw Error(ErrorKind::Io, path,
                 "cannot create a temporary file in " + folder + ": " + system_error_text(err));
   }
   // mkstemp creates 0600; outputs get the usual permissions (umask applies).
@@ -95,33 +102,36 @@ void write_file_atomically(const std::string& path, const std::string& content, 
     if (n < 0) {
       if (errno == EINTR) continue;
       throw Error(
-          path, "cannot write the temporary file " + tmp.path() + ": " + system_error_text(errno));
+          ErrorKind::Io, path,
+          "cannot write the temporary file " + tmp.path() + ": " + system_error_text(errno));
     }
     data += n;
     left -= static_cast<std::size_t>(n);
   }
   if (::fsync(tmp.fd()) != 0)
-    throw Error(path, "cannot flush " + tmp.path() + " to disk: " + system_error_text(errno));
+    throw Error(ErrorKind::Io, path,
+                "cannot flush " + tmp.path() + " to disk: " + system_error_text(errno));
   const int fd = tmp.fd();
   tmp.fd() = -1;
   if (::close(fd) != 0)
-    throw Error(path, "cannot close " + tmp.path() + ": " + system_error_text(errno));
+    throw Error(ErrorKind::Io, path,
+                "cannot close " + tmp.path() + ": " + system_error_text(errno));
 
   if (overwrite) {
     if (::rename(tmp.path().c_str(), path.c_str()) != 0)
-      throw Error(path, "cannot rename the temporary file onto it: " + system_error_text(errno));
+      throw Error(ErrorKind::Io, path,
+                  "cannot rename the temporary file onto it: " + system_error_text(errno));
   } else {
     // link() fails when the target appeared meanwhile, so a file created by
     // somebody else after the check above is never replaced either.
     if (::link(tmp.path().c_str(), path.c_str()) != 0) {
       const int err = errno;
-      if (err == EEXIST)
-        throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+      if (err == EEXIST) throw already_exists(path);
       // File systems without hard links: fall back to check + rename.
-      if (::access(path.c_str(), F_OK) == 0)
-        throw Error(path, "already exists; refusing to replace it (use --overwrite to replace it)");
+      if (::access(path.c_str(), F_OK) == 0) throw already_exists(path);
       if (::rename(tmp.path().c_str(), path.c_str()) != 0)
-        throw Error(path, "cannot rename the temporary file onto it: " + system_error_text(errno));
+        throw Error(ErrorKind::Io, path,
+                    "cannot rename the temporary file onto it: " + system_error_text(errno));
     }
     // With link() the temporary name still exists and is removed by ~TempFile;
     // after rename() unlink() simply finds nothing.
@@ -133,24 +143,26 @@ void write_file_atomically(const std::string& path, const std::string& content, 
 std::string read_text_file(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
-    throw Error(path, "cannot read the file: " + system_error_text(errno));
-  if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory, expected a file");
+    throw Error(ErrorKind::Io, path, "cannot read the file: " + system_error_text(errno));
+  if (S_ISDIR(st.st_mode)) throw Error(ErrorKind::Io, path, "is a directory, expected a file");
   // Model files are small; refusing huge inputs keeps a mistaken argument
   // (an image instead of its RPC file, /dev/zero) from exhausting memory.
   constexpr std::size_t kMaxBytes = std::size_t{256} * 1024 * 1024;
   const std::string too_large = "is larger than 256 MiB; expected a model file";
   if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
-    throw Error(path, too_large);
+    throw Error(ErrorKind::NotAModel, path, too_large);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot open the file for reading: " + system_error_text(errno));
+  if (!in)
+    throw Error(ErrorKind::Io, path,
+                "cannot open the file for reading: " + system_error_text(errno));
   std::string content;
   char buffer[65536];
   while (in) {
     in.read(buffer, sizeof buffer);
     content.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (content.size() > kMaxBytes) throw Error(path, too_large);
+    if (content.size() > kMaxBytes) throw Error(ErrorKind::NotAModel, path, too_large);
   }
-  if (in.bad()) throw Error(path, "error while reading the file");
+  if (in.bad()) throw Error(ErrorKind::Io, path, "error while reading the file");
   return content;
 }
 

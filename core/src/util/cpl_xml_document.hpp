@@ -50,14 +50,15 @@ inline std::string xml_root_element(std::string_view text) {
 /// CPLError; they are captured (not printed) and rethrown as rfm::Error.
 class XmlDocument {
  public:
-  XmlDocument(const std::string& text, const std::string& where) {
+  XmlDocument(const std::string& text, const ErrorLocation& where) {
     CPLErrorReset();
     CPLPushErrorHandler(CPLQuietErrorHandler);
     tree_ = CPLParseXMLString(text.c_str());
     CPLPopErrorHandler();
     if (!tree_) {
       const std::string msg = CPLGetLastErrorMsg();
-      throw Error(where, "not well-formed XML" + (msg.empty() ? std::string() : ": " + msg));
+      throw Error(ErrorKind::InvalidContent, where,
+                  "not well-formed XML" + (msg.empty() ? std::string() : ": " + msg));
     }
   }
   ~XmlDocument() { CPLDestroyXMLNode(tree_); }

@@ -33,7 +33,12 @@ std::string ErrorLocation::text() const {
     out += part;
   };
   if (line > 0) add("line " + std::to_string(line));
-  if (!key.empty()) add("key " + key);
+  if (first_column > 0)
+    add(last_column > first_column
+            ? "columns " + std::to_string(first_column) + "-" + std::to_string(last_column)
+            : "column " + std::to_string(first_column));
+  if (!item.empty()) add(item);
+  if (!key.empty() && !key_label.empty()) add(key_label + " " + key);
   return out;
 }
 
@@ -41,14 +46,6 @@ Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message)
     : std::runtime_error(joined(where.text(), message)),
       kind_(kind),
       location_(std::move(where)),
-      where_(location_.text()),
       message_(message) {}
-
-Error::Error(std::string where, const std::string& message)
-    : std::runtime_error(joined(where, message)), where_(std::move(where)), message_(message) {
-  location_.file = where_;
-}
-
-Error::Error(const std::string& message) : std::runtime_error(message), message_(message) {}
 
 }  // namespace rfm

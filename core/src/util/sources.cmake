@@ -10,6 +10,7 @@ set(RFM_UTIL_SOURCES
 # Headers of the library's own use: not installed.
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
+  src/util/open_failure.hpp
   src/util/proj_handles.hpp
   src/util/text_compare.hpp
   src/util/utc_time.hpp

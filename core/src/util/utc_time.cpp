@@ -21,14 +21,15 @@ std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
 
 }  // namespace
 
-UtcTime parse_utc_time(const std::string& text_in, const std::string& where) {
+UtcTime parse_utc_time(const std::string& text_in, const ErrorLocation& where) {
   std::string text = text_in;
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   std::size_t b = 0;
   while (b < text.size() && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
   text = text.substr(b);
   auto bad = [&]() {
-    return Error(where, "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
+    return Error(ErrorKind::InvalidContent, where,
+                 "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
   };
   if (text.size() < 19) throw bad();
   auto digits = [&](std::size_t pos, std::size_t n) {

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "rfm/util/error.hpp"
+
 namespace rfm {
 
 struct UtcTime {
@@ -14,8 +16,8 @@ struct UtcTime {
 };
 
 /// Parses "YYYY-MM-DDTHH:MM:SS[.fff...][Z]" (also with a space for the T).
-/// Throws rfm::Error(where, ...) quoting the text otherwise.
-UtcTime parse_utc_time(const std::string& text, const std::string& where);
+/// Throws rfm::Error (invalid content at `where`) quoting the text otherwise.
+UtcTime parse_utc_time(const std::string& text, const ErrorLocation& where);
 
 /// b - a in seconds.
 double seconds_between(const UtcTime& a, const UtcTime& b);

@@ -17,16 +17,24 @@ const char* to_string(ModelFormat f);
 /// offsets converted to RPC00B's 0-based), a DigitalGlobe .XML with an RPB
 /// block, the project's JSON, or any GDAL dataset carrying an RPC domain
 /// (GeoTIFF tag, NITF RPC00B, sidecars, .aux.xml, VRT). Sets source_path and
-/// source_format. Throws rfm::Error naming the file and what is wrong.
+/// source_format. Throws rfm::Error naming the file and what is wrong:
+/// ErrorKind::NotAModel when SOURCE is in none of these formats (text in no
+/// format above, a DigitalGlobe .IMD, a raster without RPC metadata),
+/// ErrorKind::InvalidContent when it is one of them (by content or name)
+/// with a bad or missing value, or binary data GDAL cannot read,
+/// ErrorKind::Io when it cannot be read.
 RfmModel read_model(const std::string& source, ModelFormat format = ModelFormat::Auto);
 
 /// The output format a destination name implies: .RPB -> Rpb, _RPC.TXT /
-/// _rpc.txt -> RpcTxt, .json -> Json; throws rfm::Error otherwise.
+/// _rpc.txt -> RpcTxt, .json -> Json; throws rfm::Error
+/// (ErrorKind::Unsupported: no writer for that name) otherwise.
 ModelFormat format_for_destination(const std::string& dest);
 
 /// Writes a model to DEST in the format its name implies (write to a
 /// temporary file, then rename; refuses to replace an existing file unless
-/// `overwrite`).
+/// `overwrite`: ErrorKind::Io, location option "overwrite"). A model the
+/// format cannot hold (ground CRS, affine correction outside JSON) is
+/// ErrorKind::Unsupported.
 void write_model(const RfmModel& model, const std::string& dest, bool overwrite);
 
 }  // namespace rfm

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rfm/model/rfm_model.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 
@@ -16,9 +17,9 @@ using KeyValues = std::vector<std::pair<std::string, std::string>>;
 /// Builds a model from RPC domain items (LINE_OFF ... SAMP_DEN_COEFF,
 /// optional ERR_BIAS, ERR_RAND, MIN_LONG, MIN_LAT, MAX_LONG, MAX_LAT).
 /// Values may carry unit suffixes ("+003754.00 pixels"). Keys are matched
-/// case-insensitively. Throws rfm::Error naming `where` and the key that is
-/// missing or wrong, and what was expected.
-RfmModel model_from_rpc_metadata(const KeyValues& items, const std::string& where);
+/// case-insensitively. Throws rfm::Error (ErrorKind::InvalidContent) at
+/// `where` with the key that is missing or wrong, and what was expected.
+RfmModel model_from_rpc_metadata(const KeyValues& items, const ErrorLocation& where);
 
 /// The RPC domain items of a model, numbers in shortest round-trip form and
 /// no unit suffixes. Coefficient lists are space separated, as GDAL writes

@@ -12,6 +12,7 @@
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/terrain/dem.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 
@@ -20,13 +21,14 @@ enum class PixelConvention {
   Corner,  ///< top-left corner of the first pixel (GDAL, QGIS)
   Center,  ///< centre of the first pixel (orthority, RPC00B)
 };
-/// Parses "corner" or "center" ("centre"); throws rfm::Error otherwise.
+/// Parses "corner" or "center" ("centre"); throws rfm::Error (usage, option
+/// GcpReadOptions.pixel_convention) otherwise.
 PixelConvention pixel_convention_from_string(const std::string& s);
 
 struct Gcp {
   FitPoint point;
-  bool check = false;    ///< a check point (not used for the solution)
-  std::string location;  ///< "file, line N" (or "GCP N") for messages
+  bool check = false;      ///< a check point (not used for the solution)
+  ErrorLocation location;  ///< file and line (or "GCP N") for messages
 };
 using Gcps = std::vector<Gcp>;
 
@@ -55,8 +57,11 @@ const char* to_string(GcpFormat f);
 GcpFormat gcp_format_for(const std::string& path);
 
 /// Reads the GCPs of PATH. Throws rfm::Error naming the file, line and column
-/// for missing columns, non-numbers, duplicate ids, points outside the image,
-/// unknown CRSs and missing heights.
+/// for missing columns, non-numbers, duplicate ids, points outside the image
+/// (ErrorKind::InvalidContent), unknown CRSs (ErrorKind::Unsupported), and
+/// missing CRSs or heights (ErrorKind::Usage, the option field that would
+/// give them, e.g. GcpReadOptions.srs). A file in no GCP format is
+/// ErrorKind::NotAModel.
 Gcps read_gcps(const std::string& path, const GcpReadOptions& options = {});
 
 /// Splits into control points (check == false) and check points.
@@ -64,6 +69,7 @@ void split_gcps(const Gcps& gcps, FitPoints& control, FitPoints& check);
 
 /// Marks a share of the control points as check points, spread over the
 /// points by a fixed-seed shuffle (the same file gives the same split).
+/// Throws rfm::Error (usage, option check_fraction) unless 0 <= fraction < 1.
 void withhold_check_points(Gcps& gcps, double fraction, unsigned seed = 1);
 
 }  // namespace rfm

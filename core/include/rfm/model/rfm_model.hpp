@@ -18,6 +18,7 @@
 #include "rfm/model/affine_correction.hpp"
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/model/polynomial_terms.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 
@@ -28,7 +29,8 @@ using Coefficients = std::array<double, kTermCount>;
 enum class Denominator { Separate, Common, None };
 
 const char* to_string(Denominator d);
-/// Parses "separate", "common" or "none"; throws rfm::Error otherwise.
+/// Parses "separate", "common" or "none"; throws rfm::Error (usage, option
+/// FitOptions.denominator) otherwise.
 Denominator denominator_from_string(const std::string& s);
 
 /// Offsets and scales that map ground and image coordinates to [-1, 1].
@@ -97,10 +99,10 @@ struct RfmModel {
   /// offset +- scale (shifted by +0.5).
   ImageBox image_domain() const;
 
-  /// Throws rfm::Error (naming `where` and the key) unless every value is
+  /// Throws rfm::Error (invalid content at `where` and the key) unless every value is
   /// finite, every scale non-zero, and both denominators non-zero at the
   /// domain centre.
-  void validate(const std::string& where) const;
+  void validate(const ErrorLocation& where) const;
 };
 
 }  // namespace rfm

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "rfm/model/ground_to_image.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 
@@ -36,9 +37,9 @@ struct CartesianCrs {
   double semi_minor = 0.0;
 };
 
-/// Resolves `definition` through PROJ. Throws rfm::Error(where, ...) unless it
-/// is a projected CRS with metre axes or a geocentric CRS.
-CartesianCrs resolve_cartesian_crs(const std::string& definition, const std::string& where);
+/// Resolves `definition` through PROJ. Throws rfm::Error (unsupported, at
+/// `where`) unless it is a projected CRS with metre axes or a geocentric CRS.
+CartesianCrs resolve_cartesian_crs(const std::string& definition, const ErrorLocation& where);
 
 /// The ellipsoidal height of a point: z in a projected CRS, the geodetic
 /// height above the ellipsoid in a geocentric one.
@@ -47,7 +48,7 @@ double height_above_ellipsoid(const CartesianCrs& crs, const CartesianPoint& p);
 /// Where the line origin + s * direction meets the surface "at height h".
 /// With `ray_only` only s > 0 is accepted (a camera ray); otherwise the
 /// intersection nearest to the origin on the whole line. Throws rfm::Error
-/// when there is none.
+/// (ErrorKind::Numerical) when there is none.
 CartesianPoint intersect_height_surface(const CartesianCrs& crs, const CartesianPoint& origin,
                                         const CartesianPoint& direction, double h, bool ray_only);
 

@@ -7,11 +7,14 @@
 
 namespace rfm {
 
-/// Throws rfm::Error naming `path` when it exists and !overwrite, or when
-/// writing fails (the temporary file is removed, the target untouched).
+/// Throws rfm::Error (ErrorKind::Io) naming `path` when it exists and
+/// !overwrite (location option "overwrite"), or when writing fails (the
+/// temporary file is removed, the target untouched).
 void write_file_atomically(const std::string& path, const std::string& content, bool overwrite);
 
-/// Reads a whole file; throws rfm::Error naming the path when it cannot.
+/// Reads a whole file; throws rfm::Error naming the path when it cannot
+/// (ErrorKind::Io), or when it is larger than any model file (256 MiB,
+/// ErrorKind::NotAModel).
 std::string read_text_file(const std::string& path);
 
 }  // namespace rfm

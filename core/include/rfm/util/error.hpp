@@ -28,19 +28,75 @@ struct ErrorLocation {
   std::string file;  ///< path as the user gave it (or "standard input")
   long line = 0;     ///< 1-based line of a text file
   std::string key;   ///< key, column, XML element or option field, e.g. "LINE_OFF"
+  /// How text() introduces `key`: "key", "element" (XML), "column" (CSV),
+  /// "option" (a field of an options struct, e.g. "FitOptions.order"); empty
+  /// when the message itself names the key ("missing key LINE_OFF ..."), so
+  /// that text() does not say it twice.
+  std::string key_label = "key";
+  /// 1-based character columns of a fixed-width field (0 = unknown).
+  long first_column = 0, last_column = 0;
+  /// A record of a file without lines, e.g. "feature 3" of a GeoJSON or
+  /// "GCP 7" of a dataset.
+  std::string item;
 
   ErrorLocation() = default;
-  ErrorLocation(std::string file_, long line_ = 0, std::string key_ = {})
-      : file(std::move(file_)), line(line_), key(std::move(key_)) {}
+  ErrorLocation(std::string file_, long line_ = 0, std::string key_ = {},
+                std::string key_label_ = "key")
+      : file(std::move(file_)),
+        line(line_),
+        key(std::move(key_)),
+        key_label(std::move(key_label_)) {}
   ErrorLocation(const char* file_) : file(file_ ? file_ : "") {}
 
-  ErrorLocation with_line(long l) const { return {file, l, key}; }
-  ErrorLocation with_key(std::string k) const { return {file, line, std::move(k)}; }
-  bool empty() const { return file.empty() && line == 0 && key.empty(); }
+  ErrorLocation with_file(std::string f) const {
+    return copy([&](ErrorLocation& c) { c.file = std::move(f); });
+  }
+  ErrorLocation with_line(long l) const {
+    return copy([&](ErrorLocation& c) { c.line = l; });
+  }
+  ErrorLocation with_key(std::string k) const { return labelled(std::move(k), "key"); }
+  ErrorLocation with_element(std::string e) const { return labelled(std::move(e), "element"); }
+  ErrorLocation with_column(std::string c) const { return labelled(std::move(c), "column"); }
+  ErrorLocation with_option(std::string o) const { return labelled(std::move(o), "option"); }
+  /// A fixed-width field: "columns 67-78, field LINE_NUM_COEFF_1".
+  ErrorLocation with_field(long first, long last, std::string name) const {
+    return copy([&](ErrorLocation& c) {
+      c.first_column = first;
+      c.last_column = last;
+      c.key = std::move(name);
+      c.key_label = "field";
+    });
+  }
+  ErrorLocation with_item(std::string i) const {
+    return copy([&](ErrorLocation& c) { c.item = std::move(i); });
+  }
+  /// The key that the message names itself ("missing key K"): kept for
+  /// callers, left out of text().
+  ErrorLocation with_key_in_message(std::string k) const { return labelled(std::move(k), ""); }
+  bool empty() const {
+    return file.empty() && line == 0 && key.empty() && first_column == 0 && item.empty();
+  }
   /// "file, line 3, key X" (the parts that are known).
   std::string text() const;
+
+ private:
+  template <class Change>
+  ErrorLocation copy(Change change) const {
+    ErrorLocation c = *this;
+    change(c);
+    return c;
+  }
+  ErrorLocation labelled(std::string k, const char* label) const {
+    return copy([&](ErrorLocation& c) {
+      c.key = std::move(k);
+      c.key_label = label;
+    });
+  }
 };
 
+/// Every error says its kind deliberately: there is no constructor without
+/// one, so that a front end can rely on kind() for exit codes and for
+/// skipping files that are not models.
 class Error : public std::runtime_error {
  public:
   /// E.g. Error(ErrorKind::InvalidContent, {"img.RPB", 0, "lineOffset"},
@@ -48,22 +104,14 @@ class Error : public std::runtime_error {
   /// "img.RPB, key lineOffset: expected a finite number, found 'abc'".
   Error(ErrorKind kind, ErrorLocation where, const std::string& message);
 
-  /// Invalid content at a location given as text ("file, key K").
-  Error(std::string where, const std::string& message);
-  /// Invalid content, location unknown.
-  explicit Error(const std::string& message);
-
   ErrorKind kind() const noexcept { return kind_; }
   const ErrorLocation& location() const noexcept { return location_; }
   /// The message without the location.
   const std::string& message() const noexcept { return message_; }
-  /// The location as text (empty when unknown).
-  const std::string& where() const noexcept { return where_; }
 
  private:
-  ErrorKind kind_ = ErrorKind::InvalidContent;
+  ErrorKind kind_;
   ErrorLocation location_;
-  std::string where_;
   std::string message_;
 };
 

@@ -42,7 +42,8 @@ TimedList read_timed_list(const CPLXMLNode* isd, const char* block, const char* 
                              element_where(where, b + ".STARTTIME"));
   out.interval = required_number(node, "TIMEINTERVAL", where, b + ".TIMEINTERVAL");
   if (!(out.interval > 0.0))
-    throw Error(element_where(where, b + ".TIMEINTERVAL"), "expected a positive interval");
+    throw Error(ErrorKind::InvalidContent, element_where(where, b + ".TIMEINTERVAL"),
+                "expected a positive interval");
   const double declared = required_number(node, "NUMPOINTS", where, b + ".NUMPOINTS");
   const std::string list_label = b + "." + list;
   const CPLXMLNode* lst = required_node(node, list, where, list_label);
@@ -53,17 +54,18 @@ TimedList read_timed_list(const CPLXMLNode* isd, const char* block, const char* 
     const std::string label = item_label + "[" + std::to_string(i + 1) + "]";
     std::vector<double> v = parse_numbers(node_text(items[i]), where, label);
     if (v.size() < min_values)
-      throw Error(element_where(where, label), "expected at least " + std::to_string(min_values) +
-                                                   " numbers, found " + std::to_string(v.size()));
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                  "expected at least " + std::to_string(min_values) + " numbers, found " +
+                      std::to_string(v.size()));
     if (i > 0 && !(v[0] > previous))
-      throw Error(element_where(where, label),
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
                   "times out of order: point index " + std::to_string(v[0]) +
                       " does not follow index " + std::to_string(previous));
     previous = v[0];
     out.rows.push_back(std::move(v));
   }
   if (static_cast<double>(out.rows.size()) != declared)
-    throw Error(element_where(where, list_label),
+    throw Error(ErrorKind::InvalidContent, element_where(where, list_label),
                 "NUMPOINTS says " + std::to_string(static_cast<long long>(declared)) +
                     " points, the list has " + std::to_string(out.rows.size()) +
                     " (truncated metadata?)");
@@ -83,8 +85,9 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* isd = doc.root();
   if (!isd || !is_dg_xml_root_element(isd->pszValue))
-    throw Error(where, std::string("expected a DigitalGlobe <isd> document, found <") +
-                           (isd ? isd->pszValue : "") + ">");
+    throw Error(ErrorKind::NotAModel, where,
+                std::string("expected a DigitalGlobe <isd> document, found <") +
+                    (isd ? isd->pszValue : "") + ">");
   OrbitalPushbroomData d;
   d.where = where;
   d.ephemeris_element = "EPH.EPHEMLISTList";
@@ -103,7 +106,8 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
 
   const double line_rate = required_number(image, "AVGLINERATE", where, "IMD.IMAGE.AVGLINERATE");
   if (!(line_rate > 0.0))
-    throw Error(element_where(where, "IMD.IMAGE.AVGLINERATE"), "expected a positive line rate");
+    throw Error(ErrorKind::InvalidContent, element_where(where, "IMD.IMAGE.AVGLINERATE"),
+                "expected a positive line rate");
   if (const char* tlc_time = detail::xml_text(image, "TLCTIME")) {
     const double t0 =
         seconds_between(epoch, parse_utc_time(tlc_time, element_where(where, "IMD.IMAGE.TLCTIME")));
@@ -112,7 +116,8 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
       const std::string label = "IMD.IMAGE.TLCLISTList.TLCLIST[" + std::to_string(i + 1) + "]";
       const auto v = parse_numbers(node_text(entries[i]), where, label);
       if (v.size() != 2)
-        throw Error(element_where(where, label), "expected 'line seconds', two numbers");
+        throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                    "expected 'line seconds', two numbers");
       // TLC line numbers count row centres: line 0 is GDAL row 0.5.
       d.line_times.push_back({v[0] + 0.5, t0 + v[1]});
     }
@@ -138,7 +143,7 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
   const double pd =
       required_number(geo, "PRINCIPAL_DISTANCE.PD", where, "GEO.PRINCIPAL_DISTANCE.PD");
   if (!(pd > 0.0))
-    throw Error(element_where(where, "GEO.PRINCIPAL_DISTANCE.PD"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, "GEO.PRINCIPAL_DISTANCE.PD"),
                 "expected a positive principal distance (mm)");
   if (const CPLXMLNode* dist = detail::xml_child(geo, "OPTICAL_DISTORTION")) {
     const double order =
@@ -151,7 +156,7 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
           const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
           for (double v : parse_numbers(t, where, "GEO.OPTICAL_DISTORTION"))
             if (v != 0.0)
-              throw Error(element_where(where, "GEO.OPTICAL_DISTORTION"),
+              throw Error(ErrorKind::InvalidContent, element_where(where, "GEO.OPTICAL_DISTORTION"),
                           "non-zero optical distortion is not supported");
         }
       }
@@ -177,7 +182,7 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
       required_node(geo, ("DETECTOR_MOUNTING.BAND_" + band).c_str(), where, mounting_label);
   const auto arrays = children_named(mounting, "DETECTOR_ARRAY");
   if (arrays.size() != 1)
-    throw Error(element_where(where, mounting_label + ".DETECTOR_ARRAY"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, mounting_label + ".DETECTOR_ARRAY"),
                 "expected exactly one detector array, found " + std::to_string(arrays.size()));
   const std::string al = mounting_label + ".DETECTOR_ARRAY";
   const double ox = required_number(arrays[0], "DETORIGINX", where, al + ".DETORIGINX");
@@ -186,7 +191,8 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
       required_number(arrays[0], "DETROTANGLE", where, al + ".DETROTANGLE") * kPi / 180.0;
   const double pitch = required_number(arrays[0], "DETPITCH", where, al + ".DETPITCH");
   if (!(pitch > 0.0))
-    throw Error(element_where(where, al + ".DETPITCH"), "expected a positive pitch (mm)");
+    throw Error(ErrorKind::InvalidContent, element_where(where, al + ".DETPITCH"),
+                "expected a positive pitch (mm)");
   d.look_element = al;
   d.first_detector_col = 0.5;
   d.look_directions.reserve(static_cast<std::size_t>(std::max(d.width, 0)));

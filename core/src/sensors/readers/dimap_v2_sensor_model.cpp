@@ -29,7 +29,9 @@ std::vector<double> coefficients(const CPLXMLNode* node, const std::string& pref
     if (!v) break;
     c.push_back(detail::parse_number(v, where, label + "." + key));
   }
-  if (c.empty()) throw Error(element_where(where, label + "." + prefix + "0"), "missing");
+  if (c.empty())
+    throw Error(ErrorKind::InvalidContent, element_where(where, label + "." + prefix + "0"),
+                "missing");
   return c;
 }
 
@@ -45,8 +47,9 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   if (!root || std::string(root->pszValue) != "Dimap_Document")
-    throw Error(where, std::string("expected a <Dimap_Document>, found <") +
-                           (root ? root->pszValue : "") + ">");
+    throw Error(
+        ErrorKind::NotAModel, where,
+        std::string("expected a <Dimap_Document>, found <") + (root ? root->pszValue : "") + ">");
   const std::string base = "Geometric_Data.Refined_Model";
   const CPLXMLNode* model = required_node(root, base.c_str(), where, base);
   OrbitalPushbroomData d;
@@ -66,7 +69,8 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
   const double period_us = required_number(model, "Time.Time_Stamp.LINE_PERIOD", where,
                                            base + ".Time.Time_Stamp.LINE_PERIOD");
   if (!(period_us > 0.0))
-    throw Error(element_where(where, base + ".Time.Time_Stamp.LINE_PERIOD"),
+    throw Error(ErrorKind::InvalidContent,
+                element_where(where, base + ".Time.Time_Stamp.LINE_PERIOD"),
                 "expected a positive line period (microseconds)");
   const double period = period_us * 1e-6;
   const double row0 = 0.5;  // line 1 (row centre) at START
@@ -83,7 +87,8 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
         parse_numbers(required_text(points[i], "VELOCITY_XYZ", where, l + ".VELOCITY_XYZ"), where,
                       l + ".VELOCITY_XYZ");
     if (p.size() != 3 || v.size() != 3)
-      throw Error(element_where(where, l), "expected 3 location and 3 velocity values");
+      throw Error(ErrorKind::InvalidContent, element_where(where, l),
+                  "expected 3 location and 3 velocity values");
     const double t =
         seconds_between(start, parse_utc_time(required_text(points[i], "TIME", where, l + ".TIME"),
                                               element_where(where, l + ".TIME")));
@@ -111,7 +116,8 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
   if (const CPLXMLNode* biases = detail::xml_child(ic, "Instrument_Biases"))
     for (const char* k : {"YAW", "PITCH", "ROLL"})
       if (detail::optional_number(biases, k, 0.0, where, cal + ".Instrument_Biases." + k) != 0.0)
-        throw Error(element_where(where, cal + ".Instrument_Biases." + k),
+        throw Error(ErrorKind::InvalidContent,
+                    element_where(where, cal + ".Instrument_Biases." + k),
                     "non-zero instrument biases are not supported");
   const std::string bl = cal + ".Band_Calibration_List.Band_Calibration";
   const CPLXMLNode* band = required_node(ic, "Band_Calibration_List.Band_Calibration", where, bl);
@@ -120,7 +126,8 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
   const double last =
       required_number(band, "Swath_Range.LAST_COL", where, bl + ".Swath_Range.LAST_COL");
   if (!(last > first))
-    throw Error(element_where(where, bl + ".Swath_Range"), "expected LAST_COL > FIRST_COL");
+    throw Error(ErrorKind::InvalidContent, element_where(where, bl + ".Swath_Range"),
+                "expected LAST_COL > FIRST_COL");
   const CPLXMLNode* los =
       required_node(band, "Polynomial_Look_Angles", where, bl + ".Polynomial_Look_Angles");
   const auto xlos = coefficients(los, "XLOS_", where, bl + ".Polynomial_Look_Angles");

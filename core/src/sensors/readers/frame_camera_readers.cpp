@@ -57,7 +57,7 @@ struct YamlValue {
 using YamlCamera = std::map<std::string, YamlValue>;
 
 std::map<std::string, YamlCamera> parse_interior_yaml(const std::string& text,
-                                                      const std::string& where) {
+                                                      const ErrorLocation& where) {
   std::map<std::string, YamlCamera> cameras;
   std::istringstream in(text);
   std::string line, current;
@@ -69,22 +69,25 @@ std::map<std::string, YamlCamera> parse_interior_yaml(const std::string& text,
     if (trim(line).empty()) continue;
     const bool indented = std::isspace(static_cast<unsigned char>(line[0]));
     const std::size_t colon = line.find(':');
-    const std::string at = where + ", line " + std::to_string(number);
-    if (colon == std::string::npos) throw Error(at, "expected 'key: value'");
+    const ErrorLocation at = where.with_line(number);
+    if (colon == std::string::npos)
+      throw Error(ErrorKind::InvalidContent, at, "expected 'key: value'");
     const std::string key = unquote(line.substr(0, colon));
     const std::string value = trim(line.substr(colon + 1));
     if (!indented) {
       if (!value.empty())
-        throw Error(at, "expected a camera id followed by its indented parameters");
+        throw Error(ErrorKind::InvalidContent, at,
+                    "expected a camera id followed by its indented parameters");
       current = key;
       cameras[current];
       continue;
     }
-    if (current.empty()) throw Error(at, "a parameter before any camera id");
+    if (current.empty())
+      throw Error(ErrorKind::InvalidContent, at, "a parameter before any camera id");
     YamlValue v;
     v.line = number;
     if (!value.empty() && value.front() == '[') {
-      if (value.back() != ']') throw Error(at, "expected a list [a, b]");
+      if (value.back() != ']') throw Error(ErrorKind::InvalidContent, at, "expected a list [a, b]");
       v.is_list = true;
       std::stringstream items(value.substr(1, value.size() - 2));
       std::string item;
@@ -94,42 +97,47 @@ std::map<std::string, YamlCamera> parse_interior_yaml(const std::string& text,
     }
     cameras[current][key] = v;
   }
-  if (cameras.empty()) throw Error(where, "no camera found; expected 'id:' then its parameters");
+  if (cameras.empty())
+    throw Error(ErrorKind::InvalidContent, where,
+                "no camera found; expected 'id:' then its parameters");
   return cameras;
 }
 
 double yaml_number(const YamlCamera& cam, const std::string& key, double fallback, bool required,
-                   const std::string& where, const std::string& id) {
+                   const ErrorLocation& where, const std::string& id) {
   auto it = cam.find(key);
-  const std::string at = where + ", key " + id + "." + key;
+  const ErrorLocation at = where.with_key(id + "." + key);
   if (it == cam.end()) {
-    if (required) throw Error(at, "missing");
+    if (required) throw Error(ErrorKind::InvalidContent, at, "missing");
     return fallback;
   }
   double v = 0.0;
   if (it->second.is_list || !parse_double(it->second.text, v))
-    throw Error(at, "expected a number, found '" + it->second.text + "'");
+    throw Error(ErrorKind::InvalidContent, at,
+                "expected a number, found '" + it->second.text + "'");
   return v;
 }
 
 std::vector<double> yaml_numbers(const YamlCamera& cam, const std::string& key, bool required,
-                                 const std::string& where, const std::string& id) {
+                                 const ErrorLocation& where, const std::string& id) {
   auto it = cam.find(key);
-  const std::string at = where + ", key " + id + "." + key;
+  const ErrorLocation at = where.with_key(id + "." + key);
   if (it == cam.end()) {
-    if (required) throw Error(at, "missing");
+    if (required) throw Error(ErrorKind::InvalidContent, at, "missing");
     return {};
   }
   std::vector<double> out;
   if (!it->second.is_list) {
     double v = 0.0;
     if (!parse_double(it->second.text, v))
-      throw Error(at, "expected a number or a list, found '" + it->second.text + "'");
+      throw Error(ErrorKind::InvalidContent, at,
+                  "expected a number or a list, found '" + it->second.text + "'");
     return {v};
   }
   for (const std::string& s : it->second.list) {
     double v = 0.0;
-    if (!parse_double(s, v)) throw Error(at, "expected numbers, found '" + s + "'");
+    if (!parse_double(s, v))
+      throw Error(ErrorKind::InvalidContent, at, "expected numbers, found '" + s + "'");
     out.push_back(v);
   }
   return out;
@@ -140,23 +148,25 @@ struct Interior {
   InteriorOrientation io;
 };
 
-Interior interior_from_yaml(const YamlCamera& cam, const std::string& where,
+Interior interior_from_yaml(const YamlCamera& cam, const ErrorLocation& where,
                             const std::string& id) {
   auto type_it = cam.find("type");
   const std::string type = type_it == cam.end() ? "pinhole" : lower(type_it->second.text);
   if (type != "pinhole" && type != "brown" && type != "opencv")
-    throw Error(where + ", key " + id + ".type",
+    throw Error(ErrorKind::Unsupported, where.with_key(id + ".type"),
                 "camera type '" + type + "' is not supported; expected pinhole, brown or opencv");
   const auto size = yaml_numbers(cam, "im_size", true, where, id);
   if (size.size() != 2 || !(size[0] >= 1) || !(size[1] >= 1) || size[0] != std::floor(size[0]) ||
       size[1] != std::floor(size[1]))
-    throw Error(where + ", key " + id + ".im_size", "expected [width, height] in pixels");
+    throw Error(ErrorKind::InvalidContent, where.with_key(id + ".im_size"),
+                "expected [width, height] in pixels");
   Interior out;
   out.width = static_cast<int>(size[0]);
   out.height = static_cast<int>(size[1]);
   const auto focal = yaml_numbers(cam, "focal_len", true, where, id);
   if (focal.empty() || focal.size() > 2 || !(focal[0] > 0))
-    throw Error(where + ", key " + id + ".focal_len", "expected a positive focal length");
+    throw Error(ErrorKind::InvalidContent, where.with_key(id + ".focal_len"),
+                "expected a positive focal length");
   const auto sensor = yaml_numbers(cam, "sensor_size", false, where, id);
   // Focal lengths in pixels per axis, as orthority's intrinsic matrix.
   double fx = 0, fy = 0, pixel = 0;
@@ -167,13 +177,14 @@ Interior interior_from_yaml(const YamlCamera& cam, const std::string& where,
     pixel = 1.0 / out.width;  // focal_len is normalized by the sensor width
   } else {
     if (sensor.size() != 2 || !(sensor[0] > 0) || !(sensor[1] > 0))
-      throw Error(where + ", key " + id + ".sensor_size", "expected [width, height] > 0");
+      throw Error(ErrorKind::InvalidContent, where.with_key(id + ".sensor_size"),
+                  "expected [width, height] > 0");
     fx = fl_x * out.width / sensor[0];
     fy = fl_y * out.height / sensor[1];
     pixel = sensor[0] / out.width;
   }
   if (std::abs(fx - fy) > 1e-9 * fx)
-    throw Error(where + ", key " + id + ".focal_len",
+    throw Error(ErrorKind::Unsupported, where.with_key(id + ".focal_len"),
                 "non-square pixels (focal lengths " + std::to_string(fx) + " and " +
                     std::to_string(fy) + " px) are not supported");
   out.io.pixel_size_mm = pixel;
@@ -191,10 +202,11 @@ Interior interior_from_yaml(const YamlCamera& cam, const std::string& where,
   d.p2 = yaml_number(cam, "p2", 0.0, false, where, id);
   for (const char* k : {"k4", "k5", "k6", "s1", "s2", "s3", "s4", "tx", "ty"})
     if (yaml_number(cam, k, 0.0, false, where, id) != 0.0)
-      throw Error(where + ", key " + id + "." + k,
+      throw Error(ErrorKind::Unsupported, where.with_key(id + "." + k),
                   "only the k1, k2, k3, p1, p2 distortion coefficients are supported");
   if (type == "pinhole" && !d.is_zero())
-    throw Error(where + ", key " + id + ".type", "a pinhole camera has no distortion coefficients");
+    throw Error(ErrorKind::InvalidContent, where.with_key(id + ".type"),
+                "a pinhole camera has no distortion coefficients");
   return out;
 }
 
@@ -298,25 +310,33 @@ Matrix3 transpose(const Matrix3& a) {
   return m;
 }
 
-double json_number(const json& obj, const char* key, const std::string& where, double fallback,
+// `at` with `name` appended to its key path ("cameras.x" + "width").
+ErrorLocation below(const ErrorLocation& at, const std::string& name) {
+  return at.with_key(at.key.empty() ? name : at.key + "." + name);
+}
+
+double json_number(const json& obj, const char* key, const ErrorLocation& where, double fallback,
                    bool required) {
   auto it = obj.find(key);
   if (it == obj.end()) {
-    if (required) throw Error(where + "." + key, "missing");
+    if (required) throw Error(ErrorKind::InvalidContent, below(where, key), "missing");
     return fallback;
   }
-  if (!it->is_number()) throw Error(where + "." + key, "expected a number, found " + it->dump());
+  if (!it->is_number())
+    throw Error(ErrorKind::InvalidContent, below(where, key),
+                "expected a number, found " + it->dump());
   return it->get<double>();
 }
 
-std::array<double, 3> json_vector3(const json& obj, const char* key, const std::string& where) {
+std::array<double, 3> json_vector3(const json& obj, const char* key, const ErrorLocation& where) {
   auto it = obj.find(key);
-  if (it == obj.end()) throw Error(where + "." + key, "missing");
+  if (it == obj.end()) throw Error(ErrorKind::InvalidContent, below(where, key), "missing");
   if (!it->is_array() || it->size() != 3)
-    throw Error(where + "." + key, "expected an array of 3 numbers");
+    throw Error(ErrorKind::InvalidContent, below(where, key), "expected an array of 3 numbers");
   std::array<double, 3> v{};
   for (std::size_t i = 0; i < 3; ++i) {
-    if (!(*it)[i].is_number()) throw Error(where + "." + key, "expected an array of 3 numbers");
+    if (!(*it)[i].is_number())
+      throw Error(ErrorKind::InvalidContent, below(where, key), "expected an array of 3 numbers");
     v[i] = (*it)[i].get<double>();
   }
   return v;
@@ -325,23 +345,25 @@ std::array<double, 3> json_vector3(const json& obj, const char* key, const std::
 // An OpenSfM camera (normalized image coordinates, see the header) as a
 // FrameCamera interior in pixel units, for the JSON's image size or another
 // of the same aspect ratio.
-Interior opensfm_interior(const json& cam, const std::string& cw, int width_override,
+Interior opensfm_interior(const json& cam, const ErrorLocation& cw, int width_override,
                           int height_override) {
-  if (!cam.is_object()) throw Error(cw, "expected an object");
+  if (!cam.is_object()) throw Error(ErrorKind::InvalidContent, cw, "expected an object");
   const std::string type = cam.contains("projection_type") && cam["projection_type"].is_string()
                                ? cam["projection_type"].get<std::string>()
                                : "";
   int width = static_cast<int>(json_number(cam, "width", cw, 0, true));
   int height = static_cast<int>(json_number(cam, "height", cw, 0, true));
-  if (width < 1 || height < 1) throw Error(cw + ".width", "expected a positive image size");
+  if (width < 1 || height < 1)
+    throw Error(ErrorKind::InvalidContent, below(cw, "width"), "expected a positive image size");
   if (width_override > 0 && height_override > 0) {
     if (std::abs(static_cast<double>(width_override) * height -
                  static_cast<double>(height_override) * width) >
         0.01 * static_cast<double>(width) * height)
-      throw Error(cw, "the image size " + std::to_string(width_override) + " x " +
-                          std::to_string(height_override) +
-                          " has another aspect ratio than the camera's " + std::to_string(width) +
-                          " x " + std::to_string(height));
+      throw Error(ErrorKind::Usage, cw,
+                  "the image size " + std::to_string(width_override) + " x " +
+                      std::to_string(height_override) +
+                      " has another aspect ratio than the camera's " + std::to_string(width) +
+                      " x " + std::to_string(height));
     width = width_override;
     height = height_override;
   }
@@ -360,7 +382,8 @@ Interior opensfm_interior(const json& cam, const std::string& cw, int width_over
     focal = json_number(cam, "focal_x", cw, 0, true);
     const double fy = json_number(cam, "focal_y", cw, focal, false);
     if (std::abs(fy - focal) > 1e-12 * focal)
-      throw Error(cw + ".focal_y", "focal_x != focal_y (non-square pixels) is not supported");
+      throw Error(ErrorKind::Unsupported, below(cw, "focal_y"),
+                  "focal_x != focal_y (non-square pixels) is not supported");
     io.x0_mm = json_number(cam, "c_x", cw, 0, false) * size;
     io.y0_mm = -json_number(cam, "c_y", cw, 0, false) * size;
     io.distortion.k1 = json_number(cam, "k1", cw, 0, false);
@@ -369,10 +392,11 @@ Interior opensfm_interior(const json& cam, const std::string& cw, int width_over
     io.distortion.p1 = -json_number(cam, "p1", cw, 0, false);  // y down -> y up
     io.distortion.p2 = json_number(cam, "p2", cw, 0, false);
   } else {
-    throw Error(cw + ".projection_type",
+    throw Error(ErrorKind::Unsupported, below(cw, "projection_type"),
                 "'" + type + "' is not supported; expected \"perspective\" or \"brown\"");
   }
-  if (!(focal > 0.0)) throw Error(cw, "expected a positive focal length");
+  if (!(focal > 0.0))
+    throw Error(ErrorKind::InvalidContent, cw, "expected a positive focal length");
   io.focal_length_mm = focal * size;
   return out;
 }
@@ -380,22 +404,24 @@ Interior opensfm_interior(const json& cam, const std::string& cw, int width_over
 // OpenSfM cameras by id from reconstruction.json (a list: the first
 // reconstruction's "cameras") or cameras.json (an object of cameras);
 // orthority drops the "v2 " prefix of the ids.
-std::map<std::string, json> opensfm_cameras(const std::string& text, const std::string& where) {
+std::map<std::string, json> opensfm_cameras(const std::string& text, const ErrorLocation& where) {
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw Error(where, std::string("not valid JSON: ") + e.what());
+    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
   }
   const json* cams = &doc;
   if (doc.is_array()) {
     if (doc.empty() || !doc[0].is_object() || !doc[0].contains("cameras"))
-      throw Error(where, "expected a reconstruction list with 'cameras'");
+      throw Error(ErrorKind::InvalidContent, where,
+                  "expected a reconstruction list with 'cameras'");
     cams = &doc[0]["cameras"];
   } else if (doc.contains("cameras")) {
     cams = &doc["cameras"];
   }
-  if (!cams->is_object() || cams->empty()) throw Error(where, "no cameras found");
+  if (!cams->is_object() || cams->empty())
+    throw Error(ErrorKind::InvalidContent, where, "no cameras found");
   std::map<std::string, json> out;
   for (auto it = cams->begin(); it != cams->end(); ++it) {
     std::string id = it.key();
@@ -436,7 +462,7 @@ class InteriorSource {
   }
   std::size_t size() const { return yaml_.empty() ? opensfm_.size() : yaml_.size(); }
   /// The camera `id`, or the only one when `id` is empty.
-  Interior get(const std::string& id, const std::string& at) const {
+  Interior get(const std::string& id, const ErrorLocation& at) const {
     if (!yaml_.empty()) {
       auto it = id.empty() ? yaml_.begin() : yaml_.find(id);
       check(it != yaml_.end(), id, at);
@@ -444,15 +470,18 @@ class InteriorSource {
     }
     auto it = id.empty() ? opensfm_.begin() : opensfm_.find(id);
     check(it != opensfm_.end(), id, at);
-    return opensfm_interior(it->second, path_ + ", key cameras." + it->first, 0, 0);
+    return opensfm_interior(it->second, ErrorLocation(path_).with_key("cameras." + it->first), 0,
+                            0);
   }
 
  private:
-  void check(bool found, const std::string& id, const std::string& at) const {
+  void check(bool found, const std::string& id, const ErrorLocation& at) const {
     if (id.empty() && size() != 1)
-      throw Error(at, "no camera column and " + std::to_string(size()) + " cameras in " + path_ +
-                          "; expected exactly one");
-    if (!found) throw Error(at, "camera '" + id + "' is not in " + path_);
+      throw Error(ErrorKind::InvalidContent, at,
+                  "no camera column and " + std::to_string(size()) + " cameras in " + path_ +
+                      "; expected exactly one");
+    if (!found)
+      throw Error(ErrorKind::InvalidContent, at, "camera '" + id + "' is not in " + path_);
   }
   std::string path_;
   std::map<std::string, YamlCamera> yaml_;
@@ -476,33 +505,37 @@ NamedFrameCamera make_camera(const std::string& name, const Interior& interior,
 // orthority's GeoJSON exterior: world_crs (WKT), features with properties
 // filename, camera, xyz and opk (radians).
 std::vector<NamedFrameCamera> read_geojson_exterior(const std::string& text,
-                                                    const std::string& where,
+                                                    const ErrorLocation& where,
                                                     const InteriorSource& interior,
                                                     const std::string& crs_in) {
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw Error(where, std::string("not valid JSON: ") + e.what());
+    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
   }
   std::string crs_text = crs_in;
   if (crs_text.empty()) {
     if (!doc.contains("world_crs") || !doc["world_crs"].is_string())
-      throw Error(where + ", key world_crs", "missing; give the CRS of the camera positions");
+      throw Error(ErrorKind::InvalidContent, where.with_key("world_crs"),
+                  "missing; give the CRS of the camera positions");
     crs_text = doc["world_crs"].get<std::string>();
   }
-  const CartesianCrs crs = resolve_cartesian_crs(normalize_crs(crs_text), where + " CRS");
+  const CartesianCrs crs =
+      resolve_cartesian_crs(normalize_crs(crs_text), crs_in.empty() ? where.with_key("world_crs")
+                                                                    : where.with_option("crs"));
   if (!doc.contains("features") || !doc["features"].is_array())
-    throw Error(where + ", key features", "missing; expected a FeatureCollection");
+    throw Error(ErrorKind::InvalidContent, where.with_key("features"),
+                "missing; expected a FeatureCollection");
   std::vector<NamedFrameCamera> out;
   const json& features = doc["features"];
   for (std::size_t i = 0; i < features.size(); ++i) {
-    const std::string fw = where + ", key features[" + std::to_string(i) + "].properties";
+    const ErrorLocation fw = where.with_key("features[" + std::to_string(i) + "].properties");
     if (!features[i].contains("properties") || !features[i]["properties"].is_object())
-      throw Error(fw, "missing");
+      throw Error(ErrorKind::InvalidContent, fw, "missing");
     const json& p = features[i]["properties"];
     if (!p.contains("filename") || !p["filename"].is_string())
-      throw Error(fw + ".filename", "missing");
+      throw Error(ErrorKind::InvalidContent, below(fw, "filename"), "missing");
     const std::string id =
         p.contains("camera") && p["camera"].is_string() ? p["camera"].get<std::string>() : "";
     const auto xyz = json_vector3(p, "xyz", fw);
@@ -511,7 +544,7 @@ std::vector<NamedFrameCamera> read_geojson_exterior(const std::string& text,
     out.push_back(make_camera(stem_of(p["filename"].get<std::string>()), interior.get(id, fw), crs,
                               {xyz[0], xyz[1], xyz[2]}, {opk[0] * d, opk[1] * d, opk[2] * d}));
   }
-  if (out.empty()) throw Error(where, "no camera positions found");
+  if (out.empty()) throw Error(ErrorKind::InvalidContent, where, "no camera positions found");
   return out;
 }
 
@@ -525,10 +558,12 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
   if (first_char(text) == '{') return read_geojson_exterior(text, exterior_csv, interior, crs_in);
   std::string crs_text = crs_in.empty() ? crs_beside(exterior_csv) : crs_in;
   if (crs_text.empty())
-    throw Error(exterior_csv,
+    throw Error(ErrorKind::Usage, ErrorLocation(exterior_csv).with_option("crs"),
                 "no CRS for the camera positions: give one, or put a .prj file "
                 "(WKT or PROJ string) beside the CSV");
-  const CartesianCrs crs = resolve_cartesian_crs(normalize_crs(crs_text), exterior_csv + " CRS");
+  const CartesianCrs crs = resolve_cartesian_crs(
+      normalize_crs(crs_text), crs_in.empty() ? ErrorLocation(exterior_csv)
+                                              : ErrorLocation(exterior_csv).with_option("crs"));
 
   std::istringstream in(text);
   std::string line;
@@ -540,7 +575,7 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const std::string at = exterior_csv + ", line " + std::to_string(number);
+    const ErrorLocation at(exterior_csv, number);
     if (column.empty()) {
       comma = line.find(',') != std::string::npos;
       const auto fields = split_fields(line, comma);
@@ -552,8 +587,9 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
         for (std::size_t i = 0; i < fields.size(); ++i) column[lower(fields[i])] = i;
         for (const char* k : {"filename", "x", "y", "z", "omega", "phi", "kappa"})
           if (!column.count(k))
-            throw Error(at, std::string("the header has no '") + k +
-                                "' column; expected filename, x, y, z, omega, phi, kappa");
+            throw Error(ErrorKind::InvalidContent, at,
+                        std::string("the header has no '") + k +
+                            "' column; expected filename, x, y, z, omega, phi, kappa");
         continue;
       }
       // Legacy: name x y z omega phi kappa, no header.
@@ -564,14 +600,15 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
     auto field = [&](const char* key) -> const std::string& {
       const std::size_t i = column.at(key);
       if (i >= fields.size())
-        throw Error(at, std::string("missing the '") + key + "' value (" +
-                            std::to_string(fields.size()) + " fields)");
+        throw Error(ErrorKind::InvalidContent, at.with_column(key),
+                    std::string("missing the '") + key + "' value (" +
+                        std::to_string(fields.size()) + " fields)");
       return fields[i];
     };
     auto value = [&](const char* key) {
       double v = 0.0;
       if (!parse_double(field(key), v))
-        throw Error(at,
+        throw Error(ErrorKind::InvalidContent, at,
                     std::string("'") + key + "': expected a number, found '" + field(key) + "'");
       return v;
     };
@@ -580,37 +617,39 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
                               {value("x"), value("y"), value("z")},
                               {value("omega"), value("phi"), value("kappa")}));
   }
-  if (out.empty()) throw Error(exterior_csv, "no camera positions found");
+  if (out.empty())
+    throw Error(ErrorKind::InvalidContent, exterior_csv, "no camera positions found");
   return out;
 }
 
 std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& text,
-                                                           const std::string& where,
+                                                           const ErrorLocation& where,
                                                            int width_override,
                                                            int height_override) {
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw Error(where, std::string("not valid JSON: ") + e.what());
+    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
   }
   if (!doc.is_array() || doc.empty())
-    throw Error(where, "expected a JSON array of reconstructions (OpenSfM reconstruction.json)");
+    throw Error(ErrorKind::InvalidContent, where,
+                "expected a JSON array of reconstructions (OpenSfM reconstruction.json)");
   const CartesianCrs ecef = resolve_cartesian_crs("EPSG:4978", where);
   std::vector<NamedFrameCamera> out;
   for (std::size_t r = 0; r < doc.size(); ++r) {
-    const std::string rw = where + ", key [" + std::to_string(r) + "]";
+    const ErrorLocation rw = where.with_key("[" + std::to_string(r) + "]");
     const json& rec = doc[r];
     if (!rec.is_object() || !rec.contains("cameras") || !rec.contains("shots"))
-      throw Error(rw, "expected an object with 'cameras' and 'shots'");
+      throw Error(ErrorKind::InvalidContent, rw, "expected an object with 'cameras' and 'shots'");
     // The topocentric frame: ENU at reference_lla on WGS84.
     double lat = 0, lon = 0, alt = 0;
     if (auto ref = rec.find("reference_lla"); ref != rec.end()) {
-      lat = json_number(*ref, "latitude", rw + ".reference_lla", 0, true);
-      lon = json_number(*ref, "longitude", rw + ".reference_lla", 0, true);
-      alt = json_number(*ref, "altitude", rw + ".reference_lla", 0, false);
+      lat = json_number(*ref, "latitude", below(rw, "reference_lla"), 0, true);
+      lon = json_number(*ref, "longitude", below(rw, "reference_lla"), 0, true);
+      alt = json_number(*ref, "altitude", below(rw, "reference_lla"), 0, false);
     } else {
-      throw Error(rw + ".reference_lla",
+      throw Error(ErrorKind::InvalidContent, below(rw, "reference_lla"),
                   "missing; without it the reconstruction has no geographic frame");
     }
     const double a = ecef.semi_major, b = ecef.semi_minor;
@@ -626,15 +665,16 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
 
     const json& cams = rec["cameras"];
     for (auto it = rec["shots"].begin(); it != rec["shots"].end(); ++it) {
-      const std::string sw = rw + ".shots." + it.key();
+      const ErrorLocation sw = below(rw, "shots." + it.key());
       const json& shot = it.value();
       if (!shot.contains("camera") || !shot["camera"].is_string())
-        throw Error(sw + ".camera", "missing");
+        throw Error(ErrorKind::InvalidContent, below(sw, "camera"), "missing");
       const std::string cam_id = shot["camera"].get<std::string>();
       if (!cams.contains(cam_id))
-        throw Error(sw + ".camera", "camera '" + cam_id + "' is not in 'cameras'");
+        throw Error(ErrorKind::InvalidContent, below(sw, "camera"),
+                    "camera '" + cam_id + "' is not in 'cameras'");
       const json& cam = cams[cam_id];
-      const std::string cw = rw + ".cameras." + cam_id;
+      const ErrorLocation cw = below(rw, "cameras." + cam_id);
       const Interior interior = opensfm_interior(cam, cw, width_override, height_override);
       const int width = interior.width, height = interior.height;
       const InteriorOrientation io = interior.io;
@@ -660,7 +700,7 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
       out.push_back(std::move(named));
     }
   }
-  if (out.empty()) throw Error(where, "no shots found");
+  if (out.empty()) throw Error(ErrorKind::InvalidContent, where, "no shots found");
   return out;
 }
 

@@ -29,7 +29,7 @@ std::vector<double> polynomial(const CPLXMLNode* node, const std::string& where,
   const auto c = parse_numbers(required_text(node, "COEFFICIENTS", where, label + ".COEFFICIENTS"),
                                where, label + ".COEFFICIENTS");
   if (c.size() != static_cast<std::size_t>(degree) + 1)
-    throw Error(element_where(where, label + ".COEFFICIENTS"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, label + ".COEFFICIENTS"),
                 "expected DEGREE + 1 = " + std::to_string(static_cast<int>(degree) + 1) +
                     " coefficients, found " + std::to_string(c.size()));
   return c;
@@ -46,8 +46,9 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   if (!root || !is_phr_dimap_root_element(root->pszValue))
-    throw Error(where, std::string("expected a <PHR_Dimap_Document>, found <") +
-                           (root ? root->pszValue : "") + ">");
+    throw Error(ErrorKind::NotAModel, where,
+                std::string("expected a <PHR_Dimap_Document>, found <") +
+                    (root ? root->pszValue : "") + ">");
   const std::string base = "Geometric_Data.Sensor_Model_Characteristics";
   const CPLXMLNode* smc = required_node(root, base.c_str(), where, base);
   OrbitalPushbroomData d;
@@ -83,7 +84,8 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
         parse_numbers(required_text(list[i], "VELOCITY_VALUES", where, label + ".VELOCITY_VALUES"),
                       where, label + ".VELOCITY_VALUES");
     if (p.size() != 3 || v.size() != 3)
-      throw Error(element_where(where, label), "expected 3 location and 3 velocity values");
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                  "expected 3 location and 3 velocity values");
     const UtcTime t = parse_utc_time(required_text(list[i], "UTC_TIME", where, label + ".UTC_TIME"),
                                      element_where(where, label + ".UTC_TIME"));
     // VELOCITY_VALUES are inertial velocities in ECEF axes (they differ from
@@ -102,7 +104,8 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
   const double offset = required_number(sa, "OFFSET", where, att + ".OFFSET");
   const double scale = required_number(sa, "SCALE", where, att + ".SCALE");
   if (!(scale > 0.0))
-    throw Error(element_where(where, att + ".SCALE"), "expected a positive scale");
+    throw Error(ErrorKind::InvalidContent, element_where(where, att + ".SCALE"),
+                "expected a positive scale");
   std::vector<double> q[4];
   for (int k = 0; k < 4; ++k) {
     const std::string name = "Q" + std::to_string(k);
@@ -128,7 +131,7 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
   const double period_ms =
       required_number(smc, "SENSOR_LINE_PERIOD", where, base + ".SENSOR_LINE_PERIOD");
   if (!(period_ms > 0.0))
-    throw Error(element_where(where, base + ".SENSOR_LINE_PERIOD"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, base + ".SENSOR_LINE_PERIOD"),
                 "expected a positive line period (ms)");
   const double period = period_ms * 1e-3;
   const double row0 = 0.5;  // line 1 (centre of the first row) at START
@@ -148,7 +151,8 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
                                               vm + ".Viewing_Directions.PsiY_Model"),
                                 where, vm + ".Viewing_Directions.PsiY_Model");
   if (!(last > first))
-    throw Error(element_where(where, vm + ".Position_In_Retina"), "expected LAST_COL > FIRST_COL");
+    throw Error(ErrorKind::InvalidContent, element_where(where, vm + ".Position_In_Retina"),
+                "expected LAST_COL > FIRST_COL");
   // The polynomials give the tangents of the angles, of the 0-based
   // detector index (FIRST_COL - 1 for the first): with tan() applied, or of
   // the 1-based column, the model leaves a cubic of +-1.35 px, or a 1 px

@@ -20,9 +20,13 @@ using nlohmann::json;
 
 // Where an error is: the file and the dotted key.
 struct Context {
-  std::string where;
+  ErrorLocation where;
   Error error(const std::string& key, const std::string& what) const {
-    return Error(where + ", key " + key, what);
+    return Error(ErrorKind::InvalidContent, where.with_key(key), what);
+  }
+  /// The document is not a rigorous model of this format at all.
+  Error not_a_model(const std::string& key, const std::string& what) const {
+    return Error(ErrorKind::NotAModel, key.empty() ? where : where.with_key(key), what);
   }
 };
 
@@ -144,12 +148,13 @@ ExteriorOrientation read_exterior(const Context& c, const json& ex) {
 }
 
 std::unique_ptr<SensorModel> build(const Context& c, const json& root) {
-  if (!root.is_object()) throw Error(c.where, "expected a JSON object at the top level");
-  const json& type_value = member(c, root, "", "type");
+  if (!root.is_object()) throw c.not_a_model("", "expected a JSON object at the top level");
+  if (!root.contains("type")) throw c.not_a_model("type", "missing");
+  const json& type_value = root["type"];
   const std::string type = type_value.is_string() ? type_value.get<std::string>() : "";
   if (type != "frame" && type != "linear_pushbroom" && type != "dlt")
-    throw c.error("type", "expected \"frame\", \"linear_pushbroom\" or \"dlt\", found " +
-                              describe(type_value));
+    throw c.not_a_model("type", "expected \"frame\", \"linear_pushbroom\" or \"dlt\", found " +
+                                    describe(type_value));
   if (type == "dlt")
     check_keys(c, root, "", {"type", "crs", "image", "parameters", "description"});
   else
@@ -159,7 +164,7 @@ std::unique_ptr<SensorModel> build(const Context& c, const json& root) {
   if (!crs_value.is_string() || crs_value.get<std::string>().empty())
     throw c.error("crs",
                   "expected a CRS name such as \"EPSG:32650\", found " + describe(crs_value));
-  CartesianCrs crs = resolve_cartesian_crs(crs_value.get<std::string>(), c.where + ", key crs");
+  CartesianCrs crs = resolve_cartesian_crs(crs_value.get<std::string>(), c.where.with_key("crs"));
 
   const json& image = object(c, root, "", "image");
   check_keys(c, image, "image.", {"width", "height"});
@@ -222,22 +227,22 @@ json exterior_json(const ExteriorOrientation& eo) {
 }  // namespace
 
 std::unique_ptr<SensorModel> parse_rigorous_model(const std::string& text,
-                                                  const std::string& where) {
+                                                  const ErrorLocation& where) {
   json root;
   try {
     root = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw Error(where, std::string("not valid JSON: ") + e.what());
+    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
   }
   return build(Context{where}, root);
 }
 
 std::unique_ptr<SensorModel> read_rigorous_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot open the rigorous-model file");
+  if (!in) throw Error(ErrorKind::Io, path, "cannot open the rigorous-model file");
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw Error(path, "cannot read the rigorous-model file");
+  if (in.bad()) throw Error(ErrorKind::Io, path, "cannot read the rigorous-model file");
   return parse_rigorous_model(text.str(), path);
 }
 
@@ -264,7 +269,8 @@ std::string format_rigorous_model(const SensorModel& model, const std::string& d
     for (double v : dlt->parameters()) l.push_back(v);
     root["parameters"] = l;
   } else {
-    throw Error("format_rigorous_model", std::string("unknown sensor model type ") + model.type());
+    throw Error(ErrorKind::Unsupported, {},
+                std::string("format_rigorous_model: unknown sensor model type ") + model.type());
   }
   return root.dump(2) + "\n";
 }

@@ -6,46 +6,47 @@
 
 namespace rfm::detail {
 
-const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path, const std::string& where,
-                                const std::string& label) {
+const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path,
+                                const ErrorLocation& where, const std::string& label) {
   const CPLXMLNode* n = xml_child(node, path);
-  if (!n) throw Error(element_where(where, label), "missing");
+  if (!n) throw Error(ErrorKind::InvalidContent, element_where(where, label), "missing");
   return n;
 }
 
-std::string required_text(const CPLXMLNode* node, const char* path, const std::string& where,
+std::string required_text(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
                           const std::string& label) {
   const char* v = xml_text(node, path);
-  if (!v) throw Error(element_where(where, label), "missing");
+  if (!v) throw Error(ErrorKind::InvalidContent, element_where(where, label), "missing");
   std::string s(v);
   if (s.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw Error(element_where(where, label), "empty; expected a value");
+    throw Error(ErrorKind::InvalidContent, element_where(where, label), "empty; expected a value");
   return s;
 }
 
-double parse_number(const std::string& text, const std::string& where, const std::string& label) {
+double parse_number(const std::string& text, const ErrorLocation& where, const std::string& label) {
   const char* s = text.c_str();
   char* end = nullptr;
   const double v = std::strtod(s, &end);
   while (end && *end && std::strchr(" \t\r\n", *end)) ++end;
   if (end == s || (end && *end) || !std::isfinite(v))
-    throw Error(element_where(where, label), "expected a finite number, found '" + text + "'");
+    throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                "expected a finite number, found '" + text + "'");
   return v;
 }
 
-double required_number(const CPLXMLNode* node, const char* path, const std::string& where,
+double required_number(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
                        const std::string& label) {
   return parse_number(required_text(node, path, where, label), where, label);
 }
 
 double optional_number(const CPLXMLNode* node, const char* path, double fallback,
-                       const std::string& where, const std::string& label) {
+                       const ErrorLocation& where, const std::string& label) {
   const char* v = xml_text(node, path);
   if (!v) return fallback;
   return parse_number(v, where, label);
 }
 
-std::vector<double> parse_numbers(const std::string& text, const std::string& where,
+std::vector<double> parse_numbers(const std::string& text, const ErrorLocation& where,
                                   const std::string& label) {
   std::vector<double> out;
   const char* s = text.c_str();
@@ -55,7 +56,7 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
     char* end = nullptr;
     const double v = std::strtod(s, &end);
     if (end == s || !std::isfinite(v) || (*end && !std::strchr(" \t\r\n", *end)))
-      throw Error(element_where(where, label),
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
                   "expected numbers separated by spaces, found '" +
                       text.substr(0, std::min<std::size_t>(text.size(), 80)) + "'");
     out.push_back(v);

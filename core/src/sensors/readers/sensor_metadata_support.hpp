@@ -12,33 +12,33 @@
 
 namespace rfm::detail {
 
-/// "file, element PATH".
-inline std::string element_where(const std::string& where, const std::string& path) {
-  return where + ", element " + path;
+/// The file and the element PATH.
+inline ErrorLocation element_where(const ErrorLocation& where, const std::string& path) {
+  return where.with_element(path);
 }
 
 /// The child element at PATH (dotted) below NODE; throws naming `label`
 /// (the full path shown to the user) when absent.
-const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path, const std::string& where,
-                                const std::string& label);
+const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path,
+                                const ErrorLocation& where, const std::string& label);
 
 /// The text at PATH below NODE; throws when absent or empty.
-std::string required_text(const CPLXMLNode* node, const char* path, const std::string& where,
+std::string required_text(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
                           const std::string& label);
 
 /// A finite number parsed from all of TEXT; throws naming `label`.
-double parse_number(const std::string& text, const std::string& where, const std::string& label);
+double parse_number(const std::string& text, const ErrorLocation& where, const std::string& label);
 
 /// The number at PATH below NODE.
-double required_number(const CPLXMLNode* node, const char* path, const std::string& where,
+double required_number(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
                        const std::string& label);
 
 /// The number at PATH, or `fallback` when the element is absent.
 double optional_number(const CPLXMLNode* node, const char* path, double fallback,
-                       const std::string& where, const std::string& label);
+                       const ErrorLocation& where, const std::string& label);
 
 /// Whitespace-separated finite numbers of TEXT.
-std::vector<double> parse_numbers(const std::string& text, const std::string& where,
+std::vector<double> parse_numbers(const std::string& text, const ErrorLocation& where,
                                   const std::string& label);
 
 /// The element children of NODE named NAME, in order.

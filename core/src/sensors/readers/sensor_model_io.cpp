@@ -1,5 +1,8 @@
 #include "rfm/sensors/readers/sensor_model_io.hpp"
 
+#include <new>
+#include <nlohmann/json.hpp>
+
 #include "formats/dg_xml_rpc_format.hpp"
 #include "rfm/sensors/orbital_pushbroom.hpp"
 #include "rfm/sensors/readers/frame_camera_readers.hpp"
@@ -28,9 +31,10 @@ char first_non_blank(const std::string& text) {
 std::unique_ptr<SensorModel> single_shot(const std::string& text, const std::string& path) {
   auto cams = parse_opensfm_reconstruction(text, path);
   if (cams.size() != 1)
-    throw Error(path, "the reconstruction has " + std::to_string(cams.size()) +
-                          " shots; one model per file is read here (use the batch reader "
-                          "read_opensfm_reconstruction for all of them)");
+    throw Error(ErrorKind::Unsupported, path,
+                "the reconstruction has " + std::to_string(cams.size()) +
+                    " shots; one model per file is read here (use the batch reader "
+                    "read_opensfm_reconstruction for all of them)");
   return std::move(cams.front().model);
 }
 
@@ -64,12 +68,15 @@ SensorModelFormat sensor_model_format_from_string(const std::string& name) {
         SensorModelFormat::LocationGrid, SensorModelFormat::OpenSfm, SensorModelFormat::PhrDimap,
         SensorModelFormat::Spot5Dimap, SensorModelFormat::DimapV2})
     if (name == to_string(f)) return f;
-  throw Error("--model-format", "unknown format '" + name +
-                                    "'; expected auto, json, dg-xml, phr-dimap, spot5-dimap, "
-                                    "dimap-v2, location-grid or opensfm");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("model_format"),
+              "unknown format '" + name +
+                  "'; expected auto, json, dg-xml, phr-dimap, spot5-dimap, "
+                  "dimap-v2, location-grid or opensfm");
 }
 
-std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
+namespace {
+
+std::unique_ptr<SensorModel> read_one(const std::string& path, SensorModelFormat format) {
   switch (format) {
     case SensorModelFormat::Json:
       return read_rigorous_model(path);
@@ -101,20 +108,20 @@ std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorMo
       return std::make_unique<OrbitalPushbroom>(parse_spot5_dimap_sensor_data(text, path));
     if (is_phr_dimap_root_element(root))
       return std::make_unique<OrbitalPushbroom>(parse_phr_dimap_sensor_data(text, path));
-    throw Error(path, "XML with root <" + root +
-                          "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
-                          "product XML, a Pleiades <PHR_Dimap_Document>, a SPOT 5 "
-                          "METADATA.DIM or a DIMAP v2 DIM with a Refined_Model");
+    throw Error(ErrorKind::NotAModel, path,
+                "XML with root <" + root +
+                    "> is not a supported rigorous model; expected a DigitalGlobe <isd> "
+                    "product XML, a Pleiades <PHR_Dimap_Document>, a SPOT 5 "
+                    "METADATA.DIM or a DIMAP v2 DIM with a Refined_Model");
   }
   if (c == '[') return single_shot(text, path);
   if (c == '{') return parse_rigorous_model(text, path);
-  throw Error(path,
+  throw Error(ErrorKind::NotAModel, path,
               "not a recognised rigorous model (expected rigorous-model JSON, DigitalGlobe XML, "
               "an OpenSfM reconstruction.json or a CNES location grid GeoTIFF)");
 }
 
-std::vector<NamedSensorModel> read_sensor_models(const std::string& path,
-                                                 SensorModelFormat format) {
+std::vector<NamedSensorModel> read_all(const std::string& path, SensorModelFormat format) {
   std::vector<NamedSensorModel> out;
   bool opensfm = format == SensorModelFormat::OpenSfm;
   if (format == SensorModelFormat::Auto && !is_location_grid(path))
@@ -125,9 +132,36 @@ std::vector<NamedSensorModel> read_sensor_models(const std::string& path,
     return out;
   }
   const std::size_t slash = path.find_last_of('/');
-  out.push_back({slash == std::string::npos ? path : path.substr(slash + 1),
-                 read_sensor_model(path, format)});
+  out.push_back(
+      {slash == std::string::npos ? path : path.substr(slash + 1), read_one(path, format)});
   return out;
+}
+
+// Runs a reader so that no exception of its libraries reaches the caller
+// raw: every failure is an rfm::Error naming the file.
+template <class Read>
+auto guarded(const std::string& path, Read read) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception& e) {
+    // The readers check what they access; a value nlohmann still refuses
+    // is bad content of the file.
+    throw Error(ErrorKind::InvalidContent, path,
+                std::string("unexpected JSON content in the sensor model: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorKind::Io, path, "out of memory while reading the sensor model");
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<SensorModel> read_sensor_model(const std::string& path, SensorModelFormat format) {
+  return guarded(path, [&] { return read_one(path, format); });
+}
+
+std::vector<NamedSensorModel> read_sensor_models(const std::string& path,
+                                                 SensorModelFormat format) {
+  return guarded(path, [&] { return read_all(path, format); });
 }
 
 }  // namespace rfm

@@ -48,8 +48,9 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   if (!root || std::string(root->pszValue) != "Dimap_Document")
-    throw Error(where, std::string("expected a <Dimap_Document>, found <") +
-                           (root ? root->pszValue : "") + ">");
+    throw Error(
+        ErrorKind::NotAModel, where,
+        std::string("expected a <Dimap_Document>, found <") + (root ? root->pszValue : "") + ">");
   OrbitalPushbroomData d;
   d.where = where;
   d.ephemeris_element = "Data_Strip.Ephemeris.Points";
@@ -73,7 +74,8 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
       required_number(stamp, "SCENE_CENTER_LINE", where, ts + ".SCENE_CENTER_LINE");
   const double period = required_number(stamp, "LINE_PERIOD", where, ts + ".LINE_PERIOD");
   if (!(period > 0.0))
-    throw Error(element_where(where, ts + ".LINE_PERIOD"), "expected a positive line period (s)");
+    throw Error(ErrorKind::InvalidContent, element_where(where, ts + ".LINE_PERIOD"),
+                "expected a positive line period (s)");
   const double row_centre = centre_line - 0.5;
   d.line_times = {{row_centre, 0.0}, {row_centre + 1000.0, 1000.0 * period}};
 
@@ -93,13 +95,13 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
         seconds_between(epoch, parse_utc_time(required_text(list[i], "TIME", where, l + ".TIME"),
                                               element_where(where, l + ".TIME")));
     if (i > 0 && !(e.time > d.ephemeris.back().time))
-      throw Error(element_where(where, l + ".TIME"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".TIME"),
                   "times out of order: this point is not after the previous one");
     d.ephemeris.push_back(e);
   }
   if (d.ephemeris.size() < 2)
     throw Error(
-        element_where(where, d.ephemeris_element),
+        ErrorKind::InvalidContent, element_where(where, d.ephemeris_element),
         "expected at least 2 ephemeris points, found " + std::to_string(d.ephemeris.size()));
   d.ephemeris_interpolation =
       d.ephemeris.size() >= 8 ? EphemerisInterpolation::Lagrange : EphemerisInterpolation::Hermite;
@@ -120,7 +122,7 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
     const double pitch = required_number(angles[i], "PITCH", where, l + ".PITCH");
     const double roll = required_number(angles[i], "ROLL", where, l + ".ROLL");
     if (!d.attitude.empty() && !(t > d.attitude.back().time))
-      throw Error(element_where(where, l + ".TIME"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".TIME"),
                   "times out of order: this sample is not after the previous one");
     const double cp = std::cos(pitch), sp = std::sin(pitch), cr = std::cos(roll),
                  sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
@@ -149,16 +151,16 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
     const std::string l = ll + "[" + std::to_string(i + 1) + "]";
     const double id = required_number(looks[i], "DETECTOR_ID", where, l + ".DETECTOR_ID");
     if (id != static_cast<double>(i + 1))
-      throw Error(element_where(where, l + ".DETECTOR_ID"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".DETECTOR_ID"),
                   "expected detector " + std::to_string(i + 1) + " (detectors in order)");
     const double px = required_number(looks[i], "PSI_X", where, l + ".PSI_X");
     const double py = required_number(looks[i], "PSI_Y", where, l + ".PSI_Y");
     d.look_directions.push_back({-std::tan(py), std::tan(px), -1.0});
   }
   if (static_cast<int>(d.look_directions.size()) != d.width)
-    throw Error(element_where(where, ll), std::to_string(d.look_directions.size()) +
-                                              " look angles for " + std::to_string(d.width) +
-                                              " columns (NCOLS)");
+    throw Error(ErrorKind::InvalidContent, element_where(where, ll),
+                std::to_string(d.look_directions.size()) + " look angles for " +
+                    std::to_string(d.width) + " columns (NCOLS)");
   d.first_detector_col = 0.5;
   // The corner tie points agree to 0.5 m without aberration, 20 m with it.
   d.velocity_aberration = false;

@@ -60,8 +60,8 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
 std::vector<NamedFrameCamera> read_opensfm_reconstruction(const std::string& path, int width = 0,
                                                           int height = 0);
 std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& text,
-                                                           const std::string& where, int width = 0,
-                                                           int height = 0);
+                                                           const ErrorLocation& where,
+                                                           int width = 0, int height = 0);
 
 /// The omega, phi, kappa angles (degrees) of a rotation R = Rx Ry Rz.
 std::array<double, 3> omega_phi_kappa_of(const Matrix3& rotation);

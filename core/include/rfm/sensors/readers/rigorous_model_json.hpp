@@ -12,9 +12,10 @@
 
 namespace rfm {
 
-/// Parses JSON text; `where` (usually the path) prefixes every error.
+/// Parses JSON text; `where` (usually the path) is the location of every
+/// error. A document without a known "type" is ErrorKind::NotAModel.
 std::unique_ptr<SensorModel> parse_rigorous_model(const std::string& text,
-                                                  const std::string& where);
+                                                  const ErrorLocation& where);
 /// Reads a rigorous-model JSON file.
 std::unique_ptr<SensorModel> read_rigorous_model(const std::string& path);
 

@@ -40,11 +40,15 @@ enum class SensorModelFormat {
 /// "auto", "json", "dg-xml", "phr-dimap", "spot5-dimap", "dimap-v2",
 /// "location-grid", "opensfm".
 const char* to_string(SensorModelFormat f);
-/// Parses those names; throws rfm::Error naming the accepted ones.
+/// Parses those names; throws rfm::Error (usage, option model_format)
+/// naming the accepted ones.
 SensorModelFormat sensor_model_format_from_string(const std::string& name);
 
 /// Reads one rigorous model. Throws rfm::Error naming the file (and the
-/// element or key) when the format is not recognised or the content is bad.
+/// element or key): ErrorKind::NotAModel when the file is in none of these
+/// formats (an RPC model, another XML, random text), ErrorKind::InvalidContent
+/// when the content of a recognised format is bad, ErrorKind::Io when it
+/// cannot be read.
 std::unique_ptr<SensorModel> read_sensor_model(const std::string& path,
                                                SensorModelFormat format = SensorModelFormat::Auto);
 
