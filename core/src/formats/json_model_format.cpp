@@ -161,38 +161,8 @@ std::string last_key_before(const std::string& text, std::size_t pos) {
   return "";
 }
 
-}  // namespace
-
-RfmModel parse_json_model(const std::string& text, const ErrorLocation& where) {
-  detail::require_text(text, where, "an rfm-model JSON document");
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    // nlohmann's message says where (line, column) and what it expected; a
-    // number overflow (1e999) says neither, so find the literal.
-    std::string what = e.what();
-    const std::size_t p = what.find("] ");
-    if (p != std::string::npos) what = what.substr(p + 2);
-    std::size_t byte = std::string::npos;
-    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e)) byte = pe->byte;
-    const std::size_t quote = what.find("parsing '");
-    if (byte == std::string::npos && quote != std::string::npos) {
-      const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
-      byte = text.find(literal);
-    }
-    ErrorLocation at = where;
-    if (byte != std::string::npos && byte > 0) {
-      const std::size_t end = std::min(byte - 1, text.size());
-      at = at.with_line(1 + static_cast<long>(std::count(text.begin(), text.begin() + end, '\n')));
-    }
-    if (byte != std::string::npos) {
-      const std::string key = last_key_before(text, byte);
-      if (!key.empty()) at = at.with_key(Reader::excerpt(key));
-    }
-    throw Error(ErrorKind::InvalidContent, at,
-                "not valid JSON (expected an rfm-model JSON document): " + what);
-  }
+// The model of a parsed document (docs/model-json.md).
+RfmModel model_of_document(json& doc, const ErrorLocation& where) {
   const bool tagged = doc.is_object() && doc.contains("format") && doc["format"] == kFormatTag;
   const Reader r(where, tagged ? ErrorKind::InvalidContent : ErrorKind::NotAModel);
   if (!doc.is_object())
@@ -360,6 +330,48 @@ RfmModel parse_json_model(const std::string& text, const ErrorLocation& where) {
   m.source_path = where.file;
   m.source_format = "JSON";
   return m;
+}
+
+}  // namespace
+
+RfmModel parse_json_model(const std::string& text, const ErrorLocation& where) {
+  detail::require_text(text, where, "an rfm-model JSON document");
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    // nlohmann's message says where (line, column) and what it expected; a
+    // number overflow (1e999) says neither, so find the literal.
+    std::string what = e.what();
+    const std::size_t p = what.find("] ");
+    if (p != std::string::npos) what = what.substr(p + 2);
+    std::size_t byte = std::string::npos;
+    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e)) byte = pe->byte;
+    const std::size_t quote = what.find("parsing '");
+    if (byte == std::string::npos && quote != std::string::npos) {
+      const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
+      byte = text.find(literal);
+    }
+    ErrorLocation at = where;
+    if (byte != std::string::npos && byte > 0) {
+      const std::size_t end = std::min(byte - 1, text.size());
+      at = at.with_line(1 + static_cast<long>(std::count(text.begin(), text.begin() + end, '\n')));
+    }
+    if (byte != std::string::npos) {
+      const std::string key = last_key_before(text, byte);
+      if (!key.empty()) at = at.with_key(Reader::excerpt(key));
+    }
+    throw Error(ErrorKind::InvalidContent, at,
+                "not valid JSON (expected an rfm-model JSON document): " + what);
+  }
+  try {
+    return model_of_document(doc, where);
+  } catch (const json::exception& e) {
+    // Every access is checked first; a value nlohmann still refuses is
+    // bad content, never an exception of its own reaching the caller.
+    throw Error(ErrorKind::InvalidContent, where,
+                std::string("unexpected content in the JSON model: ") + e.what());
+  }
 }
 
 RfmModel read_json_model(const std::string& path) {

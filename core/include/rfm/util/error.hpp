@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rfm {
 
@@ -35,8 +36,10 @@ struct ErrorLocation {
   std::string key_label = "key";
   /// 1-based character columns of a fixed-width field (0 = unknown).
   long first_column = 0, last_column = 0;
-  /// A record of a file without lines, e.g. "feature 3" of a GeoJSON or
-  /// "GCP 7" of a dataset.
+  /// A part of the input that has no line: a record ("feature 3" of a
+  /// GeoJSON, "GCP 7" of a dataset), an element serialized in a VRT
+  /// ("RFMTransformer"), or what options belong to ("terrain-independent
+  /// points").
   std::string item;
 
   ErrorLocation() = default;
@@ -76,7 +79,7 @@ struct ErrorLocation {
   bool empty() const {
     return file.empty() && line == 0 && key.empty() && first_column == 0 && item.empty();
   }
-  /// "file, line 3, key X" (the parts that are known).
+  /// "file, line 3, columns 6-9, item, key X" (the parts that are known).
   std::string text() const;
 
  private:
