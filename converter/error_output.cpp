@@ -38,11 +38,13 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"OrthoOptions.max_error", "-et"},
     {"OrthoOptions.warp_options", "-wo"},
     {"RfmTransformerOptions.heights.constant", "--height"},
+    {"SensorFitOptions.model_path", "--model"},
+    {"SensorFitOptions.outputs", "-o"},
+    {"SensorFitOptions.height_range", "--height-range"},
+    {"SensorFitOptions.report_path", "--report"},
+    {"GcpFitJobOptions.outputs", "-o"},
+    {"RefineJobOptions.outputs", "-o"},
 };
-
-bool is_option(const ErrorLocation& where) {
-  return where.key_label == "option" && !where.key.empty();
-}
 
 void print_json(const std::string& line) {
   std::fprintf(stderr, "%s\n", line.c_str());
@@ -73,12 +75,15 @@ std::string flag_for_option(const std::string& field) {
 
 std::string cli_text(const rfm::Error& e) {
   const ErrorLocation& at = e.location();
-  const std::string flag = is_option(at) ? flag_for_option(at.key) : "";
-  if (flag.empty()) return e.what();
-  ErrorLocation without_option = at;
-  without_option.key.clear();
-  const std::string where = without_option.text();
-  return (where.empty() ? "" : where + ": ") + e.message() + " (option " + flag + ")";
+  const std::string flag = flag_for_option(at.key);
+  if (flag.empty() || (at.key_label != "option" && !at.names_remedy())) return e.what();
+  // The flag where the library names its field: in the location for an
+  // option whose value is wrong, after the message for a remedy.
+  ErrorLocation shown = at;
+  shown.key = at.names_remedy() ? "" : flag;
+  const std::string where = shown.text();
+  return (where.empty() ? "" : where + ": ") + e.message() +
+         (at.names_remedy() ? " (option " + flag + ")" : "");
 }
 
 UsageError usage_error(const std::string& flag, const rfm::Error& e) {
@@ -112,7 +117,13 @@ int report_usage_error(const char* command, const UsageError& e, bool json) {
 }
 
 int report_error(const char* command, const rfm::Error& e, bool json) {
-  std::fprintf(stderr, "rfm %s: error: %s\n", command, cli_text(e).c_str());
+  // The library's jobs refuse contradictory options as usage errors: shown
+  // as the command line's own, with the pointer to --help.
+  if (e.kind() == ErrorKind::Usage)
+    std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", command,
+                 cli_text(e).c_str(), command);
+  else
+    std::fprintf(stderr, "rfm %s: error: %s\n", command, cli_text(e).c_str());
   if (json) print_json(error_json(to_string(e.kind()), e.location(), e.message()));
   return exit_code_for(e.kind());
 }

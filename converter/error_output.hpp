@@ -22,8 +22,9 @@ int exit_code_for(ErrorKind kind);
 /// "-te"; empty when no flag sets it.
 std::string flag_for_option(const std::string& field);
 
-/// The error as the CLI prints it: e.what(), except that an option field
-/// with a flag moves from the location to the end, as "(option --flag)".
+/// The error as the CLI prints it: e.what() with the library's option
+/// fields as their flags ("option --order: expected 1, 2 or 3", "...;
+/// refusing to replace it (option --overwrite)").
 std::string cli_text(const rfm::Error& e);
 
 /// A library error about the value of an option, as the usage error of the

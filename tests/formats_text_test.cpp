@@ -651,7 +651,7 @@ TEST(AtomicFile, RefusesExistingTargetUnlessOverwrite) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Io);
     EXPECT_EQ(e.location().file, target);
-    EXPECT_EQ(e.location().key_label, "option");
+    EXPECT_TRUE(e.location().names_remedy());
     EXPECT_EQ(e.location().key, "overwrite");
   }
   EXPECT_EQ(read_text_file(target), "first\n");

@@ -47,7 +47,8 @@ std::string option_of_error(const std::string& path, const GcpReadOptions& o = {
   try {
     read_gcps(path, o);
   } catch (const Error& e) {
-    return e.location().key_label == "option" ? e.location().key : "(no option)";
+    return e.location().key_label == "option" || e.location().names_remedy() ? e.location().key
+                                                                             : "(no option)";
   }
   return "(no error)";
 }

@@ -138,7 +138,7 @@ std::string merged_aux_xml(const std::optional<std::string>& existing, const Rfm
                   "into it");
     if (CPLXMLNode* old = find_rpc_metadata(root)) {
       if (!overwrite)
-        throw Error(ErrorKind::Io, ErrorLocation(aux_path).with_option("overwrite"),
+        throw Error(ErrorKind::Io, ErrorLocation(aux_path).with_remedy("overwrite"),
                     "already holds an RPC metadata domain; refusing to replace it");
       CPLRemoveXMLChild(root, old);
       CPLDestroyXMLNode(old);
@@ -322,7 +322,7 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
 
   const std::optional<std::string> previous = read_if_exists(target);
   if (previous && !overwrite && as != AttachAs::Aux)
-    throw Error(ErrorKind::Io, ErrorLocation(target).with_option("overwrite"),
+    throw Error(ErrorKind::Io, ErrorLocation(target).with_remedy("overwrite"),
                 "already exists; refusing to replace it");
   result.warnings = check_precedence(image_path, as, target, before, before_no_pam);
 

@@ -137,11 +137,11 @@ RawGcpFile read_csv_gcps(const std::string& path, const GcpReadOptions& options)
     y = find_column(t.columns, {"y", "northing"});
   }
   if (x < 0 || y < 0)
-    throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 1).with_option("GcpReadOptions.srs"),
+    throw Error(ErrorKind::InvalidContent, ErrorLocation(path, 1).with_remedy("GcpReadOptions.srs"),
                 "missing ground columns: the header needs 'lon,lat[,h]' (WGS84, ellipsoidal "
                 "heights) or 'x,y[,z]' with their CRS");
   if (projected && options.srs.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation(path, 1).with_option("GcpReadOptions.srs"),
+    throw Error(ErrorKind::Usage, ErrorLocation(path, 1).with_remedy("GcpReadOptions.srs"),
                 "the ground columns are x,y: give their CRS (e.g. EPSG:32633)");
   const int id = find_column(t.columns, {"id", "name", "gcp", "label"});
   const int sigma = find_column(t.columns, {"sigma", "sigma_px", "std"});
@@ -201,7 +201,7 @@ RawGcpFile read_qgis_points(const std::string& path, const GcpReadOptions& optio
   for (const std::string& c : t.comments)
     if (out.srs.empty() && c.rfind("#CRS:", 0) == 0) out.srs = trim(c.substr(5));
   if (out.srs.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.srs"),
+    throw Error(ErrorKind::Usage, ErrorLocation(path).with_remedy("GcpReadOptions.srs"),
                 "the file has no '#CRS:' line: give the CRS of mapX,mapY");
   for (const TextTable::Row& r : t.rows) {
     auto num = [&](int c) {

@@ -116,7 +116,7 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
   GDALClose(ds);
   if (n == 0) throw Error(ErrorKind::NotAModel, path, "the dataset has no GCPs");
   if (out.srs.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.srs"),
+    throw Error(ErrorKind::Usage, ErrorLocation(path).with_remedy("GcpReadOptions.srs"),
                 "the dataset's GCPs have no CRS: give one");
   return out;
 }

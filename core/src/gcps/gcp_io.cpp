@@ -139,7 +139,7 @@ Gcps read_gcps(const std::string& path, const GcpReadOptions& options) {
   if (need_heights) {
     if (options.dem_path.empty())
       throw Error(
-          ErrorKind::Usage, ErrorLocation(path).with_option("GcpReadOptions.dem_path"),
+          ErrorKind::Usage, ErrorLocation(path).with_remedy("GcpReadOptions.dem_path"),
           std::string("the GCPs have no heights (") + to_string(gcp_format_for(path)) +
               (gcp_format_for(path) == GcpFormat::Csv ? ": no h column or an empty cell" : "") +
               "): give a DEM for ellipsoidal heights");
@@ -163,7 +163,7 @@ Gcps read_gcps(const std::string& path, const GcpReadOptions& options) {
                   "PROJ cannot transform (" + format_double(r.x) + ", " + format_double(r.y) +
                       ") from the GCP CRS to WGS84");
     if (!to_wgs84 && (std::fabs(y) > 90.0 || std::fabs(x) > 360.0))
-      throw Error(ErrorKind::InvalidContent, r.location.with_option("GcpReadOptions.srs"),
+      throw Error(ErrorKind::InvalidContent, r.location.with_remedy("GcpReadOptions.srs"),
                   "lon " + format_double(x) + ", lat " + format_double(y) +
                       " are not WGS84 degrees; for projected x,y give their CRS");
     p.lon = x;
@@ -190,7 +190,7 @@ Gcps read_gcps(const std::string& path, const GcpReadOptions& options) {
       const ImageBox& b = *options.image_box;
       if (p.col < b.min_col || p.col > b.max_col || p.row < b.min_row || p.row > b.max_row)
         throw Error(
-            ErrorKind::InvalidContent, r.location.with_option("GcpReadOptions.allow_outside"),
+            ErrorKind::InvalidContent, r.location.with_remedy("GcpReadOptions.allow_outside"),
             "GCP '" + r.id + "' at pixel (" + format_double(p.col) + ", " + format_double(p.row) +
                 ") is outside the image (columns " + format_double(b.min_col) + ".." +
                 format_double(b.max_col) + ", rows " + format_double(b.min_row) + ".." +

@@ -185,7 +185,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.format"),
                 "expected GTiff or VRT, found '" + opt.format + "'");
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_option("overwrite"),
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output exists; refusing to replace it");
   if (!(opt.max_error >= 0.0))
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.max_error"),
@@ -220,7 +220,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
       // without RPC needs the model option, whatever read_model called it.
       const bool about_the_image = e.location().text() == opt.image_path;
       throw Error(ErrorKind::InvalidContent,
-                  ErrorLocation(opt.image_path).with_option("OrthoOptions.model_path"),
+                  ErrorLocation(opt.image_path).with_remedy("OrthoOptions.model_path"),
                   "no RPC found for the image: " + (about_the_image ? e.message() : e.what()));
     }
   }
@@ -304,7 +304,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
     resx = resy = std::sqrt(area);
     if (!(resx > 0) || !std::isfinite(resx))
       throw Error(ErrorKind::Numerical,
-                  ErrorLocation(opt.image_path).with_option("OrthoOptions.resolution"),
+                  ErrorLocation(opt.image_path).with_remedy("OrthoOptions.resolution"),
                   "cannot derive a pixel size; give one");
   }
   double minx = fminx, miny = fminy, maxx = fmaxx, maxy = fmaxy;
@@ -477,7 +477,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   result.points = after.points - before.points;
   result.exact_points = after.exact - before.exact;
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_option("overwrite"),
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output appeared meanwhile; refusing to replace it");
   tmp.commit(opt.output_path);
   return result;

@@ -152,7 +152,7 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   if (!ds)
     throw Error(detail::open_failure_kind(path), path,
-                "GDAL cannot open the DEM: " + std::string(CPLGetLastErrorMsg()));
+                "cannot open the DEM with GDAL: " + std::string(CPLGetLastErrorMsg()));
   struct Closer {
     GDALDatasetH h;
     ~Closer() { GDALClose(h); }

@@ -66,7 +66,7 @@ void fsync_folder(const std::string& folder) {
 /// The target exists and the caller did not ask to replace it; the location
 /// names the option that would.
 Error already_exists(const std::string& path) {
-  return Error(ErrorKind::Io, ErrorLocation(path).with_option("overwrite"),
+  return Error(ErrorKind::Io, ErrorLocation(path).with_remedy("overwrite"),
                "already exists; refusing to replace it");
 }
 

@@ -38,12 +38,13 @@ std::string ErrorLocation::text() const {
             ? "columns " + std::to_string(first_column) + "-" + std::to_string(last_column)
             : "column " + std::to_string(first_column));
   if (!item.empty()) add(item);
-  if (!key.empty() && !key_label.empty()) add(key_label + " " + key);
+  if (!key.empty() && !key_label.empty() && !names_remedy()) add(key_label + " " + key);
   return out;
 }
 
 Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message)
-    : std::runtime_error(joined(where.text(), message)),
+    : std::runtime_error(joined(where.text(), message) +
+                         (where.names_remedy() ? " (option " + where.key + ")" : "")),
       kind_(kind),
       location_(std::move(where)),
       message_(message) {}

@@ -30,9 +30,11 @@ struct ErrorLocation {
   long line = 0;     ///< 1-based line of a text file
   std::string key;   ///< key, column, XML element or option field, e.g. "LINE_OFF"
   /// How text() introduces `key`: "key", "element" (XML), "column" (CSV),
-  /// "option" (a field of an options struct, e.g. "FitOptions.order"); empty
-  /// when the message itself names the key ("missing key LINE_OFF ..."), so
-  /// that text() does not say it twice.
+  /// "option" (a field of an options struct whose value is wrong, e.g.
+  /// "FitOptions.order"); "remedy" for the option that would resolve the
+  /// error (an output exists: "overwrite"), which Error::what() names after
+  /// the message; empty when the message itself names the key ("missing key
+  /// LINE_OFF ..."), so that the text does not say it twice.
   std::string key_label = "key";
   /// 1-based character columns of a fixed-width field (0 = unknown).
   long first_column = 0, last_column = 0;
@@ -61,6 +63,10 @@ struct ErrorLocation {
   ErrorLocation with_element(std::string e) const { return labelled(std::move(e), "element"); }
   ErrorLocation with_column(std::string c) const { return labelled(std::move(c), "column"); }
   ErrorLocation with_option(std::string o) const { return labelled(std::move(o), "option"); }
+  /// The option that would resolve the error: "already exists; refusing to
+  /// replace it (option overwrite)".
+  ErrorLocation with_remedy(std::string o) const { return labelled(std::move(o), "remedy"); }
+  bool names_remedy() const { return key_label == "remedy" && !key.empty(); }
   /// A fixed-width field: "columns 67-78, field LINE_NUM_COEFF_1".
   ErrorLocation with_field(long first, long last, std::string name) const {
     return copy([&](ErrorLocation& c) {
@@ -79,7 +85,8 @@ struct ErrorLocation {
   bool empty() const {
     return file.empty() && line == 0 && key.empty() && first_column == 0 && item.empty();
   }
-  /// "file, line 3, columns 6-9, item, key X" (the parts that are known).
+  /// "file, line 3, columns 6-9, item, key X" (the parts that are known; a
+  /// remedy is not a place and is left out).
   std::string text() const;
 
  private:
@@ -104,7 +111,8 @@ class Error : public std::runtime_error {
  public:
   /// E.g. Error(ErrorKind::InvalidContent, {"img.RPB", 0, "lineOffset"},
   /// "expected a finite number, found 'abc'"); what() is
-  /// "img.RPB, key lineOffset: expected a finite number, found 'abc'".
+  /// "img.RPB, key lineOffset: expected a finite number, found 'abc'", and
+  /// with a remedy "out.RPB: already exists; ... (option overwrite)".
   Error(ErrorKind kind, ErrorLocation where, const std::string& message);
 
   ErrorKind kind() const noexcept { return kind_; }

@@ -558,7 +558,7 @@ std::vector<NamedFrameCamera> read_orthority_frame_cameras(const std::string& ex
   if (first_char(text) == '{') return read_geojson_exterior(text, exterior_csv, interior, crs_in);
   std::string crs_text = crs_in.empty() ? crs_beside(exterior_csv) : crs_in;
   if (crs_text.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation(exterior_csv).with_option("crs"),
+    throw Error(ErrorKind::Usage, ErrorLocation(exterior_csv).with_remedy("crs"),
                 "no CRS for the camera positions: give one, or put a .prj file "
                 "(WKT or PROJ string) beside the CSV");
   const CartesianCrs crs = resolve_cartesian_crs(
