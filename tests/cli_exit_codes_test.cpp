@@ -176,6 +176,22 @@ TEST(CliExitCodes, WriteIntoMissingFolderIsIoOne) {
       << o.error;
 }
 
+// A variant the points cannot support keeps the kind of the fit's error
+// through the fit report.
+TEST(CliExitCodes, TooFewPointsIsInvalidContentOne) {
+  TempDir dir;
+  const Outcome o = run("fit --model " + sample("aerial_frame.json") +
+                        " --height-range 650 950 --grid 2x2 --layers 6 --quiet -o " +
+                        dir.file("x.RPB") + " --json");
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  expect_json_shape(o.error);
+  EXPECT_EQ(o.error["kind"], "invalid-content");
+  EXPECT_EQ(o.error["file"], sample("aerial_frame.json"));
+  EXPECT_NE(o.error["message"].get<std::string>().find("needs >= 39 control points"),
+            std::string::npos)
+      << o.error;
+}
+
 // Without --json nothing but the human line is printed.
 TEST(CliExitCodes, NoJsonLineWithoutTheOption) {
   const Outcome o = run("info " + shared_data("rpc/gdal_autotest/md_dg.IMD"));

@@ -151,6 +151,7 @@ VariantReport fit_and_evaluate(const FitPoints& control, const FitPoints& check,
     if (model) *model = fit.model;
   } catch (const Error& e) {
     r.error = e.what();
+    r.error_kind = e.kind();
   }
   return r;
 }

@@ -13,6 +13,7 @@
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/rfm_model.hpp"
+#include "rfm/util/error.hpp"
 
 namespace rfm {
 
@@ -42,6 +43,8 @@ struct VariantReport {
   Denominator denominator = Denominator::Separate;
   bool fitted = false;
   std::string error;  ///< why the variant could not be fitted (too few points...)
+  /// The kind of that error, for callers that throw it on.
+  ErrorKind error_kind = ErrorKind::Numerical;
   FitDiagnostics diagnostics;
   AccuracyStats control;
   std::optional<AccuracyStats> check;
