@@ -5,7 +5,6 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
-#include <filesystem>
 #include <mutex>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -13,6 +12,7 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/vsi_input.hpp"
 
 namespace rfm::detail {
 
@@ -88,10 +88,8 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   CPLPopErrorHandler();
-  std::error_code ec;
   if (!ds)
-    throw Error(std::filesystem::is_regular_file(path, ec) ? ErrorKind::NotAModel : ErrorKind::Io,
-                path,
+    throw Error(is_input_file(path) ? ErrorKind::NotAModel : ErrorKind::Io, path,
                 "cannot open it: not a CSV (.csv), QGIS (.points), GeoJSON (.geojson) "
                 "file, nor a dataset GDAL can read");
   RawGcpFile out;
