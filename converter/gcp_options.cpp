@@ -3,8 +3,10 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
+#include <filesystem>
 #include <mutex>
 
+#include "error_output.hpp"
 #include "rfm/util/error.hpp"
 #include "standard_input.hpp"
 
@@ -65,7 +67,11 @@ ImageBox image_box_of(const std::string& image) {
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(image.c_str(), GA_ReadOnly);
   CPLPopErrorHandler();
-  if (!ds) throw Error(image, "GDAL cannot open the image");
+  std::error_code ec;
+  if (!ds)
+    throw Error(
+        std::filesystem::is_regular_file(image, ec) ? ErrorKind::InvalidContent : ErrorKind::Io,
+        image, "GDAL cannot open the image");
   const ImageBox b{0.0, static_cast<double>(GDALGetRasterXSize(ds)), 0.0,
                    static_cast<double>(GDALGetRasterYSize(ds))};
   GDALClose(ds);

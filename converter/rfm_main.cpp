@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "error_output.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/version.hpp"
 
@@ -48,21 +49,11 @@ int main(int argc, char** argv) {
     try {
       return rfm::cli::run_command(c, args);
     } catch (const rfm::cli::UsageError& e) {
-      std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
-                   c.name);
-      return 2;
+      return rfm::cli::report_usage_error(c.name, e, rfm::cli::wants_json(args));
     } catch (const rfm::Error& e) {
-      // The library's jobs refuse contradictory options as usage errors too.
-      if (e.kind() != rfm::ErrorKind::Usage) {
-        std::fprintf(stderr, "rfm %s: error: %s\n", c.name, e.what());
-        return 1;
-      }
-      std::fprintf(stderr, "rfm %s: %s\nRun 'rfm %s --help' for usage.\n", c.name, e.what(),
-                   c.name);
-      return 2;
+      return rfm::cli::report_error(c.name, e, rfm::cli::wants_json(args));
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "rfm %s: error: %s\n", c.name, e.what());
-      return 1;
+      return rfm::cli::report_internal_error(c.name, e, rfm::cli::wants_json(args));
     }
   }
   std::fprintf(stderr, "rfm: unknown command '%s'\n\n", name.c_str());

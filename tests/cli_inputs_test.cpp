@@ -105,7 +105,8 @@ TEST(CliInputs, InfoOfStandardInputIsInfoOfTheFile) {
 
 TEST(CliInputs, ErrorsNameStandardInputNotItsTemporaryName) {
   std::string out;
-  EXPECT_EQ(run_command("printf 'hello\\n' | " + kCli + " info -", &out), 1);
+  // Text in no model format is not a model: exit code 3 (README, Exit codes).
+  EXPECT_EQ(run_command("printf 'hello\\n' | " + kCli + " info -", &out), 3);
   EXPECT_NE(out.find("standard input"), std::string::npos) << out;
   EXPECT_EQ(out.find("/vsimem/"), std::string::npos) << out;
   // An RPB without latScale: the key is named, the file as "standard input".

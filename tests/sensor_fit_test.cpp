@@ -133,7 +133,10 @@ TEST(SensorFit, RefusalsComeBeforeTheWork) {
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Usage);
-    EXPECT_NE(std::string(e.what()).find("--height-range MIN MAX or --dem DEM"), std::string::npos)
+    // The library names the option fields; the command line says
+    // "--height-range MIN MAX or --dem DEM" (fit_command_test.cpp).
+    EXPECT_EQ(e.location().key, "SensorFitOptions.height_range") << e.what();
+    EXPECT_NE(std::string(e.what()).find("a height range (min, max) or a DEM"), std::string::npos)
         << e.what();
   }
   // An existing output without overwrite: nothing is written, not even the

@@ -9,7 +9,8 @@ namespace rfm {
 
 RefineJobResult run_refine_job(const RefineJobOptions& o) {
   if (o.outputs.empty() && !o.attach_image)
-    throw Error(ErrorKind::Usage, ErrorLocation{}, "give -o OUTPUT and/or --attach IMAGE");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineJobOptions.outputs"),
+                "give an output and/or an image to attach the model to");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 
@@ -21,7 +22,9 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
   try {
     r.refinement = refine_rpc(source, r.gcps.control, r.gcps.check, o.refine);
   } catch (const Error& e) {
-    throw Error(gcps.path, e.what());
+    // The refinement's errors are about these GCPs; they name no file.
+    if (!e.location().file.empty()) throw;
+    throw Error(e.kind(), e.location().with_file(gcps.path), e.message());
   }
 
   for (const std::string& out : o.outputs) {

@@ -19,6 +19,7 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/open_failure.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,11 +39,11 @@ struct SrsDeleter {
 };
 using SrsPtr = std::unique_ptr<void, SrsDeleter>;
 
-SrsPtr make_srs(const std::string& text, const std::string& where) {
+SrsPtr make_srs(const std::string& text, const ErrorLocation& where) {
   OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
   if (OSRSetFromUserInput(s, text.c_str()) != OGRERR_NONE) {
     OSRDestroySpatialReference(s);
-    throw Error(where, "GDAL does not understand the CRS '" + text + "'");
+    throw Error(ErrorKind::Unsupported, where, "GDAL does not understand the CRS '" + text + "'");
   }
   OSRSetAxisMappingStrategy(s, OAMS_TRADITIONAL_GIS_ORDER);
   return SrsPtr(s);
@@ -81,9 +82,10 @@ GDALResampleAlg resample_alg(const std::string& name) {
                                                                   {"sum", GRA_Sum}};
   for (const auto& [n, a] : kAlgs)
     if (EQUAL(n, name.c_str())) return a;
-  throw Error("-r", "unknown resampling '" + name +
-                        "'; expected near, bilinear, cubic, cubicspline, lanczos, average, rms, "
-                        "mode, max, min, med, q1, q3 or sum");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resampling"),
+              "unknown resampling '" + name +
+                  "'; expected near, bilinear, cubic, cubicspline, lanczos, average, rms, "
+                  "mode, max, min, med, q1, q3 or sum");
 }
 
 // A temporary path next to `target` with the same extension.
@@ -109,7 +111,9 @@ class TemporaryOutput {
   void commit(const std::string& target) {
     std::error_code ec;
     fs::rename(path_, target, ec);
-    if (ec) throw Error(target, "cannot rename the temporary output into place: " + ec.message());
+    if (ec)
+      throw Error(ErrorKind::Io, target,
+                  "cannot rename the temporary output into place: " + ec.message());
     fs::remove(path_ + ".aux.xml", ec);
     path_.clear();
   }
@@ -136,7 +140,7 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
   // transformer as <Src...>, which is also how the warped VRT stores it.
-  SrsPtr wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  SrsPtr wgs84 = make_srs("EPSG:4326", {});
   const std::string src_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(wgs84.get()));
   double identity[6] = {0, 1, 0, 0, 0, 1};
   double gt[6];
@@ -144,10 +148,12 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   void* genimg =
       GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt);
   if (!genimg)
-    throw Error("GDAL", "cannot create the GenImgProj transformer: " + last_gdal_error());
+    throw Error(ErrorKind::Unsupported, {},
+                "GDAL: cannot create the GenImgProj transformer: " + last_gdal_error());
   CPLXMLNode* tree = GDALSerializeTransformer(GDALGenImgProjTransform, genimg);
   GDALDestroyGenImgProjTransformer(genimg);
-  if (!tree) throw Error("GDAL", "cannot serialize the GenImgProj transformer");
+  if (!tree)
+    throw Error(ErrorKind::Unsupported, {}, "GDAL: cannot serialize the GenImgProj transformer");
   for (const char* name : {"SrcGeoTransform", "SrcInvGeoTransform"})
     if (CPLXMLNode* n = CPLGetXMLNode(tree, name)) {
       CPLRemoveXMLChild(tree, n);
@@ -164,7 +170,8 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   const CPLErr err = GDALDeserializeTransformer(tree, &func, &arg);
   CPLDestroyXMLNode(tree);
   if (err != CE_None || !arg)
-    throw Error("GDAL", "cannot build GenImgProj with the RFM source: " + last_gdal_error());
+    throw Error(ErrorKind::Unsupported, {},
+                "GDAL: cannot build GenImgProj with the RFM source: " + last_gdal_error());
   if (max_error > 0.0) {
     gdal::ApproxOptions o;
     o.max_error = max_error;
@@ -182,10 +189,14 @@ namespace {
 // Option checks that need no file: they fail before anything is opened.
 void check_options(const OrthoOptions& opt) {
   if (opt.format != "GTiff" && opt.format != "VRT")
-    throw Error("-of", "expected GTiff or VRT, found '" + opt.format + "'");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.format"),
+                "expected GTiff or VRT, found '" + opt.format + "'");
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(opt.output_path, "the output exists; give -overwrite to replace it");
-  if (!(opt.max_error >= 0.0)) throw Error("-et", "the error threshold must be >= 0");
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
+                "the output exists; refusing to replace it");
+  if (!(opt.max_error >= 0.0))
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.max_error"),
+                "the error threshold must be >= 0");
 }
 
 // The image to warp, open for reading, with what the warp needs of it.
@@ -194,13 +205,15 @@ class SourceImage {
   explicit SourceImage(const std::string& path) {
     CPLErrorReset();
     ds_ = GDALOpen(absolute(path).c_str(), GA_ReadOnly);
-    if (!ds_) throw Error(path, "GDAL cannot open the image: " + last_gdal_error());
+    if (!ds_)
+      throw Error(detail::open_failure_kind(absolute(path)), path,
+                  "GDAL cannot open the image: " + last_gdal_error());
     width = GDALGetRasterXSize(ds_);
     height = GDALGetRasterYSize(ds_);
     bands = GDALGetRasterCount(ds_);
     if (bands < 1) {
       GDALClose(ds_);
-      throw Error(path, "the image has no raster band");
+      throw Error(ErrorKind::InvalidContent, path, "the image has no raster band");
     }
     GDALRasterBandH first = GDALGetRasterBand(ds_, 1);
     int has = 0;
@@ -228,8 +241,12 @@ RfmModel resolve_model(const OrthoOptions& opt) {
   try {
     return read_model(opt.image_path, ModelFormat::GdalDataset);
   } catch (const Error& e) {
-    throw Error(opt.image_path,
-                std::string("no RPC found for the image (give --model MODEL): ") + e.what());
+    // The image is the input here, not a candidate model: an image without
+    // RPC needs the model option, whatever read_model called it.
+    const bool about_the_image = e.location().text() == opt.image_path;
+    throw Error(ErrorKind::InvalidContent,
+                ErrorLocation(opt.image_path).with_remedy("OrthoOptions.model_path"),
+                "no RPC found for the image: " + (about_the_image ? e.message() : e.what()));
   }
 }
 
@@ -249,15 +266,16 @@ struct TargetCrs {
 
 TargetCrs make_target_crs(const std::string& target_srs) {
   TargetCrs crs;
-  crs.srs = make_srs(target_srs, "-t_srs");
-  crs.wgs84 = make_srs("EPSG:4326", "EPSG:4326");
+  crs.srs = make_srs(target_srs, ErrorLocation().with_option("OrthoOptions.target_srs"));
+  crs.wgs84 = make_srs("EPSG:4326", {});
   const auto target = static_cast<OGRSpatialReferenceH>(crs.srs.get());
   const auto wgs84 = static_cast<OGRSpatialReferenceH>(crs.wgs84.get());
   crs.wkt = wkt_of(target);
   crs.to_target.reset(OCTNewCoordinateTransformation(wgs84, target));
   crs.to_lonlat.reset(OCTNewCoordinateTransformation(target, wgs84));
   if (!crs.to_target || !crs.to_lonlat)
-    throw Error("-t_srs", "no transformation between EPSG:4326 and '" + target_srs + "'");
+    throw Error(ErrorKind::Unsupported, ErrorLocation().with_option("OrthoOptions.target_srs"),
+                "no transformation between EPSG:4326 and '" + target_srs + "'");
   return crs;
 }
 
@@ -297,21 +315,23 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
     GroundPoint g;
     if (!transformer.image_to_ground(px, py, 0.0, g)) {
       if (transformer.dem())
-        throw Error(transformer.dem()->path(),
+        throw Error(ErrorKind::Numerical, transformer.dem()->path(),
                     "the DEM does not cover the image footprint: the line of sight of image "
                     "point (" +
                         std::to_string(px) + ", " + std::to_string(py) +
                         ") does not meet it (give a DEM that covers the scene, or a fallback "
                         "height)");
-      throw Error(model.source_path, "the model cannot map image point (" + std::to_string(px) +
-                                         ", " + std::to_string(py) + ") to the ground");
+      throw Error(ErrorKind::Numerical, model.source_path,
+                  "the model cannot map image point (" + std::to_string(px) + ", " +
+                      std::to_string(py) + ") to the ground");
     }
     tx.push_back(g.lon);
     ty.push_back(g.lat);
   });
   std::vector<int> ok;
   if (!transform_points(crs.to_target, tx, ty, ok))
-    throw Error("-t_srs", "the image footprint cannot be transformed to '" + target_srs + "'");
+    throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.target_srs"),
+                "the image footprint cannot be transformed to '" + target_srs + "'");
   return {*std::min_element(tx.begin(), tx.end()), *std::min_element(ty.begin(), ty.end()),
           *std::max_element(tx.begin(), tx.end()), *std::max_element(ty.begin(), ty.end())};
 }
@@ -322,7 +342,9 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
                                         const RfmTransformer& transformer, const TargetCrs& crs) {
   if (opt.resolution) {
     const std::array<double, 2> res = *opt.resolution;
-    if (!(res[0] > 0) || !(res[1] > 0)) throw Error("-tr", "the resolution must be positive");
+    if (!(res[0] > 0) || !(res[1] > 0))
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resolution"),
+                  "the resolution must be positive");
     return res;
   }
   const double cx = src.width / 2.0, cy = src.height / 2.0;
@@ -332,7 +354,8 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
   for (int i = 0; i < 3; ++i) {
     GroundPoint g;
     if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g))
-      throw Error(opt.image_path, "cannot map the image centre to the ground");
+      throw Error(ErrorKind::Numerical, opt.image_path,
+                  "cannot map the image centre to the ground");
     x[i] = g.lon;
     y[i] = g.lat;
   }
@@ -341,7 +364,9 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
   const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
   const double res = std::sqrt(area);
   if (!(res > 0) || !std::isfinite(res))
-    throw Error(opt.image_path, "cannot derive a pixel size; give -tr");
+    throw Error(ErrorKind::Numerical,
+                ErrorLocation(opt.image_path).with_remedy("OrthoOptions.resolution"),
+                "cannot derive a pixel size; give one");
   return {res, res};
 }
 
@@ -350,7 +375,8 @@ Extent output_extent(const OrthoOptions& opt, const Extent& footprint) {
   if (!opt.extent) return footprint;
   const Extent e{(*opt.extent)[0], (*opt.extent)[1], (*opt.extent)[2], (*opt.extent)[3]};
   if (!(e.maxx > e.minx) || !(e.maxy > e.miny))
-    throw Error("-te", "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.extent"),
+                "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
   return e;
 }
 
@@ -363,8 +389,9 @@ OrthoResult output_grid(const OrthoOptions& opt, const Extent& area,
   grid.width = static_cast<int>(opt.extent ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
   grid.height = static_cast<int>(opt.extent ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
   if (grid.width < 1 || grid.height < 1 || wd > 1e6 || hd > 1e6)
-    throw Error("-te/-tr", "the output grid would be " + std::to_string(wd) + " x " +
-                               std::to_string(hd) + " pixels");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resolution"),
+                "the output grid (extent / resolution) would be " + std::to_string(wd) + " x " +
+                    std::to_string(hd) + " pixels");
   grid.geotransform = {area.minx, res[0], 0.0, area.maxy, 0.0, -res[1]};
   grid.srs_wkt = target_wkt;
   return grid;
@@ -395,12 +422,14 @@ void check_output_area(const OrthoOptions& opt, const Extent& area, const Extent
            " .. " + std::to_string(e);
   };
   if (lo0 > lo1 || lo1 < d.min_lon || lo0 > d.max_lon || la1 < d.min_lat || la0 > d.max_lat)
-    throw Error(model.source_path.empty() ? opt.image_path : model.source_path,
+    throw Error(ErrorKind::Numerical,
+                model.source_path.empty() ? opt.image_path : model.source_path,
                 "the model's ground domain (" + text(d.min_lon, d.max_lon, d.min_lat, d.max_lat) +
                     ") misses the output area (" + text(lo0, lo1, la0, la1) + ")");
   if (area.maxx < footprint.minx || area.minx > footprint.maxx || area.maxy < footprint.miny ||
       area.miny > footprint.maxy)
-    throw Error("-te", "the output area does not overlap the image footprint");
+    throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.extent"),
+                "the output area does not overlap the image footprint");
 }
 
 // The warp transformer and options; destroys both unless a warped VRT has
@@ -459,7 +488,8 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
     const char* value = CPLParseNameValue(kv.c_str(), &key);
     if (!key || !value) {
       CPLFree(key);
-      throw Error("-wo", "expected KEY=VALUE, found '" + kv + "'");
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.warp_options"),
+                  "expected KEY=VALUE, found '" + kv + "'");
     }
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
     CPLFree(key);
@@ -478,7 +508,9 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
   // The warped VRT owns the transformer from here on.
   warp.transformer_taken();
   warp.destroy();
-  if (!vrt) throw Error(opt.output_path, "GDAL cannot create the warped VRT: " + last_gdal_error());
+  if (!vrt)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the warped VRT: " + last_gdal_error());
   GDALSetProjection(vrt, grid.srs_wkt.c_str());
   if (src.has_nodata)
     for (int b = 1; b <= src.bands; ++b)
@@ -489,7 +521,8 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
   const std::string text = (xml && xml[0]) ? xml[0] : "";
   GDALSetDescription(vrt, "");
   GDALClose(vrt);
-  if (text.empty()) throw Error(opt.output_path, "GDAL did not serialize the warped VRT");
+  if (text.empty())
+    throw Error(ErrorKind::Io, opt.output_path, "GDAL did not serialize the warped VRT");
   write_file_atomically(opt.output_path, text, opt.overwrite);
 }
 
@@ -502,7 +535,9 @@ GDALDatasetH create_gtiff(const OrthoOptions& opt, const SourceImage& src, const
   GDALDatasetH dst =
       GDALCreate(drv, path.c_str(), grid.width, grid.height, src.bands, src.type, co);
   CSLDestroy(co);
-  if (!dst) throw Error(opt.output_path, "GDAL cannot create the output: " + last_gdal_error());
+  if (!dst)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the output: " + last_gdal_error());
   double gt[6];
   std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
   GDALSetGeoTransform(dst, gt);
@@ -534,9 +569,10 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
   warp.destroy();
   GDALFlushCache(dst);
   GDALClose(dst);
-  if (err != CE_None) throw Error(opt.output_path, "the warp failed: " + warp_error);
+  if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
   if (fs::exists(opt.output_path) && !opt.overwrite)
-    throw Error(opt.output_path, "the output appeared meanwhile; give -overwrite to replace it");
+    throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
+                "the output appeared meanwhile; refusing to replace it");
   tmp.commit(opt.output_path);
 }
 

@@ -52,17 +52,18 @@ TimedList read_timed_list(const CPLXMLNode* isd, const char* block, const char* 
     const std::string label = item_label + "[" + std::to_string(i + 1) + "]";
     std::vector<double> v = parse_numbers(node_text(items[i]), where, label);
     if (v.size() < min_values)
-      throw Error(element_where(where, label), "expected at least " + std::to_string(min_values) +
-                                                   " numbers, found " + std::to_string(v.size()));
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                  "expected at least " + std::to_string(min_values) + " numbers, found " +
+                      std::to_string(v.size()));
     if (i > 0 && !(v[0] > previous))
-      throw Error(element_where(where, label),
+      throw Error(ErrorKind::InvalidContent, element_where(where, label),
                   "times out of order: point index " + std::to_string(v[0]) +
                       " does not follow index " + std::to_string(previous));
     previous = v[0];
     out.rows.push_back(std::move(v));
   }
   if (static_cast<double>(out.rows.size()) != declared)
-    throw Error(element_where(where, list_label),
+    throw Error(ErrorKind::InvalidContent, element_where(where, list_label),
                 "NUMPOINTS says " + std::to_string(static_cast<long long>(declared)) +
                     " points, the list has " + std::to_string(out.rows.size()) +
                     " (truncated metadata?)");
@@ -96,7 +97,8 @@ void read_line_times(const CPLXMLNode* image, const UtcTime& epoch, const std::s
       const std::string label = "IMD.IMAGE.TLCLISTList.TLCLIST[" + std::to_string(i + 1) + "]";
       const auto v = parse_numbers(node_text(entries[i]), where, label);
       if (v.size() != 2)
-        throw Error(element_where(where, label), "expected 'line seconds', two numbers");
+        throw Error(ErrorKind::InvalidContent, element_where(where, label),
+                    "expected 'line seconds', two numbers");
       // TLC line numbers count row centres: line 0 is GDAL row 0.5.
       d.line_times.push_back({v[0] + 0.5, t0 + v[1]});
     }
@@ -125,7 +127,7 @@ void check_no_optical_distortion(const CPLXMLNode* geo, const std::string& where
       const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
       for (double v : parse_numbers(t, where, "GEO.OPTICAL_DISTORTION"))
         if (v != 0.0)
-          throw Error(element_where(where, "GEO.OPTICAL_DISTORTION"),
+          throw Error(ErrorKind::InvalidContent, element_where(where, "GEO.OPTICAL_DISTORTION"),
                       "non-zero optical distortion is not supported");
     }
   }
@@ -162,7 +164,7 @@ void read_look_directions(const CPLXMLNode* imd, const CPLXMLNode* geo, double p
       required_node(geo, ("DETECTOR_MOUNTING.BAND_" + band).c_str(), where, mounting_label);
   const auto arrays = children_named(mounting, "DETECTOR_ARRAY");
   if (arrays.size() != 1)
-    throw Error(element_where(where, mounting_label + ".DETECTOR_ARRAY"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, mounting_label + ".DETECTOR_ARRAY"),
                 "expected exactly one detector array, found " + std::to_string(arrays.size()));
   const std::string al = mounting_label + ".DETECTOR_ARRAY";
   const double ox = required_number(arrays[0], "DETORIGINX", where, al + ".DETORIGINX");
