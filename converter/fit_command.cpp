@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "error_output.hpp"
 #include "fit_gcps.hpp"
 #include "option_table.hpp"
 #include "rfm/fit/fit_report.hpp"
@@ -192,7 +193,7 @@ int run_fit(const ParsedArgs& a) {
   try {
     if (regularization) fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string("--regularization: ") + e.what());
+    throw usage_error("--regularization", e);
   }
   const SensorModelFormat format =
       model_format ? sensor_model_format_from_string(*model_format) : SensorModelFormat::Auto;

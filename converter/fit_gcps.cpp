@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "error_output.hpp"
 #include "gcp_options.hpp"
 #include "option_table.hpp"
 #include "rfm/fit/gcp_fit_job.hpp"
@@ -108,7 +109,7 @@ int run_fit_gcps(const ParsedArgs& a) {
   try {
     if (regularization) opt.fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {
-    throw UsageError(std::string("--regularization: ") + e.what());
+    throw usage_error("--regularization", e);
   }
   if (folds) {
     if (*folds < 2 || *folds != std::floor(*folds))

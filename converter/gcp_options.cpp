@@ -4,8 +4,10 @@
 #include <gdal.h>
 #include <gdal_priv.h>
 
+#include <filesystem>
 #include <mutex>
 
+#include "error_output.hpp"
 #include "rfm/util/error.hpp"
 #include "standard_input.hpp"
 
@@ -68,7 +70,11 @@ ImageBox image_box_of(const std::string& image) {
     CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
     ds.reset(GDALDataset::FromHandle(GDALOpen(image.c_str(), GA_ReadOnly)));
   }
-  if (!ds) throw Error(image, "GDAL cannot open the image");
+  std::error_code ec;
+  if (!ds)
+    throw Error(
+        std::filesystem::is_regular_file(image, ec) ? ErrorKind::InvalidContent : ErrorKind::Io,
+        image, "GDAL cannot open the image");
   return ImageBox{0.0, static_cast<double>(ds->GetRasterXSize()), 0.0,
                   static_cast<double>(ds->GetRasterYSize())};
 }

@@ -8,7 +8,7 @@
 namespace rfm {
 
 GroundBox ground_box_of_points(const FitPoints& points, double lon_centre) {
-  if (points.empty()) throw Error("validity domain", "no points given");
+  if (points.empty()) throw Error(ErrorKind::Usage, {}, "validity domain: no points given");
   GroundBox b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
   for (const FitPoint& p : points) {
     const double lon = detail::unwrapped_longitude(p.lon, lon_centre);
@@ -23,7 +23,7 @@ GroundBox ground_box_of_points(const FitPoints& points, double lon_centre) {
 }
 
 ImageBox image_box_of_points(const FitPoints& points) {
-  if (points.empty()) throw Error("validity domain", "no points given");
+  if (points.empty()) throw Error(ErrorKind::Usage, {}, "validity domain: no points given");
   ImageBox b{1e300, -1e300, 1e300, -1e300};
   for (const FitPoint& p : points) {
     b.min_col = std::min(b.min_col, p.col);

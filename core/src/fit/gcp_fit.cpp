@@ -80,11 +80,12 @@ HeightSpan require_height_span(const FitPoints& pts) {
   }
   const std::size_t n = pts.size();
   if (n > 0 && h.max - h.min < kOneHeightSpanM)
-    throw Error("GCPs", "all " + std::to_string(n) + " GCPs lie at one height (" +
-                            format_double(h.min) + " to " + format_double(h.max) +
-                            " m): they cannot determine how the image moves with height, so no "
-                            "3D RFM can be fitted; add GCPs at other heights (hills, roofs, "
-                            "valleys), or use the GCPs to refine an existing RPC (rfm refine)");
+    throw Error(ErrorKind::InvalidContent, {},
+                "GCPs: all " + std::to_string(n) + " GCPs lie at one height (" +
+                    format_double(h.min) + " to " + format_double(h.max) +
+                    " m): they cannot determine how the image moves with height, so no "
+                    "3D RFM can be fitted; add GCPs at other heights (hills, roofs, "
+                    "valleys), or use the GCPs to refine an existing RPC (rfm refine)");
   return h;
 }
 
@@ -123,8 +124,9 @@ void require_a_supported_candidate(const Candidates& c, std::size_t n) {
       asked += (asked.empty() ? "" : ", ") + variant_text(o, d) +
                " needs >= " + std::to_string(r.minimum_points);
     }
-  throw Error("GCPs", "too few control points (" + std::to_string(n) + "): " + asked +
-                          " (Table 1); these points support: " + supported_variants(n));
+  throw Error(ErrorKind::InvalidContent, {},
+              "GCPs: too few control points (" + std::to_string(n) + "): " + asked +
+                  " (Table 1); these points support: " + supported_variants(n));
 }
 
 // The held-out score of every candidate; a candidate whose training folds
@@ -172,9 +174,10 @@ FitOptions choose_candidate(const std::vector<CandidateScore>& scores, std::size
     std::string why;
     for (const CandidateScore& s : scores)
       why += "\n  " + variant_text(s.order, s.denominator) + ": " + s.error;
-    throw Error("GCPs", "no candidate variant could be cross-validated with " +
-                            std::to_string(points) +
-                            " points; these points support: " + supported_variants(points) + why);
+    throw Error(ErrorKind::Numerical, {},
+                "GCPs: no candidate variant could be cross-validated with " +
+                    std::to_string(points) +
+                    " points; these points support: " + supported_variants(points) + why);
   }
   const CandidateScore* pick = best;
   for (const CandidateScore& s : scores) {
@@ -297,7 +300,8 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control, const FitPoints& check,
   }
 
   result.report = fit_and_evaluate(pts, check, chosen, &result.model);
-  if (!result.report.fitted) throw Error("GCPs", result.report.error);
+  if (!result.report.fitted)
+    throw Error(result.report.error_kind, {}, "GCPs: " + result.report.error);
   if (candidates.automatic)
     result.notes.push_back(
         "chosen by cross-validation: " + variant_text(chosen.order, chosen.denominator) +

@@ -10,7 +10,8 @@ namespace rfm {
 
 GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
   if (o.outputs.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation{}, "at least one -o OUTPUT is required");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("GcpFitJobOptions.outputs"),
+                "at least one output is required");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 
@@ -19,7 +20,9 @@ GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
   try {
     r.fit = fit_rfm_to_gcps(r.gcps.control, r.gcps.check, o.fit);
   } catch (const Error& e) {
-    throw Error(o.gcps.path, e.what());
+    // The fit's errors are about these GCPs; they name no file.
+    if (!e.location().file.empty()) throw;
+    throw Error(e.kind(), e.location().with_file(o.gcps.path), e.message());
   }
 
   // Valid over the GCPs used; the image the GCPs were measured in when

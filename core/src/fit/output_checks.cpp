@@ -12,7 +12,8 @@ namespace {
 void require_folder(const std::string& path) {
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
-    throw Error(path, "the folder " + folder.string() + " does not exist; create it first");
+    throw Error(ErrorKind::Io, path,
+                "the folder " + folder.string() + " does not exist; create it first");
 }
 
 }  // namespace
@@ -21,13 +22,15 @@ void require_writable_model_output(const std::string& path, bool overwrite) {
   format_for_destination(path);
   require_folder(path);
   if (!overwrite && std::filesystem::exists(path))
-    throw Error(path, "the output exists; use --overwrite to replace it");
+    throw Error(ErrorKind::Io, ErrorLocation(path).with_remedy("overwrite"),
+                "the output exists; refusing to replace it");
 }
 
 void require_writable_report(const std::string& path, bool overwrite) {
   require_folder(path);
   if (!overwrite && std::filesystem::exists(path))
-    throw Error(path, "the report exists; use --overwrite to replace it");
+    throw Error(ErrorKind::Io, ErrorLocation(path).with_remedy("overwrite"),
+                "the report exists; refusing to replace it");
 }
 
 }  // namespace rfm::detail

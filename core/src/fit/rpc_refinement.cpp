@@ -175,11 +175,12 @@ double max_error(const RfmModel& standard, const RfmModel& source, const AffineC
 void require_enough_points(CorrectionKind kind, std::size_t points) {
   const int need = correction_minimum_points(kind);
   if (static_cast<int>(points) < need)
-    throw Error("GCPs", std::string("the ") + to_string(kind) + " correction (" +
-                            std::to_string(correction_parameters(kind)) +
-                            " parameters) needs >= " + std::to_string(need) +
-                            " control points, got " + std::to_string(points) +
-                            (points >= 1 ? "; use --correction shift" : ""));
+    throw Error(ErrorKind::InvalidContent,
+                points >= 1 ? ErrorLocation().with_remedy("RefineOptions.kind") : ErrorLocation(),
+                std::string("GCPs: the ") + to_string(kind) + " correction (" +
+                    std::to_string(correction_parameters(kind)) +
+                    " parameters) needs >= " + std::to_string(need) + " control points, got " +
+                    std::to_string(points) + (points >= 1 ? "; use the shift correction" : ""));
 }
 
 // The correction from the control points by the iterative residual test
@@ -316,7 +317,8 @@ CorrectionKind correction_from_string(const std::string& s) {
   if (s == "shift") return CorrectionKind::Shift;
   if (s == "shift-drift" || s == "shift_drift") return CorrectionKind::ShiftDrift;
   if (s == "affine") return CorrectionKind::Affine;
-  throw Error("--correction", "expected shift, shift-drift or affine, found '" + s + "'");
+  throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineOptions.kind"),
+              "expected shift, shift-drift or affine, found '" + s + "'");
 }
 
 int correction_parameters(CorrectionKind k) {

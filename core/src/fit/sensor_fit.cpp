@@ -18,17 +18,20 @@
 namespace rfm {
 namespace {
 
-[[noreturn]] void usage_error(const std::string& message) {
-  throw Error(ErrorKind::Usage, ErrorLocation{}, message);
+// Contradictory or missing options, named by their field of SensorFitOptions.
+[[noreturn]] void usage_error(const char* field, const std::string& message) {
+  throw Error(ErrorKind::Usage,
+              ErrorLocation().with_option(std::string("SensorFitOptions.") + field), message);
 }
 
 void require_complete_options(const SensorFitOptions& o) {
-  if (o.model_path.empty()) usage_error("--model MODEL is required");
-  if (o.outputs.empty()) usage_error("at least one -o OUTPUT is required");
+  if (o.model_path.empty()) usage_error("model_path", "a model is required");
+  if (o.outputs.empty()) usage_error("outputs", "at least one output is required");
   if (o.height_range && o.dem)
-    usage_error("give either --height-range or --dem for the layers, not both");
+    usage_error("height_range", "give either a height range or a DEM for the layers, not both");
   if (!o.height_range && !o.dem && !o.check_dem)
-    usage_error("give the heights of the layers: --height-range MIN MAX or --dem DEM");
+    usage_error("height_range",
+                "give the heights of the layers: a height range (min, max) or a DEM");
 }
 
 // One file may hold several images (OpenSfM, orthority): one fit each.
@@ -40,18 +43,18 @@ std::vector<NamedSensorModel> read_models(const SensorFitOptions& o) {
   } else {
     models = read_sensor_models(o.model_path, o.model_format);
   }
-  if (models.empty()) throw Error(o.model_path, "holds no image model");
+  if (models.empty()) throw Error(ErrorKind::NotAModel, o.model_path, "holds no image model");
   return models;
 }
 
 void require_name_placeholders(const SensorFitOptions& o, std::size_t images) {
   for (const std::string& out : o.outputs)
     if (out.find("{name}") == std::string::npos)
-      usage_error(o.model_path + " holds " + std::to_string(images) +
-                  " images: put {name} in every -o (e.g. -o out/{name}.RPB) to get one "
-                  "RPC per image");
+      usage_error("outputs", o.model_path + " holds " + std::to_string(images) +
+                                 " images: put {name} in every output (e.g. out/{name}.RPB) to "
+                                 "get one RPC per image");
   if (o.report_path && o.report_path->find("{name}") == std::string::npos)
-    usage_error("with several images, put {name} in --report too");
+    usage_error("report_path", "with several images, put {name} in the report path too");
 }
 
 /// Replaces every "{name}" in `pattern` by `name`.
@@ -110,7 +113,7 @@ void fit_variants(const TerrainIndependentPoints& points, const SensorFitOptions
                   SensorFitImage& image) {
   const FitOptions& fit = o.fit;
   image.chosen = fit_and_evaluate(points.control, points.check, fit, &image.model);
-  if (!image.chosen.fitted) throw Error(image.title, image.chosen.error);
+  if (!image.chosen.fitted) throw Error(image.chosen.error_kind, image.title, image.chosen.error);
   if (!o.all_variants) {
     image.report.variants.push_back(image.chosen);
     return;

@@ -26,23 +26,27 @@ using detail::proj_error;
 // order.
 class Transformation {
  public:
-  Transformation(const std::string& model_crs, const std::string& target, const std::string& where)
+  Transformation(const std::string& model_crs, const std::string& target,
+                 const ErrorLocation& where)
       : ctx_(proj_context_create()) {
     PjPtr src(proj_create(ctx_.get(), model_crs.c_str()));
     PjPtr dst(proj_create(ctx_.get(), target.c_str()));
     if (!src || !dst)
-      throw Error(where, "PROJ cannot read the CRS (" + proj_error(ctx_.get()) + ")");
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ cannot read the CRS (" + proj_error(ctx_.get()) + ")");
     if (proj_get_type(src.get()) == PJ_TYPE_PROJECTED_CRS) {
       PjPtr src3d(proj_crs_promote_to_3D(ctx_.get(), nullptr, src.get()));
       if (src3d) src = std::move(src3d);
     }
     PjPtr op(proj_create_crs_to_crs_from_pj(ctx_.get(), src.get(), dst.get(), nullptr, nullptr));
     if (!op)
-      throw Error(where, "PROJ finds no transformation from '" + model_crs + "' (" +
-                             proj_error(ctx_.get()) + ")");
+      throw Error(
+          ErrorKind::Unsupported, where,
+          "PROJ finds no transformation from '" + model_crs + "' (" + proj_error(ctx_.get()) + ")");
     op_.reset(proj_normalize_for_visualization(ctx_.get(), op.get()));
     if (!op_)
-      throw Error(where, "PROJ cannot normalize the axis order (" + proj_error(ctx_.get()) + ")");
+      throw Error(ErrorKind::Unsupported, where,
+                  "PROJ cannot normalize the axis order (" + proj_error(ctx_.get()) + ")");
     where_ = where;
   }
 
@@ -55,14 +59,15 @@ class Transformation {
     proj_errno_reset(op_.get());
     const PJ_COORD r = proj_trans(op_.get(), dir, c);
     if (!std::isfinite(r.xyzt.x) || !std::isfinite(r.xyzt.y) || r.xyzt.x == HUGE_VAL)
-      throw Error(where_, "PROJ cannot transform the point (" + std::to_string(x) + ", " +
-                              std::to_string(y) + ", " + std::to_string(z) + ")");
+      throw Error(ErrorKind::Numerical, where_,
+                  "PROJ cannot transform the point (" + std::to_string(x) + ", " +
+                      std::to_string(y) + ", " + std::to_string(z) + ")");
     return {r.xyzt.x, r.xyzt.y, r.xyzt.z};
   }
 
   ContextPtr ctx_;
   PjPtr op_;
-  std::string where_;
+  ErrorLocation where_;
 };
 
 // The DEM as the terrain-independent points need it, seen from the sensor
@@ -75,15 +80,16 @@ class ModelCrsDem {
   ModelCrsDem(const std::string& path, const DemOptions& options, const CartesianCrs& model_crs)
       : dem_(path, options),
         to_wgs84_(model_crs.definition, "EPSG:4979",
-                  "CRS " + model_crs.definition + " -> EPSG:4979") {}
+                  ErrorLocation().with_item("CRS " + model_crs.definition + " -> EPSG:4979")) {}
 
   /// DEM pixel/line (GDAL convention) of a model-CRS point.
   std::array<double, 2> pixel_of(const CartesianPoint& p) const {
     const std::array<double, 3> g = to_wgs84_.forward(p.x, p.y, p.z);
     double x = 0.0, y = 0.0;
     if (!dem_.to_pixel(g[0], g[1], x, y))
-      throw Error(path(), "PROJ cannot transform the ground point (" + std::to_string(g[0]) + ", " +
-                              std::to_string(g[1]) + ") to the DEM's CRS");
+      throw Error(ErrorKind::Numerical, path(),
+                  "PROJ cannot transform the ground point (" + std::to_string(g[0]) + ", " +
+                      std::to_string(g[1]) + ") to the DEM's CRS");
     return {x, y};
   }
 
@@ -95,11 +101,13 @@ class ModelCrsDem {
     const DemSample s = dem_.sample(g[0], g[1]);
     if (s.ok()) return s.height;
     if (s.status == DemStatus::Outside)
-      throw Error(path(), "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
-                              std::to_string(p.y) + ", " + std::to_string(p.z) +
-                              "); expected a DEM covering the image footprint");
-    throw Error(path(), "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
-                            std::to_string(p.y) + ")");
+      throw Error(ErrorKind::Numerical, path(),
+                  "the DEM does not cover the ground point (" + std::to_string(p.x) + ", " +
+                      std::to_string(p.y) + ", " + std::to_string(p.z) +
+                      "); expected a DEM covering the image footprint");
+    throw Error(ErrorKind::Numerical, path(),
+                "the DEM has no data at the ground point (" + std::to_string(p.x) + ", " +
+                    std::to_string(p.y) + ")");
   }
 
   /// Min and max of the valid heights at the pixel centres of a pixel box
@@ -108,10 +116,11 @@ class ModelCrsDem {
     const int width = dem_.width(), height = dem_.height();
     if (c1 < 0.0 || r1 < 0.0 || c0 > width || r0 > height || c0 < -0.5 || r0 < -0.5 ||
         c1 > width + 0.5 || r1 > height + 0.5)
-      throw Error(path(), "the DEM does not cover the image footprint (DEM pixels " +
-                              std::to_string(c0) + ".." + std::to_string(c1) + " x " +
-                              std::to_string(r0) + ".." + std::to_string(r1) + " of " +
-                              std::to_string(width) + " x " + std::to_string(height) + ")");
+      throw Error(ErrorKind::Numerical, path(),
+                  "the DEM does not cover the image footprint (DEM pixels " + std::to_string(c0) +
+                      ".." + std::to_string(c1) + " x " + std::to_string(r0) + ".." +
+                      std::to_string(r1) + " of " + std::to_string(width) + " x " +
+                      std::to_string(height) + ")");
     const int i0 = std::max(0, static_cast<int>(std::floor(c0 - 0.5)));
     const int i1 = std::min(width - 1, static_cast<int>(std::ceil(c1 + 0.5)));
     const int j0 = std::max(0, static_cast<int>(std::floor(r0 - 0.5)));
@@ -125,14 +134,18 @@ class ModelCrsDem {
         r.min = std::min(r.min, s.height);
         r.max = std::max(r.max, s.height);
       }
-    if (!(r.min <= r.max)) throw Error(path(), "the DEM has no data across the image footprint");
+    if (!(r.min <= r.max))
+      throw Error(ErrorKind::InvalidContent, path(),
+                  "the DEM has no data across the image footprint");
     return r;
   }
 
   /// The heights the DEM can return anywhere.
   HeightRange range() const {
     const HeightRange r{dem_.min_height(), dem_.max_height()};
-    if (!(r.min <= r.max)) throw Error(path(), "the DEM has no data across the image footprint");
+    if (!(r.min <= r.max))
+      throw Error(ErrorKind::InvalidContent, path(),
+                  "the DEM has no data across the image footprint");
     return r;
   }
   const std::string& path() const { return dem_.path(); }
@@ -156,9 +169,9 @@ HeightRange footprint_range(const SensorModel& model, const ModelCrsDem& dem) {
           r0 = std::min(r0, px[1]), r1 = std::max(r1, px[1]);
         }
   } catch (const Error& e) {
-    throw Error(dem.path(), "cannot intersect the image with the DEM's height range [" +
-                                std::to_string(all.min) + ", " + std::to_string(all.max) +
-                                "] m: " + e.what());
+    throw Error(e.kind(), dem.path(),
+                "cannot intersect the image with the DEM's height range [" +
+                    std::to_string(all.min) + ", " + std::to_string(all.max) + "] m: " + e.what());
   }
   return dem.range_in(c0, c1, r0, r1);
 }
@@ -172,9 +185,10 @@ double ray_dem_height(const SensorModel& model, const ModelCrsDem& dem, const Im
   if (flo == 0.0) return lo;
   if (fhi == 0.0) return hi;
   if ((flo < 0.0) == (fhi < 0.0))
-    throw Error(dem.path(), "the image ray at (" + std::to_string(ip.col) + ", " +
-                                std::to_string(ip.row) + ") does not meet the DEM between " +
-                                std::to_string(lo) + " and " + std::to_string(hi) + " m");
+    throw Error(ErrorKind::Numerical, dem.path(),
+                "the image ray at (" + std::to_string(ip.col) + ", " + std::to_string(ip.row) +
+                    ") does not meet the DEM between " + std::to_string(lo) + " and " +
+                    std::to_string(hi) + " m");
   int side = 0;
   double h = lo;
   for (int i = 0; i < 200; ++i) {
@@ -194,9 +208,14 @@ double ray_dem_height(const SensorModel& model, const ModelCrsDem& dem, const Im
   return h;
 }
 
+// An option of TerrainPointOptions, for errors.
+ErrorLocation option(const char* key) {
+  return ErrorLocation().with_item("terrain-independent points").with_option(key);
+}
+
 void check_grid(const char* key, int value, int minimum) {
   if (value < minimum || value > 1000)
-    throw Error(std::string("terrain-independent points, option ") + key,
+    throw Error(ErrorKind::Usage, option(key),
                 "expected an integer in [" + std::to_string(minimum) + ", 1000], got " +
                     std::to_string(value));
 }
@@ -209,18 +228,17 @@ HeightRange layer_range(const TerrainPointOptions& options, const ModelCrsDem* d
   if (options.heights) {
     const HeightRange r = *options.heights;
     if (!std::isfinite(r.min) || !std::isfinite(r.max))
-      throw Error("terrain-independent points, option heights", "expected finite heights");
+      throw Error(ErrorKind::Usage, option("heights"), "expected finite heights");
     if (r.max < r.min || (layers > 1 && r.max == r.min))
-      throw Error("terrain-independent points, option heights",
+      throw Error(ErrorKind::Usage, option("heights"),
                   "empty height range [" + std::to_string(r.min) + ", " + std::to_string(r.max) +
                       "] for " + std::to_string(layers) + " layers; expected min < max");
     return r;
   }
   if (!dem)
-    throw Error("terrain-independent points, option heights",
-                "give a height range (min < max) or a DEM");
+    throw Error(ErrorKind::Usage, option("heights"), "give a height range (min < max) or a DEM");
   if (layers > 1 && !(dem_footprint.max > dem_footprint.min))
-    throw Error(options.dem_path,
+    throw Error(ErrorKind::Usage, ErrorLocation(options.dem_path).with_remedy("heights"),
                 "the DEM is flat across the footprint (" + std::to_string(dem_footprint.min) +
                     " m): give a height range for " + std::to_string(layers) + " layers");
   return dem_footprint;
@@ -252,17 +270,23 @@ class PointMaker {
       p = model_.image_to_ground(ip, height);
       const ImagePoint back = model_.ground_to_image(p);
       if (!(std::hypot(back.col - ip.col, back.row - ip.row) < 1e-6))
-        throw Error("rigorous model", "ground->image does not return to the image point (" +
-                                          std::to_string(back.col - ip.col) + ", " +
-                                          std::to_string(back.row - ip.row) + ") px");
+        throw Error(ErrorKind::Numerical, {},
+                    "rigorous model: ground->image does not return to the image point (" +
+                        std::to_string(back.col - ip.col) + ", " +
+                        std::to_string(back.row - ip.row) + ") px");
     } catch (const Error& e) {
-      throw Error("terrain-independent point " + id + " (col " + std::to_string(ip.col) + ", row " +
-                      std::to_string(ip.row) + ", height " + std::to_string(height) + " m)",
-                  e.what());
+      // The point that failed, around the model's own error.
+      throw Error(
+          e.kind(),
+          ErrorLocation().with_item("terrain-independent point " + id + " (col " +
+                                    std::to_string(ip.col) + ", row " + std::to_string(ip.row) +
+                                    ", height " + std::to_string(height) + " m)"),
+          e.what());
     }
     ++done_;
     if (progress_ && !progress_(double(done_) / double(total_), "", progress_data_))
-      throw Error("terrain-independent points", "interrupted");
+      // The caller's progress function asked to stop.
+      throw Error(ErrorKind::Usage, {}, "terrain-independent points: interrupted");
     return CartesianFitPoint{p.x, p.y, p.z, ip.col, ip.row, id};
   }
 
@@ -336,7 +360,8 @@ FitPoints geographic_fit_points(const CartesianCrs& crs, const CartesianFitPoint
 
 std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
                                              const std::vector<CartesianPoint>& points) {
-  const Transformation t(crs.definition, "EPSG:4979", "CRS " + crs.definition + " -> EPSG:4979");
+  const Transformation t(crs.definition, "EPSG:4979",
+                         ErrorLocation().with_item("CRS " + crs.definition + " -> EPSG:4979"));
   std::vector<GroundPoint> out;
   out.reserve(points.size());
   for (const CartesianPoint& p : points) {
@@ -348,7 +373,8 @@ std::vector<GroundPoint> to_wgs84_geographic(const CartesianCrs& crs,
 
 std::vector<CartesianPoint> from_wgs84_geographic(const CartesianCrs& crs,
                                                   const std::vector<GroundPoint>& points) {
-  const Transformation t(crs.definition, "EPSG:4979", "CRS EPSG:4979 -> " + crs.definition);
+  const Transformation t(crs.definition, "EPSG:4979",
+                         ErrorLocation().with_item("CRS EPSG:4979 -> " + crs.definition));
   std::vector<CartesianPoint> out;
   out.reserve(points.size());
   for (const GroundPoint& g : points) {

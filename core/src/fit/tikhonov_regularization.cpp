@@ -12,7 +12,8 @@ Regularization regularization_from_string(const std::string& text) {
   if (text == "auto") return Regularization::automatic();
   const std::optional<double> v = parse_double(text);
   if (!v || *v < 0.0)
-    throw Error("regularization", "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("FitOptions.regularization"),
+                "expected 'none', 'auto' or a number >= 0, found '" + text + "'");
   return Regularization::fixed(*v);
 }
 

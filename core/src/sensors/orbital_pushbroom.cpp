@@ -102,7 +102,7 @@ namespace {
 
 // An error naming the file and the element of `d`.
 Error fail(const OrbitalPushbroomData& d, const std::string& element, const std::string& what) {
-  return Error(d.where + ", element " + element, what);
+  return Error(ErrorKind::InvalidContent, ErrorLocation(d.where).with_element(element), what);
 }
 
 // Enough points for the interpolation, finite, increasing times, orbit radii.
@@ -477,17 +477,19 @@ ImagePoint OrbitalPushbroom::ground_to_image(const CartesianPoint& ground) const
     lo = hi;
     flo = fhi;
   }
-  throw Error(data_.where, "the ground point (" + number(ground.x) + ", " + number(ground.y) +
-                               ", " + number(ground.z) +
-                               ") is not imaged at any time of the ephemeris and attitude spans "
-                               "(rows " +
-                               number(min_row_) + " .. " + number(max_row_) + ")");
+  throw Error(ErrorKind::Numerical, data_.where,
+              "the ground point (" + number(ground.x) + ", " + number(ground.y) + ", " +
+                  number(ground.z) +
+                  ") is not imaged at any time of the ephemeris and attitude spans "
+                  "(rows " +
+                  number(min_row_) + " .. " + number(max_row_) + ")");
 }
 
 CartesianPoint OrbitalPushbroom::image_to_ground(const ImagePoint& image, double h) const {
   const double t = time_of_row(image.row);
   if (image.row < min_row_ || image.row > max_row_)
-    throw Error(data_.where + ", element " + data_.ephemeris_element,
+    throw Error(ErrorKind::Numerical,
+                ErrorLocation(data_.where).with_element(data_.ephemeris_element),
                 "image row " + number(image.row) + " (t = " + number(t) +
                     " s) is outside the ephemeris and attitude spans (rows " + number(min_row_) +
                     " .. " + number(max_row_) + ")");

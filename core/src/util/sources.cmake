@@ -14,6 +14,7 @@ set(RFM_UTIL_SOURCES
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
   src/util/gdal_handles.hpp
+  src/util/open_failure.hpp
   src/util/proj_handles.hpp
   src/util/utc_time.hpp
   src/util/vsi_input.hpp

@@ -23,10 +23,11 @@ std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
 
 }  // namespace
 
-UtcTime parse_utc_time(const std::string& text_in, const std::string& where) {
+UtcTime parse_utc_time(const std::string& text_in, const ErrorLocation& where) {
   const std::string text = trim(text_in);
   auto bad = [&]() {
-    return Error(where, "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
+    return Error(ErrorKind::InvalidContent, where,
+                 "expected a UTC time YYYY-MM-DDTHH:MM:SS.ffffffZ, found '" + text_in + "'");
   };
   if (text.size() < 19) throw bad();
   auto digits = [&](std::size_t pos, std::size_t n) {

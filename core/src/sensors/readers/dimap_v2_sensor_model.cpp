@@ -28,7 +28,9 @@ std::vector<double> coefficients(const CPLXMLNode* node, const std::string& pref
     if (!v) break;
     c.push_back(detail::parse_number(v, where, label + "." + key));
   }
-  if (c.empty()) throw Error(element_where(where, label + "." + prefix + "0"), "missing");
+  if (c.empty())
+    throw Error(ErrorKind::InvalidContent, element_where(where, label + "." + prefix + "0"),
+                "missing");
   return c;
 }
 
@@ -69,7 +71,8 @@ void read_look_directions(const CPLXMLNode* model, const std::string& where,
   if (const CPLXMLNode* biases = detail::xml_child(ic, "Instrument_Biases"))
     for (const char* k : {"YAW", "PITCH", "ROLL"})
       if (detail::optional_number(biases, k, 0.0, where, cal + ".Instrument_Biases." + k) != 0.0)
-        throw Error(element_where(where, cal + ".Instrument_Biases." + k),
+        throw Error(ErrorKind::InvalidContent,
+                    element_where(where, cal + ".Instrument_Biases." + k),
                     "non-zero instrument biases are not supported");
   const std::string bl = cal + ".Band_Calibration_List.Band_Calibration";
   const CPLXMLNode* band = required_node(ic, "Band_Calibration_List.Band_Calibration", where, bl);

@@ -30,7 +30,7 @@ std::vector<double> polynomial(const CPLXMLNode* node, const std::string& where,
   const auto c = parse_numbers(required_text(node, "COEFFICIENTS", where, label + ".COEFFICIENTS"),
                                where, label + ".COEFFICIENTS");
   if (c.size() != static_cast<std::size_t>(degree) + 1)
-    throw Error(element_where(where, label + ".COEFFICIENTS"),
+    throw Error(ErrorKind::InvalidContent, element_where(where, label + ".COEFFICIENTS"),
                 "expected DEGREE + 1 = " + std::to_string(static_cast<int>(degree) + 1) +
                     " coefficients, found " + std::to_string(c.size()));
   return c;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rfm/sensors/orbital_pushbroom.hpp"
+#include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/utc_time.hpp"
 
@@ -20,10 +21,10 @@ bool is_dimap_document_root(const std::string& name);
 /// The root element of DOC; throws "expected DESCRIPTION, found <name>"
 /// unless `accepts(name)`.
 const CPLXMLNode* required_root(const XmlDocument& doc, bool (*accepts)(const std::string&),
-                                const char* description, const std::string& where);
+                                const char* description, const ErrorLocation& where);
 
 /// Width and height from PREFIX.NCOLS and PREFIX.NROWS.
-void read_raster_size(const CPLXMLNode* root, const std::string& prefix, const std::string& where,
+void read_raster_size(const CPLXMLNode* root, const std::string& prefix, const ErrorLocation& where,
                       OrbitalPushbroomData& d);
 
 /// Line dating at a constant line period (seconds): row `row0` (GDAL
@@ -41,16 +42,17 @@ struct StateVectorKeys {
 /// times in seconds from `epoch`, as the document gives them.
 std::vector<EphemerisSample> read_state_vectors(const std::vector<const CPLXMLNode*>& points,
                                                 const StateVectorKeys& keys, const UtcTime& epoch,
-                                                const std::string& where, const std::string& label);
+                                                const ErrorLocation& where,
+                                                const std::string& label);
 
 /// The detector columns FIRST_COL..LAST_COL (1-based) below PATH.
 struct ColumnRange {
   double first = 0.0, last = 0.0;
 };
 ColumnRange read_column_range(const CPLXMLNode* node, const std::string& path,
-                              const std::string& where, const std::string& label);
+                              const ErrorLocation& where, const std::string& label);
 /// Throws naming LABEL unless last > first.
-void check_column_range(const ColumnRange& range, const std::string& where,
+void check_column_range(const ColumnRange& range, const ErrorLocation& where,
                         const std::string& label);
 
 /// The body-frame look directions (psi_y(i), -psi_x(i), 1) of the detectors

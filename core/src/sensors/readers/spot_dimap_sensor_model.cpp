@@ -63,13 +63,13 @@ void read_ephemeris(const CPLXMLNode* strip, const UtcTime& epoch, const std::st
                   required_number(list[i], "Velocity.Z", where, l + ".Velocity.Z")};
     e.time = seconds_between(epoch, detail::required_utc_time(list[i], "TIME", where, l + ".TIME"));
     if (i > 0 && !(e.time > d.ephemeris.back().time))
-      throw Error(element_where(where, l + ".TIME"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".TIME"),
                   "times out of order: this point is not after the previous one");
     d.ephemeris.push_back(e);
   }
   if (d.ephemeris.size() < 2)
     throw Error(
-        element_where(where, d.ephemeris_element),
+        ErrorKind::InvalidContent, element_where(where, d.ephemeris_element),
         "expected at least 2 ephemeris points, found " + std::to_string(d.ephemeris.size()));
   d.ephemeris_interpolation =
       d.ephemeris.size() >= 8 ? EphemerisInterpolation::Lagrange : EphemerisInterpolation::Hermite;
@@ -114,7 +114,7 @@ void read_attitudes(const CPLXMLNode* strip, const UtcTime& epoch, const std::st
     const double pitch = required_number(angles[i], "PITCH", where, l + ".PITCH");
     const double roll = required_number(angles[i], "ROLL", where, l + ".ROLL");
     if (!d.attitude.empty() && !(t > d.attitude.back().time))
-      throw Error(element_where(where, l + ".TIME"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".TIME"),
                   "times out of order: this sample is not after the previous one");
     const Matrix3 nav_to_orbital = navigation_to_orbital(yaw, pitch, roll);
     if (t < d.ephemeris.front().time || t > d.ephemeris.back().time) continue;
@@ -135,16 +135,16 @@ void read_look_angles(const CPLXMLNode* strip, const std::string& where, Orbital
     const std::string l = ll + "[" + std::to_string(i + 1) + "]";
     const double id = required_number(looks[i], "DETECTOR_ID", where, l + ".DETECTOR_ID");
     if (id != static_cast<double>(i + 1))
-      throw Error(element_where(where, l + ".DETECTOR_ID"),
+      throw Error(ErrorKind::InvalidContent, element_where(where, l + ".DETECTOR_ID"),
                   "expected detector " + std::to_string(i + 1) + " (detectors in order)");
     const double px = required_number(looks[i], "PSI_X", where, l + ".PSI_X");
     const double py = required_number(looks[i], "PSI_Y", where, l + ".PSI_Y");
     d.look_directions.push_back({-std::tan(py), std::tan(px), -1.0});
   }
   if (static_cast<int>(d.look_directions.size()) != d.width)
-    throw Error(element_where(where, ll), std::to_string(d.look_directions.size()) +
-                                              " look angles for " + std::to_string(d.width) +
-                                              " columns (NCOLS)");
+    throw Error(ErrorKind::InvalidContent, element_where(where, ll),
+                std::to_string(d.look_directions.size()) + " look angles for " +
+                    std::to_string(d.width) + " columns (NCOLS)");
   d.first_detector_col = 0.5;
 }
 
