@@ -17,6 +17,7 @@
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/sensor_fit.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 #include "standard_input.hpp"
 
@@ -99,42 +100,13 @@ int parse_grid(const std::string& text, const char* option) {
   return static_cast<int>(n);
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 // The --json summary of one image.
 std::string json_summary(const SensorFitImage& image) {
   const RfmModel& model = image.model;
   std::ostringstream os;
-  os << "{\n\"name\": " << json_string(image.title) << ",\n\"outputs\": [";
+  os << "{\n\"name\": " << json_quoted(image.title) << ",\n\"outputs\": [";
   for (std::size_t i = 0; i < image.outputs.size(); ++i)
-    os << (i ? ", " : "") << json_string(image.outputs[i]);
+    os << (i ? ", " : "") << json_quoted(image.outputs[i]);
   os << "],\n\"order\": " << image.chosen.order << ",\n\"denominator\": \""
      << to_string(image.chosen.denominator)
      << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")

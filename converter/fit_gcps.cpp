@@ -12,6 +12,7 @@
 #include "option_table.hpp"
 #include "rfm/fit/gcp_fit_job.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 #include "standard_input.hpp"
 
@@ -52,21 +53,11 @@ const CommandSpec& fit_gcps_spec() {
 
 namespace {
 
-std::string json_quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
-
 void print_json(const GcpFitJobResult& r, const std::vector<std::string>& outputs) {
   const RfmModel& m = r.fit.model;
   std::ostringstream os;
   os << "{\n\"outputs\": [";
-  for (std::size_t i = 0; i < outputs.size(); ++i) os << (i ? ", " : "") << json_quote(outputs[i]);
+  for (std::size_t i = 0; i < outputs.size(); ++i) os << (i ? ", " : "") << json_quoted(outputs[i]);
   os << "],\n\"order\": " << r.fit.report.order << ",\n\"denominator\": \""
      << to_string(r.fit.report.denominator)
      << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")

@@ -2,6 +2,7 @@
 
 #include <cpl_error.h>
 #include <gdal.h>
+#include <gdal_priv.h>
 
 #include <filesystem>
 #include <mutex>
@@ -64,18 +65,18 @@ GcpCommandOptions gcp_options_from(const ParsedArgs& a) {
 ImageBox image_box_of(const std::string& image) {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDatasetH ds = GDALOpen(image.c_str(), GA_ReadOnly);
-  CPLPopErrorHandler();
+  GDALDatasetUniquePtr ds;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    ds.reset(GDALDataset::FromHandle(GDALOpen(image.c_str(), GA_ReadOnly)));
+  }
   std::error_code ec;
   if (!ds)
     throw Error(
         std::filesystem::is_regular_file(image, ec) ? ErrorKind::InvalidContent : ErrorKind::Io,
         image, "GDAL cannot open the image");
-  const ImageBox b{0.0, static_cast<double>(GDALGetRasterXSize(ds)), 0.0,
-                   static_cast<double>(GDALGetRasterYSize(ds))};
-  GDALClose(ds);
-  return b;
+  return ImageBox{0.0, static_cast<double>(ds->GetRasterXSize()), 0.0,
+                  static_cast<double>(ds->GetRasterYSize())};
 }
 
 GcpSource gcp_source(const GcpCommandOptions& o) {

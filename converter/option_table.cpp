@@ -1,24 +1,15 @@
 #include "option_table.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
 #include "rfm/util/number_text.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm::cli {
 
 namespace {
-
-bool iequals(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
 
 /// "a, b or c".
 std::string spoken_list(const std::vector<Choice>& choices) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fit/rational_fit.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
@@ -31,20 +32,22 @@ int FitDiagnostics::max_iterations() const {
 
 namespace {
 
-double wrap180(double d) {
-  while (d > 180.0) d -= 360.0;
-  while (d <= -180.0) d += 360.0;
-  return d;
-}
-
-detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
+// A system of m points: the terms and both axes' targets and weights.
+detail::RationalFitInput sized_input(Eigen::Index m) {
   detail::RationalFitInput in;
-  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
   in.terms.resize(m, kTermCount);
   for (int q = 0; q < 2; ++q) {
     in.target[q].resize(m);
     in.weight[q].resize(m);
   }
+  return in;
+}
+
+// Normalized variables (lon, lat, height) and targets (line, sample) of the
+// forward model, weighed in pixels.
+detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization& n) {
+  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
+  detail::RationalFitInput in = sized_input(m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const FitPoint& p = pts[i];
     const Terms t =
@@ -65,13 +68,8 @@ detail::RationalFitInput forward_input(const FitPoints& pts, const Normalization
 // The inverse model's normalized variables (sample, line, height) and
 // targets (longitude, latitude), weighed in metres.
 detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization& n) {
-  detail::RationalFitInput in;
   const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
-  in.terms.resize(m, kTermCount);
-  for (int q = 0; q < 2; ++q) {
-    in.target[q].resize(m);
-    in.weight[q].resize(m);
-  }
+  detail::RationalFitInput in = sized_input(m);
   const MetresPerDegree mpd = metres_per_degree(n.lat_off);
   const double m_per_lon = std::fabs(n.lon_scale) * mpd.east;
   const double m_per_lat = std::fabs(n.lat_scale) * mpd.north;
@@ -91,8 +89,6 @@ detail::RationalFitInput inverse_input(const FitPoints& pts, const Normalization
   in.axis_name = {"lon", "lat"};
   return in;
 }
-
-// Normalized variables and targets of the forward model.
 
 std::string variant_name(int order, Denominator d) {
   return "order " + std::to_string(order) + " " + to_string(d);
@@ -182,48 +178,43 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
 }  // namespace
 
 namespace {
-// What the solution adds to the diagnostics prepare() filled.
-void take_solution_diagnostics(const detail::RationalFitOutput& out, FitDiagnostics& d) {
+// The steps both forms share (eq. 10-13): the normalization of the points,
+// the system `make_input` builds in it, its solution, the diagnostics.
+template <class MakeInput>
+detail::RationalFitOutput solve_rational(const FitPoints& control, const FitOptions& options,
+                                         MakeInput make_input, Normalization& norm,
+                                         FitDiagnostics& d) {
+  norm = normalization_from_points(control, options.rpc00b_normalization);
+  detail::RationalFitInput in = make_input(control, norm);
+  prepare(in, control.size(), options, "height", d);
+  detail::RationalFitOutput out = detail::fit_rational(in, options);
   d.systems = out.systems;
   d.min_denominator = out.min_denominator;
   d.warnings.insert(d.warnings.end(), out.warnings.begin(), out.warnings.end());
+  return out;
 }
 }  // namespace
 
 FitResult fit_rfm(const FitPoints& control, const FitOptions& options) {
   FitResult result;
   RfmModel& m = result.model;
-  m.norm = normalization_from_points(control, options.rpc00b_normalization);
-  detail::RationalFitInput in = forward_input(control, m.norm);
-  prepare(in, control.size(), options, "height", result.diagnostics);
-  detail::RationalFitOutput out = detail::fit_rational(in, options);
+  const detail::RationalFitOutput out =
+      solve_rational(control, options, forward_input, m.norm, result.diagnostics);
   m.line_num = out.num[0];
   m.line_den = out.den[0];
   m.samp_num = out.num[1];
   m.samp_den = out.den[1];
-  take_solution_diagnostics(out, result.diagnostics);
   return result;
-}
-
-GroundPoint image_to_ground_direct(const InverseRfmModel& model, const ImagePoint& image,
-                                   double height) {
-  GroundPoint g = evaluate_inverse_rfm(model, model.norm, image, height);
-  g.lon = wrap180(g.lon);
-  return g;
 }
 
 InverseFitResult fit_inverse_rfm(const FitPoints& control, const FitOptions& options) {
   InverseFitResult result;
-  InverseRfmModel& m = result.model;
-  m.norm = normalization_from_points(control, options.rpc00b_normalization);
-  detail::RationalFitInput in = inverse_input(control, m.norm);
-  prepare(in, control.size(), options, "height", result.diagnostics);
-  detail::RationalFitOutput out = detail::fit_rational(in, options);
-  m.lon_num = out.num[0];
-  m.lon_den = out.den[0];
-  m.lat_num = out.num[1];
-  m.lat_den = out.den[1];
-  take_solution_diagnostics(out, result.diagnostics);
+  const detail::RationalFitOutput out =
+      solve_rational(control, options, inverse_input, result.norm, result.diagnostics);
+  result.inverse.lon_num = out.num[0];
+  result.inverse.lon_den = out.den[0];
+  result.inverse.lat_num = out.num[1];
+  result.inverse.lat_den = out.den[1];
   return result;
 }
 

@@ -7,6 +7,7 @@
 #include "fit/output_checks.hpp"
 #include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/linear_pushbroom.hpp"
 #include "rfm/sensors/readers/frame_camera_readers.hpp"
@@ -129,11 +130,11 @@ void fit_variants(const TerrainIndependentPoints& points, const SensorFitOptions
   }
 }
 
-InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pts) {
+InverseAccuracy inverse_accuracy(const InverseFitResult& inv, const FitPoints& pts) {
   InverseAccuracy a;
   double sum = 0.0;
   for (const FitPoint& p : pts) {
-    const GroundPoint g = image_to_ground_direct(inv, {p.col, p.row}, p.height);
+    const GroundPoint g = evaluate_inverse_rfm(inv.inverse, inv.norm, {p.col, p.row}, p.height);
     const MetresPerDegree mpd = metres_per_degree(p.lat, p.height);
     const double dx = wrapped_longitude_difference(g.lon, p.lon) * mpd.east;
     const double dy = (g.lat - p.lat) * mpd.north;
@@ -150,9 +151,9 @@ InverseAccuracy inverse_accuracy(const InverseRfmModel& inv, const FitPoints& pt
 void fit_inverse(const TerrainIndependentPoints& points, const FitOptions& fit,
                  SensorFitImage& image) {
   const InverseFitResult inv = fit_inverse_rfm(points.control, fit);
-  image.model.inverse = static_cast<const InverseRfm&>(inv.model);
+  image.model.inverse = inv.inverse;
   const bool at_check = !points.check.empty();
-  image.inverse_check = inverse_accuracy(inv.model, at_check ? points.check : points.control);
+  image.inverse_check = inverse_accuracy(inv, at_check ? points.check : points.control);
   image.inverse_check->at_check_points = at_check;
 }
 

@@ -226,8 +226,7 @@ void read_v2_v3_direct_model(const CPLXMLNode* rfm, const std::string& ctx, bool
   out.direct_present = has_numbered_coefficients(direct, lon + "_NUM_COEFF");
   if (!out.direct_present) return;
   try {
-    DimapDirectModel d;
-    d.norm = out.model.norm;
+    InverseRfm d;
     d.lon_num = numbered_coefficients(direct, where, dctx, lon + "_NUM_COEFF");
     d.lon_den = numbered_coefficients(direct, where, dctx, lon + "_DEN_COEFF");
     d.lat_num = numbered_coefficients(direct, where, dctx, lat + "_NUM_COEFF");
@@ -320,8 +319,7 @@ DimapRpc parse_v1(const XmlDocument& doc, const ErrorLocation& where) {
   out.direct_present = direct && (xml_text(direct, "F_LON") || xml_text(direct, "F_LAT"));
   if (out.direct_present) {
     try {
-      DimapDirectModel d;
-      d.norm = n;
+      InverseRfm d;
       forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LON", d.lon_num, d.lon_den);
       forty_coefficients(direct, where, ctx + ".Direct_Model", "F_LAT", d.lat_num, d.lat_den);
       out.direct = d;
@@ -333,11 +331,6 @@ DimapRpc parse_v1(const XmlDocument& doc, const ErrorLocation& where) {
 }
 
 }  // namespace
-
-GroundPoint direct_model_image_to_ground(const DimapDirectModel& d, const ImagePoint& image,
-                                         double height) {
-  return evaluate_inverse_rfm(d, d.norm, image, height);
-}
 
 DimapRpc parse_dimap_rpc(const std::string& text, const ErrorLocation& where) {
   const XmlDocument doc(text, where);

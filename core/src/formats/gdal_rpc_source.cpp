@@ -11,6 +11,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/cpl_xml_document.hpp"
+#include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
 
 namespace rfm {
@@ -29,21 +30,18 @@ class ReadOnlyDataset {
   explicit ReadOnlyDataset(const std::string& path) {
     ensure_gdal_registered();
     CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    ds_ = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
-    CPLPopErrorHandler();
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      ds_ = detail::own_dataset(
+          GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+    }
     if (!ds_) message_ = CPLGetLastErrorMsg();
   }
-  ~ReadOnlyDataset() {
-    if (ds_) GDALClose(ds_);
-  }
-  ReadOnlyDataset(const ReadOnlyDataset&) = delete;
-  ReadOnlyDataset& operator=(const ReadOnlyDataset&) = delete;
-  GDALDatasetH get() const { return ds_; }
+  GDALDatasetH get() const { return detail::handle_of(ds_); }
   const std::string& message() const { return message_; }
 
  private:
-  GDALDatasetH ds_ = nullptr;
+  GDALDatasetUniquePtr ds_;
   std::string message_;
 };
 
@@ -56,21 +54,23 @@ Error cannot_open(const std::string& path, const ReadOnlyDataset& ds) {
                    (ds.message().empty() ? std::string() : " (" + ds.message() + ")"));
 }
 
+}  // namespace
+
 KeyValues rpc_domain_of(GDALDatasetH ds) {
   KeyValues kv;
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  char** md = GDALGetMetadata(ds, "RPC");
-  CPLPopErrorHandler();
+  char** md = nullptr;
+  {
+    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+    md = GDALGetMetadata(ds, "RPC");
+  }
   for (char** it = md; it && *it; ++it) {
     char* key = nullptr;
     const char* value = CPLParseNameValue(*it, &key);
+    const detail::CplCharPtr owned_key(key);
     if (key && value) kv.emplace_back(key, value);
-    CPLFree(key);
   }
   return kv;
 }
-
-}  // namespace
 
 KeyValues read_gdal_rpc_domain(const std::string& path) {
   const ReadOnlyDataset ds(path);

@@ -16,6 +16,7 @@
 #include "formats/rpc_txt_format.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/text.hpp"
 #include "util/cpl_xml_document.hpp"
 #include "util/vsi_input.hpp"
 
@@ -56,16 +57,6 @@ constexpr const char* kSupportedSources =
 constexpr const char* kSupportedDestinations =
     "supported destinations: NAME.RPB (DigitalGlobe RPB), NAME_RPC.TXT or NAME_rpc.txt (GDAL's "
     "RPC text), NAME.json (rfm JSON)";
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 bool looks_binary(std::string_view head) {
   return head.find('\0') != std::string_view::npos;
@@ -132,13 +123,13 @@ ModelFormat sniff_content(std::string_view head) {
 }
 
 ModelFormat guess_from_name(const std::string& path) {
-  const std::string name = lower(detail::format_file_name(path));
-  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
-  if (ends_with(name, "_rpc.txt") || ends_with(name, ".rpc")) return ModelFormat::RpcTxt;
-  if (name.rfind("rpc-", 0) == 0 && ends_with(name, ".txt")) return ModelFormat::AlosTxt;
-  if (ends_with(name, ".json")) return ModelFormat::Json;
-  if (name.rfind("rpc_", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
-  if (name.rfind("phrdimap", 0) == 0 && ends_with(name, ".xml")) return ModelFormat::DimapXml;
+  const std::string name = to_lower(detail::format_file_name(path));
+  if (iends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (iends_with(name, "_rpc.txt") || iends_with(name, ".rpc")) return ModelFormat::RpcTxt;
+  if (name.rfind("rpc-", 0) == 0 && iends_with(name, ".txt")) return ModelFormat::AlosTxt;
+  if (iends_with(name, ".json")) return ModelFormat::Json;
+  if (name.rfind("rpc_", 0) == 0 && iends_with(name, ".xml")) return ModelFormat::DimapXml;
+  if (name.rfind("phrdimap", 0) == 0 && iends_with(name, ".xml")) return ModelFormat::DimapXml;
   return ModelFormat::Auto;
 }
 
@@ -221,10 +212,10 @@ RfmModel read_model(const std::string& source, ModelFormat format) {
 }
 
 ModelFormat format_for_destination(const std::string& dest) {
-  const std::string name = lower(fs::path(dest).filename().string());
-  if (ends_with(name, ".rpb")) return ModelFormat::Rpb;
-  if (ends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
-  if (ends_with(name, ".json")) return ModelFormat::Json;
+  const std::string name = to_lower(fs::path(dest).filename().string());
+  if (iends_with(name, ".rpb")) return ModelFormat::Rpb;
+  if (iends_with(name, "_rpc.txt")) return ModelFormat::RpcTxt;
+  if (iends_with(name, ".json")) return ModelFormat::Json;
   throw Error(
       ErrorKind::Unsupported, dest,
       std::string("cannot tell the output format from this name; ") + kSupportedDestinations);
@@ -234,14 +225,15 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
   const ModelFormat f = format_for_destination(dest);
   // Only the JSON format has a place for the affine correction; dropping it
   // would silently move the image by the correction.
-  if (!model.ground_crs.empty() && f != ModelFormat::Json)
-    throw Error(ErrorKind::Unsupported, dest,
-                "this model's ground CRS is " + model.ground_crs +
-                    ", which only the JSON format can store; write a .json file");
-  if (model.affine_correction && f != ModelFormat::Json)
+  if (f != ModelFormat::Json && !is_plain_rpc00b(model)) {
+    if (!model.ground_crs.empty())
+      throw Error(ErrorKind::Unsupported, dest,
+                  "this model's ground CRS is " + model.ground_crs +
+                      ", which only the JSON format can store; write a .json file");
     throw Error(ErrorKind::Unsupported, dest,
                 std::string("this model has an affine correction, which only the JSON format "
                             "can store; write a .json file"));
+  }
   std::string content;
   switch (f) {
     case ModelFormat::Rpb:

@@ -5,13 +5,11 @@
 
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
-#include "util/text_compare.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm {
 
 namespace {
-
-using detail::iequals;
 
 std::string excerpt(const std::string& s) {
   std::string e = s.size() > 40 ? s.substr(0, 40) + "..." : s;

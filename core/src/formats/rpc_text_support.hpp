@@ -11,7 +11,7 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/util/error.hpp"
-#include "util/text_compare.hpp"
+#include "rfm/util/text.hpp"
 
 namespace rfm::detail {
 
@@ -34,8 +34,5 @@ using KeyLocator = std::function<std::optional<ErrorLocation>(const std::string&
 /// re-addressed to locate(key), keeping its kind and message.
 RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
                           const KeyLocator& locate);
-
-/// Upper-case copy of an ASCII key (iequals is in text_compare.hpp).
-std::string to_upper(std::string s);
 
 }  // namespace rfm::detail

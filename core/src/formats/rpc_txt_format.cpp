@@ -29,17 +29,6 @@ const char* const kSingleKeys[] = {"ERR_BIAS",   "ERR_RAND",  "LINE_OFF",   "SAM
 const char* const kListKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF",
                                  "SAMP_DEN_COEFF"};
 
-bool is_blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && is_blank(s[b])) ++b;
-  while (e > b && is_blank(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
-
 struct Entry {
   std::string key;  // as written
   std::string value;
@@ -87,11 +76,11 @@ RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
           "expected 'KEY: value', found '" + detail::excerpt(t) + "'; expected " + kTxtExpected);
     Entry e{trim(t.substr(0, sep)), trim(t.substr(sep + 1)), line_no};
     for (char c : e.key)
-      if (is_blank(c))
+      if (is_ascii_space(c))
         throw Error(ErrorKind::InvalidContent, at,
                     "expected 'KEY: value' with a key without spaces, found '" +
                         detail::excerpt(e.key) + "'");
-    const std::string upper = detail::to_upper(e.key);
+    const std::string upper = to_upper(e.key);
     const auto [it, inserted] = entries.emplace(upper, e);
     if (!inserted)
       throw Error(ErrorKind::InvalidContent, at.with_key(e.key),

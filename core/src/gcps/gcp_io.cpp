@@ -16,18 +16,11 @@
 #include "gcps/gcp_readers.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "rfm/util/text.hpp"
 #include "util/vsi_input.hpp"
 
 namespace rfm {
 namespace {
-
-bool ends_with_ci(const std::string& s, const std::string& tail) {
-  if (s.size() < tail.size()) return false;
-  for (std::size_t i = 0; i < tail.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - tail.size() + i])) != tail[i])
-      return false;
-  return true;
-}
 
 // PROJ's message, without the WKT it may quote at length.
 std::string brief(const std::string& msg) {
@@ -40,9 +33,11 @@ class ToWgs84 {
  public:
   /// `where`: the file, with the option that gave the CRS when it did.
   ToWgs84(const std::string& srs, const ErrorLocation& where) {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    const OGRErr err = source_.SetFromUserInput(srs.c_str());
-    CPLPopErrorHandler();
+    OGRErr err = OGRERR_NONE;
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      err = source_.SetFromUserInput(srs.c_str());
+    }
     if (err != OGRERR_NONE)
       throw Error(ErrorKind::Unsupported, where,
                   "PROJ does not know the CRS '" + srs.substr(0, 80) +
@@ -56,9 +51,10 @@ class ToWgs84 {
     OGRCoordinateTransformationOptions options;
     if (vertical) options.SetBallparkAllowed(false);
     CPLErrorReset();
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
-    CPLPopErrorHandler();
+    {
+      CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      transform_.reset(OGRCreateCoordinateTransformation(&source_, &target_, options));
+    }
     if (!transform_)
       throw Error(ErrorKind::Unsupported, where,
                   "PROJ cannot transform from the CRS '" + srs.substr(0, 80) + "' to WGS84 " +
@@ -106,9 +102,9 @@ GcpFormat gcp_format_for(const std::string& path) {
   // By the last path component: "/vsizip/g.zip/gcps.csv" is a CSV,
   // "/vsigzip/gcps.csv.gz" too.
   const std::string name = detail::format_file_name(path);
-  if (ends_with_ci(name, ".csv") || ends_with_ci(name, ".txt")) return GcpFormat::Csv;
-  if (ends_with_ci(name, ".points")) return GcpFormat::QgisPoints;
-  if (ends_with_ci(name, ".geojson") || ends_with_ci(name, ".json")) return GcpFormat::GeoJson;
+  if (iends_with(name, ".csv") || iends_with(name, ".txt")) return GcpFormat::Csv;
+  if (iends_with(name, ".points")) return GcpFormat::QgisPoints;
+  if (iends_with(name, ".geojson") || iends_with(name, ".json")) return GcpFormat::GeoJson;
   return GcpFormat::GdalDataset;
 }
 

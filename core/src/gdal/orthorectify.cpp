@@ -6,7 +6,7 @@
 #include <cpl_string.h>
 #include <gdal_alg.h>
 #include <gdalwarper.h>
-#include <ogr_srs_api.h>
+#include <ogr_spatialref.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
 
 namespace fs = std::filesystem;
@@ -32,37 +33,23 @@ std::string last_gdal_error() {
   return (m && *m) ? m : "no message from GDAL";
 }
 
-struct SrsDeleter {
-  void operator()(void* s) const {
-    OSRDestroySpatialReference(static_cast<OGRSpatialReferenceH>(s));
-  }
-};
-using SrsPtr = std::unique_ptr<void, SrsDeleter>;
-
-SrsPtr make_srs(const std::string& text, const ErrorLocation& where) {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  if (OSRSetFromUserInput(s, text.c_str()) != OGRERR_NONE) {
-    OSRDestroySpatialReference(s);
+// A CRS from user input (EPSG code, WKT, PROJ string), x = east/longitude.
+OGRSpatialReference make_srs(const std::string& text, const ErrorLocation& where) {
+  OGRSpatialReference s;
+  if (s.SetFromUserInput(text.c_str()) != OGRERR_NONE)
     throw Error(ErrorKind::Unsupported, where, "GDAL does not understand the CRS '" + text + "'");
-  }
-  OSRSetAxisMappingStrategy(s, OAMS_TRADITIONAL_GIS_ORDER);
-  return SrsPtr(s);
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return s;
 }
 
-std::string wkt_of(OGRSpatialReferenceH s) {
+std::string wkt_of(const OGRSpatialReference& s) {
   char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w ? w : "";
-  CPLFree(w);
-  return r;
+  s.exportToWkt(&w);
+  const detail::CplCharPtr owned(w);
+  return w ? std::string(w) : std::string();
 }
 
-struct CtDeleter {
-  void operator()(void* c) const {
-    OCTDestroyCoordinateTransformation(static_cast<OGRCoordinateTransformationH>(c));
-  }
-};
-using CtPtr = std::unique_ptr<void, CtDeleter>;
+using CoordinateTransformationPtr = std::unique_ptr<OGRCoordinateTransformation>;
 
 GDALResampleAlg resample_alg(const std::string& name) {
   static const std::pair<const char*, GDALResampleAlg> kAlgs[] = {{"near", GRA_NearestNeighbour},
@@ -140,24 +127,26 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
   // transformer as <Src...>, which is also how the warped VRT stores it.
-  SrsPtr wgs84 = make_srs("EPSG:4326", {});
-  const std::string src_wkt = wkt_of(static_cast<OGRSpatialReferenceH>(wgs84.get()));
+  const OGRSpatialReference wgs84 = make_srs("EPSG:4326", {});
+  const std::string src_wkt = wkt_of(wgs84);
   double identity[6] = {0, 1, 0, 0, 0, 1};
   double gt[6];
   std::copy(geotransform.begin(), geotransform.end(), gt);
-  void* genimg =
-      GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt);
-  if (!genimg)
-    throw Error(ErrorKind::Unsupported, {},
-                "GDAL: cannot create the GenImgProj transformer: " + last_gdal_error());
-  CPLXMLNode* tree = GDALSerializeTransformer(GDALGenImgProjTransform, genimg);
-  GDALDestroyGenImgProjTransformer(genimg);
+  CPLXMLTreeCloser tree(nullptr);
+  {
+    const detail::GenImgProjTransformerPtr genimg(
+        GDALCreateGenImgProjTransformer3(src_wkt.c_str(), identity, target_wkt.c_str(), gt));
+    if (!genimg)
+      throw Error(ErrorKind::Unsupported, {},
+                  "GDAL: cannot create the GenImgProj transformer: " + last_gdal_error());
+    tree.reset(GDALSerializeTransformer(GDALGenImgProjTransform, genimg.get()));
+  }
   if (!tree)
     throw Error(ErrorKind::Unsupported, {}, "GDAL: cannot serialize the GenImgProj transformer");
   for (const char* name : {"SrcGeoTransform", "SrcInvGeoTransform"})
-    if (CPLXMLNode* n = CPLGetXMLNode(tree, name)) {
-      CPLRemoveXMLChild(tree, n);
-      CPLDestroyXMLNode(n);
+    if (CPLXMLNode* n = CPLGetXMLNode(tree.get(), name)) {
+      CPLRemoveXMLChild(tree.get(), n);
+      const CPLXMLTreeCloser removed(n);
     }
   CPLXMLNode* src = CPLCreateXMLNode(nullptr, CXT_Element,
                                      (std::string("Src") + gdal::kTransformerElement).c_str());
@@ -167,8 +156,8 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   tree->psChild = src;
   GDALTransformerFunc func = nullptr;
   void* arg = nullptr;
-  const CPLErr err = GDALDeserializeTransformer(tree, &func, &arg);
-  CPLDestroyXMLNode(tree);
+  const CPLErr err = GDALDeserializeTransformer(tree.get(), &func, &arg);
+  tree.reset();
   if (err != CE_None || !arg)
     throw Error(ErrorKind::Unsupported, {},
                 "GDAL: cannot build GenImgProj with the RFM source: " + last_gdal_error());
@@ -204,27 +193,21 @@ class SourceImage {
  public:
   explicit SourceImage(const std::string& path) {
     CPLErrorReset();
-    ds_ = GDALOpen(absolute(path).c_str(), GA_ReadOnly);
+    ds_ = detail::own_dataset(GDALOpen(absolute(path).c_str(), GA_ReadOnly));
     if (!ds_)
       throw Error(detail::open_failure_kind(absolute(path)), path,
                   "GDAL cannot open the image: " + last_gdal_error());
-    width = GDALGetRasterXSize(ds_);
-    height = GDALGetRasterYSize(ds_);
-    bands = GDALGetRasterCount(ds_);
-    if (bands < 1) {
-      GDALClose(ds_);
-      throw Error(ErrorKind::InvalidContent, path, "the image has no raster band");
-    }
-    GDALRasterBandH first = GDALGetRasterBand(ds_, 1);
+    width = ds_->GetRasterXSize();
+    height = ds_->GetRasterYSize();
+    bands = ds_->GetRasterCount();
+    if (bands < 1) throw Error(ErrorKind::InvalidContent, path, "the image has no raster band");
+    GDALRasterBandH first = GDALGetRasterBand(handle(), 1);
     int has = 0;
     nodata = GDALGetRasterNoDataValue(first, &has);
     has_nodata = has != 0;
     type = GDALGetRasterDataType(first);
   }
-  ~SourceImage() { GDALClose(ds_); }
-  SourceImage(const SourceImage&) = delete;
-  SourceImage& operator=(const SourceImage&) = delete;
-  GDALDatasetH handle() const { return ds_; }
+  GDALDatasetH handle() const { return detail::handle_of(ds_); }
 
   int width = 0, height = 0, bands = 0;
   bool has_nodata = false;
@@ -232,7 +215,7 @@ class SourceImage {
   GDALDataType type = GDT_Unknown;
 
  private:
-  GDALDatasetH ds_ = nullptr;
+  GDALDatasetUniquePtr ds_;
 };
 
 // The model file given, else the RPC GDAL finds for the image.
@@ -259,20 +242,18 @@ RfmTransformer make_rfm_transformer(const RfmModel& model, const HeightSource& h
 
 // The output CRS and the transformations between it and lon/lat.
 struct TargetCrs {
-  SrsPtr srs, wgs84;
+  OGRSpatialReference srs, wgs84;
   std::string wkt;
-  CtPtr to_target, to_lonlat;
+  CoordinateTransformationPtr to_target, to_lonlat;
 };
 
 TargetCrs make_target_crs(const std::string& target_srs) {
   TargetCrs crs;
   crs.srs = make_srs(target_srs, ErrorLocation().with_option("OrthoOptions.target_srs"));
   crs.wgs84 = make_srs("EPSG:4326", {});
-  const auto target = static_cast<OGRSpatialReferenceH>(crs.srs.get());
-  const auto wgs84 = static_cast<OGRSpatialReferenceH>(crs.wgs84.get());
-  crs.wkt = wkt_of(target);
-  crs.to_target.reset(OCTNewCoordinateTransformation(wgs84, target));
-  crs.to_lonlat.reset(OCTNewCoordinateTransformation(target, wgs84));
+  crs.wkt = wkt_of(crs.srs);
+  crs.to_target.reset(OGRCreateCoordinateTransformation(&crs.wgs84, &crs.srs));
+  crs.to_lonlat.reset(OGRCreateCoordinateTransformation(&crs.srs, &crs.wgs84));
   if (!crs.to_target || !crs.to_lonlat)
     throw Error(ErrorKind::Unsupported, ErrorLocation().with_option("OrthoOptions.target_srs"),
                 "no transformation between EPSG:4326 and '" + target_srs + "'");
@@ -280,11 +261,10 @@ TargetCrs make_target_crs(const std::string& target_srs) {
 }
 
 // Transforms points in place; false when any of them fails.
-bool transform_points(const CtPtr& ct, std::vector<double>& x, std::vector<double>& y,
-                      std::vector<int>& ok) {
+bool transform_points(OGRCoordinateTransformation& ct, std::vector<double>& x,
+                      std::vector<double>& y, std::vector<int>& ok) {
   ok.assign(x.size(), 0);
-  return OCTTransformEx(static_cast<OGRCoordinateTransformationH>(ct.get()),
-                        static_cast<int>(x.size()), x.data(), y.data(), nullptr, ok.data()) &&
+  return ct.Transform(static_cast<int>(x.size()), x.data(), y.data(), nullptr, ok.data()) &&
          std::find(ok.begin(), ok.end(), 0) == ok.end();
 }
 
@@ -329,7 +309,7 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
     ty.push_back(g.lat);
   });
   std::vector<int> ok;
-  if (!transform_points(crs.to_target, tx, ty, ok))
+  if (!transform_points(*crs.to_target, tx, ty, ok))
     throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.target_srs"),
                 "the image footprint cannot be transformed to '" + target_srs + "'");
   return {*std::min_element(tx.begin(), tx.end()), *std::min_element(ty.begin(), ty.end()),
@@ -359,8 +339,7 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
     x[i] = g.lon;
     y[i] = g.lat;
   }
-  OCTTransformEx(static_cast<OGRCoordinateTransformationH>(crs.to_target.get()), 3, x, y, nullptr,
-                 s);
+  crs.to_target->Transform(3, x, y, nullptr, s);
   const double area = std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
   const double res = std::sqrt(area);
   if (!(res > 0) || !std::isfinite(res))
@@ -407,7 +386,7 @@ void check_output_area(const OrthoOptions& opt, const Extent& area, const Extent
     oy.push_back(y);
   });
   std::vector<int> s;
-  transform_points(crs.to_lonlat, ox, oy, s);
+  transform_points(*crs.to_lonlat, ox, oy, s);
   double lo0 = 1e300, lo1 = -1e300, la0 = 1e300, la1 = -1e300;
   for (std::size_t i = 0; i < ox.size(); ++i)
     if (s[i]) {
@@ -441,21 +420,16 @@ class WarpSetup {
     options_->pfnTransformer = function;
     options_->pTransformerArg = transformer;
   }
-  ~WarpSetup() { destroy(); }
-  WarpSetup(const WarpSetup&) = delete;
-  WarpSetup& operator=(const WarpSetup&) = delete;
-  GDALWarpOptions* options() const { return options_; }
-  void transformer_taken() { transformer_ = nullptr; }
+  GDALWarpOptions* options() const { return options_.get(); }
+  void transformer_taken() { transformer_.release(); }
   void destroy() {
-    if (transformer_) GDALDestroyTransformer(transformer_);
-    transformer_ = nullptr;
-    if (options_) GDALDestroyWarpOptions(options_);
-    options_ = nullptr;
+    transformer_.reset();
+    options_.reset();
   }
 
  private:
-  void* transformer_;
-  GDALWarpOptions* options_;
+  detail::TransformerPtr transformer_;
+  detail::WarpOptionsPtr options_;
 };
 
 int default_knot_spacing(const OrthoOptions& opt) {
@@ -486,13 +460,11 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
   for (const std::string& kv : opt.warp_options) {
     char* key = nullptr;
     const char* value = CPLParseNameValue(kv.c_str(), &key);
-    if (!key || !value) {
-      CPLFree(key);
+    const detail::CplCharPtr owned_key(key);
+    if (!key || !value)
       throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.warp_options"),
                   "expected KEY=VALUE, found '" + kv + "'");
-    }
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
-    CPLFree(key);
   }
   wo->pfnProgress = opt.progress ? opt.progress : GDALDummyProgress;
   wo->pProgressArg = opt.progress_arg;
@@ -504,10 +476,12 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
                       WarpSetup& warp) {
   double gt[6];
   std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
-  GDALDatasetH vrt = GDALCreateWarpedVRT(src.handle(), grid.width, grid.height, gt, warp.options());
+  GDALDatasetUniquePtr warped = detail::own_dataset(
+      GDALCreateWarpedVRT(src.handle(), grid.width, grid.height, gt, warp.options()));
   // The warped VRT owns the transformer from here on.
   warp.transformer_taken();
   warp.destroy();
+  const GDALDatasetH vrt = detail::handle_of(warped);
   if (!vrt)
     throw Error(ErrorKind::Io, opt.output_path,
                 "GDAL cannot create the warped VRT: " + last_gdal_error());
@@ -520,21 +494,21 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
   char** xml = GDALGetMetadata(vrt, "xml:VRT");
   const std::string text = (xml && xml[0]) ? xml[0] : "";
   GDALSetDescription(vrt, "");
-  GDALClose(vrt);
+  warped.reset();
   if (text.empty())
     throw Error(ErrorKind::Io, opt.output_path, "GDAL did not serialize the warped VRT");
   write_file_atomically(opt.output_path, text, opt.overwrite);
 }
 
 // A GeoTIFF with the output grid, the source's band colours and no-data.
-GDALDatasetH create_gtiff(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
-                          const std::string& path) {
+GDALDatasetUniquePtr create_gtiff(const OrthoOptions& opt, const SourceImage& src,
+                                  const OrthoResult& grid, const std::string& path) {
   GDALDriverH drv = GDALGetDriverByName("GTiff");
-  char** co = nullptr;
-  for (const std::string& kv : opt.creation_options) co = CSLAddString(co, kv.c_str());
-  GDALDatasetH dst =
-      GDALCreate(drv, path.c_str(), grid.width, grid.height, src.bands, src.type, co);
-  CSLDestroy(co);
+  CPLStringList co;
+  for (const std::string& kv : opt.creation_options) co.AddString(kv.c_str());
+  GDALDatasetUniquePtr created = detail::own_dataset(
+      GDALCreate(drv, path.c_str(), grid.width, grid.height, src.bands, src.type, co.List()));
+  const GDALDatasetH dst = detail::handle_of(created);
   if (!dst)
     throw Error(ErrorKind::Io, opt.output_path,
                 "GDAL cannot create the output: " + last_gdal_error());
@@ -547,7 +521,7 @@ GDALDatasetH create_gtiff(const OrthoOptions& opt, const SourceImage& src, const
     if (src.has_nodata) GDALSetRasterNoDataValue(db, src.nodata);
     GDALSetRasterColorInterpretation(db, GDALGetRasterColorInterpretation(sb));
   }
-  return dst;
+  return created;
 }
 
 // Warps into a temporary GeoTIFF and renames it into place.
@@ -556,19 +530,18 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
   TemporaryOutput tmp(temporary_path(opt.output_path));
   std::error_code ec;
   fs::remove(tmp.path(), ec);
-  GDALDatasetH dst = create_gtiff(opt, src, grid, tmp.path());
+  GDALDatasetUniquePtr output = create_gtiff(opt, src, grid, tmp.path());
+  const GDALDatasetH dst = detail::handle_of(output);
   warp.options()->hDstDS = dst;
-  GDALWarpOperationH op = GDALCreateWarpOperation(warp.options());
   CPLErr err = CE_Failure;
-  if (op) {
-    err = opt.multi ? GDALChunkAndWarpMulti(op, 0, 0, grid.width, grid.height)
-                    : GDALChunkAndWarpImage(op, 0, 0, grid.width, grid.height);
-    GDALDestroyWarpOperation(op);
+  if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
+    err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
+                    : GDALChunkAndWarpImage(op.get(), 0, 0, grid.width, grid.height);
   }
   const std::string warp_error = last_gdal_error();
   warp.destroy();
   GDALFlushCache(dst);
-  GDALClose(dst);
+  output.reset();
   if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),

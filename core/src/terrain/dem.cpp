@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
 #include "util/proj_handles.hpp"
 
@@ -149,14 +150,11 @@ PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const ErrorLoca
 Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
-  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
-  if (!ds)
+  const GDALDatasetUniquePtr owned = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+  if (!owned)
     throw Error(detail::open_failure_kind(path), path,
                 "cannot open the DEM with GDAL: " + std::string(CPLGetLastErrorMsg()));
-  struct Closer {
-    GDALDatasetH h;
-    ~Closer() { GDALClose(h); }
-  } closer{ds};
+  const GDALDatasetH ds = detail::handle_of(owned);
   if (options_.band < 1 || options_.band > GDALGetRasterCount(ds))
     throw Error(ErrorKind::Usage, ErrorLocation(path).with_option("DemOptions.band"),
                 "no band " + std::to_string(options_.band) + " (the DEM has " +
@@ -172,10 +170,11 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
                 "the DEM has no CRS (expected e.g. EPSG:4326 or a UTM zone)");
   char* wkt = nullptr;
   const char* wkt_options[] = {"FORMAT=WKT2_2019", nullptr};
-  if (OSRExportToWktEx(srs, &wkt, wkt_options) != OGRERR_NONE || !wkt)
+  const OGRErr exported = OSRExportToWktEx(srs, &wkt, wkt_options);
+  const detail::CplCharPtr owned_wkt(wkt);
+  if (exported != OGRERR_NONE || !wkt)
     throw Error(ErrorKind::Unsupported, path, "cannot export the DEM's CRS as WKT");
   raster->crs_wkt = wkt;
-  CPLFree(wkt);
 
   raster->width = GDALGetRasterXSize(ds);
   raster->height = GDALGetRasterYSize(ds);

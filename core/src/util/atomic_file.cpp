@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "rfm/util/error.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm {
 
@@ -161,7 +162,8 @@ std::string read_text_file(const std::string& path) {
   if (VSI_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxBytes)
     throw Error(ErrorKind::NotAModel, ErrorLocation(path), too_large);
   errno = 0;
-  VSILFILE* file = VSIFOpenL(path.c_str(), "rb");
+  const detail::VsiFilePtr owned(VSIFOpenL(path.c_str(), "rb"));
+  VSILFILE* const file = owned.get();
   if (!file) {
     const int err = errno;
     throw Error(ErrorKind::Io, ErrorLocation(path),
@@ -175,10 +177,8 @@ std::string read_text_file(const std::string& path) {
   for (;;) {
     const std::size_t n = VSIFReadL(buffer, 1, sizeof buffer, file);
     content.append(buffer, n);
-    if (content.size() > kMaxBytes) {
-      VSIFCloseL(file);
+    if (content.size() > kMaxBytes)
       throw Error(ErrorKind::NotAModel, ErrorLocation(path), too_large);
-    }
     if (n < sizeof buffer) break;
   }
   // Some virtual file systems do not flag the end after a short read; the
@@ -186,7 +186,6 @@ std::string read_text_file(const std::string& path) {
   const bool complete =
       VSIFEofL(file) != 0 ||
       (VSI_ISREG(st.st_mode) && content.size() == static_cast<std::size_t>(st.st_size));
-  VSIFCloseL(file);
   if (!complete) throw Error(ErrorKind::Io, ErrorLocation(path), "error while reading the file");
   return content;
 }

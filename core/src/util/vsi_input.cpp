@@ -2,7 +2,8 @@
 
 #include <cpl_vsi.h>
 
-#include <cctype>
+#include "rfm/util/text.hpp"
+#include "util/gdal_handles.hpp"
 
 namespace rfm::detail {
 
@@ -19,12 +20,10 @@ bool is_input_file(const std::string& path) {
 }
 
 std::string read_file_head(const std::string& path, std::size_t n) {
-  VSILFILE* f = VSIFOpenL(path.c_str(), "rb");
+  const VsiFilePtr f(VSIFOpenL(path.c_str(), "rb"));
   if (!f) return "";
   std::string head(n, '\0');
-  const std::size_t got = VSIFReadL(head.data(), 1, n, f);
-  VSIFCloseL(f);
-  head.resize(got);
+  head.resize(VSIFReadL(head.data(), 1, n, f.get()));
   return head;
 }
 
@@ -33,12 +32,8 @@ std::string format_file_name(const std::string& path) {
   while (p.size() > 1 && p.back() == '/') p.pop_back();
   const std::size_t slash = p.find_last_of('/');
   std::string name = slash == std::string::npos ? p : p.substr(slash + 1);
-  const auto ends_with_gz = [](const std::string& s) {
-    return s.size() > 3 && s[s.size() - 3] == '.' &&
-           std::tolower(static_cast<unsigned char>(s[s.size() - 2])) == 'g' &&
-           std::tolower(static_cast<unsigned char>(s[s.size() - 1])) == 'z';
-  };
-  if (p.rfind("/vsigzip/", 0) == 0 && ends_with_gz(name)) name.resize(name.size() - 3);
+  if (p.rfind("/vsigzip/", 0) == 0 && name.size() > 3 && iends_with(name, ".gz"))
+    name.resize(name.size() - 3);
   return name;
 }
 
