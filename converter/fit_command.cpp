@@ -78,7 +78,8 @@ const CommandSpec& fit_spec() {
                 "pixel size for the report in mm (default: from the model)"),
          text({"--report"}, "FILE.json", "write the accuracy report as JSON"),
          flag({"--json"}, "print the report as JSON instead of text (and no progress bar)"),
-         flag({"-q", "--quiet"}, "no progress bar"),
+         flag({"-q", "--quiet"},
+              "no progress bar and no report: only errors, warnings (stderr) and --json"),
          flag({"-overwrite", "--overwrite"}, "replace existing outputs")}}},
       "ERR_RAND of the written model is the check-point RMS per horizontal axis (metres)."};
   return spec;
@@ -220,6 +221,9 @@ int run_fit(const ParsedArgs& a) {
 
   if (json)
     print_json(result);
+  else if (quiet)
+    for (const std::string& w : result.warnings)
+      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
   else
     print_text(result);
   return 0;

@@ -43,8 +43,7 @@ const CommandSpec& fit_gcps_spec() {
          number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 40 points)"),
          text({"--report"}, "FILE.json", "the accuracy report as JSON"),
          flag({"--json"}, "print the report as JSON"),
-         flag({"-q", "--quiet"},
-              "no progress (the fit to GCPs has none; the report is its output)"),
+         flag({"-q", "--quiet"}, "no report: only errors, warnings (stderr) and --json"),
          flag({"-overwrite", "--overwrite"}, "replace existing outputs")}},
        gcp_option_group()},
       ""};
@@ -84,6 +83,7 @@ int run_fit_gcps(const ParsedArgs& a) {
   const std::optional<double> folds = a.number("--folds");
   const std::optional<std::string> report_path = a.value("--report");
   const bool json = a.flag("--json");
+  const bool quiet = a.flag("--quiet");
   const bool overwrite = a.flag("--overwrite");
   const std::vector<std::string>& rest = a.positionals();
   if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
@@ -125,6 +125,9 @@ int run_fit_gcps(const ParsedArgs& a) {
   const GcpFitJobResult r = run_gcp_fit_job(job);
   if (json)
     print_json(r, outputs);
+  else if (quiet)
+    for (const std::string& w : r.fit.report.diagnostics.warnings)
+      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
   else
     print_text(r, display_name(g.path), outputs);
   return 0;

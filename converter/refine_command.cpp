@@ -43,7 +43,7 @@ const CommandSpec& refine_spec() {
              "the sidecar kind for --attach (default rpb)"),
          text({"--report"}, "FILE.json", "the report as JSON"),
          flag({"--json"}, "print the report as JSON"),
-         flag({"-q", "--quiet"}, "no progress (refine has none; the report is its output)"),
+         flag({"-q", "--quiet"}, "no report: only errors and --json"),
          flag({"-overwrite", "--overwrite"}, "replace existing outputs")}},
        gcp_option_group()},
       ""};
@@ -67,6 +67,7 @@ int run_refine(const ParsedArgs& a) {
   const std::optional<std::string> as = a.value("--as");
   const std::optional<std::string> report_path = a.value("--report");
   const bool json = a.flag("--json");
+  const bool quiet = a.flag("--quiet");
   const bool overwrite = a.flag("--overwrite");
   const std::vector<std::string>& pos = a.positionals();
   if (pos.size() != 1) throw UsageError("give exactly one SOURCE model");
@@ -85,7 +86,7 @@ int run_refine(const ParsedArgs& a) {
   const RefineJobResult r = run_refine_job(job);
   if (json)
     std::fputs(with_display_names(r.report_json + "\n").c_str(), stdout);
-  else
+  else if (!quiet)
     print_text(r, display_name(g.path));
   return 0;
 }

@@ -361,6 +361,19 @@ TEST(CliGrammar, QuietSuppressesProgressAndReports) {
   ASSERT_EQ(run_command(fit + dir.file("f2.RPB") + " -q", &out), 0) << out;
   EXPECT_EQ(out.find("0...10"), std::string::npos) << out;
   EXPECT_EQ(read_all(dir.file("f1.RPB")), read_all(dir.file("f2.RPB")));
+  // ... and so does the report: nothing but what was asked for.
+  EXPECT_NE(read_all(dir.file("f1.RPB")), "");
+  ASSERT_EQ(run_command(fit + dir.file("f3.RPB") + " --quiet", &out), 0) << out;
+  EXPECT_EQ(out, "");
+  // refine: the report is its output, and -q drops it.
+  const std::string qb = shared_data("rpc/orthority/qb2_basic1b.tif");
+  const std::string refine = kCli + " refine " + qb + " --gcps " +
+                             shared_data("rpc/orthority/gcps.geojson") + " --correction shift -o ";
+  ASSERT_EQ(run_command(refine + dir.file("r1.RPB"), &out), 0) << out;
+  EXPECT_NE(out.find("wrote " + dir.file("r1.RPB")), std::string::npos) << out;
+  ASSERT_EQ(run_command(refine + dir.file("r2.RPB") + " -q", &out), 0) << out;
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(read_all(dir.file("r1.RPB")), read_all(dir.file("r2.RPB")));
 }
 
 TEST(CliGrammar, ConvertJsonSaysWhatWasWritten) {

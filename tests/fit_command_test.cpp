@@ -30,8 +30,8 @@ TEST(FitCommand, FrameCameraToRpbThatGdalReproduces) {
   const std::string rpb = dir.file("frame.RPB"), json = dir.file("frame.json");
   std::string out;
   const int rc = test::run_command(
-      rfm_fit("--model " + sample("aerial_frame.json") + " --height-range 650 950 --quiet -o " +
-              rpb + " -o " + json + " --report " + dir.file("report.json")),
+      rfm_fit("--model " + sample("aerial_frame.json") + " --height-range 650 950 -o " + rpb +
+              " -o " + json + " --report " + dir.file("report.json")),
       &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("order 3 separate"), std::string::npos) << out;
@@ -262,7 +262,7 @@ TEST(FitCommand, InverseFormIsStoredInJson) {
   test::TempDir dir;
   std::string out;
   ASSERT_EQ(test::run_command(rfm_fit("--model " + sample("spot_pushbroom.json") + " --dem " +
-                                      sample("spot_dem.tif") + " --inverse --quiet -o " +
+                                      sample("spot_dem.tif") + " --inverse -o " +
                                       dir.file("m.json") + " -o " + dir.file("m.RPB")),
                               &out),
             0)
