@@ -16,8 +16,16 @@ target_compile_definitions(rfm_tests PRIVATE
   RFM_SHARED_DATA_DIR="${RFM_SHARED_DATA_DIR}"
   RFM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RFM_CLI="$<TARGET_FILE:rfm>"
-  RFM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/gdalplugins")
+  RFM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/gdalplugins"
+  RFM_TEST_LOCALE_DIR="${CMAKE_CURRENT_BINARY_DIR}/locales")
 add_dependencies(rfm_tests rfm)
+# A decimal-comma locale for the number-reader test, compiled into the build
+# tree so that the test runs where de_DE.UTF-8 is not installed (localedef is
+# glibc's; the definitions come with Debian's locales package).
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/locales)
+execute_process(COMMAND localedef -i de_DE -f UTF-8
+                        ${CMAKE_CURRENT_BINARY_DIR}/locales/de_DE.UTF-8
+                RESULT_VARIABLE rfm_localedef_result OUTPUT_QUIET ERROR_QUIET)
 gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
 

@@ -100,6 +100,8 @@ void expect_locale_independent_numbers() {
 }
 
 TEST(NumberText, IndependentOfADecimalCommaLocale) {
+  // Installed, or else the copy the build compiled (tests/CMakeLists.txt).
+  if (!NumericLocale("de_DE.UTF-8").active()) setenv("LOCPATH", RFM_TEST_LOCALE_DIR, 1);
   const NumericLocale german("de_DE.UTF-8");
   if (!german.active()) {
     const NumericLocale c_utf8("C.UTF-8");
