@@ -73,9 +73,22 @@ std::string flag_for_option(const std::string& field) {
   return "";
 }
 
+// "use --order 2 or add points": the library's suggestion in flags.
+std::string suggestion_in_flags(const ErrorSuggestion& s) {
+  return s.text([](const std::string& field) {
+    const std::string flag = flag_for_option(field);
+    return flag.empty() ? field : flag;
+  });
+}
+
 std::string cli_text(const rfm::Error& e) {
   const ErrorLocation& at = e.location();
   const std::string flag = flag_for_option(at.key);
+  if (!e.suggestion().empty()) {
+    const std::string where = at.text();
+    return (where.empty() ? "" : where + ": ") + e.message() + "; " +
+           suggestion_in_flags(e.suggestion());
+  }
   if (flag.empty() || (at.key_label != "option" && !at.names_remedy())) return e.what();
   // The flag where the library names its field: in the location for an
   // option whose value is wrong, after the message for a remedy.

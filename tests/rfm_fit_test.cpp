@@ -209,7 +209,11 @@ TEST(FitRfm, ProjectiveMappingByJointCommonDenominator) {
     EXPECT_NE(std::string(e.what()).find("order 1 separate needs >= 7 control points"),
               std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("--denominator common"), std::string::npos) << e.what();
+    // The library names the option field; the CLI says --denominator common.
+    EXPECT_NE(std::string(e.what()).find("use denominator common"), std::string::npos) << e.what();
+    const ErrorSuggestion::Settings common = {{"FitOptions.denominator", "common"}};
+    ASSERT_EQ(e.suggestion().alternatives.size(), 1u);
+    EXPECT_EQ(e.suggestion().alternatives[0], common);
   }
 }
 
@@ -359,8 +363,12 @@ TEST(FitRfm, TooFewPointsSaysWhatIsNeeded) {
         msg.find("order 3 separate needs >= 39 control points (78 unknowns, Table 1), got 25"),
         std::string::npos)
         << msg;
-    EXPECT_NE(msg.find("--order 2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("use order 2"), std::string::npos) << msg;
     EXPECT_NE(msg.find("add points"), std::string::npos) << msg;
+    const ErrorSuggestion::Settings order2 = {{"FitOptions.order", "2"}};
+    ASSERT_EQ(e.suggestion().alternatives.size(), 1u);
+    EXPECT_EQ(e.suggestion().alternatives[0], order2);
+    EXPECT_EQ(e.suggestion().otherwise, "add points");
   }
 }
 

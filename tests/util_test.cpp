@@ -258,9 +258,9 @@ TEST(Vec3, Operations) {
   EXPECT_DOUBLE_EQ(u.y, 0.6);
   EXPECT_DOUBLE_EQ(u.z, 0.8);
   const Matrix3 r{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};  // 90 degrees about z
-  const Vec3 ry = apply(r, x);
+  const Vec3 ry = matrix_times(r, x);
   EXPECT_EQ(ry.y, 1.0);
-  const Vec3 back = apply_transposed(r, ry);
+  const Vec3 back = transposed_times(r, ry);
   EXPECT_EQ(back.x, 1.0);
   const Matrix3 id = multiply(r, transpose(r));
   for (int i = 0; i < 3; ++i)

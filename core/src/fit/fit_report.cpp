@@ -153,6 +153,8 @@ VariantReport fit_and_evaluate(const FitPoints& control, const FitPoints& check,
   } catch (const Error& e) {
     r.error = e.what();
     r.error_kind = e.kind();
+    r.error_message = e.location().empty() ? e.message() : e.location().text() + ": " + e.message();
+    r.error_suggestion = e.suggestion();
   }
   return r;
 }

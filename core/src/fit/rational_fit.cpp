@@ -111,10 +111,11 @@ class System {
       warnings.push_back(
           fs.name + ": the design is rank deficient (rank " + std::to_string(fs.rank) + " of " +
           std::to_string(fs.unknowns) + "); " +
-          (fs.lambda > 0.0 ? "the regularization (lambda " + format_number(fs.lambda) +
-                                 ") fixes the undetermined combinations"
-                           : std::string("the minimum-norm solution was taken: use a lower "
-                                         "order, a common denominator or --regularization auto")));
+          (fs.lambda > 0.0
+               ? "the regularization (lambda " + format_number(fs.lambda) +
+                     ") fixes the undetermined combinations"
+               : std::string("the minimum-norm solution was taken: use a lower "
+                             "order, a common denominator or automatic regularization")));
     // Gauss-Newton on the true residuals y - N/D (the reweighting's fixed
     // point is not the least-squares minimum in general). Only without
     // regularization: the regularized objective is defined by the last
@@ -295,7 +296,7 @@ void warn_about_denominators(const RationalFitInput& in, const FitOptions& opt,
                              format_number(lowest) +
                              " on the check grid, 1 at the centre): the model has a pole "
                              "there; use a common denominator, a lower order or "
-                             "--regularization auto");
+                             "automatic regularization");
     else if (lowest < kNearZero)
       out.warnings.push_back(who + " denominator comes near zero inside the domain (minimum " +
                              format_number(lowest) + ", 1 at the centre)");

@@ -138,28 +138,27 @@ void prepare(detail::RationalFitInput& in, std::size_t points, const FitOptions&
         candidates.emplace_back(order, Denominator::Common);
     }
     if (opt.denominator != Denominator::None) candidates.emplace_back(opt.order, Denominator::None);
-    std::vector<std::string> alternatives;
+    // Named as option fields and values; front ends say them in their terms.
+    ErrorSuggestion suggestion;
     for (const auto& [order, d] : candidates) {
       std::array<int, 3> dd{};
       const std::array<bool, kTermCount> act = active_for(order, dd);
       const int k = static_cast<int>(std::count(act.begin(), act.end(), true));
       if (static_cast<long long>(points) < fit_requirements_for_terms(k, d).minimum_points)
         continue;
-      std::string alt = order != opt.order ? "--order " + std::to_string(order) : "";
-      if (d != opt.denominator)
-        alt += std::string(alt.empty() ? "" : " ") + "--denominator " + to_string(d);
-      alternatives.push_back(alt);
+      ErrorSuggestion::Settings alt;
+      if (order != opt.order) alt.emplace_back("FitOptions.order", std::to_string(order));
+      if (d != opt.denominator) alt.emplace_back("FitOptions.denominator", to_string(d));
+      suggestion.alternatives.push_back(alt);
       break;
     }
+    suggestion.otherwise = suggestion.alternatives.empty() ? "more points" : "add points";
     std::string msg = variant_name(opt.order, opt.denominator) +
                       " needs >= " + std::to_string(need.minimum_points) + " control points (" +
                       std::to_string(need.unknowns) + " unknowns";
     msg += diag.dropped_terms.empty() ? ", Table 1" : ", after dropping undeterminable terms";
-    msg += "), got " + std::to_string(points) + "; use ";
-    for (std::size_t i = 0; i < alternatives.size(); ++i)
-      msg += (i ? " or " : "") + alternatives[i];
-    msg += alternatives.empty() ? "more points" : " or add points";
-    throw Error(ErrorKind::InvalidContent, {}, "control points: " + msg);
+    msg += "), got " + std::to_string(points);
+    throw Error(ErrorKind::InvalidContent, {}, "control points: " + msg, suggestion);
   }
   if (!diag.dropped_terms.empty()) {
     std::string list;

@@ -113,7 +113,10 @@ void fit_variants(const TerrainIndependentPoints& points, const SensorFitOptions
                   SensorFitImage& image) {
   const FitOptions& fit = o.fit;
   image.chosen = fit_and_evaluate(points.control, points.check, fit, &image.model);
-  if (!image.chosen.fitted) throw Error(image.chosen.error_kind, image.title, image.chosen.error);
+  if (!image.chosen.fitted) {
+    const VariantReport& v = image.chosen;
+    throw Error(v.error_kind, image.title, v.error_message, v.error_suggestion);
+  }
   if (!o.all_variants) {
     image.report.variants.push_back(image.chosen);
     return;

@@ -198,7 +198,7 @@ DetectorGeometry detector_geometry(const OrbitalPushbroomData& d) {
   g.cross_ratio.resize(looks.size());
   g.along_ratio.resize(looks.size());
   for (std::size_t i = 0; i < looks.size(); ++i) {
-    const CartesianPoint v = apply_transposed(g.frame, looks[i]);
+    const CartesianPoint v = transposed_times(g.frame, looks[i]);
     if (!(v.z > 0.0))
       throw fail(d, d.look_element,
                  "look direction of detector " + std::to_string(i) + " points backwards");
@@ -335,7 +335,7 @@ CartesianPoint OrbitalPushbroom::look_direction(double col) const {
 
 CartesianPoint OrbitalPushbroom::apparent_direction(const ImagePoint& image) const {
   const double t = time_of_row(image.row);
-  return unit(apply(rotation_matrix(attitude_at(t)), look_direction(image.col)));
+  return unit(matrix_times(rotation_matrix(attitude_at(t)), look_direction(image.col)));
 }
 
 double OrbitalPushbroom::column_of_cross_track(double ratio) const {
@@ -352,8 +352,8 @@ double OrbitalPushbroom::column_of_cross_track(double ratio) const {
     k = static_cast<std::size_t>(it - cross_ratio_.begin());
   }
   k = k == 0 ? 0 : std::min(k - 1, n - 2);
-  const CartesianPoint a = apply_transposed(detector_frame_, data_.look_directions[k]);
-  const CartesianPoint b = apply_transposed(detector_frame_, data_.look_directions[k + 1]);
+  const CartesianPoint a = transposed_times(detector_frame_, data_.look_directions[k]);
+  const CartesianPoint b = transposed_times(detector_frame_, data_.look_directions[k + 1]);
   const CartesianPoint d = sub(b, a);
   // (a.x + s d.x) = ratio (a.z + s d.z)
   const double s = (ratio * a.z - a.x) / (d.x - ratio * d.z);
@@ -410,12 +410,12 @@ double OrbitalPushbroom::along_track_residual(const CartesianPoint& ground, doub
   u = scale(u, 1.0 / norm(u));
   if (data_.velocity_aberration || data_.atmospheric_refraction)
     u = to_apparent(u, p, velocity_at(t), ground, ground_height);
-  const CartesianPoint body = apply_transposed(rotation_matrix(attitude_at(t)), u);
-  const CartesianPoint d = apply_transposed(detector_frame_, body);
+  const CartesianPoint body = transposed_times(rotation_matrix(attitude_at(t)), u);
+  const CartesianPoint d = transposed_times(detector_frame_, body);
   if (!(d.z > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   const double c = column_of_cross_track(d.x / d.z);
   // The detector line's along-track ratio at that column (same segment rule).
-  const CartesianPoint look = apply_transposed(detector_frame_, look_direction(c));
+  const CartesianPoint look = transposed_times(detector_frame_, look_direction(c));
   if (col) *col = c;
   return d.y / d.z - look.y / look.z;
 }
@@ -495,7 +495,7 @@ CartesianPoint OrbitalPushbroom::image_to_ground(const ImagePoint& image, double
                     " .. " + number(max_row_) + ")");
   const CartesianPoint p = position_at(t);
   const CartesianPoint seen =
-      unit(apply(rotation_matrix(attitude_at(t)), look_direction(image.col)));
+      unit(matrix_times(rotation_matrix(attitude_at(t)), look_direction(image.col)));
   if (!data_.velocity_aberration && !data_.atmospheric_refraction)
     return intersect_height_surface(crs(), p, seen, h, true);
   const CartesianPoint v = velocity_at(t);

@@ -49,4 +49,33 @@ Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message)
       location_(std::move(where)),
       message_(message) {}
 
+namespace {
+// The field without the struct it belongs to: "FitOptions.order" -> "order".
+std::string field_name(const std::string& field) {
+  const std::size_t dot = field.rfind('.');
+  return dot == std::string::npos ? field : field.substr(dot + 1);
+}
+}  // namespace
+
+std::string ErrorSuggestion::text(
+    const std::function<std::string(const std::string&)>& name) const {
+  std::string out;
+  for (std::size_t i = 0; i < alternatives.size(); ++i) {
+    out += i ? " or " : "";
+    for (std::size_t k = 0; k < alternatives[i].size(); ++k)
+      out += (k ? " " : "") + name(alternatives[i][k].first) + " " + alternatives[i][k].second;
+  }
+  if (!otherwise.empty()) out += (out.empty() ? "" : " or ") + otherwise;
+  return out.empty() ? out : "use " + out;
+}
+
+Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message,
+             ErrorSuggestion suggestion)
+    : std::runtime_error(joined(where.text(), message) +
+                         (suggestion.empty() ? "" : "; " + suggestion.text(field_name))),
+      kind_(kind),
+      location_(std::move(where)),
+      message_(message),
+      suggestion_(std::move(suggestion)) {}
+
 }  // namespace rfm

@@ -45,6 +45,8 @@ struct VariantReport {
   std::string error;  ///< why the variant could not be fitted (too few points...)
   /// The kind of that error, for callers that throw it on.
   ErrorKind error_kind = ErrorKind::Numerical;
+  std::string error_message;         ///< `error` without the suggestion
+  ErrorSuggestion error_suggestion;  ///< settings that would let it be fitted
   FitDiagnostics diagnostics;
   AccuracyStats control;
   std::optional<AccuracyStats> check;

@@ -4,9 +4,11 @@
 // code, or report it as JSON without reading the message text.
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace rfm {
 
@@ -104,6 +106,21 @@ struct ErrorLocation {
   }
 };
 
+/// Settings of option fields that would resolve an error, for a front end to
+/// name in its own terms: alternatives, each a set of (field, value), e.g.
+/// {{{"FitOptions.order", "2"}}, {{"FitOptions.denominator", "common"}}},
+/// and what else helps ("add points").
+struct ErrorSuggestion {
+  using Settings = std::vector<std::pair<std::string, std::string>>;
+  std::vector<Settings> alternatives;
+  std::string otherwise;
+
+  bool empty() const { return alternatives.empty() && otherwise.empty(); }
+  /// "use order 2 or denominator common, or add points", each field named by
+  /// `name` (the library's own names: the part after the struct's name).
+  std::string text(const std::function<std::string(const std::string&)>& name) const;
+};
+
 /// Every error says its kind deliberately: there is no constructor without
 /// one, so that a front end can rely on kind() for exit codes and for
 /// skipping files that are not models.
@@ -114,16 +131,22 @@ class Error : public std::runtime_error {
   /// "img.RPB, key lineOffset: expected a finite number, found 'abc'", and
   /// with a remedy "out.RPB: already exists; ... (option overwrite)".
   Error(ErrorKind kind, ErrorLocation where, const std::string& message);
+  /// With settings that would resolve it: what() ends with "; use ...".
+  Error(ErrorKind kind, ErrorLocation where, const std::string& message,
+        ErrorSuggestion suggestion);
 
   ErrorKind kind() const noexcept { return kind_; }
   const ErrorLocation& location() const noexcept { return location_; }
   /// The message without the location.
   const std::string& message() const noexcept { return message_; }
+  /// What would resolve the error (empty when nothing is known).
+  const ErrorSuggestion& suggestion() const noexcept { return suggestion_; }
 
  private:
   ErrorKind kind_;
   ErrorLocation location_;
   std::string message_;
+  ErrorSuggestion suggestion_;
 };
 
 }  // namespace rfm

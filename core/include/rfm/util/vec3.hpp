@@ -48,13 +48,13 @@ inline bool finite(const Vec3& a) {
 }
 
 /// m v.
-inline Vec3 apply(const Matrix3& m, const Vec3& v) {
+inline Vec3 matrix_times(const Matrix3& m, const Vec3& v) {
   return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
           m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
           m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
 }
 /// m^T v (the inverse rotation).
-inline Vec3 apply_transposed(const Matrix3& m, const Vec3& v) {
+inline Vec3 transposed_times(const Matrix3& m, const Vec3& v) {
   return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z,
           m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
           m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
