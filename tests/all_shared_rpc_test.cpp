@@ -25,6 +25,7 @@
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 using rfm::test::shared_data;

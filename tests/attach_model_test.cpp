@@ -21,13 +21,18 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
+#include "support/cli_runner.hpp"
+#include "support/error_message.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 using rfm::AttachAs;
 using rfm::test::TempDir;
 
 namespace {
+
+using rfm::test::message_of;
 
 rfm::RfmModel model_a() {
   return rfm::read_model(rfm::test::shared_data("rpc/gdal_autotest/test_rpc.txt"));
@@ -113,15 +118,6 @@ void write_geotiff_with_rpc_tag(const std::string& path, const rfm::RfmModel& m)
   CSLDestroy(md);
   GDALClose(ds);
   fs::remove(path + ".aux.xml");
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const rfm::Error& e) {
-    return e.what();
-  }
-  return "(no rfm::Error thrown)";
 }
 
 TEST(AttachModel, SidecarNamesAreTheOnesGdalProbes) {

@@ -9,25 +9,13 @@
 #include <sstream>
 
 #include "rfm/util/atomic_file.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/cli_runner.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-using test::run_command;
-using test::shared_data;
-using test::TempDir;
-
-const std::string kCli = RFM_CLI;
-const std::string kDgRpb = shared_data("rpc/gdal_autotest/md_dg.RPB");
-
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using namespace test;
 
 struct Outcome {
   int exit_code = -1;
@@ -90,7 +78,7 @@ TEST(CliExitCodes, ContradictoryFitOptionsAreUsageTwo) {
 // and the CLI names the flag of the field.
 TEST(CliExitCodes, MissingGcpCrsIsUsageTwoNamingTheFlag) {
   TempDir dir;
-  write(dir.file("utm.csv"), "id,col,row,x,y,z\na,5,6,500000,5000000,1500\n");
+  write_all(dir.file("utm.csv"), "id,col,row,x,y,z\na,5,6,500000,5000000,1500\n");
   const Outcome o =
       run("fit --gcps " + dir.file("utm.csv") + " -o " + dir.file("x.RPB") + " --json");
   EXPECT_EQ(o.exit_code, 2) << o.output;
@@ -123,7 +111,7 @@ TEST(CliExitCodes, DigitalGlobeImdIsNotAModelThree) {
 
 TEST(CliExitCodes, RandomTextIsNotAModelThree) {
   TempDir dir;
-  write(dir.file("notes.txt"), "shopping list\n- bread\n- milk\n");
+  write_all(dir.file("notes.txt"), "shopping list\n- bread\n- milk\n");
   const Outcome o = run("info " + dir.file("notes.txt") + " --json");
   EXPECT_EQ(o.exit_code, 3) << o.output;
   expect_json_shape(o.error);
@@ -139,7 +127,7 @@ TEST(CliExitCodes, NonNumericLineOffsetIsInvalidContentOne) {
   const std::size_t at = text.find("lineOffset = 812;");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 17, "lineOffset = abc;");
-  write(dir.file("bad.RPB"), text);
+  write_all(dir.file("bad.RPB"), text);
   const Outcome o = run("info " + dir.file("bad.RPB") + " --json");
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("bad.RPB, line 7, key lineOffset: expected a finite number, found 'abc'"),
@@ -205,7 +193,7 @@ TEST(CliExitCodes, NoJsonLineWithoutTheOption) {
 // write_file_atomically names the option "overwrite"; the CLI its flag.
 TEST(CliExitCodes, ExistingOutputNamesOverwriteFlag) {
   TempDir dir;
-  write(dir.file("keep.RPB"), "precious\n");
+  write_all(dir.file("keep.RPB"), "precious\n");
   std::string out;
   EXPECT_EQ(run_command(kCli + " convert " + kDgRpb + " " + dir.file("keep.RPB"), &out), 1);
   EXPECT_NE(out.find(dir.file("keep.RPB") + ": already exists; refusing to replace it"),
@@ -218,8 +206,8 @@ TEST(CliExitCodes, ExistingOutputNamesOverwriteFlag) {
 // GCPs without heights name GcpReadOptions.dem_path; the CLI says --dem.
 TEST(CliExitCodes, GcpsWithoutHeightsNameDemFlag) {
   TempDir dir;
-  write(dir.file("g.points"),
-        "#CRS: EPSG:4326\nmapX,mapY,sourceX,sourceY,enable\n7.25,45.5,120.5,-340.25,1\n");
+  write_all(dir.file("g.points"),
+            "#CRS: EPSG:4326\nmapX,mapY,sourceX,sourceY,enable\n7.25,45.5,120.5,-340.25,1\n");
   const Outcome o =
       run("fit --gcps " + dir.file("g.points") + " -o " + dir.file("x.RPB") + " --json");
   EXPECT_EQ(o.exit_code, 2) << o.output;

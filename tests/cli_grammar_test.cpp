@@ -16,36 +16,16 @@
 #include "option_table.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/version.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm::cli {
 namespace {
 
+using namespace test;
+// rfm::cli::run_command (the commands' dispatcher) would hide the shell runner.
 using test::run_command;
-using test::shared_data;
-using test::TempDir;
-
-const std::string kCli = RFM_CLI;
-const std::string kDgRpb = shared_data("rpc/gdal_autotest/md_dg.RPB");
-
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// Standard output only (standard error discarded); the exit code in `rc`.
-std::string stdout_of(const std::string& command, int* rc = nullptr) {
-  std::string out;
-  const int code = run_command("{ " + command + " 2>/dev/null; }", &out);
-  if (rc) *rc = code;
-  return out;
-}
 
 /// Every table: one per command mode (rfm fit has two), with the arguments
 /// that select it.

@@ -15,35 +15,13 @@
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/cli_runner.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-using test::run_command;
-using test::shared_data;
-using test::TempDir;
-
-const std::string kCli = RFM_CLI;
-const std::string kDgRpb = shared_data("rpc/gdal_autotest/md_dg.RPB");
-
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string stdout_of(const std::string& command, int* rc = nullptr) {
-  std::string out;
-  const int code = run_command("{ " + command + " 2>/dev/null; }", &out);
-  if (rc) *rc = code;
-  return out;
-}
+using namespace test;
 
 /// `zip`, holding `file` under the name `name` (Python's zipfile: the test
 /// needs no zip tool).

@@ -12,28 +12,14 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-using test::run_command;
-using test::shared_data;
-using test::TempDir;
-
-const std::string kCli = RFM_CLI;
-const std::string kDgRpb = shared_data("rpc/gdal_autotest/md_dg.RPB");
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_all(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using namespace test;
 
 std::vector<std::vector<double>> parse_lines(const std::string& out) {
   std::vector<std::vector<double>> rows;

@@ -21,6 +21,7 @@
 #include "rfm/terrain/dem_intersection.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

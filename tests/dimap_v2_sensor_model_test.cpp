@@ -12,8 +12,9 @@
 
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
-#include "support/gdal_oracle.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "support/model_comparison.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

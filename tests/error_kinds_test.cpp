@@ -16,20 +16,14 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 
 namespace rfm {
 namespace {
 
-using test::shared_data;
-using test::TempDir;
-
-const std::string kDgRpb = shared_data("rpc/gdal_autotest/md_dg.RPB");
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using namespace test;
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const std::size_t p = text.find(from);
@@ -69,7 +63,7 @@ TEST(ErrorKinds, PvlAndRandomTextAreNotModels) {
   const std::string pvl = shared_data("rpc/gdal_autotest/md_ov.pvl");
   EXPECT_EQ(read_error(pvl).kind(), ErrorKind::NotAModel) << read_error(pvl).what();
   TempDir dir;
-  write(dir.file("notes.txt"), "nothing to see here\n");
+  write_all(dir.file("notes.txt"), "nothing to see here\n");
   const Error e = read_error(dir.file("notes.txt"));
   EXPECT_EQ(e.kind(), ErrorKind::NotAModel) << e.what();
   EXPECT_EQ(e.location().file, dir.file("notes.txt"));
@@ -95,8 +89,8 @@ TEST(ErrorKinds, ImageWithoutRpcAndDimWithoutRfmAreNotModels) {
 
 TEST(ErrorKinds, RpbWithNonNumericLineOffsetNamesLineAndKey) {
   TempDir dir;
-  write(dir.file("bad.RPB"),
-        replaced(read_text_file(kDgRpb), "lineOffset = 812;", "lineOffset = abc;"));
+  write_all(dir.file("bad.RPB"),
+            replaced(read_text_file(kDgRpb), "lineOffset = 812;", "lineOffset = abc;"));
   const Error e = read_error(dir.file("bad.RPB"));
   EXPECT_EQ(e.kind(), ErrorKind::InvalidContent) << e.what();
   EXPECT_EQ(e.location().file, dir.file("bad.RPB"));
@@ -107,7 +101,7 @@ TEST(ErrorKinds, RpbWithNonNumericLineOffsetNamesLineAndKey) {
 
 TEST(ErrorKinds, RpbMissingKeyKeepsTheKeyOutOfTheText) {
   TempDir dir;
-  write(dir.file("missing.RPB"), replaced(read_text_file(kDgRpb), "\tlineScale = 938;\n", ""));
+  write_all(dir.file("missing.RPB"), replaced(read_text_file(kDgRpb), "\tlineScale = 938;\n", ""));
   const Error e = read_error(dir.file("missing.RPB"));
   EXPECT_EQ(e.kind(), ErrorKind::InvalidContent) << e.what();
   EXPECT_EQ(e.location().key, "lineScale");
@@ -120,15 +114,16 @@ TEST(ErrorKinds, RpcTxtWithBadLineNamesItsLine) {
   TempDir dir;
   const std::string good = read_text_file(shared_data("rpc/gdal_autotest/test_rpc.txt"));
   // Line 3 becomes a line that is no 'KEY: value'.
-  write(dir.file("bad_RPC.TXT"),
-        replaced(good, "LAT_OFF: -42.86070000 degrees", "this line is no key and value"));
+  write_all(dir.file("bad_RPC.TXT"),
+            replaced(good, "LAT_OFF: -42.86070000 degrees", "this line is no key and value"));
   const Error e = read_error(dir.file("bad_RPC.TXT"));
   EXPECT_EQ(e.kind(), ErrorKind::InvalidContent) << e.what();
   EXPECT_EQ(e.location().file, dir.file("bad_RPC.TXT"));
   EXPECT_EQ(e.location().line, 3);
   EXPECT_TRUE(e.location().key.empty()) << e.what();
   // A bad value: re-addressed from GDAL's key to the line and key of the file.
-  write(dir.file("nan_RPC.TXT"), replaced(good, "LINE_SCALE: +015834.00 pixels", "LINE_SCALE: 0"));
+  write_all(dir.file("nan_RPC.TXT"),
+            replaced(good, "LINE_SCALE: +015834.00 pixels", "LINE_SCALE: 0"));
   const Error zero = read_error(dir.file("nan_RPC.TXT"));
   EXPECT_EQ(zero.kind(), ErrorKind::InvalidContent) << zero.what();
   EXPECT_EQ(zero.location().line, 6);
@@ -140,7 +135,7 @@ TEST(ErrorKinds, AlosFieldNamesItsColumns) {
   TempDir dir;
   std::string s = read_text_file(shared_data("rpc/gdal_autotest/RPC-md_alos.txt"));
   s.replace(66, 12, "abcdefghijkl");
-  write(dir.file("RPC-bad.txt"), s);
+  write_all(dir.file("RPC-bad.txt"), s);
   const Error e = read_error(dir.file("RPC-bad.txt"));
   EXPECT_EQ(e.kind(), ErrorKind::InvalidContent) << e.what();
   EXPECT_EQ(e.location().line, 1);
@@ -152,9 +147,9 @@ TEST(ErrorKinds, AlosFieldNamesItsColumns) {
 
 TEST(ErrorKinds, DigitalGlobeXmlValueNamesTheElement) {
   TempDir dir;
-  write(dir.file("bad.XML"),
-        replaced(read_text_file(shared_data("rpc/gdal_autotest/md_dg_2.XML")),
-                 "<HEIGHTSCALE>501</HEIGHTSCALE>", "<HEIGHTSCALE>abc</HEIGHTSCALE>"));
+  write_all(dir.file("bad.XML"),
+            replaced(read_text_file(shared_data("rpc/gdal_autotest/md_dg_2.XML")),
+                     "<HEIGHTSCALE>501</HEIGHTSCALE>", "<HEIGHTSCALE>abc</HEIGHTSCALE>"));
   const Error e = read_error(dir.file("bad.XML"));
   EXPECT_EQ(e.kind(), ErrorKind::InvalidContent) << e.what();
   EXPECT_EQ(e.location().key, "RPB.IMAGE.HEIGHTSCALE");
@@ -164,7 +159,7 @@ TEST(ErrorKinds, DigitalGlobeXmlValueNamesTheElement) {
 
 TEST(ErrorKinds, BinaryJunkIsInvalidContentAndAMissingFileIo) {
   TempDir dir;
-  write(dir.file("junk.bin"), std::string("\x01\x02\xff\xfe\x00\x10garbage", 14));
+  write_all(dir.file("junk.bin"), std::string("\x01\x02\xff\xfe\x00\x10garbage", 14));
   EXPECT_EQ(read_error(dir.file("junk.bin")).kind(), ErrorKind::InvalidContent);
   const Error missing = read_error(dir.file("absent.RPB"));
   EXPECT_EQ(missing.kind(), ErrorKind::Io) << missing.what();
@@ -189,7 +184,7 @@ TEST(ErrorKinds, OptionsAreUsageNamingTheField) {
 TEST(ErrorKinds, ExistingOutputIsIoAndAnUnknownDestinationUnsupported) {
   TempDir dir;
   const RfmModel m = read_model(kDgRpb);
-  write(dir.file("keep.RPB"), "keep\n");
+  write_all(dir.file("keep.RPB"), "keep\n");
   const Error e = error_of([&] { write_model(m, dir.file("keep.RPB"), false); });
   EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
   EXPECT_EQ(e.location().file, dir.file("keep.RPB"));
@@ -219,7 +214,7 @@ TEST(ErrorKinds, SensorModelDispatchTellsNonModelsFromBadOnes) {
   EXPECT_EQ(rpb.kind(), ErrorKind::NotAModel) << rpb.what();
   EXPECT_EQ(rpb.location().file, kDgRpb);
   // Neither is an rfm-model JSON (no "type").
-  write(dir.file("m.json"), "{\"format\": \"rfm-model\"}");
+  write_all(dir.file("m.json"), "{\"format\": \"rfm-model\"}");
   const Error json = error_of([&] { read_sensor_model(dir.file("m.json")); });
   EXPECT_EQ(json.kind(), ErrorKind::NotAModel) << json.what();
   EXPECT_EQ(json.location().key, "type");
@@ -228,7 +223,7 @@ TEST(ErrorKinds, SensorModelDispatchTellsNonModelsFromBadOnes) {
   const std::size_t crs = frame.find("\"crs\"");
   ASSERT_NE(crs, std::string::npos);
   frame.insert(crs, "\"colour\": 1, ");
-  write(dir.file("frame.json"), frame);
+  write_all(dir.file("frame.json"), frame);
   const Error bad = error_of([&] { read_sensor_model(dir.file("frame.json")); });
   EXPECT_EQ(bad.kind(), ErrorKind::InvalidContent) << bad.what();
   EXPECT_EQ(bad.location().key, "colour");
@@ -236,23 +231,23 @@ TEST(ErrorKinds, SensorModelDispatchTellsNonModelsFromBadOnes) {
 
 TEST(ErrorKinds, GcpFiles) {
   TempDir dir;
-  write(dir.file("nan.csv"), "id,col,row,lon,lat,h\na,1,2,7,45,100\nb,1,2,7,4x5,100\n");
+  write_all(dir.file("nan.csv"), "id,col,row,lon,lat,h\na,1,2,7,45,100\nb,1,2,7,4x5,100\n");
   const Error nan = error_of([&] { read_gcps(dir.file("nan.csv")); });
   EXPECT_EQ(nan.kind(), ErrorKind::InvalidContent) << nan.what();
   EXPECT_EQ(nan.location().line, 3);
   EXPECT_EQ(nan.location().key, "lat");
   EXPECT_EQ(nan.location().key_label, "column");
   // No GCP format at all: text with another extension, an image without GCPs.
-  write(dir.file("gcps.dat"), "col row lon lat\n");
+  write_all(dir.file("gcps.dat"), "col row lon lat\n");
   const Error dat = error_of([&] { read_gcps(dir.file("gcps.dat")); });
   EXPECT_EQ(dat.kind(), ErrorKind::NotAModel) << dat.what();
   test::write_blank_geotiff(dir.file("blank.tif"), 8, 8);
   const Error tif = error_of([&] { read_gcps(dir.file("blank.tif")); });
   EXPECT_EQ(tif.kind(), ErrorKind::NotAModel) << tif.what();
   // A GeoJSON feature is an item of the file.
-  write(dir.file("bad.geojson"),
-        R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"ji":[1]},)"
-        R"("geometry":{"type":"Point","coordinates":[7,45,1]}}]})");
+  write_all(dir.file("bad.geojson"),
+            R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"ji":[1]},)"
+            R"("geometry":{"type":"Point","coordinates":[7,45,1]}}]})");
   const Error feature = error_of([&] { read_gcps(dir.file("bad.geojson")); });
   EXPECT_EQ(feature.location().item, "feature 0");
   EXPECT_EQ(feature.location().key, "properties.ji");

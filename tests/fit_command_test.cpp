@@ -12,14 +12,14 @@
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/atomic_file.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
+using test::sample;
 
 std::string rfm_fit(const std::string& args) {
   return std::string(RFM_CLI) + " fit " + args;

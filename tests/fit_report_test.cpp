@@ -11,6 +11,7 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/sensors/readers/sensor_model_io.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

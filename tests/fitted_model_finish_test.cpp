@@ -16,7 +16,8 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/atomic_file.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/cli_runner.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

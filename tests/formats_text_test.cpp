@@ -20,6 +20,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

@@ -20,22 +20,16 @@
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/error_message.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
+using test::message_of;
+
 std::string ortho(const std::string& name) {
   return test::shared_data("rigorous/orthority_frame/" + name);
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 constexpr double kPi = 3.14159265358979323846;

@@ -18,7 +18,9 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

@@ -8,6 +8,7 @@
 
 #include "rfm/formats/rpc_metadata.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

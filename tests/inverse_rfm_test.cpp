@@ -17,7 +17,7 @@
 #include "rfm/transform/rfm_transformer.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/geodesy.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

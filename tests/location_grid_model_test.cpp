@@ -13,9 +13,10 @@
 #include "formats/dimap_rpc_format.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
 #include "support/model_comparison.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

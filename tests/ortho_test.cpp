@@ -20,7 +20,9 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/gdal/orthorectify.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 
@@ -32,7 +34,7 @@ std::string sample(const std::string& name) {
 }
 // Every GDAL program of these tests loads the plugin from the build tree.
 const std::string kEnv = std::string("GDAL_DRIVER_PATH=") + RFM_PLUGIN_DIR + " ";
-const std::string kCli = std::string(RFM_CLI);
+using test::kCli;
 // A grid over the scene (EPSG:4326), 750 x 350 pixels of 2e-5 degrees.
 const std::string kTe = "-te 6.9925 44.9965 7.0075 45.0035";
 const std::string kTr = "-tr 0.00002 0.00002";

@@ -16,6 +16,7 @@
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

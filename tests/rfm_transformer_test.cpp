@@ -20,6 +20,7 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

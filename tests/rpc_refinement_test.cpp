@@ -14,6 +14,7 @@
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace {
 

@@ -20,13 +20,12 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
+using test::sample;
 
 SensorFitOptions spot_job(const test::TempDir& dir) {
   SensorFitOptions o;

@@ -11,19 +11,13 @@
 #include "rfm/sensors/orbital_pushbroom.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/error_message.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::message_of;
 
 std::string write(const test::TempDir& dir, const std::string& name, const std::string& text) {
   std::FILE* f = std::fopen(dir.file(name).c_str(), "wb");

@@ -15,10 +15,12 @@
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/sensors/sensor_model.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/error_message.hpp"
 
 namespace rfm {
 namespace {
+
+using test::message_of;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -41,15 +43,6 @@ FrameCamera nadir_camera(double flying_height, double f = 152.0) {
 double distance(const CartesianPoint& a, const CartesianPoint& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
                    (a.z - b.z) * (a.z - b.z));
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(CartesianCrs, ResolvesProjectedAndGeocentricAndRejectsGeographic) {

@@ -15,9 +15,11 @@
 
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
+#include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/atomic_file.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/cli_runner.hpp"
 #include "support/model_comparison.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {

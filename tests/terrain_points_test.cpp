@@ -24,23 +24,14 @@
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/terrain/dem.hpp"
 #include "rfm/util/error.hpp"
-#include "support/gdal_oracle.hpp"
+#include "support/error_message.hpp"
+#include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-std::string sample(const std::string& name) {
-  return std::string(RFM_SOURCE_DIR) + "/samples/" + name;
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::message_of;
+using test::sample;
 
 FrameCamera tilted_camera() {
   InteriorOrientation io;

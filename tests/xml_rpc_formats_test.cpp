@@ -17,7 +17,9 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
+#include "support/error_message.hpp"
 #include "support/gdal_oracle.hpp"
+#include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 using rfm::test::shared_data;
@@ -25,14 +27,7 @@ using rfm::test::TempDir;
 
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const rfm::Error& e) {
-    return e.what();
-  }
-  return "(no rfm::Error thrown)";
-}
+using rfm::test::message_of;
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const std::size_t p = text.find(from);

@@ -5,10 +5,6 @@
 #include <gdal.h>
 #include <gdal_alg.h>
 
-#include <array>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <stdexcept>
 
 namespace rfm::test {
@@ -69,39 +65,11 @@ KeyValues gdal_rpc_domain(const std::string& dataset_path) {
   return kv;
 }
 
-TempDir::TempDir() {
-  std::string tmpl = (std::filesystem::temp_directory_path() / "rfm_test_XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-  path_ = tmpl;
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
 void write_blank_geotiff(const std::string& path, int width, int height) {
   GDALDriverH drv = GDALGetDriverByName("GTiff");
   GDALDatasetH ds = GDALCreate(drv, path.c_str(), width, height, 1, GDT_Byte, nullptr);
   if (!ds) throw std::runtime_error("cannot create " + path);
   GDALClose(ds);
-}
-
-int run_command(const std::string& command, std::string* output) {
-  const std::string full = command + " 2>&1";
-  FILE* p = popen(full.c_str(), "r");
-  if (!p) return -1;
-  std::array<char, 4096> buf{};
-  std::string out;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string shared_data(const std::string& relative) {
-  return std::string(RFM_SHARED_DATA_DIR) + "/" + relative;
 }
 
 }  // namespace rfm::test

@@ -30,25 +30,7 @@ class GdalRpcOracle {
 /// The RPC metadata domain of a GDAL dataset, as GDAL itself reads it.
 KeyValues gdal_rpc_domain(const std::string& dataset_path);
 
-/// A fresh temporary directory, removed by the destructor.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
 /// Writes a small Byte GeoTIFF (no georeferencing) of the given size.
 void write_blank_geotiff(const std::string& path, int width, int height);
-
-/// Runs a shell command, returns its exit status; stdout and stderr are
-/// captured into `output` when given.
-int run_command(const std::string& command, std::string* output = nullptr);
-
-std::string shared_data(const std::string& relative);
 
 }  // namespace rfm::test
