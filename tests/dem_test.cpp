@@ -20,6 +20,7 @@
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/terrain/dem_intersection.hpp"
 #include "rfm/util/error.hpp"
+#include "support/affine_rfm.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
 
@@ -275,13 +276,8 @@ TEST(Dem, MissingGeoidGridIsAClearError) {
 // col = 100 + 50 (L + k H) + 0.5, row = 200 - 80 P + 0.5 with lon_off 7,
 // lat_off 45, height 500 +- 300: the line of sight tilts in longitude.
 RfmModel oblique_model(double k) {
-  RfmModel m;
-  m.norm = {200.0, 100.0, 45.0, 7.0, 500.0, 80.0, 50.0, 0.1, 0.2, 300.0};
-  m.samp_num[1] = 1.0;
+  RfmModel m = test::affine_rfm();
   m.samp_num[3] = k;
-  m.line_num[2] = -1.0;
-  m.line_den[0] = 1.0;
-  m.samp_den[0] = 1.0;
   return m;
 }
 const std::array<double, 6> kGtModel = {6.7, 0.001, 0.0, 45.15, 0.0, -0.001};  // 600 x 300

@@ -69,17 +69,10 @@ TEST(DimapV2SensorModel, Spot6ExtentClosureAndFit) {
   options.heights = HeightRange{0.0, 2000.0};
   const auto points = make_terrain_independent_points(*model, options);
   const FitResult fit = fit_rfm(points.control, FitOptions{});
-  double max_px = 0.0, sum2 = 0.0;
-  for (const FitPoint& p : points.check) {
-    const ImagePoint q = ground_to_image(fit.model, {p.lon, p.lat, p.height});
-    const double e = std::hypot(q.col - p.col, q.row - p.row);
-    max_px = std::max(max_px, e);
-    sum2 += e * e;
-  }
+  const test::PixelDifferences check = test::residuals_at(fit.model, points.check);
   std::printf("SPOT6 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              points.check.size(), max_px,
-              std::sqrt(sum2 / static_cast<double>(points.check.size())));
-  EXPECT_LT(max_px, 0.05);
+              points.check.size(), check.max, check.rms);
+  EXPECT_LT(check.max, 0.05);
 }
 
 }  // namespace

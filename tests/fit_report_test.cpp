@@ -10,25 +10,17 @@
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/sensors/readers/sensor_model_io.hpp"
+#include "support/affine_rfm.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-RfmModel affine_model() {
-  // col = 100.5 + 50 L, row = 200.5 - 80 P (GDAL convention).
-  RfmModel m;
-  m.norm = {200.0, 100.0, 45.0, 7.0, 500.0, 80.0, 50.0, 0.1, 0.2, 300.0};
-  m.line_num[2] = -1.0;
-  m.samp_num[1] = 1.0;
-  m.line_den[0] = 1.0;
-  m.samp_den[0] = 1.0;
-  return m;
-}
+using test::affine_rfm;
 
 TEST(FitReport, ClosedFormImageAndObjectErrors) {
-  const RfmModel m = affine_model();
+  const RfmModel m = affine_rfm();
   FitPoints pts;
   for (int i = 0; i < 5; ++i) {
     FitPoint p;

@@ -7,25 +7,17 @@
 #include <cmath>
 
 #include "rfm/formats/rpc_metadata.hpp"
+#include "support/affine_rfm.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
 
 namespace rfm {
 namespace {
 
-RfmModel affine_model() {
-  // col = 100 + 50 * L (+0.5 GDAL shift), row = 200 - 80 * P: a closed form.
-  RfmModel m;
-  m.norm = {200.0, 100.0, 45.0, 7.0, 500.0, 80.0, 50.0, 0.1, 0.2, 300.0};
-  m.line_num[2] = -1.0;
-  m.samp_num[1] = 1.0;
-  m.line_den[0] = 1.0;
-  m.samp_den[0] = 1.0;
-  return m;
-}
+using test::affine_rfm;
 
 TEST(GroundToImage, ClosedFormAffine) {
-  const RfmModel m = affine_model();
+  const RfmModel m = affine_rfm();
   const ImagePoint p = ground_to_image(m, {7.1, 44.95, 800.0});
   EXPECT_NEAR(p.col, 100.0 + 50.0 * 0.5 + 0.5, 1e-9);
   EXPECT_NEAR(p.row, 200.0 - 80.0 * (-0.5) + 0.5, 1e-9);
@@ -34,7 +26,7 @@ TEST(GroundToImage, ClosedFormAffine) {
 }
 
 TEST(GroundToImage, AntimeridianWrapsLikeGdal) {
-  RfmModel m = affine_model();
+  RfmModel m = affine_rfm();
   m.norm.lon_off = 179.9;
   const ImagePoint east = ground_to_image(m, {-179.9, 45.0, 500.0});
   const ImagePoint west = ground_to_image(m, {180.1, 45.0, 500.0});

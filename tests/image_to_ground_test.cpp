@@ -13,6 +13,7 @@
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
+#include "support/affine_rfm.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
 
@@ -36,8 +37,7 @@ double ground_distance_m(const GroundPoint& a, const GroundPoint& b) {
 // col = samp_off + samp_scale * (0.9 L + 0.2 P + 0.1 H) + 0.5,
 // row = line_off + line_scale * (0.05 + 0.3 L - 1.1 P + 0.02 H) + 0.5.
 RfmModel affine_model() {
-  RfmModel m;
-  m.norm = {200.0, 100.0, 45.0, 7.0, 500.0, 80.0, 50.0, 0.1, 0.2, 300.0};
+  RfmModel m = test::unit_denominator_rfm();
   m.samp_num[1] = 0.9;
   m.samp_num[2] = 0.2;
   m.samp_num[3] = 0.1;
@@ -45,8 +45,6 @@ RfmModel affine_model() {
   m.line_num[1] = 0.3;
   m.line_num[2] = -1.1;
   m.line_num[3] = 0.02;
-  m.line_den[0] = 1.0;
-  m.samp_den[0] = 1.0;
   return m;
 }
 

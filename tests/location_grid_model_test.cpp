@@ -58,16 +58,7 @@ TEST(LocationGridModel, GridAndFittedRpcAgainstVendorRfm) {
   const auto fit_vs_grid = test::compare_with_rfm(*model, fit.model, 21, heights);
   std::printf("fitted RPC vs CNES grid: %s\n", fit_vs_grid.summary().c_str());
   // The fitted RPC against the vendor RFM at the same ground points.
-  double worst = 0.0;
-  std::vector<CartesianPoint> ground;
-  for (double h : heights)
-    for (int j = 0; j <= 20; ++j)
-      for (int i = 0; i <= 20; ++i)
-        ground.push_back(model->image_to_ground({40000.0 * i / 20, 38248.0 * j / 20}, h));
-  for (const GroundPoint& g : to_wgs84_geographic(model->crs(), ground)) {
-    const ImagePoint a = ground_to_image(fit.model, g), b = ground_to_image(vendor, g);
-    worst = std::max(worst, std::hypot(a.col - b.col, a.row - b.row));
-  }
+  const double worst = test::compare_rfms(*model, fit.model, vendor, 21, heights).max;
   std::printf("fitted RPC vs vendor RFM: max %.4f px\n", worst);
   EXPECT_LT(fit_vs_grid.max, 0.001);  // measured 4e-5 px
   EXPECT_LT(worst, 0.003);            // measured 0.0014 px

@@ -55,16 +55,7 @@ TEST(PhrDimapSensorModel, AgainstVendorRfmAndCnesGrid) {
   options.heights = HeightRange{o - s, o + s};
   const auto points = make_terrain_independent_points(*model, options);
   const FitResult fit = fit_rfm(points.control, FitOptions{});
-  double fitted = 0.0;
-  std::vector<CartesianPoint> ground;
-  for (double h : heights)
-    for (int j = 0; j <= 20; ++j)
-      for (int i = 0; i <= 20; ++i)
-        ground.push_back(model->image_to_ground({40000.0 * i / 20, 38248.0 * j / 20}, h));
-  for (const GroundPoint& g : to_wgs84_geographic(model->crs(), ground)) {
-    const ImagePoint a = ground_to_image(fit.model, g), b = ground_to_image(vendor, g);
-    fitted = std::max(fitted, std::hypot(a.col - b.col, a.row - b.row));
-  }
+  const double fitted = test::compare_rfms(*model, fit.model, vendor, 21, heights).max;
   std::printf("RPC fitted to the PHR physical model vs vendor RFM: max %.4f px\n", fitted);
   EXPECT_LT(fitted, 0.01);
 }

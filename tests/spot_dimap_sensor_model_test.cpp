@@ -76,19 +76,12 @@ TEST(Spot5DimapSensorModel, CornersClosureAndFit) {
   options.heights = HeightRange{500.0, 3500.0};
   const auto points = make_terrain_independent_points(*model, options);
   const FitResult fit = fit_rfm(points.control, FitOptions{});
-  double max_px = 0.0, sum2 = 0.0;
-  for (const FitPoint& p : points.check) {
-    const ImagePoint q = ground_to_image(fit.model, {p.lon, p.lat, p.height});
-    const double e = std::hypot(q.col - p.col, q.row - p.row);
-    max_px = std::max(max_px, e);
-    sum2 += e * e;
-  }
-  const double rms = std::sqrt(sum2 / static_cast<double>(points.check.size()));
+  const test::PixelDifferences check = test::residuals_at(fit.model, points.check);
   std::printf("SPOT5 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              points.check.size(), max_px, rms);
+              points.check.size(), check.max, check.rms);
   // Measured max 0.149 px, rms 0.073 px: see WhatTheCubicCannotFollow.
-  EXPECT_LT(max_px, 0.2);
-  EXPECT_LT(rms, 0.1);
+  EXPECT_LT(check.max, 0.2);
+  EXPECT_LT(check.rms, 0.1);
 }
 
 // Where the fit's check-point error comes from: with the attitude frozen at

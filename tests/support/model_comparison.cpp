@@ -43,6 +43,26 @@ std::vector<ImagePoint> grid(const SensorModel& model, int n) {
   return out;
 }
 
+// The ground points under the model's n x n image grid at each height, with
+// the image points they come from.
+struct GridGround {
+  std::vector<GroundPoint> geo;
+  std::vector<ImagePoint> image;
+};
+
+GridGround grid_ground(const SensorModel& model, int n, const std::vector<double>& heights) {
+  const auto image = grid(model, n);
+  std::vector<CartesianPoint> ground;
+  GridGround out;
+  for (double h : heights)
+    for (const ImagePoint& p : image) {
+      ground.push_back(model.image_to_ground(p, h));
+      out.image.push_back(p);
+    }
+  out.geo = to_wgs84_geographic(model.crs(), ground);
+  return out;
+}
+
 }  // namespace
 
 std::string PixelDifferences::summary() const {
@@ -54,15 +74,9 @@ std::string PixelDifferences::summary() const {
 
 PixelDifferences compare_with_rfm(const SensorModel& model, const RfmModel& rfm, int n,
                                   const std::vector<double>& heights) {
-  const auto image = grid(model, n);
-  std::vector<CartesianPoint> ground;
-  std::vector<ImagePoint> expected;
-  for (double h : heights)
-    for (const ImagePoint& p : image) {
-      ground.push_back(model.image_to_ground(p, h));
-      expected.push_back(p);
-    }
-  const auto geo = to_wgs84_geographic(model.crs(), ground);
+  const GridGround g = grid_ground(model, n, heights);
+  const auto& geo = g.geo;
+  const auto& expected = g.image;
   Accumulator acc;
   for (std::size_t i = 0; i < geo.size(); ++i) {
     const ImagePoint q = ground_to_image(rfm, geo[i]);
@@ -79,6 +93,25 @@ PixelDifferences rigorous_round_trip(const SensorModel& model, int n,
       const ImagePoint q = model.ground_to_image(model.image_to_ground(p, h));
       acc.add(q.col - p.col, q.row - p.row);
     }
+  return acc.done();
+}
+
+PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const RfmModel& b, int n,
+                              const std::vector<double>& heights) {
+  Accumulator acc;
+  for (const GroundPoint& g : grid_ground(model, n, heights).geo) {
+    const ImagePoint p = ground_to_image(a, g), q = ground_to_image(b, g);
+    acc.add(p.col - q.col, p.row - q.row);
+  }
+  return acc.done();
+}
+
+PixelDifferences residuals_at(const RfmModel& rfm, const FitPoints& points) {
+  Accumulator acc;
+  for (const FitPoint& p : points) {
+    const ImagePoint q = ground_to_image(rfm, {p.lon, p.lat, p.height});
+    acc.add(q.col - p.col, q.row - p.row);
+  }
   return acc.done();
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "rfm/fit/rfm_fit.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/sensors/sensor_model.hpp"
 
@@ -29,5 +30,14 @@ PixelDifferences compare_with_rfm(const SensorModel& model, const RfmModel& rfm,
 /// (closure of the rigorous model), px.
 PixelDifferences rigorous_round_trip(const SensorModel& model, int n,
                                      const std::vector<double>& heights);
+
+/// Two RFMs against each other (a - b, px) at the ground points of the
+/// rigorous model's n x n image grid at each height.
+PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const RfmModel& b, int n,
+                              const std::vector<double>& heights);
+
+/// An RFM at points whose image position is known, such as the check points
+/// of make_terrain_independent_points (RFM - point, px).
+PixelDifferences residuals_at(const RfmModel& rfm, const FitPoints& points);
 
 }  // namespace rfm::test
