@@ -1,7 +1,5 @@
 #include "formats/alos_rpc_format.hpp"
 
-#include <map>
-
 #include "formats/rpc_text_support.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
@@ -60,7 +58,7 @@ RfmModel parse_alos_rpc(const std::string& text, const ErrorLocation& where) {
             (line.size() < static_cast<std::size_t>(kRequiredLength) ? " (truncated?)" : ""));
 
   KeyValues items;
-  std::map<std::string, ErrorLocation> located;
+  detail::KeyLocations located;
   std::size_t offset = 0;
   auto take = [&](const std::string& key, int width, bool allow_unit) {
     const std::string value = line.substr(offset, static_cast<std::size_t>(width));
@@ -84,15 +82,7 @@ RfmModel parse_alos_rpc(const std::string& text, const ErrorLocation& where) {
     items.emplace_back(list, joined);
   }
 
-  RfmModel model = detail::model_from_items(
-      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
-        const auto it = located.find(rpc_key);
-        if (it == located.end()) return std::nullopt;
-        return it->second;
-      });
-  model.source_path = where.file;
-  model.source_format = "ALOS_RPC";
-  return model;
+  return detail::text_reader_model(items, where, detail::exact_key_locator(located), "ALOS_RPC");
 }
 
 RfmModel read_alos_rpc(const std::string& path) {

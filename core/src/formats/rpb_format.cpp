@@ -239,7 +239,7 @@ RfmModel parse_rpb(const std::string& text, const ErrorLocation& where) {
   const std::map<std::string, Keyword> keywords = KeywordReader(text, where).read();
 
   KeyValues items;
-  std::map<std::string, ErrorLocation> located;  // RPC key -> line N, key lineOffset
+  detail::KeyLocations located;  // RPC key -> line N, key lineOffset
   for (const RpbKey& k : kRpbKeys) {
     const auto it = keywords.find(to_upper(std::string("IMAGE.") + k.rpb));
     if (it == keywords.end()) {
@@ -260,8 +260,9 @@ RfmModel parse_rpb(const std::string& text, const ErrorLocation& where) {
     items.emplace_back(k.rpc, kw.value);
     located[k.rpc] = location;
   }
-  RfmModel model = detail::model_from_items(
-      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
+  return detail::text_reader_model(
+      items, where,
+      [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
         auto it = located.find(rpc_key);
         if (it != located.end()) return it->second;
         // LINE_NUM_COEFF_5 and the like: the list and the term.
@@ -271,10 +272,8 @@ RfmModel parse_rpb(const std::string& text, const ErrorLocation& where) {
         if (it == located.end()) return std::nullopt;
         return it->second.with_key(it->second.key + " (coefficient " + rpc_key.substr(us + 1) +
                                    ")");
-      });
-  model.source_path = where.file;
-  model.source_format = "RPB";
-  return model;
+      },
+      "RPB");
 }
 
 RfmModel read_rpb(const std::string& path) {

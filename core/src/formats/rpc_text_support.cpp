@@ -43,4 +43,20 @@ RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
   }
 }
 
+KeyLocator exact_key_locator(const KeyLocations& located) {
+  return [&located](const std::string& rpc_key) -> std::optional<ErrorLocation> {
+    const auto it = located.find(rpc_key);
+    if (it == located.end()) return std::nullopt;
+    return it->second;
+  };
+}
+
+RfmModel text_reader_model(const KeyValues& items, const ErrorLocation& where,
+                           const KeyLocator& locate, const std::string& source_format) {
+  RfmModel model = model_from_items(items, where, locate);
+  model.source_path = where.file;
+  model.source_format = source_format;
+  return model;
+}
+
 }  // namespace rfm::detail

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -34,5 +35,17 @@ using KeyLocator = std::function<std::optional<ErrorLocation>(const std::string&
 /// re-addressed to locate(key), keeping its kind and message.
 RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
                           const KeyLocator& locate);
+
+/// Where each RPC key was read, by the key's GDAL name.
+using KeyLocations = std::map<std::string, ErrorLocation>;
+
+/// A KeyLocator that finds a key in `located` by its exact name; `located`
+/// must outlive the locator.
+KeyLocator exact_key_locator(const KeyLocations& located);
+
+/// The last step of every text reader: model_from_items, then the file
+/// (where.file) and `source_format` (e.g. "RPB") recorded in the model.
+RfmModel text_reader_model(const KeyValues& items, const ErrorLocation& where,
+                           const KeyLocator& locate, const std::string& source_format);
 
 }  // namespace rfm::detail

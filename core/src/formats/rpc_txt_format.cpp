@@ -102,7 +102,7 @@ RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
   }
 
   KeyValues items;
-  std::map<std::string, ErrorLocation> located;  // RPC key -> line N, key K
+  detail::KeyLocations located;  // RPC key -> line N, key K
   auto location = [&where](const Entry& e) { return where.with_line(e.line).with_key(e.key); };
   for (const char* key : kSingleKeys) {
     const auto it = entries.find(key);
@@ -131,15 +131,7 @@ RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
     items.emplace_back(list, joined);
   }
 
-  RfmModel model = detail::model_from_items(
-      items, where, [&](const std::string& rpc_key) -> std::optional<ErrorLocation> {
-        const auto it = located.find(rpc_key);
-        if (it == located.end()) return std::nullopt;
-        return it->second;
-      });
-  model.source_path = where.file;
-  model.source_format = "RPC_TXT";
-  return model;
+  return detail::text_reader_model(items, where, detail::exact_key_locator(located), "RPC_TXT");
 }
 
 RfmModel read_rpc_txt(const std::string& path) {
