@@ -1,6 +1,7 @@
 #include "formats/dimap_rpc_format.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -104,21 +105,37 @@ void forty_coefficients(const CPLXMLNode* node, const ErrorLocation& where,
   std::copy(values.begin() + kTermCount, values.end(), den.begin());
 }
 
+// The two corners of a validity domain, FIRST_<A>, FIRST_<B>, LAST_<A>,
+// LAST_<B> in that order; std::nullopt without the domain or any of them.
+std::optional<std::array<double, 4>> corner_numbers(const CPLXMLNode* domain,
+                                                    const ErrorLocation& where,
+                                                    const std::string& context,
+                                                    const std::string& a, const std::string& b) {
+  if (!domain) return std::nullopt;
+  std::array<double, 4> out{};
+  const std::string names[4] = {"FIRST_" + a, "FIRST_" + b, "LAST_" + a, "LAST_" + b};
+  bool all = true;
+  for (int i = 0; i < 4; ++i) {
+    const auto v = optional_number(domain, where, context, names[i]);
+    if (v) out[i] = *v;
+    all = all && v.has_value();
+  }
+  if (!all) return std::nullopt;
+  return out;
+}
+
 // Ground validity from FIRST_LON/FIRST_LAT/LAST_LON/LAST_LAT; heights from
 // offset +- scale (DIMAP gives no height range).
 std::optional<GroundBox> ground_validity(const CPLXMLNode* domain, const ErrorLocation& where,
                                          const std::string& context, const Normalization& n) {
-  if (!domain) return std::nullopt;
-  const auto lon0 = optional_number(domain, where, context, "FIRST_LON");
-  const auto lat0 = optional_number(domain, where, context, "FIRST_LAT");
-  const auto lon1 = optional_number(domain, where, context, "LAST_LON");
-  const auto lat1 = optional_number(domain, where, context, "LAST_LAT");
-  if (!lon0 || !lat0 || !lon1 || !lat1) return std::nullopt;
+  const auto corners = corner_numbers(domain, where, context, "LON", "LAT");
+  if (!corners) return std::nullopt;
+  const auto [lon0, lat0, lon1, lat1] = *corners;
   GroundBox b;
-  b.min_lon = std::min(*lon0, *lon1);
-  b.max_lon = std::max(*lon0, *lon1);
-  b.min_lat = std::min(*lat0, *lat1);
-  b.max_lat = std::max(*lat0, *lat1);
+  b.min_lon = std::min(lon0, lon1);
+  b.max_lon = std::max(lon0, lon1);
+  b.min_lat = std::min(lat0, lat1);
+  b.max_lat = std::max(lat0, lat1);
   b.min_height = n.height_off - std::fabs(n.height_scale);
   b.max_height = n.height_off + std::fabs(n.height_scale);
   return b;
@@ -129,17 +146,14 @@ std::optional<GroundBox> ground_validity(const CPLXMLNode* domain, const ErrorLo
 // [i, i+1] in GDAL's corner convention.
 std::optional<ImageBox> image_validity(const CPLXMLNode* domain, const ErrorLocation& where,
                                        const std::string& context, double shift) {
-  if (!domain) return std::nullopt;
-  const auto r0 = optional_number(domain, where, context, "FIRST_ROW");
-  const auto c0 = optional_number(domain, where, context, "FIRST_COL");
-  const auto r1 = optional_number(domain, where, context, "LAST_ROW");
-  const auto c1 = optional_number(domain, where, context, "LAST_COL");
-  if (!r0 || !c0 || !r1 || !c1) return std::nullopt;
+  const auto corners = corner_numbers(domain, where, context, "ROW", "COL");
+  if (!corners) return std::nullopt;
+  const auto [r0, c0, r1, c1] = *corners;
   ImageBox b;
-  b.min_row = std::min(*r0, *r1) - shift;
-  b.max_row = std::max(*r0, *r1) - shift + 1.0;
-  b.min_col = std::min(*c0, *c1) - shift;
-  b.max_col = std::max(*c0, *c1) - shift + 1.0;
+  b.min_row = std::min(r0, r1) - shift;
+  b.max_row = std::max(r0, r1) - shift + 1.0;
+  b.min_col = std::min(c0, c1) - shift;
+  b.max_col = std::max(c0, c1) - shift + 1.0;
   return b;
 }
 
