@@ -85,10 +85,9 @@ RfmModel parse_alos_rpc(const std::string& text, const ErrorLocation& where) {
   return detail::text_reader_model(items, where, detail::exact_key_locator(located), "ALOS_RPC");
 }
 
+// parse_alos_rpc records `path` as the model's source.
 RfmModel read_alos_rpc(const std::string& path) {
-  RfmModel model = parse_alos_rpc(read_text_file(path), path);
-  model.source_path = path;
-  return model;
+  return parse_alos_rpc(read_text_file(path), path);
 }
 
 }  // namespace rfm

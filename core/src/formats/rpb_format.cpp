@@ -276,10 +276,9 @@ RfmModel parse_rpb(const std::string& text, const ErrorLocation& where) {
       "RPB");
 }
 
+// parse_rpb records `path` as the model's source.
 RfmModel read_rpb(const std::string& path) {
-  RfmModel model = parse_rpb(read_text_file(path), path);
-  model.source_path = path;
-  return model;
+  return parse_rpb(read_text_file(path), path);
 }
 
 std::string format_rpb(const RfmModel& model) {

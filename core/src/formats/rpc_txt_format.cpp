@@ -134,10 +134,9 @@ RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
   return detail::text_reader_model(items, where, detail::exact_key_locator(located), "RPC_TXT");
 }
 
+// parse_rpc_txt records `path` as the model's source.
 RfmModel read_rpc_txt(const std::string& path) {
-  RfmModel model = parse_rpc_txt(read_text_file(path), path);
-  model.source_path = path;
-  return model;
+  return parse_rpc_txt(read_text_file(path), path);
 }
 
 std::string format_rpc_txt(const RfmModel& model) {
