@@ -210,20 +210,51 @@ double v2_v3_offset_shift(const XmlDocument& doc, const ErrorLocation& where) {
   return 1.0;
 }
 
+// One element of RFM_Validity and the normalization member it gives.
+struct NormalizationElement {
+  const char* path;
+  double Normalization::*member;
+};
+using NormalizationElements = std::array<NormalizationElement, 10>;
+
+// In document order, so that the first missing element is the one reported.
+constexpr NormalizationElements kV2V3NormalizationElements{{
+    {"LINE_OFF", &Normalization::line_off},
+    {"SAMP_OFF", &Normalization::samp_off},
+    {"LAT_OFF", &Normalization::lat_off},
+    {"LONG_OFF", &Normalization::lon_off},
+    {"HEIGHT_OFF", &Normalization::height_off},
+    {"LINE_SCALE", &Normalization::line_scale},
+    {"SAMP_SCALE", &Normalization::samp_scale},
+    {"LAT_SCALE", &Normalization::lat_scale},
+    {"LONG_SCALE", &Normalization::lon_scale},
+    {"HEIGHT_SCALE", &Normalization::height_scale},
+}};
+
+// DIMAP v1 gives each normalization as x = (X - B) / A.
+constexpr NormalizationElements kV1NormalizationElements{{
+    {"Lon.A", &Normalization::lon_scale},
+    {"Lon.B", &Normalization::lon_off},
+    {"Lat.A", &Normalization::lat_scale},
+    {"Lat.B", &Normalization::lat_off},
+    {"Alt.A", &Normalization::height_scale},
+    {"Alt.B", &Normalization::height_off},
+    {"Col.A", &Normalization::samp_scale},
+    {"Col.B", &Normalization::samp_off},
+    {"Row.A", &Normalization::line_scale},
+    {"Row.B", &Normalization::line_off},
+}};
+
 // The offsets and scales of RFM_Validity, image offsets shifted by `shift`.
-Normalization v2_v3_normalization(const CPLXMLNode* validity, const ErrorLocation& where,
-                                  const std::string& vctx, double shift) {
+Normalization read_normalization(const CPLXMLNode* validity, const ErrorLocation& where,
+                                 const std::string& vctx, const NormalizationElements& elements,
+                                 double shift) {
   Normalization n;
-  n.line_off = required_number(validity, where, vctx, "LINE_OFF") - shift;
-  n.samp_off = required_number(validity, where, vctx, "SAMP_OFF") - shift;
-  n.lat_off = required_number(validity, where, vctx, "LAT_OFF");
-  n.lon_off = required_number(validity, where, vctx, "LONG_OFF");
-  n.height_off = required_number(validity, where, vctx, "HEIGHT_OFF");
-  n.line_scale = required_number(validity, where, vctx, "LINE_SCALE");
-  n.samp_scale = required_number(validity, where, vctx, "SAMP_SCALE");
-  n.lat_scale = required_number(validity, where, vctx, "LAT_SCALE");
-  n.lon_scale = required_number(validity, where, vctx, "LONG_SCALE");
-  n.height_scale = required_number(validity, where, vctx, "HEIGHT_SCALE");
+  for (const NormalizationElement& e : elements) {
+    const bool image_offset =
+        e.member == &Normalization::line_off || e.member == &Normalization::samp_off;
+    n.*e.member = required_number(validity, where, vctx, e.path) - (image_offset ? shift : 0.0);
+  }
   return n;
 }
 
@@ -267,7 +298,7 @@ DimapRpc parse_v2_v3(const XmlDocument& doc, const ErrorLocation& where) {
   out.offset_shift = v2_v3_offset_shift(doc, where);
 
   RfmModel& m = out.model;
-  m.norm = v2_v3_normalization(validity, where, vctx, out.offset_shift);
+  m.norm = read_normalization(validity, where, vctx, kV2V3NormalizationElements, out.offset_shift);
   m.line_num = numbered_coefficients(inverse, where, inverse_ctx, "LINE_NUM_COEFF");
   m.line_den = numbered_coefficients(inverse, where, inverse_ctx, "LINE_DEN_COEFF");
   m.samp_num = numbered_coefficients(inverse, where, inverse_ctx, "SAMP_NUM_COEFF");
@@ -312,17 +343,8 @@ DimapRpc parse_v1(const XmlDocument& doc, const ErrorLocation& where) {
   // the CNES location grid (tests/all_shared_rpc_test.cpp).
   out.offset_shift = 1.0;
   RfmModel& m = out.model;
-  Normalization& n = m.norm;
-  n.lon_scale = required_number(validity, where, vctx, "Lon.A");
-  n.lon_off = required_number(validity, where, vctx, "Lon.B");
-  n.lat_scale = required_number(validity, where, vctx, "Lat.A");
-  n.lat_off = required_number(validity, where, vctx, "Lat.B");
-  n.height_scale = required_number(validity, where, vctx, "Alt.A");
-  n.height_off = required_number(validity, where, vctx, "Alt.B");
-  n.samp_scale = required_number(validity, where, vctx, "Col.A");
-  n.samp_off = required_number(validity, where, vctx, "Col.B") - out.offset_shift;
-  n.line_scale = required_number(validity, where, vctx, "Row.A");
-  n.line_off = required_number(validity, where, vctx, "Row.B") - out.offset_shift;
+  m.norm = read_normalization(validity, where, vctx, kV1NormalizationElements, out.offset_shift);
+  const Normalization& n = m.norm;
   forty_coefficients(inverse, where, ctx + ".Inverse_Model", "F_COL", m.samp_num, m.samp_den);
   forty_coefficients(inverse, where, ctx + ".Inverse_Model", "F_ROW", m.line_num, m.line_den);
   m.ground_validity = ground_validity(xml_child(validity, "Inverse_Model_Validity_Domain"), where,
