@@ -4,6 +4,7 @@
 #include <proj.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,52 @@ constexpr const char* kGroundCrs = "EPSG:4979";
 /// in the file (line_off, samp_off and image_validity).
 constexpr const char* kPixelConvention = "rpc00b-center";
 
+/// One number of an object of the file and the member that holds it; the
+/// tables below give the keys in the order they are read and written.
+template <class Record>
+struct NumberField {
+  const char* key;
+  double Record::*member;
+};
+
+constexpr std::array<NumberField<Normalization>, 10> kNormalizationFields{{
+    {"line_off", &Normalization::line_off},
+    {"samp_off", &Normalization::samp_off},
+    {"lat_off", &Normalization::lat_off},
+    {"lon_off", &Normalization::lon_off},
+    {"height_off", &Normalization::height_off},
+    {"line_scale", &Normalization::line_scale},
+    {"samp_scale", &Normalization::samp_scale},
+    {"lat_scale", &Normalization::lat_scale},
+    {"lon_scale", &Normalization::lon_scale},
+    {"height_scale", &Normalization::height_scale},
+}};
+
+constexpr std::array<NumberField<GroundBox>, 6> kGroundValidityFields{{
+    {"min_lon", &GroundBox::min_lon},
+    {"max_lon", &GroundBox::max_lon},
+    {"min_lat", &GroundBox::min_lat},
+    {"max_lat", &GroundBox::max_lat},
+    {"min_height", &GroundBox::min_height},
+    {"max_height", &GroundBox::max_height},
+}};
+
+/// Centre based in the file, GDAL's corner convention in ImageBox.
+constexpr std::array<NumberField<ImageBox>, 4> kImageValidityFields{{
+    {"min_col", &ImageBox::min_col},
+    {"max_col", &ImageBox::max_col},
+    {"min_row", &ImageBox::min_row},
+    {"max_row", &ImageBox::max_row},
+}};
+
+template <class Record, std::size_t N>
+ordered_json number_fields_json(const Record& record,
+                                const std::array<NumberField<Record>, N>& fields) {
+  ordered_json obj;
+  for (const NumberField<Record>& f : fields) obj[f.key] = record.*f.member;
+  return obj;
+}
+
 const char* type_name(const json& v) {
   return v.type_name();
 }
@@ -45,6 +92,24 @@ class Reader {
   /// Rejects keys of `obj` that are not in `allowed` (catches typos).
   void only_keys(const json& obj, const std::string& path,
                  std::initializer_list<const char*> allowed) const {
+    only_keys_of<std::initializer_list<const char*>>(obj, path, allowed);
+  }
+
+  /// The object at KEY of OBJ, holding exactly the numbers of FIELDS.
+  template <class Record, std::size_t N>
+  Record number_fields(const json& obj, const char* key,
+                       const std::array<NumberField<Record>, N>& fields) const {
+    const json& o = object(obj, "", key);
+    std::array<const char*, N> keys{};
+    for (std::size_t i = 0; i < N; ++i) keys[i] = fields[i].key;
+    only_keys_of(o, key, keys);
+    Record record;
+    for (const NumberField<Record>& f : fields) record.*f.member = number(o, key, f.key);
+    return record;
+  }
+
+  template <class Keys>
+  void only_keys_of(const json& obj, const std::string& path, const Keys& allowed) const {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       bool ok = false;
       for (const char* a : allowed) ok = ok || it.key() == a;
@@ -244,22 +309,7 @@ void check_pixel_convention(const Reader& r, const json& doc) {
 }
 
 Normalization read_normalization(const Reader& r, const json& doc) {
-  const json& n = r.object(doc, "", "normalization");
-  const char* p = "normalization";
-  r.only_keys(n, p,
-              {"line_off", "samp_off", "lat_off", "lon_off", "height_off", "line_scale",
-               "samp_scale", "lat_scale", "lon_scale", "height_scale"});
-  Normalization norm;
-  norm.line_off = r.number(n, p, "line_off");
-  norm.samp_off = r.number(n, p, "samp_off");
-  norm.lat_off = r.number(n, p, "lat_off");
-  norm.lon_off = r.number(n, p, "lon_off");
-  norm.height_off = r.number(n, p, "height_off");
-  norm.line_scale = r.number(n, p, "line_scale");
-  norm.samp_scale = r.number(n, p, "samp_scale");
-  norm.lat_scale = r.number(n, p, "lat_scale");
-  norm.lon_scale = r.number(n, p, "lon_scale");
-  norm.height_scale = r.number(n, p, "height_scale");
+  const Normalization norm = r.number_fields(doc, "normalization", kNormalizationFields);
   for (const auto& [key, value] :
        {std::pair{"line_scale", norm.line_scale}, std::pair{"samp_scale", norm.samp_scale},
         std::pair{"lat_scale", norm.lat_scale}, std::pair{"lon_scale", norm.lon_scale},
@@ -270,30 +320,14 @@ Normalization read_normalization(const Reader& r, const json& doc) {
 
 std::optional<GroundBox> read_ground_validity(const Reader& r, const json& doc) {
   if (!doc.contains("ground_validity")) return std::nullopt;
-  const json& g = r.object(doc, "", "ground_validity");
-  const char* p = "ground_validity";
-  r.only_keys(g, p, {"min_lon", "max_lon", "min_lat", "max_lat", "min_height", "max_height"});
-  GroundBox b;
-  b.min_lon = r.number(g, p, "min_lon");
-  b.max_lon = r.number(g, p, "max_lon");
-  b.min_lat = r.number(g, p, "min_lat");
-  b.max_lat = r.number(g, p, "max_lat");
-  b.min_height = r.number(g, p, "min_height");
-  b.max_height = r.number(g, p, "max_height");
-  return b;
+  return r.number_fields(doc, "ground_validity", kGroundValidityFields);
 }
 
 std::optional<ImageBox> read_image_validity(const Reader& r, const json& doc) {
   if (!doc.contains("image_validity")) return std::nullopt;
-  const json& g = r.object(doc, "", "image_validity");
-  const char* p = "image_validity";
-  r.only_keys(g, p, {"min_col", "max_col", "min_row", "max_row"});
+  ImageBox b = r.number_fields(doc, "image_validity", kImageValidityFields);
   // The file is centre based; RfmModel's box uses GDAL's corner convention.
-  ImageBox b;
-  b.min_col = r.number(g, p, "min_col") + kRpcToGdalPixelShift;
-  b.max_col = r.number(g, p, "max_col") + kRpcToGdalPixelShift;
-  b.min_row = r.number(g, p, "min_row") + kRpcToGdalPixelShift;
-  b.max_row = r.number(g, p, "max_row") + kRpcToGdalPixelShift;
+  for (const NumberField<ImageBox>& f : kImageValidityFields) b.*f.member += kRpcToGdalPixelShift;
   return b;
 }
 
@@ -416,18 +450,7 @@ std::string format_json_model(const RfmModel& m) {
   doc["version"] = kFormatVersion;
   doc["ground_crs"] = m.ground_crs.empty() ? std::string(kGroundCrs) : m.ground_crs;
   doc["pixel_convention"] = kPixelConvention;
-  ordered_json n;
-  n["line_off"] = m.norm.line_off;
-  n["samp_off"] = m.norm.samp_off;
-  n["lat_off"] = m.norm.lat_off;
-  n["lon_off"] = m.norm.lon_off;
-  n["height_off"] = m.norm.height_off;
-  n["line_scale"] = m.norm.line_scale;
-  n["samp_scale"] = m.norm.samp_scale;
-  n["lat_scale"] = m.norm.lat_scale;
-  n["lon_scale"] = m.norm.lon_scale;
-  n["height_scale"] = m.norm.height_scale;
-  doc["normalization"] = n;
+  doc["normalization"] = number_fields_json(m.norm, kNormalizationFields);
   doc["variant"] = {{"order", m.order()}, {"denominator", to_string(m.denominator())}};
   auto array = [](const Coefficients& c) {
     ordered_json a = ordered_json::array();
@@ -440,18 +463,13 @@ std::string format_json_model(const RfmModel& m) {
   doc["samp_den_coeff"] = array(m.samp_den);
   if (m.err_bias >= 0.0) doc["err_bias"] = m.err_bias;
   if (m.err_rand >= 0.0) doc["err_rand"] = m.err_rand;
-  if (m.ground_validity) {
-    const GroundBox& b = *m.ground_validity;
-    doc["ground_validity"] = {{"min_lon", b.min_lon},       {"max_lon", b.max_lon},
-                              {"min_lat", b.min_lat},       {"max_lat", b.max_lat},
-                              {"min_height", b.min_height}, {"max_height", b.max_height}};
-  }
+  if (m.ground_validity)
+    doc["ground_validity"] = number_fields_json(*m.ground_validity, kGroundValidityFields);
   if (m.image_validity) {
-    const ImageBox& b = *m.image_validity;
-    doc["image_validity"] = {{"min_col", b.min_col - kRpcToGdalPixelShift},
-                             {"max_col", b.max_col - kRpcToGdalPixelShift},
-                             {"min_row", b.min_row - kRpcToGdalPixelShift},
-                             {"max_row", b.max_row - kRpcToGdalPixelShift}};
+    ImageBox centred = *m.image_validity;
+    for (const NumberField<ImageBox>& f : kImageValidityFields)
+      centred.*f.member -= kRpcToGdalPixelShift;
+    doc["image_validity"] = number_fields_json(centred, kImageValidityFields);
   }
   if (m.inverse) {
     doc["inverse"] = {{"lon_num_coeff", array(m.inverse->lon_num)},
