@@ -210,12 +210,9 @@ OrbitalPushbroomData parse_dg_xml_sensor_data(const std::string& text, const std
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* isd =
       detail::required_root(doc, is_dg_xml_root_element, "a DigitalGlobe <isd> document", where);
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = "EPH.EPHEMLISTList";
-  d.attitude_element = "ATT.ATTLISTList";
-  d.line_time_element = "IMD.IMAGE.TLCLISTList";
-  d.look_element = "GEO.DETECTOR_MOUNTING";
+  OrbitalPushbroomData d = detail::pushbroom_data(
+      where,
+      {"EPH.EPHEMLISTList", "ATT.ATTLISTList", "IMD.IMAGE.TLCLISTList", "GEO.DETECTOR_MOUNTING"});
 
   // Image size and line dating.
   const CPLXMLNode* imd = required_node(isd, "IMD", where, "IMD");

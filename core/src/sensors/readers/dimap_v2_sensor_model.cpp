@@ -37,9 +37,8 @@ std::vector<double> coefficients(const CPLXMLNode* node, const std::string& pref
 }  // namespace
 
 bool is_dimap_v2_physical(const std::string& text) {
-  return text.find("<Dimap_Document") != std::string::npos &&
-         text.find("<Refined_Model>") != std::string::npos &&
-         text.find("<Polynomial_Look_Angles>") != std::string::npos;
+  return detail::contains_all(text,
+                              {"<Dimap_Document", "<Refined_Model>", "<Polynomial_Look_Angles>"});
 }
 
 namespace {
@@ -96,12 +95,9 @@ OrbitalPushbroomData parse_dimap_v2_sensor_data(const std::string& text, const s
       detail::required_root(doc, detail::is_dimap_document_root, "a <Dimap_Document>", where);
   const std::string base = "Geometric_Data.Refined_Model";
   const CPLXMLNode* model = required_node(root, base.c_str(), where, base);
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = base + ".Ephemeris.Point_List";
-  d.attitude_element = base + ".Attitudes.Quaternion_List";
-  d.line_time_element = base + ".Time";
-  d.look_element = base + ".Geometric_Calibration";
+  OrbitalPushbroomData d = detail::pushbroom_data(
+      where, {base + ".Ephemeris.Point_List", base + ".Attitudes.Quaternion_List", base + ".Time",
+              base + ".Geometric_Calibration"});
   detail::read_raster_size(root, "Raster_Data.Raster_Dimensions", where, d);
 
   // Line dating: line 1 (row centre) at START.

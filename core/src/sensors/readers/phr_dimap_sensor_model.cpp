@@ -126,12 +126,9 @@ OrbitalPushbroomData parse_phr_dimap_sensor_data(const std::string& text,
       detail::required_root(doc, is_phr_dimap_root_element, "a <PHR_Dimap_Document>", where);
   const std::string& base = kBase;
   const CPLXMLNode* smc = required_node(root, base.c_str(), where, base);
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = base + ".Sensor_Ephemeris.Point_List";
-  d.attitude_element = base + ".Sensor_Attitudes";
-  d.line_time_element = base + ".UTC_Sensor_Model_Range";
-  d.look_element = base + ".Sensor_Viewing_Model";
+  OrbitalPushbroomData d = detail::pushbroom_data(
+      where, {base + ".Sensor_Ephemeris.Point_List", base + ".Sensor_Attitudes",
+              base + ".UTC_Sensor_Model_Range", base + ".Sensor_Viewing_Model"});
   detail::read_raster_size(root, "Raster_Dimensions", where, d);
 
   const UtcTime start = detail::required_utc_time(smc, "UTC_Sensor_Model_Range.START", where,

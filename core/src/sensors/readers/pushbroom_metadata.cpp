@@ -5,6 +5,22 @@
 
 namespace rfm::detail {
 
+bool contains_all(const std::string& text, std::initializer_list<const char*> marks) {
+  for (const char* mark : marks)
+    if (text.find(mark) == std::string::npos) return false;
+  return true;
+}
+
+OrbitalPushbroomData pushbroom_data(const std::string& where, const PushbroomElements& elements) {
+  OrbitalPushbroomData d;
+  d.where = where;
+  d.ephemeris_element = elements.ephemeris;
+  d.attitude_element = elements.attitude;
+  d.line_time_element = elements.line_time;
+  d.look_element = elements.look;
+  return d;
+}
+
 bool is_dimap_document_root(const std::string& name) {
   return name == "Dimap_Document";
 }

@@ -5,6 +5,7 @@
 
 #include <cpl_minixml.h>
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@
 
 namespace rfm::detail {
 
+/// True when TEXT holds every one of MARKS: a cheap test of which vendor
+/// document (and which variant of it) TEXT is.
+bool contains_all(const std::string& text, std::initializer_list<const char*> marks);
+
 /// True for <Dimap_Document>, the root of DIMAP v1 and v2 documents.
 bool is_dimap_document_root(const std::string& name);
 
@@ -22,6 +27,15 @@ bool is_dimap_document_root(const std::string& name);
 /// unless `accepts(name)`.
 const CPLXMLNode* required_root(const XmlDocument& doc, bool (*accepts)(const std::string&),
                                 const char* description, const ErrorLocation& where);
+
+/// The elements of a document that hold each part of an orbital pushbroom
+/// model, as the errors of OrbitalPushbroom name them.
+struct PushbroomElements {
+  std::string ephemeris, attitude, line_time, look;
+};
+
+/// Data to be filled from the document at WHERE, its parts at ELEMENTS.
+OrbitalPushbroomData pushbroom_data(const std::string& where, const PushbroomElements& elements);
 
 /// Width and height from PREFIX.NCOLS and PREFIX.NROWS.
 void read_raster_size(const CPLXMLNode* root, const std::string& prefix, const ErrorLocation& where,

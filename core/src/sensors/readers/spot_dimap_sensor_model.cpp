@@ -23,9 +23,7 @@ using detail::required_number;
 }  // namespace
 
 bool is_spot5_dimap(const std::string& text) {
-  return text.find("<Dimap_Document") != std::string::npos &&
-         text.find("<MISSION>SPOT</MISSION>") != std::string::npos &&
-         text.find("<Data_Strip>") != std::string::npos;
+  return detail::contains_all(text, {"<Dimap_Document", "<MISSION>SPOT</MISSION>", "<Data_Strip>"});
 }
 
 namespace {
@@ -155,12 +153,10 @@ OrbitalPushbroomData parse_spot5_dimap_sensor_data(const std::string& text,
   const detail::XmlDocument doc(text, where);
   const CPLXMLNode* root =
       detail::required_root(doc, detail::is_dimap_document_root, "a <Dimap_Document>", where);
-  OrbitalPushbroomData d;
-  d.where = where;
-  d.ephemeris_element = "Data_Strip.Ephemeris.Points";
-  d.attitude_element = "Data_Strip.Satellite_Attitudes.Corrected_Attitudes";
-  d.line_time_element = "Data_Strip.Sensor_Configuration.Time_Stamp";
-  d.look_element = "Data_Strip.Sensor_Configuration.Instrument_Look_Angles_List";
+  OrbitalPushbroomData d = detail::pushbroom_data(
+      where, {"Data_Strip.Ephemeris.Points", "Data_Strip.Satellite_Attitudes.Corrected_Attitudes",
+              "Data_Strip.Sensor_Configuration.Time_Stamp",
+              "Data_Strip.Sensor_Configuration.Instrument_Look_Angles_List"});
   detail::read_raster_size(root, "Raster_Dimensions", where, d);
   const CPLXMLNode* strip = required_node(root, "Data_Strip", where, "Data_Strip");
 
