@@ -41,6 +41,23 @@ struct ApproxArg {
 constexpr const char* kRfmClass = "RFMTransformer";
 constexpr const char* kApproxClass = "RFMApproxTransformer";
 
+// The header GDAL reads of every transformer handle; transformer_of compares
+// the class name by pointer.
+GDALTransformerInfo transformer_info(
+    const char* class_name, GDALTransformerFunc on_transform,
+    decltype(GDALTransformerInfo::pfnCleanup) on_cleanup,
+    decltype(GDALTransformerInfo::pfnSerialize) on_serialize,
+    decltype(GDALTransformerInfo::pfnCreateSimilar) on_create_similar) {
+  GDALTransformerInfo info{};
+  std::memcpy(info.abySignature, GDAL_GTI2_SIGNATURE, strlen(GDAL_GTI2_SIGNATURE));
+  info.pszClassName = class_name;
+  info.pfnTransform = on_transform;
+  info.pfnCleanup = on_cleanup;
+  info.pfnSerialize = on_serialize;
+  info.pfnCreateSimilar = on_create_similar;
+  return info;
+}
+
 std::atomic<unsigned long long> g_points{0}, g_exact{0};
 
 void report(const std::exception& e) {
@@ -573,12 +590,7 @@ class LinearRow {
 
 void* create_transformer(std::unique_ptr<RfmTransformer> t) {
   auto* a = new RfmArg{};
-  std::memcpy(a->info.abySignature, GDAL_GTI2_SIGNATURE, strlen(GDAL_GTI2_SIGNATURE));
-  a->info.pszClassName = kRfmClass;
-  a->info.pfnTransform = transform;
-  a->info.pfnCleanup = rfm_cleanup;
-  a->info.pfnSerialize = rfm_serialize;
-  a->info.pfnCreateSimilar = rfm_create_similar;
+  a->info = transformer_info(kRfmClass, transform, rfm_cleanup, rfm_serialize, rfm_create_similar);
   a->transformer = t.release();
   return a;
 }
@@ -664,12 +676,8 @@ std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
 
 void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, ApproxOptions options) {
   auto* a = new ApproxArg{};
-  std::memcpy(a->info.abySignature, GDAL_GTI2_SIGNATURE, strlen(GDAL_GTI2_SIGNATURE));
-  a->info.pszClassName = kApproxClass;
-  a->info.pfnTransform = approx_transform;
-  a->info.pfnCleanup = approx_cleanup;
-  a->info.pfnSerialize = approx_serialize;
-  a->info.pfnCreateSimilar = approx_create_similar;
+  a->info = transformer_info(kApproxClass, approx_transform, approx_cleanup, approx_serialize,
+                             approx_create_similar);
   a->base = base;
   a->base_arg = base_arg;
   a->options = options;
