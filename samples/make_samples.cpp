@@ -2,13 +2,13 @@
 // folder, deterministically: the same bytes on every run.
 //   rfm_make_samples [OUTPUT_DIR]     (default: the source samples/ folder)
 #include <gdal.h>
-#include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -18,10 +18,12 @@
 #include "rfm/sensors/linear_pushbroom.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/error.hpp"
+#include "sample_dem.hpp"
 
 namespace {
 
 using namespace rfm;
+using rfm::samples::write_dem;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -29,29 +31,6 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
   if (!out) throw Error(ErrorKind::Io, path, "cannot write");
-  std::printf("wrote %s\n", path.c_str());
-}
-
-// A Float32 GeoTIFF, DEFLATE compressed, north up.
-void write_dem(const std::string& path, const std::string& crs_wkt_or_name, double x0, double y0,
-               double dx, double dy, int nx, int ny, const std::vector<float>& values) {
-  GDALDriverH drv = GDALGetDriverByName("GTiff");
-  const char* options[] = {"COMPRESS=DEFLATE", "PREDICTOR=3", "ZLEVEL=9", nullptr};
-  GDALDatasetH ds =
-      GDALCreate(drv, path.c_str(), nx, ny, 1, GDT_Float32, const_cast<char**>(options));
-  if (!ds) throw Error(ErrorKind::Io, path, "cannot create the DEM");
-  double gt[6] = {x0, dx, 0.0, y0, 0.0, -dy};
-  GDALSetGeoTransform(ds, gt);
-  OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(srs, crs_wkt_or_name.c_str());
-  OSRSetAxisMappingStrategy(srs, OAMS_TRADITIONAL_GIS_ORDER);
-  GDALSetSpatialRef(ds, srs);
-  OSRDestroySpatialReference(srs);
-  GDALRasterBandH band = GDALGetRasterBand(ds, 1);
-  if (GDALRasterIO(band, GF_Write, 0, 0, nx, ny, const_cast<float*>(values.data()), nx, ny,
-                   GDT_Float32, 0, 0) != CE_None)
-    throw Error(ErrorKind::Io, path, "cannot write the DEM values");
-  GDALClose(ds);
   std::printf("wrote %s\n", path.c_str());
 }
 
@@ -121,6 +100,14 @@ void print_footprint(const SensorModel& m, double h) {
   std::printf("\n");
 }
 
+// Writes MODEL as rigorous-model JSON with its DESCRIPTION, then prints its
+// footprint at each of `heights`.
+void write_sample(const std::string& path, const SensorModel& model, const std::string& description,
+                  std::initializer_list<double> heights) {
+  write_text(path, format_rigorous_model(model, description));
+  for (const double h : heights) print_footprint(model, h);
+}
+
 void aerial(const std::string& dir) {
   const CartesianCrs crs = resolve_cartesian_crs("EPSG:32650", "aerial");
   // 1:2750 with f = 152 mm: 418 m above the mean terrain (800 m).
@@ -134,15 +121,12 @@ void aerial(const std::string& dir) {
   eo.angles_deg = {0.8, -1.2, 12.0};
   eo.convention = AngleConvention::OmegaPhiKappa;
   const FrameCamera frame(crs, 9200, 9200, film, eo);
-  write_text(dir + "/aerial_frame.json",
-             format_rigorous_model(
-                 frame,
-                 "Gong & Zhang (2003) aerial case: 152 mm film camera at 1:2750 (418 m above "
-                 "the 800 m mean terrain), 23 cm frame scanned at 25 um, over 300 m of relief "
-                 "(DEM aerial_dem.tif); UTM 50N near 29.556 N 115.968 E (Lushan, Jiangxi). "
-                 "Synthetic."));
-  print_footprint(frame, 650.0);
-  print_footprint(frame, 950.0);
+  write_sample(dir + "/aerial_frame.json", frame,
+               "Gong & Zhang (2003) aerial case: 152 mm film camera at 1:2750 (418 m above "
+               "the 800 m mean terrain), 23 cm frame scanned at 25 um, over 300 m of relief "
+               "(DEM aerial_dem.tif); UTM 50N near 29.556 N 115.968 E (Lushan, Jiangxi). "
+               "Synthetic.",
+               {650.0, 950.0});
 
   // The same camera as 11 DLT parameters (eq. 8) in the same CRS.
   const Matrix3& r = frame.rotation();
@@ -163,10 +147,10 @@ void aerial(const std::string& dir) {
   l[3] = (-ac * dot_s(c3) + k * dot_s(c1)) / d0;
   l[7] = (-ar * dot_s(c3) - k * dot_s(c2)) / d0;
   const DltCamera dlt(crs, 9200, 9200, l);
-  write_text(dir + "/aerial_dlt.json",
-             format_rigorous_model(dlt,
-                                   "The camera of aerial_frame.json as a DLT (eq. 8): col, row "
-                                   "(GDAL convention) from UTM 50N X, Y, Z. Synthetic."));
+  write_sample(dir + "/aerial_dlt.json", dlt,
+               "The camera of aerial_frame.json as a DLT (eq. 8): col, row "
+               "(GDAL convention) from UTM 50N X, Y, Z. Synthetic.",
+               {});
 
   // A digital frame with strong lens distortion (about 100 px at the corners).
   InteriorOrientation digital;
@@ -180,14 +164,11 @@ void aerial(const std::string& dir) {
   eo2.angles_deg = {2.0, -1.5, 33.0};
   eo2.convention = AngleConvention::PhiOmegaKappa;
   const FrameCamera distorted(crs, 6000, 4000, digital, eo2);
-  write_text(dir + "/aerial_distorted.json",
-             format_rigorous_model(
-                 distorted,
-                 "A 24 mm digital frame camera (6000 x 4000, 6 um) with strong Brown "
-                 "distortion, 420 m above the 800 m mean terrain, over the same 300 m of "
-                 "relief (DEM aerial_dem.tif); UTM 50N. Synthetic."));
-  print_footprint(distorted, 650.0);
-  print_footprint(distorted, 950.0);
+  write_sample(dir + "/aerial_distorted.json", distorted,
+               "A 24 mm digital frame camera (6000 x 4000, 6 um) with strong Brown "
+               "distortion, 420 m above the 800 m mean terrain, over the same 300 m of "
+               "relief (DEM aerial_dem.tif); UTM 50N. Synthetic.",
+               {650.0, 950.0});
 
   // DEM: 1400 m x 1400 m at 7 m, heights 650..950 m (ellipsoidal).
   const int n = 200;
@@ -243,15 +224,12 @@ void spot(const std::string& dir) {
   const LinearPushbroom pb(crs, 6000, 6000, io, eo, motion);
   std::printf("spot: speed %.3f m/s, %.6f m/row, ground speed %.1f m/s\n", speed, step,
               speed * 6371000.0 / radius);
-  write_text(dir + "/spot_pushbroom.json",
-             format_rigorous_model(
-                 pb,
-                 "Gong & Zhang (2003) SPOT case: a SPOT-like linear pushbroom, 6000 x 6000 px "
-                 "of about 10 m, 832 km orbit, f = 1082 mm, 13 um detectors, 1.5 ms per row, "
-                 "rolled 20 degrees off nadir, over 3500 m of relief (DEM spot_dem.tif), "
-                 "geocentric EPSG:4978, western Alps. Synthetic; Earth rotation ignored."));
-  print_footprint(pb, 500.0);
-  print_footprint(pb, 4000.0);
+  write_sample(dir + "/spot_pushbroom.json", pb,
+               "Gong & Zhang (2003) SPOT case: a SPOT-like linear pushbroom, 6000 x 6000 px "
+               "of about 10 m, 832 km orbit, f = 1082 mm, 13 um detectors, 1.5 ms per row, "
+               "rolled 20 degrees off nadir, over 3500 m of relief (DEM spot_dem.tif), "
+               "geocentric EPSG:4978, western Alps. Synthetic; Earth rotation ignored.",
+               {500.0, 4000.0});
 
   // DEM in WGS84 longitude/latitude around the footprint (0.05 degree margin).
   double lon0 = 1e9, lon1 = -1e9, lat0 = 1e9, lat1 = -1e9;

@@ -12,7 +12,6 @@
 // * ortho_dem.tif: Float32 EPSG:4326 DEM (about 20 m posts) covering the
 //   scene with a margin: a 450 m hill on a tilted plane, ellipsoidal heights.
 #include <gdal.h>
-#include <ogr_srs_api.h>
 
 #include <array>
 #include <cmath>
@@ -23,6 +22,7 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/util/error.hpp"
+#include "sample_dem.hpp"
 
 namespace {
 
@@ -113,22 +113,7 @@ void write_dem(const std::string& path) {
           450.0 * std::exp(-((e - 120) * (e - 120) + (n + 60) * (n + 60)) / (2.0 * 260.0 * 260.0));
       h[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(420.0 + 0.08 * e + hill);
     }
-  GDALDriverH drv = GDALGetDriverByName("GTiff");
-  const char* options[] = {"COMPRESS=DEFLATE", "PREDICTOR=3", "ZLEVEL=9", nullptr};
-  GDALDatasetH ds =
-      GDALCreate(drv, path.c_str(), nx, ny, 1, GDT_Float32, const_cast<char**>(options));
-  if (!ds) throw Error(ErrorKind::Io, path, "cannot create the DEM");
-  double gt[6] = {x0, dx, 0.0, y0, 0.0, -dy};
-  GDALSetGeoTransform(ds, gt);
-  OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(srs, "EPSG:4326");
-  GDALSetSpatialRef(ds, srs);
-  OSRDestroySpatialReference(srs);
-  if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny, GDT_Float32,
-                   0, 0) != CE_None)
-    throw Error(ErrorKind::Io, path, "cannot write the DEM values");
-  GDALClose(ds);
-  std::printf("wrote %s\n", path.c_str());
+  samples::write_dem(path, "EPSG:4326", x0, y0, dx, dy, nx, ny, h);
 }
 
 }  // namespace
