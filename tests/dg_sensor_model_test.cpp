@@ -28,16 +28,6 @@ std::string wv(const std::string& name) {
   return test::shared_data("rigorous/rpcm_worldview/" + name);
 }
 
-// An RFM fitted to a rigorous model by the terrain-independent scheme
-// (Gong & Zhang 2003, section 3): 10 x 10 x 5 control points over the height
-// range, order 3, separate denominators.
-FitResult fit_to_model(const SensorModel& model, HeightRange heights) {
-  TerrainPointOptions options;
-  options.heights = heights;
-  const auto points = make_terrain_independent_points(model, options);
-  return fit_rfm(points.control, FitOptions{});
-}
-
 // The difference of two RFMs at the ground points where the rigorous model
 // images an n x n grid at each height.
 test::PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const RfmModel& b,
@@ -127,7 +117,9 @@ TEST(DgSensorModel, FittedRpcAgainstVendorRpb) {
     const auto model = read_dg_xml_sensor_model(wv(file));
     const RfmModel rpb = read_dg_xml_rpc(wv(file));
     const double o = rpb.norm.height_off, s = rpb.norm.height_scale;
-    const FitResult fit = fit_to_model(*model, {o - s, o + s});
+    // 10 x 10 x 5 control points over the height range, order 3, separate
+    // denominators.
+    const FitResult fit = test::fit_terrain_independent(*model, {o - s, o + s}).fit;
     const auto heights = rpc_heights(rpb);
     const auto vendor = compare_rfms(*model, fit.model, rpb, 21, heights);
     const auto own = test::compare_with_rfm(*model, fit.model, 21, heights);

@@ -65,13 +65,10 @@ TEST(DimapV2SensorModel, Spot6ExtentClosureAndFit) {
   const auto closure = test::rigorous_round_trip(*model, 7, {0.0, 836.0, 3000.0});
   EXPECT_LT(closure.max, 1e-6);
 
-  TerrainPointOptions options;
-  options.heights = HeightRange{0.0, 2000.0};
-  const auto points = make_terrain_independent_points(*model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
-  const test::PixelDifferences check = test::residuals_at(fit.model, points.check);
+  const auto fitted = test::fit_terrain_independent(*model, {0.0, 2000.0});
+  const test::PixelDifferences check = test::residuals_at(fitted.fit.model, fitted.points.check);
   std::printf("SPOT6 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              points.check.size(), check.max, check.rms);
+              fitted.points.check.size(), check.max, check.rms);
   EXPECT_LT(check.max, 0.05);
 }
 

@@ -21,6 +21,7 @@
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
 #include "support/error_message.hpp"
+#include "support/model_comparison.hpp"
 #include "support/test_data.hpp"
 
 namespace rfm {
@@ -36,10 +37,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The largest check-point residual (px) of an RFM fitted to the model.
 double fitted_check_error(const SensorModel& model, HeightRange heights, double* control_max) {
-  TerrainPointOptions options;
-  options.heights = heights;
-  const auto points = make_terrain_independent_points(model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  const auto fitted = test::fit_terrain_independent(model, heights);
+  const FitResult& fit = fitted.fit;
+  const TerrainIndependentPoints& points = fitted.points;
   auto worst = [&](const FitPoints& pts) {
     double m = 0.0;
     for (const FitPoint& p : pts) {

@@ -51,10 +51,7 @@ TEST(LocationGridModel, GridAndFittedRpcAgainstVendorRfm) {
   std::printf("CNES grid vs vendor RFM: %s\n", grid_vs_vendor.summary().c_str());
   EXPECT_LT(grid_vs_vendor.max, 0.003);  // measured 0.0014 px
 
-  TerrainPointOptions options;
-  options.heights = HeightRange{o - s, o + s};
-  const auto points = make_terrain_independent_points(*model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  const FitResult fit = test::fit_terrain_independent(*model, {o - s, o + s}).fit;
   const auto fit_vs_grid = test::compare_with_rfm(*model, fit.model, 21, heights);
   std::printf("fitted RPC vs CNES grid: %s\n", fit_vs_grid.summary().c_str());
   // The fitted RPC against the vendor RFM at the same ground points.

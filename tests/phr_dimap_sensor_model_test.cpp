@@ -51,10 +51,7 @@ TEST(PhrDimapSensorModel, AgainstVendorRfmAndCnesGrid) {
   std::printf("PHR physical vs CNES grid (3 layers): max %.4f px\n", worst);
   EXPECT_LT(worst, 0.01);
 
-  TerrainPointOptions options;
-  options.heights = HeightRange{o - s, o + s};
-  const auto points = make_terrain_independent_points(*model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  const FitResult fit = test::fit_terrain_independent(*model, {o - s, o + s}).fit;
   const double fitted = test::compare_rfms(*model, fit.model, vendor, 21, heights).max;
   std::printf("RPC fitted to the PHR physical model vs vendor RFM: max %.4f px\n", fitted);
   EXPECT_LT(fitted, 0.01);
@@ -70,10 +67,7 @@ TEST(PhrDimapSensorModel, SecondSceneAgainstVendorRfm) {
   // Measured 0.012 px max (0.005 rms), in the column at the image edges.
   EXPECT_LT(d.max, 0.02);
   EXPECT_LT(d.rms, 0.01);
-  TerrainPointOptions options;
-  options.heights = HeightRange{o - s, o + s};
-  const auto points = make_terrain_independent_points(*model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
+  const FitResult fit = test::fit_terrain_independent(*model, {o - s, o + s}).fit;
   const auto own = test::compare_with_rfm(*model, fit.model, 21, {o - s, o, o + s});
   std::printf("PHR 2017030824934340 fitted RPC vs physical: %s\n", own.summary().c_str());
   EXPECT_LT(own.max, 0.01);

@@ -72,13 +72,10 @@ TEST(Spot5DimapSensorModel, CornersClosureAndFit) {
 
   // The paper's scheme: 10 x 10 x 5 control points over 500..3500 m, check
   // points on the 18 x 18 grid between them at the middle heights.
-  TerrainPointOptions options;
-  options.heights = HeightRange{500.0, 3500.0};
-  const auto points = make_terrain_independent_points(*model, options);
-  const FitResult fit = fit_rfm(points.control, FitOptions{});
-  const test::PixelDifferences check = test::residuals_at(fit.model, points.check);
+  const auto fitted = test::fit_terrain_independent(*model, {500.0, 3500.0});
+  const test::PixelDifferences check = test::residuals_at(fitted.fit.model, fitted.points.check);
   std::printf("SPOT5 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              points.check.size(), check.max, check.rms);
+              fitted.points.check.size(), check.max, check.rms);
   // Measured max 0.149 px, rms 0.073 px: see WhatTheCubicCannotFollow.
   EXPECT_LT(check.max, 0.2);
   EXPECT_LT(check.rms, 0.1);
@@ -108,12 +105,9 @@ TEST(Spot5DimapSensorModel, WhatTheCubicCannotFollow) {
       }
     }
     const OrbitalPushbroom model(d);
-    TerrainPointOptions options;
-    options.heights = HeightRange{500.0, 3500.0};
-    const auto points = make_terrain_independent_points(model, options);
-    const FitResult fit = fit_rfm(points.control, FitOptions{});
-    for (const FitPoint& p : points.check) {
-      const ImagePoint q = ground_to_image(fit.model, {p.lon, p.lat, p.height});
+    const auto fitted = test::fit_terrain_independent(model, {500.0, 3500.0});
+    for (const FitPoint& p : fitted.points.check) {
+      const ImagePoint q = ground_to_image(fitted.fit.model, {p.lon, p.lat, p.height});
       col_max[v] = std::max(col_max[v], std::abs(q.col - p.col));
       row_max[v] = std::max(row_max[v], std::abs(q.row - p.row));
     }

@@ -106,6 +106,15 @@ PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const
   return acc.done();
 }
 
+TerrainIndependentFit fit_terrain_independent(const SensorModel& model, HeightRange heights) {
+  TerrainPointOptions options;
+  options.heights = heights;
+  TerrainIndependentFit out;
+  out.points = make_terrain_independent_points(model, options);
+  out.fit = fit_rfm(out.points.control, FitOptions{});
+  return out;
+}
+
 PixelDifferences residuals_at(const RfmModel& rfm, const FitPoints& points) {
   Accumulator acc;
   for (const FitPoint& p : points) {

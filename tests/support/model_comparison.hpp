@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rfm/fit/rfm_fit.hpp"
+#include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/model/rfm_model.hpp"
 #include "rfm/sensors/sensor_model.hpp"
 
@@ -39,5 +40,14 @@ PixelDifferences compare_rfms(const SensorModel& model, const RfmModel& a, const
 /// An RFM at points whose image position is known, such as the check points
 /// of make_terrain_independent_points (RFM - point, px).
 PixelDifferences residuals_at(const RfmModel& rfm, const FitPoints& points);
+
+/// The terrain-independent scheme of Gong & Zhang (2003, section 3) with
+/// the default options over `heights`: its points and the RFM fitted to its
+/// control points with the default FitOptions.
+struct TerrainIndependentFit {
+  TerrainIndependentPoints points;
+  FitResult fit;
+};
+TerrainIndependentFit fit_terrain_independent(const SensorModel& model, HeightRange heights);
 
 }  // namespace rfm::test
