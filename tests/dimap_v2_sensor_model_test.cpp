@@ -65,10 +65,9 @@ TEST(DimapV2SensorModel, Spot6ExtentClosureAndFit) {
   const auto closure = test::rigorous_round_trip(*model, 7, {0.0, 836.0, 3000.0});
   EXPECT_LT(closure.max, 1e-6);
 
-  const auto fitted = test::fit_terrain_independent(*model, {0.0, 2000.0});
-  const test::PixelDifferences check = test::residuals_at(fitted.fit.model, fitted.points.check);
-  std::printf("SPOT6 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              fitted.points.check.size(), check.max, check.rms);
+  const test::PixelDifferences check = test::terrain_independent_check(*model, {0.0, 2000.0});
+  std::printf("SPOT6 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n", check.count,
+              check.max, check.rms);
   EXPECT_LT(check.max, 0.05);
 }
 

@@ -93,13 +93,18 @@ TEST(GcpFit, NoiseFreeGcpsReproduceTheModelAsWellAsTheRigorousFit) {
   EXPECT_TRUE(r.outliers.empty());
 }
 
-TEST(GcpFit, NoisyGcpsAtFourHeightsAutoOrder) {
-  const FitPoints gcps = simulate(144, kFourHeights, 0.3, 21);
-  const FitPoints check = simulate(400, {500.0, 4000.0}, 0.0, 22, true);
+// The fit choosing both order and denominator by cross-validation.
+GcpFitResult fit_choosing_variant(const FitPoints& gcps) {
   GcpFitOptions o;
   o.auto_order = true;
   o.auto_denominator = true;
-  const GcpFitResult r = fit_rfm_to_gcps(gcps, {}, o);
+  return fit_rfm_to_gcps(gcps, {}, o);
+}
+
+TEST(GcpFit, NoisyGcpsAtFourHeightsAutoOrder) {
+  const FitPoints gcps = simulate(144, kFourHeights, 0.3, 21);
+  const FitPoints check = simulate(400, {500.0, 4000.0}, 0.0, 22, true);
+  const GcpFitResult r = fit_choosing_variant(gcps);
   const double e = rms(r.model, check);
   std::printf("144 GCPs, 4 heights, 0.3 px: order %d %s, check RMS %.4f px\n", r.report.order,
               to_string(r.report.denominator), e);
@@ -119,10 +124,7 @@ TEST(GcpFit, NoisyGcpsAtFourHeightsAutoOrder) {
 TEST(GcpFit, TwoHeightsDropTheHigherHeightTermsAndHoldInsideTheRange) {
   const FitPoints gcps = simulate(72, {800.0, 3600.0}, 0.3, 31);
   const FitPoints check = simulate(300, {800.0, 3600.0}, 0.0, 32, true);
-  GcpFitOptions o;
-  o.auto_order = true;
-  o.auto_denominator = true;
-  const GcpFitResult r = fit_rfm_to_gcps(gcps, {}, o);
+  const GcpFitResult r = fit_choosing_variant(gcps);
   const double e = rms(r.model, check);
   std::printf("72 GCPs, 2 heights, 0.3 px: order %d %s, check RMS %.4f px\n", r.report.order,
               to_string(r.report.denominator), e);

@@ -72,10 +72,9 @@ TEST(Spot5DimapSensorModel, CornersClosureAndFit) {
 
   // The paper's scheme: 10 x 10 x 5 control points over 500..3500 m, check
   // points on the 18 x 18 grid between them at the middle heights.
-  const auto fitted = test::fit_terrain_independent(*model, {500.0, 3500.0});
-  const test::PixelDifferences check = test::residuals_at(fitted.fit.model, fitted.points.check);
-  std::printf("SPOT5 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n",
-              fitted.points.check.size(), check.max, check.rms);
+  const test::PixelDifferences check = test::terrain_independent_check(*model, {500.0, 3500.0});
+  std::printf("SPOT5 fitted RPC at %zu check points: max %.2e px, rms %.2e px\n", check.count,
+              check.max, check.rms);
   // Measured max 0.149 px, rms 0.073 px: see WhatTheCubicCannotFollow.
   EXPECT_LT(check.max, 0.2);
   EXPECT_LT(check.rms, 0.1);

@@ -115,6 +115,11 @@ TerrainIndependentFit fit_terrain_independent(const SensorModel& model, HeightRa
   return out;
 }
 
+PixelDifferences terrain_independent_check(const SensorModel& model, HeightRange heights) {
+  const TerrainIndependentFit fitted = fit_terrain_independent(model, heights);
+  return residuals_at(fitted.fit.model, fitted.points.check);
+}
+
 PixelDifferences residuals_at(const RfmModel& rfm, const FitPoints& points) {
   Accumulator acc;
   for (const FitPoint& p : points) {

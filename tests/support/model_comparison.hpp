@@ -50,4 +50,7 @@ struct TerrainIndependentFit {
 };
 TerrainIndependentFit fit_terrain_independent(const SensorModel& model, HeightRange heights);
 
+/// residuals_at of that fitted RFM at the scheme's check points.
+PixelDifferences terrain_independent_check(const SensorModel& model, HeightRange heights);
+
 }  // namespace rfm::test
