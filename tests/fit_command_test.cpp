@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/formats/model_io.hpp"
@@ -46,13 +47,9 @@ TEST(FitCommand, FrameCameraToRpbThatGdalReproduces) {
   const TerrainIndependentPoints pts = make_terrain_independent_points(*sensor, tp);
   const RfmModel written = read_model(rpb);
   const test::GdalRpcOracle gdal(rpc_metadata_from_model(written));
-  double worst = 0.0;
-  for (const FitPoint& p : pts.check) {
-    ImagePoint q;
-    ASSERT_TRUE(gdal.ground_to_image({p.lon, p.lat, p.height}, q));
-    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
-  }
-  EXPECT_LT(worst, 1e-5);
+  const std::optional<double> worst = test::max_axis_difference(gdal, pts.check);
+  ASSERT_TRUE(worst.has_value());
+  EXPECT_LT(*worst, 1e-5);
   EXPECT_GE(written.err_rand, 0.0);
   EXPECT_LT(written.err_rand, 1e-6);
   // The JSON output is the same model.
@@ -219,14 +216,10 @@ TEST(FitCommand, SpotPushbroomReportIsWhatGdalFinds) {
   const std::string tif = dir.file("spot.tif");
   test::write_blank_geotiff(tif, 16, 16);
   const test::GdalRpcOracle gdal(test::gdal_rpc_domain(tif));
-  double worst = 0.0;
-  for (const FitPoint& p : pts.check) {
-    ImagePoint q;
-    ASSERT_TRUE(gdal.ground_to_image({p.lon, p.lat, p.height}, q));
-    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
-  }
-  EXPECT_LE(worst, reported_max * (1.0 + 1e-6) + 1e-9);
-  EXPECT_GT(worst, 0.0);
+  const std::optional<double> worst = test::max_axis_difference(gdal, pts.check);
+  ASSERT_TRUE(worst.has_value());
+  EXPECT_LE(*worst, reported_max * (1.0 + 1e-6) + 1e-9);
+  EXPECT_GT(*worst, 0.0);
 }
 
 TEST(FitCommand, BadRigorousModelsAndHeightRangesAreClearErrors) {

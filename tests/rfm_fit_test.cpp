@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "rfm/fit/terrain_independent_points.hpp"
@@ -161,13 +162,9 @@ TEST(FitRfm, RecoversVendorRpcExactly) {
   EXPECT_EQ(d.height_layers, 4);  // capped count: >= 4 layers
   // GDAL's own transformer reads the fitted model the same way.
   const test::GdalRpcOracle fitted(rpc_metadata_from_model(fit.model));
-  double gdal_diff = 0.0;
-  for (const FitPoint& p : check) {
-    ImagePoint q;
-    ASSERT_TRUE(fitted.ground_to_image({p.lon, p.lat, p.height}, q));
-    gdal_diff = std::max({gdal_diff, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
-  }
-  EXPECT_LT(gdal_diff, 1e-6);
+  const std::optional<double> gdal_diff = test::max_axis_difference(fitted, check);
+  ASSERT_TRUE(gdal_diff.has_value());
+  EXPECT_LT(*gdal_diff, 1e-6);
 }
 
 // A projective (DLT) mapping of the ground variables: an order-1 RFM with a

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "rfm/fit/fitted_model_finish.hpp"
@@ -92,14 +93,10 @@ TEST(SensorFit, SpotPushbroomRpbIsWhatGdalFinds) {
   const TerrainIndependentPoints pts = make_terrain_independent_points(*sensor, tp);
   test::write_blank_geotiff(dir.file("spot.tif"), 16, 16);
   const test::GdalRpcOracle gdal(test::gdal_rpc_domain(dir.file("spot.tif")));
-  double worst = 0.0;
-  for (const FitPoint& p : pts.check) {
-    ImagePoint q;
-    ASSERT_TRUE(gdal.ground_to_image({p.lon, p.lat, p.height}, q));
-    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
-  }
-  EXPECT_LT(worst, 1e-4);
-  EXPECT_GT(worst, 0.0);
+  const std::optional<double> worst = test::max_axis_difference(gdal, pts.check);
+  ASSERT_TRUE(worst.has_value());
+  EXPECT_LT(*worst, 1e-4);
+  EXPECT_GT(*worst, 0.0);
   // The JSON output is the same model.
   EXPECT_EQ(read_model(dir.file("spot.json")).line_num, read_model(dir.file("spot.RPB")).line_num);
 }

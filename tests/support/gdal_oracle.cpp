@@ -5,6 +5,8 @@
 #include <gdal.h>
 #include <gdal_alg.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace rfm::test {
@@ -70,6 +72,16 @@ void write_blank_geotiff(const std::string& path, int width, int height) {
   GDALDatasetH ds = GDALCreate(drv, path.c_str(), width, height, 1, GDT_Byte, nullptr);
   if (!ds) throw std::runtime_error("cannot create " + path);
   GDALClose(ds);
+}
+
+std::optional<double> max_axis_difference(const GdalRpcOracle& gdal, const FitPoints& points) {
+  double worst = 0.0;
+  for (const FitPoint& p : points) {
+    ImagePoint q;
+    if (!gdal.ground_to_image({p.lon, p.lat, p.height}, q)) return std::nullopt;
+    worst = std::max({worst, std::fabs(q.col - p.col), std::fabs(q.row - p.row)});
+  }
+  return worst;
 }
 
 }  // namespace rfm::test

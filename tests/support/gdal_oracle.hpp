@@ -2,10 +2,12 @@
 // domain exactly as gdalwarp -rpc builds it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/model/fit_point.hpp"
 #include "rfm/model/ground_to_image.hpp"
 
 namespace rfm::test {
@@ -26,6 +28,11 @@ class GdalRpcOracle {
  private:
   void* transformer_ = nullptr;
 };
+
+/// The largest column or row difference (px) between GDAL's ground -> image
+/// of each point and the point's image position; nullopt when GDAL fails at
+/// any of them.
+std::optional<double> max_axis_difference(const GdalRpcOracle& gdal, const FitPoints& points);
 
 /// The RPC metadata domain of a GDAL dataset, as GDAL itself reads it.
 KeyValues gdal_rpc_domain(const std::string& dataset_path);
