@@ -96,7 +96,7 @@ int run_command(const Command& command, const std::vector<std::string>& args) {
     if (!standard_input.used()) throw;
     ErrorLocation where = e.location();
     where.file = standard_input.named(where.file);
-    throw rfm::Error(e.kind(), where, standard_input.named(e.message()));
+    throw e.restated(where, standard_input.named(e.message()));
   } catch (const UsageError& e) {
     if (!standard_input.used()) throw;
     throw UsageError(standard_input.named(e.what()));

@@ -120,9 +120,7 @@ std::string json_summary(const SensorFitImage& image) {
 }
 
 void print_json(const SensorFitResult& result) {
-  // The text report lists the warnings; with --json they also go to stderr.
-  for (const std::string& w : result.warnings)
-    std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+  print_fit_warnings(result.warnings);
   if (!result.batch) {
     std::printf("%s\n", json_summary(result.images.front()).c_str());
     return;
@@ -222,8 +220,7 @@ int run_fit(const ParsedArgs& a) {
   if (json)
     print_json(result);
   else if (quiet)
-    for (const std::string& w : result.warnings)
-      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+    print_fit_warnings(result.warnings);
   else
     print_text(result);
   return 0;

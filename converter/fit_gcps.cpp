@@ -66,8 +66,7 @@ void print_json(const GcpFitJobResult& r, const std::vector<std::string>& output
 
 void print_text(const GcpFitJobResult& r, const std::string& gcps_path,
                 const std::vector<std::string>& outputs) {
-  std::printf("%zu GCPs read from %s: %zu control, %zu check\n", r.gcps.read, gcps_path.c_str(),
-              r.gcps.control.size(), r.gcps.check.size());
+  print_gcp_counts(r.gcps, gcps_path);
   std::fputs(format_gcp_fit_text(r.fit).c_str(), stdout);
   std::fputs(format_fit_report_text(r.report).c_str(), stdout);
   for (const std::string& out : outputs) std::printf("wrote %s\n", out.c_str());
@@ -126,11 +125,14 @@ int run_fit_gcps(const ParsedArgs& a) {
   if (json)
     print_json(r, outputs);
   else if (quiet)
-    for (const std::string& w : r.fit.report.diagnostics.warnings)
-      std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
+    print_fit_warnings(r.fit.report.diagnostics.warnings);
   else
     print_text(r, display_name(g.path), outputs);
   return 0;
+}
+
+void print_fit_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "rfm fit: warning: %s\n", w.c_str());
 }
 
 }  // namespace rfm::cli

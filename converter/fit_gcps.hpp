@@ -3,11 +3,18 @@
 // both modes).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "option_table.hpp"
 
 namespace rfm::cli {
 
 const CommandSpec& fit_gcps_spec();
 int run_fit_gcps(const ParsedArgs& args);
+
+/// Warnings of both modes on standard error, where the text report (which
+/// lists them) is not printed: with --json or -q.
+void print_fit_warnings(const std::vector<std::string>& warnings);
 
 }  // namespace rfm::cli

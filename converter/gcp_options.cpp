@@ -1,11 +1,6 @@
 #include "gcp_options.hpp"
 
-#include <cpl_error.h>
-#include <gdal.h>
-#include <gdal_priv.h>
-
-#include <filesystem>
-#include <mutex>
+#include <cstdio>
 
 #include "error_output.hpp"
 #include "rfm/util/error.hpp"
@@ -57,26 +52,9 @@ GcpCommandOptions gcp_options_from(const ParsedArgs& a) {
     if (*t < 0.0) throw UsageError("--outlier-threshold expects pixels >= 0 (0 disables)");
     o.outlier_threshold = *t;
   }
-  if (o.image) o.read.image_box = image_box_of(*o.image);
+  if (o.image) o.read.image_box = image_box_of_image(*o.image);
   o.path = input_path(*gcps, StandardInputKind::GcpTable, "--gcps");
   return o;
-}
-
-ImageBox image_box_of(const std::string& image) {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-  GDALDatasetUniquePtr ds;
-  {
-    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-    ds.reset(GDALDataset::FromHandle(GDALOpen(image.c_str(), GA_ReadOnly)));
-  }
-  std::error_code ec;
-  if (!ds)
-    throw Error(
-        std::filesystem::is_regular_file(image, ec) ? ErrorKind::InvalidContent : ErrorKind::Io,
-        image, "GDAL cannot open the image");
-  return ImageBox{0.0, static_cast<double>(ds->GetRasterXSize()), 0.0,
-                  static_cast<double>(ds->GetRasterYSize())};
 }
 
 GcpSource gcp_source(const GcpCommandOptions& o) {
@@ -86,6 +64,11 @@ GcpSource gcp_source(const GcpCommandOptions& o) {
   s.read = o.read;
   s.check_fraction = o.check_fraction;
   return s;
+}
+
+void print_gcp_counts(const GcpSplit& gcps, const std::string& gcps_name) {
+  std::printf("%zu GCPs read from %s: %zu control, %zu check\n", gcps.read, gcps_name.c_str(),
+              gcps.control.size(), gcps.check.size());
 }
 
 }  // namespace rfm::cli

@@ -30,8 +30,8 @@ GcpCommandOptions gcp_options_from(const ParsedArgs& args);
 /// Where the library's GCP jobs read the GCPs from (rfm/fit/gcp_source.hpp).
 GcpSource gcp_source(const GcpCommandOptions& o);
 
-/// Image size of a GDAL dataset as a box (GDAL convention); UsageError when
-/// GDAL cannot open it.
-ImageBox image_box_of(const std::string& image);
+/// The first line of the text reports of fit --gcps and refine: "N GCPs
+/// read from FILE: C control, K check".
+void print_gcp_counts(const GcpSplit& gcps, const std::string& gcps_name);
 
 }  // namespace rfm::cli

@@ -51,8 +51,7 @@ const CommandSpec& refine_spec() {
 }
 
 void print_text(const RefineJobResult& r, const std::string& gcps_path) {
-  std::printf("%zu GCPs read from %s: %zu control, %zu check\n", r.gcps.read, gcps_path.c_str(),
-              r.gcps.control.size(), r.gcps.check.size());
+  print_gcp_counts(r.gcps, gcps_path);
   std::fputs(format_refine_text(r.refinement).c_str(), stdout);
   for (const RefineOutput& out : r.outputs)
     std::printf("wrote %s (%s)\n", out.path.c_str(),

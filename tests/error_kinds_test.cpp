@@ -85,6 +85,30 @@ TEST(ErrorKinds, ImageWithoutRpcAndDimWithoutRfmAreNotModels) {
   EXPECT_EQ(rpcm.kind(), ErrorKind::NotAModel) << rpcm.what();
 }
 
+// ---- the image GCPs were measured in -----------------------------------
+
+TEST(ErrorKinds, ImageBoxOfAnImageIsItsSizeOrSaysWhyNot) {
+  TempDir dir;
+  test::write_blank_geotiff(dir.file("blank.tif"), 8, 5);
+  const ImageBox b = image_box_of_image(dir.file("blank.tif"));
+  EXPECT_EQ(b.min_col, 0.0);
+  EXPECT_EQ(b.max_col, 8.0);
+  EXPECT_EQ(b.min_row, 0.0);
+  EXPECT_EQ(b.max_row, 5.0);
+  // Missing (also inside a zip): cannot be read at all; a text file: GDAL
+  // cannot make an image of it.
+  for (const std::string& missing : {dir.file("none.tif"), "/vsizip/" + dir.file("no.zip/a.tif")}) {
+    const Error e = error_of([&] { image_box_of_image(missing); });
+    EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
+    EXPECT_EQ(e.location().file, missing);
+    EXPECT_NE(std::string(e.what()).find("GDAL cannot open the image"), std::string::npos);
+  }
+  write_all(dir.file("notes.txt"), "nothing to see here\n");
+  const Error text = error_of([&] { image_box_of_image(dir.file("notes.txt")); });
+  EXPECT_EQ(text.kind(), ErrorKind::InvalidContent) << text.what();
+  EXPECT_EQ(text.location().file, dir.file("notes.txt"));
+}
+
 // ---- read_model: invalid content -----------------------------------------
 
 TEST(ErrorKinds, RpbWithNonNumericLineOffsetNamesLineAndKey) {

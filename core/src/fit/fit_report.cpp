@@ -152,9 +152,7 @@ VariantReport fit_and_evaluate(const FitPoints& control, const FitPoints& check,
     if (model) *model = fit.model;
   } catch (const Error& e) {
     r.error = e.what();
-    r.error_kind = e.kind();
-    r.error_message = e.location().empty() ? e.message() : e.location().text() + ": " + e.message();
-    r.error_suggestion = e.suggestion();
+    r.failure = e;
   }
   return r;
 }

@@ -301,8 +301,8 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control, const FitPoints& check,
 
   result.report = fit_and_evaluate(pts, check, chosen, &result.model);
   if (!result.report.fitted)
-    throw Error(result.report.error_kind, {}, "GCPs: " + result.report.error_message,
-                result.report.error_suggestion);
+    throw result.report.failure->restated(result.report.failure->location(),
+                                          "GCPs: " + result.report.failure->message());
   if (candidates.automatic)
     result.notes.push_back(
         "chosen by cross-validation: " + variant_text(chosen.order, chosen.denominator) +

@@ -22,7 +22,7 @@ GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
   } catch (const Error& e) {
     // The fit's errors are about these GCPs; they name no file.
     if (!e.location().file.empty()) throw;
-    throw Error(e.kind(), e.location().with_file(o.gcps.path), e.message(), e.suggestion());
+    throw e.restated(e.location().with_file(o.gcps.path), e.message());
   }
 
   // Valid over the GCPs used; the image the GCPs were measured in when

@@ -24,7 +24,7 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
   } catch (const Error& e) {
     // The refinement's errors are about these GCPs; they name no file.
     if (!e.location().file.empty()) throw;
-    throw Error(e.kind(), e.location().with_file(gcps.path), e.message());
+    throw e.restated(e.location().with_file(gcps.path), e.message());
   }
 
   for (const std::string& out : o.outputs) {

@@ -114,8 +114,8 @@ void fit_variants(const TerrainIndependentPoints& points, const SensorFitOptions
   const FitOptions& fit = o.fit;
   image.chosen = fit_and_evaluate(points.control, points.check, fit, &image.model);
   if (!image.chosen.fitted) {
-    const VariantReport& v = image.chosen;
-    throw Error(v.error_kind, image.title, v.error_message, v.error_suggestion);
+    const Error& e = *image.chosen.failure;
+    throw e.restated(e.location().with_file(image.title), e.message());
   }
   if (!o.all_variants) {
     image.report.variants.push_back(image.chosen);

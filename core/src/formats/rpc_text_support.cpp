@@ -39,7 +39,7 @@ RfmModel model_from_items(const KeyValues& items, const ErrorLocation& where,
     if (at.key.empty() || at.key_label.empty() || !locate) throw;
     const std::optional<ErrorLocation> in_file = locate(at.key);
     if (!in_file) throw;
-    throw Error(e.kind(), *in_file, e.message());
+    throw e.restated(*in_file, e.message());
   }
 }
 

@@ -11,6 +11,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/gdal_handles.hpp"
+#include "util/open_failure.hpp"
 #include "util/vsi_input.hpp"
 
 namespace rfm::detail {
@@ -81,14 +82,17 @@ RawGcpFile read_geojson_gcps(const std::string& path, const GcpReadOptions& opti
   }
 }
 
-RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
+// The dataset at `path`, or null; GDAL's own complaints stay quiet because
+// the callers say what was expected.
+GDALDatasetUniquePtr open_dataset_quietly(const std::string& path) {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
-  GDALDatasetUniquePtr ds;
-  {
-    CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-    ds = own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
-  }
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  return own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
+}
+
+RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options) {
+  const GDALDatasetUniquePtr ds = open_dataset_quietly(path);
   if (!ds)
     throw Error(is_input_file(path) ? ErrorKind::NotAModel : ErrorKind::Io, path,
                 "cannot open it: not a CSV (.csv), QGIS (.points), GeoJSON (.geojson) "
@@ -120,3 +124,14 @@ RawGcpFile read_gdal_gcps(const std::string& path, const GcpReadOptions& options
 }
 
 }  // namespace rfm::detail
+
+namespace rfm {
+
+ImageBox image_box_of_image(const std::string& path) {
+  const GDALDatasetUniquePtr ds = detail::open_dataset_quietly(path);
+  if (!ds) throw Error(detail::open_failure_kind(path), path, "GDAL cannot open the image");
+  return ImageBox{0.0, static_cast<double>(ds->GetRasterXSize()), 0.0,
+                  static_cast<double>(ds->GetRasterYSize())};
+}
+
+}  // namespace rfm

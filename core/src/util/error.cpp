@@ -43,11 +43,7 @@ std::string ErrorLocation::text() const {
 }
 
 Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message)
-    : std::runtime_error(joined(where.text(), message) +
-                         (where.names_remedy() ? " (option " + where.key + ")" : "")),
-      kind_(kind),
-      location_(std::move(where)),
-      message_(message) {}
+    : Error(kind, std::move(where), message, ErrorSuggestion{}) {}
 
 namespace {
 // The field without the struct it belongs to: "FitOptions.order" -> "order".
@@ -69,9 +65,12 @@ std::string ErrorSuggestion::text(
   return out.empty() ? out : "use " + out;
 }
 
+// what(): where, the message, the option that resolves it (a remedy) or the
+// settings that would (a suggestion).
 Error::Error(ErrorKind kind, ErrorLocation where, const std::string& message,
              ErrorSuggestion suggestion)
     : std::runtime_error(joined(where.text(), message) +
+                         (where.names_remedy() ? " (option " + where.key + ")" : "") +
                          (suggestion.empty() ? "" : "; " + suggestion.text(field_name))),
       kind_(kind),
       location_(std::move(where)),

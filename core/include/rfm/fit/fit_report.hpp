@@ -43,10 +43,9 @@ struct VariantReport {
   Denominator denominator = Denominator::Separate;
   bool fitted = false;
   std::string error;  ///< why the variant could not be fitted (too few points...)
-  /// The kind of that error, for callers that throw it on.
-  ErrorKind error_kind = ErrorKind::Numerical;
-  std::string error_message;         ///< `error` without the suggestion
-  ErrorSuggestion error_suggestion;  ///< settings that would let it be fitted
+  /// That error itself (kind, location, suggestion), for callers that throw
+  /// it on.
+  std::optional<Error> failure;
   FitDiagnostics diagnostics;
   AccuracyStats control;
   std::optional<AccuracyStats> check;

@@ -64,6 +64,11 @@ GcpFormat gcp_format_for(const std::string& path);
 /// ErrorKind::NotAModel.
 Gcps read_gcps(const std::string& path, const GcpReadOptions& options = {});
 
+/// The pixel box of the image GCPs were measured in: (0,0) to (width,
+/// height) in GDAL's convention, for GcpReadOptions::image_box. Throws
+/// rfm::Error naming the path when GDAL cannot open it.
+ImageBox image_box_of_image(const std::string& path);
+
 /// Splits into control points (check == false) and check points.
 void split_gcps(const Gcps& gcps, FitPoints& control, FitPoints& check);
 

@@ -142,6 +142,13 @@ class Error : public std::runtime_error {
   /// What would resolve the error (empty when nothing is known).
   const ErrorSuggestion& suggestion() const noexcept { return suggestion_; }
 
+  /// The same error (kind and suggestion) at another location or in other
+  /// words: for callers that know the file an error is about, or the name the
+  /// user knows it by.
+  Error restated(ErrorLocation where, const std::string& message) const {
+    return Error(kind_, std::move(where), message, suggestion_);
+  }
+
  private:
   ErrorKind kind_;
   ErrorLocation location_;
