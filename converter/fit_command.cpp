@@ -8,16 +8,15 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <sstream>
 
 #include "commands.hpp"
 #include "error_output.hpp"
 #include "fit_gcps.hpp"
 #include "option_table.hpp"
+#include "rfm/fit/fit_job_json.hpp"
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/sensor_fit.hpp"
 #include "rfm/util/error.hpp"
-#include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 #include "standard_input.hpp"
 
@@ -101,33 +100,15 @@ int parse_grid(const std::string& text, const char* option) {
   return static_cast<int>(n);
 }
 
-// The --json summary of one image.
-std::string json_summary(const SensorFitImage& image) {
-  const RfmModel& model = image.model;
-  std::ostringstream os;
-  os << "{\n\"name\": " << json_quoted(image.title) << ",\n\"outputs\": [";
-  for (std::size_t i = 0; i < image.outputs.size(); ++i)
-    os << (i ? ", " : "") << json_quoted(image.outputs[i]);
-  os << "],\n\"order\": " << image.chosen.order << ",\n\"denominator\": \""
-     << to_string(image.chosen.denominator)
-     << "\",\n\"err_rand_m\": " << (model.err_rand >= 0 ? format_double(model.err_rand) : "null")
-     << ",\n\"inverse_check_m\": "
-     << (image.inverse_check ? "{\"rms\": " + format_double(image.inverse_check->rms_m) +
-                                   ", \"max\": " + format_double(image.inverse_check->max_m) + "}"
-                             : std::string("null"))
-     << ",\n\"report\": " << image.report_json << "}";
-  return os.str();
-}
-
 void print_json(const SensorFitResult& result) {
   print_fit_warnings(result.warnings);
   if (!result.batch) {
-    std::printf("%s\n", json_summary(result.images.front()).c_str());
+    std::printf("%s\n", sensor_fit_image_json(result.images.front()).c_str());
     return;
   }
   std::printf("[\n");
   for (std::size_t i = 0; i < result.images.size(); ++i)
-    std::printf("%s%s\n", json_summary(result.images[i]).c_str(),
+    std::printf("%s%s\n", sensor_fit_image_json(result.images[i]).c_str(),
                 i + 1 < result.images.size() ? "," : "");
   std::printf("]\n");
 }

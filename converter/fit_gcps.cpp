@@ -5,15 +5,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "error_output.hpp"
 #include "gcp_options.hpp"
 #include "option_table.hpp"
+#include "rfm/fit/fit_job_json.hpp"
 #include "rfm/fit/gcp_fit_job.hpp"
 #include "rfm/util/error.hpp"
-#include "rfm/util/json_text.hpp"
-#include "rfm/util/number_text.hpp"
 #include "standard_input.hpp"
 
 namespace rfm::cli {
@@ -53,15 +51,7 @@ const CommandSpec& fit_gcps_spec() {
 namespace {
 
 void print_json(const GcpFitJobResult& r, const std::vector<std::string>& outputs) {
-  const RfmModel& m = r.fit.model;
-  std::ostringstream os;
-  os << "{\n\"outputs\": [";
-  for (std::size_t i = 0; i < outputs.size(); ++i) os << (i ? ", " : "") << json_quoted(outputs[i]);
-  os << "],\n\"order\": " << r.fit.report.order << ",\n\"denominator\": \""
-     << to_string(r.fit.report.denominator)
-     << "\",\n\"err_rand_m\": " << (m.err_rand >= 0 ? format_double(m.err_rand) : "null")
-     << ",\n\"report\": " << r.report_json << "}\n";
-  std::fputs(os.str().c_str(), stdout);
+  std::printf("%s\n", gcp_fit_job_json(r, outputs).c_str());
 }
 
 void print_text(const GcpFitJobResult& r, const std::string& gcps_path,

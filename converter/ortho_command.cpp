@@ -9,10 +9,9 @@
 #include <vector>
 
 #include "option_table.hpp"
+#include "rfm/gdal/ortho_report.hpp"
 #include "rfm/gdal/orthorectify.hpp"
 #include "rfm/util/error.hpp"
-#include "rfm/util/json_text.hpp"
-#include "rfm/util/number_text.hpp"
 #include "standard_input.hpp"
 
 namespace rfm::cli {
@@ -113,18 +112,7 @@ int run_ortho(const ParsedArgs& args) {
   o.output_path = pos[1];
   if (!quiet && !json) o.progress = GDALTermProgress;
   const rfm::OrthoResult r = rfm::orthorectify(o);
-  if (json) {
-    std::printf(
-        "{\"output\": %s, \"width\": %d, \"height\": %d, \"geotransform\": [%s, %s, %s, %s, "
-        "%s, %s], \"points\": %llu, \"exact_points\": %llu}\n",
-        rfm::json_quoted(o.output_path).c_str(), r.width, r.height,
-        rfm::format_double(r.geotransform[0]).c_str(),
-        rfm::format_double(r.geotransform[1]).c_str(),
-        rfm::format_double(r.geotransform[2]).c_str(),
-        rfm::format_double(r.geotransform[3]).c_str(),
-        rfm::format_double(r.geotransform[4]).c_str(),
-        rfm::format_double(r.geotransform[5]).c_str(), r.points, r.exact_points);
-  }
+  if (json) std::printf("%s\n", rfm::ortho_result_json(r, o.output_path).c_str());
   return 0;
 }
 

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Installs what rfm needs on Debian 12 (bookworm): compilers, CMake, GDAL 3.6,
 # PROJ 9.1, Eigen 3.4, nlohmann-json, GoogleTest, clang for the fuzzers, the
-# locale definitions a test compiles a decimal-comma locale from.
+# locale definitions a test compiles a decimal-comma locale from, pybind11,
+# Python's headers, numpy and pytest for the Python module.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config git
           gdal-bin libgdal-dev libproj-dev proj-bin libeigen3-dev nlohmann-json3-dev
-          libgtest-dev googletest clang libclang-rt-14-dev python3-gdal locales)
+          libgtest-dev googletest clang libclang-rt-14-dev python3-gdal locales
+          pybind11-dev
+          python3-dev
+          python3-numpy
+          python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

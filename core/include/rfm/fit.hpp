@@ -3,6 +3,7 @@
 // and the jobs of rfm fit and rfm refine (sensor_fit, gcp_fit_job, refine_job).
 #pragma once
 
+#include "rfm/fit/fit_job_json.hpp"
 #include "rfm/fit/fit_normalization.hpp"
 #include "rfm/fit/fit_report.hpp"
 #include "rfm/fit/fit_requirements.hpp"

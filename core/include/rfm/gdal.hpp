@@ -3,4 +3,5 @@
 #pragma once
 
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
+#include "rfm/gdal/ortho_report.hpp"
 #include "rfm/gdal/orthorectify.hpp"

@@ -9,9 +9,6 @@
 namespace rfm {
 
 GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
-  if (o.outputs.empty())
-    throw Error(ErrorKind::Usage, ErrorLocation().with_option("GcpFitJobOptions.outputs"),
-                "at least one output is required");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 

@@ -8,13 +8,10 @@
 namespace rfm {
 
 RefineJobResult run_refine_job(const RefineJobOptions& o) {
-  if (o.outputs.empty() && !o.attach_image)
-    throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineJobOptions.outputs"),
-                "give an output and/or an image to attach the model to");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 
-  const RfmModel source = read_model(o.source_path);
+  const RfmModel source = o.source ? *o.source : read_model(o.source_path);
   GcpSource gcps = o.gcps;
   if (!gcps.read.image_box) gcps.read.image_box = source.image_domain();
   RefineJobResult r;

@@ -26,7 +26,6 @@ namespace {
 
 void require_complete_options(const SensorFitOptions& o) {
   if (o.model_path.empty()) usage_error("model_path", "a model is required");
-  if (o.outputs.empty()) usage_error("outputs", "at least one output is required");
   if (o.height_range && o.dem)
     usage_error("height_range", "give either a height range or a DEM for the layers, not both");
   if (!o.height_range && !o.dem && !o.check_dem)

@@ -1,6 +1,7 @@
 # fit: explicit lists; a file is part of the library only when it is named here.
 set(RFM_FIT_SOURCES
   src/fit/fit_normalization.cpp
+  src/fit/fit_job_json.cpp
   src/fit/fit_report.cpp
   src/fit/fit_requirements.cpp
   src/fit/fitted_model_finish.cpp
@@ -28,6 +29,7 @@ set(RFM_FIT_PRIVATE_HEADERS
 # The public API of fit: installed.
 set(RFM_FIT_HEADERS
   include/rfm/fit.hpp
+  include/rfm/fit/fit_job_json.hpp
   include/rfm/fit/fit_normalization.hpp
   include/rfm/fit/fit_report.hpp
   include/rfm/fit/fit_requirements.hpp

@@ -1,6 +1,7 @@
 # gdal: explicit lists; a file is part of the library only when it is named here.
 set(RFM_GDAL_SOURCES
   src/gdal/gdal_rfm_transformer.cpp
+  src/gdal/ortho_report.cpp
   src/gdal/orthorectify.cpp
 )
 # Headers of the library's own use: not installed.
@@ -10,5 +11,6 @@ set(RFM_GDAL_PRIVATE_HEADERS
 set(RFM_GDAL_HEADERS
   include/rfm/gdal.hpp
   include/rfm/gdal/gdal_rfm_transformer.hpp
+  include/rfm/gdal/ortho_report.hpp
   include/rfm/gdal/orthorectify.hpp
 )

@@ -19,7 +19,8 @@ struct GcpFitJobOptions {
   GcpSource gcps;
   /// The variant (or its choice by cross-validation) and the outlier test.
   GcpFitOptions fit;
-  std::vector<std::string> outputs;  ///< .RPB, _RPC.TXT, .json
+  /// .RPB, _RPC.TXT, .json; none: the model is only returned.
+  std::vector<std::string> outputs;
   std::optional<std::string> report_path;
   bool overwrite = false;
 };

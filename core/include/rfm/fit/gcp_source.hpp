@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "rfm/gcps/gcp_io.hpp"
@@ -15,6 +16,10 @@ struct GcpSource {
   std::string path;
   /// How reports name the file; empty: path.
   std::string name;
+  /// GCPs given in memory (e.g. arrays of a script) instead of the file:
+  /// `path` then only names them in reports and errors; `read.image_box`
+  /// bounds them as it bounds a file's points.
+  std::optional<Gcps> points;
   GcpReadOptions read;
   /// This share of the control points becomes check points (a fixed-seed
   /// shuffle: the same file gives the same split); 0: only the file's.
@@ -28,7 +33,7 @@ struct GcpSplit {
 };
 
 /// Reads the GCPs (rfm::Error naming the file, line and column for bad
-/// files), withholds check points, splits them.
+/// files) or takes the given ones, withholds check points, splits them.
 GcpSplit read_gcp_source(const GcpSource& source);
 
 }  // namespace rfm

@@ -19,10 +19,14 @@ namespace rfm {
 
 struct RefineJobOptions {
   std::string source_path;  ///< the RPC to refine: any model read_model reads
+  /// The RPC to refine, given in memory instead of read from source_path
+  /// (which then only names it).
+  std::optional<RfmModel> source;
   /// The GCPs; without an image box the source's image domain bounds them.
   GcpSource gcps;
   RefineOptions refine;
-  /// .json: the exact corrected model; .RPB, _RPC.TXT: the standard RPC.
+  /// .json: the exact corrected model; .RPB, _RPC.TXT: the standard RPC;
+  /// none: the models are only returned.
   std::vector<std::string> outputs;
   /// Also write the standard RPC where GDAL reads it for this image.
   std::optional<std::string> attach_image;

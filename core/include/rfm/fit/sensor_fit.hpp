@@ -55,6 +55,7 @@ struct SensorFitOptions {
 
   /// Model outputs, the format from the name (.RPB, _RPC.TXT, .json). A
   /// file with several images needs "{name}" in each (and in report_path).
+  /// None: the models are only returned.
   std::vector<std::string> outputs;
   std::optional<std::string> report_path;  ///< the accuracy report as JSON
   bool overwrite = false;

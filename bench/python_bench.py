@@ -1,0 +1,125 @@
+"""rfm's Python module against GDAL's Python RPC transformer and rpcm on
+numpy arrays: 1e6 random points (fixed seed) over the model's ground domain,
+one thread, interleaved (rfm, peer, rfm, peer, ...), min/median/max of the
+peer/rfm time ratios; then two threads projecting halves against one.
+
+    python3 bench/python_bench.py [MODEL] [POINTS] [PAIRS]
+
+Run it through bench/python_bench.sh, which sets OPENBLAS_NUM_THREADS=1 and
+makes a venv with rpcm. Not run by CI. Times are wall time (time.perf_counter)
+of the single call on arrays already in memory.
+"""
+import statistics
+import sys
+import threading
+import time
+
+import numpy as np
+from osgeo import gdal
+
+import rfm
+
+gdal.UseExceptions()
+
+
+def timed(f):
+    t0 = time.perf_counter()
+    r = f()
+    return time.perf_counter() - t0, r
+
+
+def interleaved(name_a, a, name_b, b, pairs):
+    ta, tb = [], []
+    for _ in range(pairs):
+        ta.append(timed(a)[0])
+        tb.append(timed(b)[0])
+    ratios = [y / x for x, y in zip(ta, tb)]
+    print(f"  {name_a:34s} median {statistics.median(ta):8.4f} s")
+    print(f"  {name_b:34s} median {statistics.median(tb):8.4f} s")
+    print(f"  ratio {name_b} / {name_a}: min {min(ratios):.3g}x  median "
+          f"{statistics.median(ratios):.3g}x  max {max(ratios):.3g}x")
+
+
+def gdal_transformer(model, **options):
+    ds = gdal.GetDriverByName("MEM").Create("", 1, 1)
+    ds.SetMetadata(model.to_gdal_metadata(), "RPC")
+    opts = ["METHOD=RPC"] + [f"{k}={v}" for k, v in options.items()]
+    return ds, gdal.Transformer(ds, None, opts)
+
+
+def main(path, n, pairs):
+    model = rfm.read(path)
+    d = model.ground_domain
+    rng = np.random.default_rng(42)
+    lon = rng.uniform(d[0], d[3], n)
+    lat = rng.uniform(d[1], d[4], n)
+    h = rng.uniform(d[2], d[5], n)
+    pts = np.column_stack([lon, lat, h])
+    print(f"model {path}, {n} points, {pairs} interleaved pairs, one thread")
+
+    print("\nground -> image (numpy arrays in, numpy arrays out)")
+    col, row = model.project(lon, lat, h)
+    ds, t = gdal_transformer(model)
+    got, ok = t.TransformPoints(1, pts)
+    g = np.asarray(got)
+    print(f"  max |rfm - GDAL| {np.max(np.hypot(g[:, 0] - col, g[:, 1] - row)):.3g} px")
+    interleaved("rfm Model.project", lambda: model.project(lon, lat, h),
+                "GDAL Transformer.TransformPoints", lambda: t.TransformPoints(1, pts), pairs)
+    try:
+        import rpcm
+    except ImportError:
+        print("  rpcm: not installed (bench/python_bench.sh makes a venv with it)")
+    else:
+        peer = rpcm.RPCModel(model.to_gdal_metadata(), dict_format="geotiff")
+        pc, pr = peer.projection(lon, lat, h)
+        # rpcm keeps RPC00B's centre convention; rfm is GDAL's corner one (+0.5).
+        print(f"  max |rfm - (rpcm + 0.5)| "
+              f"{np.max(np.hypot(np.asarray(pc) + 0.5 - col, np.asarray(pr) + 0.5 - row)):.3g} px")
+        interleaved("rfm Model.project", lambda: model.project(lon, lat, h),
+                    "rpcm RPCModel.projection", lambda: peer.projection(lon, lat, h), pairs)
+
+    print("\nimage + height -> ground at equal accuracy (forward residual, px)")
+    img = np.column_stack([col, row, h])
+    x, y, _ = model.localize(col, row, h=h)
+    c2, r2 = model.project(x, y, h)
+    rfm_err = np.nanmax(np.hypot(c2 - col, r2 - row))
+    # GDAL's threshold tightened until it is as accurate as rfm (or 1e-9).
+    for threshold in (1e-6, 1e-7, 1e-8, 1e-9):
+        ds, ti = gdal_transformer(model, RPC_PIXEL_ERROR_THRESHOLD=threshold,
+                                  RPC_MAX_ITERATIONS=100)
+        got, ok = ti.TransformPoints(0, img)
+        g = np.asarray(got)
+        c3, r3 = model.project(g[:, 0], g[:, 1], h)
+        gdal_err = np.nanmax(np.hypot(c3 - col, r3 - row))
+        if gdal_err <= max(rfm_err, 1e-9):
+            break
+    print(f"  rfm max residual {rfm_err:.3g} px; GDAL (threshold {threshold:g}) {gdal_err:.3g} px,"
+          f" {np.count_nonzero(~np.asarray(ok, bool))} failed")
+    interleaved("rfm Model.localize", lambda: model.localize(col, row, h=h),
+                "GDAL TransformPoints (inverse)", lambda: ti.TransformPoints(0, img), pairs)
+
+    print("\ntwo threads, each projecting one half, against one thread on all points")
+    half = n // 2
+
+    def two_threads():
+        ts = [threading.Thread(target=model.project, args=(lon[s], lat[s], h[s]))
+              for s in (slice(0, half), slice(half, n))]
+        for th in ts:
+            th.start()
+        for th in ts:
+            th.join()
+
+    one, two = [], []
+    for _ in range(pairs):
+        one.append(timed(lambda: model.project(lon, lat, h))[0])
+        two.append(timed(two_threads)[0])
+    s = [a / b for a, b in zip(one, two)]
+    print(f"  speed-up one / two threads: min {min(s):.3g}x  median {statistics.median(s):.3g}x"
+          f"  max {max(s):.3g}x (wall time; needs two idle cores)")
+
+
+if __name__ == "__main__":
+    default = f"{__file__.rsplit('/', 2)[0]}/../shared/data/rpc/shareloc/wv3_20.NTF"
+    path = sys.argv[1] if len(sys.argv) > 1 else default
+    main(path, int(float(sys.argv[2])) if len(sys.argv) > 2 else 1_000_000,
+         int(sys.argv[3]) if len(sys.argv) > 3 else 5)

@@ -1,0 +1,18 @@
+#include "rfm/gdal/ortho_report.hpp"
+
+#include "rfm/util/json_text.hpp"
+#include "rfm/util/number_text.hpp"
+
+namespace rfm {
+
+std::string ortho_result_json(const OrthoResult& r, const std::string& output_path) {
+  std::string gt;
+  for (std::size_t i = 0; i < r.geotransform.size(); ++i)
+    gt += (i ? ", " : "") + format_double(r.geotransform[i]);
+  return "{\"output\": " + json_quoted(output_path) + ", \"width\": " + std::to_string(r.width) +
+         ", \"height\": " + std::to_string(r.height) + ", \"geotransform\": [" + gt +
+         "], \"points\": " + std::to_string(r.points) +
+         ", \"exact_points\": " + std::to_string(r.exact_points) + "}";
+}
+
+}  // namespace rfm
