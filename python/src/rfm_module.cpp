@@ -374,7 +374,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("source_path", &rfm::RefineJobOptions::source_path)
       .def_property(
           "source", [](const rfm::RefineJobOptions&) -> py::object { return py::none(); },
-          [](rfm::RefineJobOptions& o, const Model& m) { o.source = m.model(); })
+          [](rfm::RefineJobOptions& o, const Model& model) { o.source = model.model(); })
       .def_readwrite("gcps", &rfm::RefineJobOptions::gcps)
       .def_readwrite("refine", &rfm::RefineJobOptions::refine)
       .def_readwrite("outputs", &rfm::RefineJobOptions::outputs)

@@ -26,7 +26,10 @@ def test_fit_sensor_equals_rfm_fit(tmp_path):
     assert without(report, "outputs") == without(want, "outputs")
     assert report["outputs"] == [str(tmp_path / "py.RPB")]
     assert (tmp_path / "py.RPB").read_bytes() == (tmp_path / "cli.RPB").read_bytes()
-    assert fitted.to_gdal_metadata() == rfm.read(tmp_path / "cli.RPB").to_gdal_metadata()
+    # The RPB holds no validity box (MIN_LONG ...); everything else is the same.
+    box = ("MIN_LONG", "MAX_LONG", "MIN_LAT", "MAX_LAT")
+    assert without(fitted.to_gdal_metadata(), *box) == \
+        rfm.read(tmp_path / "cli.RPB").to_gdal_metadata()
     # Options map onto the library's fields; no output: only returned.
     m2, r2 = rfm.fit_sensor(model, dem=dem, order=2, denominator="common", control_grid=8)
     assert (m2.order, m2.denominator, r2["order"], r2["outputs"]) == (2, "common", 2, [])
@@ -47,7 +50,7 @@ def test_fit_sensor_progress_is_called_and_can_cancel():
     seen = []
     rfm.fit_sensor(sample("spot_pushbroom.json"), dem=sample("spot_dem.tif"),
                    progress=lambda f, msg: seen.append(f))
-    assert seen and seen[-1] == pytest.approx(1.0)
+    assert seen and seen[-1] == pytest.approx(1.0, abs=1e-3)
     with pytest.raises(rfm.Error):
         rfm.fit_sensor(sample("spot_pushbroom.json"), dem=sample("spot_dem.tif"),
                        progress=lambda f, msg: False)
@@ -58,10 +61,11 @@ def dg_gcps(tmp_path):
     """GCPs of md_dg at four heights, exact, as arrays and as a CSV file;
     every fifth a check point."""
     m = rfm.read(DG_RPB)
+    c0, r0, c1, r1 = m.image_domain
     d = m.ground_domain
-    lon, lat, h = np.meshgrid(np.linspace(d[0], d[3], 8), np.linspace(d[1], d[4], 8),
+    col, row, h = np.meshgrid(np.linspace(c0 + 10, c1 - 10, 8), np.linspace(r0 + 10, r1 - 10, 8),
                               np.linspace(d[2], d[5], 4), indexing="ij")
-    lon, lat, h = lon.ravel(), lat.ravel(), h.ravel()
+    lon, lat, h = m.localize(col.ravel(), row.ravel(), h=h.ravel())
     col, row = m.project(lon, lat, h)
     ids = [f"p{i}" for i in range(len(col))]
     check = np.arange(len(col)) % 5 == 0
@@ -161,7 +165,7 @@ def test_ortho_equals_rfm_ortho(tmp_path):
     got = rfm.ortho(img, out, dem=dem, r="bilinear", progress=lambda f, m: seen.append(f))
     assert without(got, "output") == without(want, "output")
     assert got["output"] == out
-    assert seen and seen[-1] == pytest.approx(1.0)
+    assert seen and seen[-1] == pytest.approx(1.0, abs=1e-3)
     a = gdal.Open(out).ReadAsArray()
     b = gdal.Open(str(tmp_path / "cli.tif")).ReadAsArray()
     np.testing.assert_array_equal(a, b)

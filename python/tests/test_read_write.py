@@ -45,7 +45,7 @@ def test_properties(dg):
     assert dg.order == 3
     assert dg.denominator == "separate"
     assert dg.source_path == DG_RPB
-    assert dg.source_format == info["source_format"]
+    assert dg.source_format == info["source"]["format"] == "RPB"
     assert dg.is_plain_rpc00b
     assert "md_dg.RPB" in repr(dg)
     assert "md_dg.RPB" in str(dg)
