@@ -6,8 +6,11 @@ peer/rfm time ratios; then two threads projecting halves against one.
     python3 bench/python_bench.py [MODEL] [POINTS] [PAIRS]
 
 Run it through bench/python_bench.sh, which sets OPENBLAS_NUM_THREADS=1 and
-makes a venv with rpcm. Not run by CI. Times are wall time (time.perf_counter)
-of the single call on arrays already in memory.
+makes a venv with rpcm. Not run by CI. One-thread times are the calling
+thread's CPU time (time.thread_time: the build machine is shared, and wall
+time would include waiting for a core) of one call on arrays already in
+memory; the two-thread line is wall time (time.perf_counter), which needs
+two idle cores to mean anything.
 """
 import statistics
 import sys
@@ -22,10 +25,10 @@ import rfm
 gdal.UseExceptions()
 
 
-def timed(f):
-    t0 = time.perf_counter()
+def timed(f, clock=time.thread_time):
+    t0 = clock()
     r = f()
-    return time.perf_counter() - t0, r
+    return clock() - t0, r
 
 
 def interleaved(name_a, a, name_b, b, pairs):
@@ -111,8 +114,8 @@ def main(path, n, pairs):
 
     one, two = [], []
     for _ in range(pairs):
-        one.append(timed(lambda: model.project(lon, lat, h))[0])
-        two.append(timed(two_threads)[0])
+        one.append(timed(lambda: model.project(lon, lat, h), time.perf_counter)[0])
+        two.append(timed(two_threads, time.perf_counter)[0])
     s = [a / b for a, b in zip(one, two)]
     print(f"  speed-up one / two threads: min {min(s):.3g}x  median {statistics.median(s):.3g}x"
           f"  max {max(s):.3g}x (wall time; needs two idle cores)")

@@ -37,9 +37,24 @@ if(RFM_PYTHON_WHEEL)
   install(FILES $<TARGET_FILE:rfmcore> DESTINATION rfm RENAME librfmcore.so.0 COMPONENT python)
   install(FILES ${RFM_PYTHON_FILES} DESTINATION rfm COMPONENT python)
 else()
-  set(RFM_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
+  # The interpreter's site-packages, relative to the install prefix when it
+  # lies under it (Debian: /usr/local/lib/python3.X/dist-packages), so that
+  # `cmake --install build --prefix P` stays inside P.
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                          "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE rfm_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  file(RELATIVE_PATH rfm_platlib_rel "${CMAKE_INSTALL_PREFIX}" "${rfm_platlib}")
+  if(rfm_platlib_rel MATCHES "^\\.\\.")
+    set(rfm_platlib_rel "${rfm_platlib}")
+  endif()
+  set(RFM_PYTHON_INSTALL_DIR "${rfm_platlib_rel}" CACHE PATH
       "Where cmake --install puts the package rfm (default: the interpreter's site-packages)")
-  set_target_properties(rfm_python PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+  if(IS_ABSOLUTE "${RFM_PYTHON_INSTALL_DIR}")
+    set_target_properties(rfm_python PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+  else()
+    file(RELATIVE_PATH rfm_to_lib "/${RFM_PYTHON_INSTALL_DIR}/rfm" "/${CMAKE_INSTALL_LIBDIR}")
+    set_target_properties(rfm_python PROPERTIES INSTALL_RPATH "$ORIGIN/${rfm_to_lib}")
+  endif()
   install(TARGETS rfm_python LIBRARY DESTINATION ${RFM_PYTHON_INSTALL_DIR}/rfm)
   install(FILES ${RFM_PYTHON_FILES} DESTINATION ${RFM_PYTHON_INSTALL_DIR}/rfm)
 endif()
