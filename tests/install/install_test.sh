@@ -17,4 +17,12 @@ test -f "$tmp/prefix/include/rfm/version.hpp"
 # Private headers stay inside the library.
 ! test -e "$tmp/prefix/include/rfm/formats/rpb_format.hpp"
 ! test -e "$tmp/prefix/include/rfm/util/proj_handles.hpp"
+# The Python module, when built, lands in the prefix's site-packages and
+# finds the installed core library.
+for pkg in "$tmp"/prefix/lib/python3*/*-packages/rfm; do
+  [ -d "$pkg" ] || continue
+  py=$(PYTHONPATH=$(dirname "$pkg") /usr/bin/python3 -c \
+    "import rfm; c, r = rfm.read('$rpb').project(12.5798, 41.8791, 95); print(f'{c:.6f} {r:.6f}')")
+  [ "$py" = "$want" ] || { echo "installed Python module printed '$py', rfm '$want'"; exit 1; }
+done
 echo "install ok: $got"
