@@ -188,7 +188,7 @@ class Model:
         >>> col, row = m.project(lon_grid, lat_grid, 95.0)
         """
         shape, scalar, (x, y, z) = _arrays(lon, lat, h)
-        col, row, status = self._m.project(x, y, z)
+        col, row, status = self._m.project(x, y, z, return_status)
         out = _shaped(shape, scalar, col, row, status) if return_status else \
             _shaped(shape, scalar, col, row)
         return out

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -81,34 +82,43 @@ Array new_array(std::size_t n) {
   return Array(static_cast<py::ssize_t>(n));
 }
 
+/// Points per batch call: the NaN pass then reads what the kernel has just
+/// written while it is still in cache.
+constexpr std::size_t kChunk = 4096;
+
 /// (col, row, status): status 0 where the point was computed, 1 where a
-/// denominator is zero or the transformer failed (NaN there).
-py::tuple project(Model& self, const Array& lon, const Array& lat, const Array& h) {
+/// denominator is zero or the transformer failed (NaN there); status is None
+/// unless asked for.
+py::tuple project(Model& self, const Array& lon, const Array& lat, const Array& h,
+                  bool want_status) {
   const std::size_t n = common_size({&lon, &lat, &h});
   Array col = new_array(n), row = new_array(n);
-  py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(n));
+  py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(want_status ? n : 0));
   const double *x = lon.data(), *y = lat.data(), *z = h.data();
   double *c = col.mutable_data(), *r = row.mutable_data();
-  std::uint8_t* s = status.mutable_data();
+  std::uint8_t* s = want_status ? status.mutable_data() : nullptr;
   if (self.plain()) {
     const rfm::RfmModel& m = self.model();
     py::gil_scoped_release release;
-    rfm::ground_to_image(m, n, x, y, z, c, r);
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool ok = std::isfinite(c[i]) && std::isfinite(r[i]);
-      s[i] = ok ? 0 : 1;
-      if (!ok) c[i] = r[i] = NAN;
+    for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
+      const std::size_t len = std::min(kChunk, n - i0);
+      rfm::ground_to_image(m, len, x + i0, y + i0, z + i0, c + i0, r + i0);
+      for (std::size_t i = i0; i < i0 + len; ++i) {
+        const bool ok = std::isfinite(c[i]) && std::isfinite(r[i]);
+        if (s) s[i] = ok ? 0 : 1;
+        if (!ok) c[i] = r[i] = NAN;
+      }
     }
   } else {
     const rfm::RfmTransformer& t = self.transformer();
     py::gil_scoped_release release;
     for (std::size_t i = 0; i < n; ++i) {
       const bool ok = t.ground_to_image_at(x[i], y[i], z[i], c[i], r[i]);
-      s[i] = ok ? 0 : 1;
+      if (s) s[i] = ok ? 0 : 1;
       if (!ok) c[i] = r[i] = NAN;
     }
   }
-  return py::make_tuple(col, row, status);
+  return py::make_tuple(col, row, want_status ? py::object(status) : py::none());
 }
 
 /// (lon, lat, h, status) at given heights: status is rfm::InverseStatus (0 =

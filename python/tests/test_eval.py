@@ -203,7 +203,7 @@ def test_the_gil_is_released(dg, call):
     def work():
         started.set()
         if call == "project":
-            dg._m.project(lon, lat, hgt)
+            dg._m.project(lon, lat, hgt, False)
         else:
             dg._m.localize(px, px, hgt)
         seen.append(counter[0])
