@@ -102,6 +102,19 @@ class Model:
         """
         return cls(_rfm.Model.from_gdal_metadata(dict(metadata), name))
 
+    @classmethod
+    def from_json(cls, text: str, name: str = "JSON text") -> "Model":
+        """A model from rfm's JSON text (docs/model-json.md), e.g. :meth:`to_json`'s."""
+        return cls(_rfm.Model.from_json(text, name))
+
+    def to_json(self) -> str:
+        """The text :meth:`write` writes to NAME.json: everything the model holds.
+
+        Models also pickle (through this text, with their source path), so they
+        can go to a ``ProcessPoolExecutor`` or a Dask cluster.
+        """
+        return self._m.to_json()
+
     def to_gdal_metadata(self) -> Dict[str, str]:
         """The dict ``ds.SetMetadata(md, "RPC")`` takes (numbers round-trip exactly).
 

@@ -547,6 +547,27 @@ PYBIND11_MODULE(_rfm, m) {
             return Model(std::move(model));
           },
           py::arg("metadata"), py::arg("name") = "GDAL RPC metadata")
+      .def_static(
+          "from_json",
+          [](const std::string& text, const std::string& name) {
+            rfm::RfmModel model = rfm::model_from_json(text, name);
+            model.source_format = "JSON";
+            return Model(std::move(model));
+          },
+          py::arg("text"), py::arg("name") = "JSON text")
+      .def("to_json", [](const Model& self) { return rfm::model_to_json(self.model()); })
+      .def(py::pickle(
+          [](const Model& self) {
+            const rfm::RfmModel& model = self.model();
+            return py::make_tuple(rfm::model_to_json(model), model.source_path,
+                                  model.source_format);
+          },
+          [](const py::tuple& t) {
+            rfm::RfmModel model = rfm::model_from_json(t[0].cast<std::string>(), "pickled model");
+            model.source_path = t[1].cast<std::string>();
+            model.source_format = t[2].cast<std::string>();
+            return Model(std::move(model));
+          }))
       .def("to_gdal_metadata",
            [](const Model& self) {
              if (!self.plain())

@@ -172,3 +172,32 @@ def test_footprint_corners_are_the_cli_footprint(dg):
         assert np.allclose(corners, info["footprint"][level]["corners"], atol=1e-9, rtol=0)
     fp2 = dg.footprint(100.0)
     assert len(fp2["features"]) == 1 and fp2["features"][0]["properties"]["failed"] == 0
+
+
+@pytest.mark.parametrize("path", [DG_RPB, str(ORTHO_DIR / "ortho_affine.json")])
+def test_json_text_and_pickle_keep_the_model(path, tmp_path):
+    import pickle
+    m = rfm.read(path)
+    m.write(tmp_path / "m.json")
+    assert m.to_json() == (tmp_path / "m.json").read_text()
+    back = rfm.Model.from_json(m.to_json())
+    p = pickle.loads(pickle.dumps(m))
+    assert (p.source_path, p.source_format) == (m.source_path, m.source_format)
+    lon, lat, h = np.meshgrid(np.linspace(*m.ground_domain[0::3], 4),
+                              np.linspace(*m.ground_domain[1::3], 4), 100.0)
+    for other in (back, p):
+        assert other.to_json() == m.to_json()
+        np.testing.assert_array_equal(other.project(lon, lat, h)[0], m.project(lon, lat, h)[0])
+    with pytest.raises(rfm.NotAModelError) as e:
+        rfm.Model.from_json("{}", name="empty")
+    assert e.value.file == "empty"
+
+
+def test_a_process_pool_takes_models():
+    import concurrent.futures
+    import multiprocessing
+    m = rfm.read(DG_RPB)
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=ctx) as pool:
+        got = pool.submit(rfm.Model.project, m, 12.5798, 41.8791, 95.0).result()
+    assert got == m.project(12.5798, 41.8791, 95.0)

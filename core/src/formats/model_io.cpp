@@ -252,4 +252,14 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
   write_file_atomically(dest, content, overwrite);
 }
 
+std::string model_to_json(const RfmModel& model) {
+  return format_json_model(model);
+}
+
+RfmModel model_from_json(const std::string& text, const ErrorLocation& where) {
+  RfmModel m = parse_json_model(text, where);
+  m.validate(where);
+  return m;
+}
+
 }  // namespace rfm

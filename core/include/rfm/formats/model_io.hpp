@@ -37,4 +37,11 @@ ModelFormat format_for_destination(const std::string& dest);
 /// ErrorKind::Unsupported.
 void write_model(const RfmModel& model, const std::string& dest, bool overwrite);
 
+/// The model as the text write_model writes to NAME.json (docs/model-json.md),
+/// for front ends that keep models in memory (the Python module pickles
+/// models this way); the source path and format are not part of it.
+std::string model_to_json(const RfmModel& model);
+/// A model from that text, validated; errors name `where`.
+RfmModel model_from_json(const std::string& text, const ErrorLocation& where);
+
 }  // namespace rfm
