@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks the layering of the core library against core/layers.txt.
 
-Every #include in core/, converter/ and plugin/ is classified by the concept
+Every #include in core/, converter/, plugin/ and python/src/ is classified by the concept
 it points to. The check fails when
   - a core file includes a concept of a higher rank, or a peer of equal rank
     (peers are independent of each other);
@@ -126,7 +126,8 @@ def main():
     problems = []
     for base, kind in ((CORE_INC, 'public'), (CORE_SRC, 'private'),
                        (os.path.join(ROOT, 'converter'), 'front'),
-                       (os.path.join(ROOT, 'plugin'), 'front')):
+                       (os.path.join(ROOT, 'plugin'), 'front'),
+                       (os.path.join(ROOT, 'python', 'src'), 'front')):
         for dirpath, _, names in os.walk(base):
             for name in sorted(names):
                 if name.endswith(('.hpp', '.cpp', '.h')):
