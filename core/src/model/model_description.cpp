@@ -17,8 +17,8 @@ namespace {
 // Smallest denominator over a dense grid of the domain, relative to its
 // value at the centre: below 0 the denominator changes sign (the model has a
 // pole inside its own domain), near 0 it comes close to one.
-void denominator_ratios(const RfmModel& m, double& line_ratio, double& samp_ratio) {
-  const GroundBox b = m.ground_domain();
+void denominator_ratios(const RfmModel& m, const GroundBox& b, double& line_ratio,
+                        double& samp_ratio) {
   double line_c = 0.0, samp_c = 0.0;
   denominators_at(m, {m.norm.lon_off, m.norm.lat_off, m.norm.height_off}, line_c, samp_c);
   line_ratio = samp_ratio = 1.0;
@@ -42,14 +42,48 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+// A validity box that encloses no area, such as the all-zero MIN/MAX
+// LAT/LONG some writers put in (GDAL autotest test_transformer_14).
+bool degenerate(const GroundBox& b) {
+  return !(b.max_lon > b.min_lon) || !(b.max_lat > b.min_lat);
+}
+
+GroundBox normalization_box(const RfmModel& m) {
+  RfmModel plain = m;
+  plain.ground_validity.reset();
+  return plain.ground_domain();
+}
+
 }  // namespace
 
-ModelDescription describe_model(const RfmModel& m) {
+const char* to_string(ModelDescription::FootprintImage from) {
+  switch (from) {
+    case ModelDescription::FootprintImage::Image:
+      return "image";
+    case ModelDescription::FootprintImage::Validity:
+      return "image validity box";
+    case ModelDescription::FootprintImage::Normalization:
+      return "normalization box";
+  }
+  return "unknown";
+}
+
+ModelDescription describe_model(const RfmModel& m, const std::optional<ImageBox>& image) {
   ModelDescription d;
   d.order = m.order();
   d.denominator = m.denominator();
   d.norm = m.norm;
   d.ground_domain = m.ground_domain();
+  if (m.ground_validity && degenerate(*m.ground_validity)) {
+    d.degenerate_validity_box = true;
+    d.ground_domain = normalization_box(m);
+    const GroundBox& v = *m.ground_validity;
+    d.warnings.push_back("the validity box (MIN_LONG " + format_double(v.min_lon) + ", MAX_LONG " +
+                         format_double(v.max_lon) + ", MIN_LAT " + format_double(v.min_lat) +
+                         ", MAX_LAT " + format_double(v.max_lat) +
+                         ") encloses no area: it is ignored, the domain shown is the "
+                         "normalization box (offset +- scale)");
+  }
   d.image_domain = m.image_domain();
   d.err_bias = m.err_bias;
   d.err_rand = m.err_rand;
@@ -58,30 +92,39 @@ ModelDescription describe_model(const RfmModel& m) {
   d.affine_correction = m.affine_correction;
   d.ground_crs = m.ground_crs;
   d.has_inverse = m.inverse.has_value();
-  if (!is_plain_rpc00b(m))
+  if (!m.ground_crs.empty())
     d.warnings.push_back(
-        "the footprint is that of the plain RFM, in its own ground coordinates: the affine "
-        "correction and the ground CRS are applied by rfm eval, rfm ortho and the GDAL plugin");
+        "the footprint is in the model's ground CRS (" + m.ground_crs +
+        "), not in WGS 84 lon/lat; rfm eval, rfm ortho and the GDAL plugin convert it");
 
-  const ImageToGround inverse(m);
-  const ImageBox& ib = d.image_domain;
-  const std::array<ImagePoint, 4> corners = {
-      ImagePoint{ib.min_col, ib.min_row}, ImagePoint{ib.max_col, ib.min_row},
-      ImagePoint{ib.max_col, ib.max_row}, ImagePoint{ib.min_col, ib.max_row}};
+  if (image) {
+    d.footprint_from = ModelDescription::FootprintImage::Image;
+    d.footprint_image = *image;
+  } else if (m.image_validity) {
+    d.footprint_from = ModelDescription::FootprintImage::Validity;
+    d.footprint_image = *m.image_validity;
+  } else {
+    RfmModel plain = m;
+    plain.image_validity.reset();
+    d.footprint_image = plain.image_domain();
+  }
+  d.footprints = image_footprint(m, d.footprint_image,
+                                 {d.ground_domain.min_height, d.ground_domain.max_height});
+  static const char* const kCorner[4] = {"top-left", "top-right", "bottom-right", "bottom-left"};
   for (int c = 0; c < 4; ++c) {
-    const InverseResult lo = inverse.solve(corners[c], d.ground_domain.min_height);
-    const InverseResult hi = inverse.solve(corners[c], d.ground_domain.max_height);
-    d.footprint_low[c] = lo.ground;
-    d.footprint_low_ok[c] = lo.ok();
-    d.footprint_high[c] = hi.ground;
-    d.footprint_high_ok[c] = hi.ok();
-    if (!lo.ok() || !hi.ok())
-      d.warnings.push_back("image corner " + std::to_string(c + 1) +
-                           " has no ground position at the domain's lowest or highest height (" +
-                           to_string(lo.ok() ? hi.status : lo.status) + ")");
+    const Footprint &lo = d.footprints[0], &hi = d.footprints[1];
+    d.footprint_low[c] = lo.ground[c];
+    d.footprint_low_ok[c] = lo.corner_ok(c);
+    d.footprint_high[c] = hi.ground[c];
+    d.footprint_high_ok[c] = hi.corner_ok(c);
+    if (!lo.corner_ok(c) || !hi.corner_ok(c))
+      d.warnings.push_back(std::string("the image's ") + kCorner[c] +
+                           " corner has no ground position at the domain's lowest or highest "
+                           "height (" +
+                           to_string(lo.corner_ok(c) ? hi.status[c] : lo.status[c]) + ")");
   }
 
-  denominator_ratios(m, d.line_den_min_ratio, d.samp_den_min_ratio);
+  denominator_ratios(m, d.ground_domain, d.line_den_min_ratio, d.samp_den_min_ratio);
   for (const auto& [name, ratio] :
        {std::pair{"line", d.line_den_min_ratio}, std::pair{"sample", d.samp_den_min_ratio}}) {
     if (ratio <= 0.0)
@@ -131,7 +174,11 @@ std::string description_to_text(const ModelDescription& d) {
   for (int level = 0; level < 2; ++level) {
     const auto& fp = level == 0 ? d.footprint_low : d.footprint_high;
     const auto& ok = level == 0 ? d.footprint_low_ok : d.footprint_high_ok;
-    o << "Footprint at " << fixed(level == 0 ? g.min_height : g.max_height, 2) << " m:\n";
+    const ImageBox& fb = d.footprint_image;
+    o << "Footprint of the " << to_string(d.footprint_from) << " (col " << fixed(fb.min_col, 3)
+      << " .. " << fixed(fb.max_col, 3) << ", row " << fixed(fb.min_row, 3) << " .. "
+      << fixed(fb.max_row, 3) << ") at " << fixed(level == 0 ? g.min_height : g.max_height, 2)
+      << " m:\n";
     for (int c = 0; c < 4; ++c) {
       o << "  " << kCorner[c] << ": ";
       if (ok[c])
@@ -177,6 +224,13 @@ std::string description_to_json(const ModelDescription& d) {
     j["footprint"][level == 0 ? "low" : "high"] = {
         {"height", level == 0 ? g.min_height : g.max_height}, {"corners", corners}};
   }
+  const ImageBox& fb = d.footprint_image;
+  j["footprint"]["from"] = to_string(d.footprint_from);
+  j["footprint"]["image_box"] = {{"min_col", fb.min_col},
+                                 {"max_col", fb.max_col},
+                                 {"min_row", fb.min_row},
+                                 {"max_row", fb.max_row}};
+  j["degenerate_validity_box"] = d.degenerate_validity_box;
   j["err_bias"] = d.err_bias < 0 ? json(nullptr) : json(d.err_bias);
   j["err_rand"] = d.err_rand < 0 ? json(nullptr) : json(d.err_rand);
   j["denominator_min_ratio"] = {{"line", d.line_den_min_ratio}, {"sample", d.samp_den_min_ratio}};

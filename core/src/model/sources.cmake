@@ -1,5 +1,7 @@
 # model: explicit lists; a file is part of the library only when it is named here.
 set(RFM_MODEL_SOURCES
+  src/model/footprint.cpp
+  src/model/footprint_geojson.cpp
   src/model/ground_to_image.cpp
   src/model/image_to_ground.cpp
   src/model/inverse_rfm.cpp
@@ -15,6 +17,8 @@ set(RFM_MODEL_HEADERS
   include/rfm/model.hpp
   include/rfm/model/affine_correction.hpp
   include/rfm/model/fit_point.hpp
+  include/rfm/model/footprint.hpp
+  include/rfm/model/footprint_geojson.hpp
   include/rfm/model/ground_to_image.hpp
   include/rfm/model/image_to_ground.hpp
   include/rfm/model/inverse_rfm.hpp

@@ -92,15 +92,73 @@ int scan_steps(const Dem& dem, const IntersectionOptions& options, const RayPoin
 }
 
 // The first pair of scan points, from above, with the line of sight above
-// the terrain at `upper` and on or below it at `lower`.
+// the terrain at `upper` and on or below it at `lower`. `on_border` instead
+// marks a crossing found on the border of the DEM's valid data itself
+// (`upper` is then the result).
 struct Bracket {
   RayPoint upper, lower;
+  bool on_border = false;
 };
 
+// Bisection steps between a valid and an invalid scan point: 2^-48 of a
+// half-pixel step is far below the refinement's tolerances.
+constexpr int kBorderBisections = 48;
+
+// The line of sight leaves the DEM's valid data between `inside` (valid,
+// above the terrain) and `outside` (invalid): bisects towards the last valid
+// point, stopping early at a valid point on or below the terrain (a bracket
+// with `inside`). Without one, the last valid point is a crossing only when
+// it meets the terrain to `tol` metres. False when there is no crossing or
+// an inverse fails (`failed` set).
+bool bracket_at_exit(LineOfSight& line, RayPoint inside, RayPoint outside, double tol,
+                     Bracket& bracket, bool& failed) {
+  for (int i = 0; i < kBorderBisections; ++i) {
+    const RayPoint mid = line.at(0.5 * (inside.h + outside.h));
+    if (!mid.inverse.ok()) return !(failed = true);
+    if (!mid.valid()) {
+      outside = mid;
+    } else if (mid.f() > 0.0) {
+      inside = mid;
+    } else {
+      bracket = {inside, mid, false};
+      return true;
+    }
+  }
+  if (std::fabs(inside.f()) > tol) return false;
+  bracket = {inside, inside, true};
+  return true;
+}
+
+// The line of sight enters the DEM's valid data between `outside` (invalid)
+// and `inside` (valid, on or below the terrain): bisects towards the first
+// valid point, stopping early at a valid point above the terrain (a bracket
+// with `inside`). Without one, the first valid point is a crossing only when
+// it meets the terrain to `tol` metres.
+bool bracket_at_entry(LineOfSight& line, RayPoint outside, RayPoint inside, double tol,
+                      Bracket& bracket, bool& failed) {
+  for (int i = 0; i < kBorderBisections; ++i) {
+    const RayPoint mid = line.at(0.5 * (outside.h + inside.h));
+    if (!mid.inverse.ok()) return !(failed = true);
+    if (!mid.valid()) {
+      outside = mid;
+    } else if (mid.f() <= 0.0) {
+      inside = mid;
+    } else {
+      bracket = {mid, inside, false};
+      return true;
+    }
+  }
+  if (std::fabs(inside.f()) > tol) return false;
+  bracket = {inside, inside, true};
+  return true;
+}
+
 // Scans down from `upper` (at top) to `lowest` (at bottom) in `steps`
-// steps. Converged when a bracket is found, else why not.
+// steps. Converged when a bracket is found, else why not. A step with one
+// end outside the valid data is bisected to the border, so that a crossing
+// between the last (or first) valid point and the border is not skipped.
 IntersectionStatus find_bracket(LineOfSight& line, const RayPoint& upper, const RayPoint& lowest,
-                                int steps, Bracket& bracket) {
+                                int steps, double border_tol, Bracket& bracket) {
   const double top = upper.h, bottom = lowest.h;
   bool saw_valid = upper.valid(), saw_nodata = upper.terrain.status == DemStatus::NoData;
   RayPoint prev = upper;
@@ -110,10 +168,21 @@ IntersectionStatus find_bracket(LineOfSight& line, const RayPoint& upper, const 
     if (!cur.inverse.ok()) return IntersectionStatus::InverseFailed;
     saw_valid = saw_valid || cur.valid();
     saw_nodata = saw_nodata || cur.terrain.status == DemStatus::NoData;
-    if (prev.valid() && cur.valid() && prev.f() > 0.0 && cur.f() <= 0.0) {
-      bracket = {prev, cur};
-      return IntersectionStatus::Converged;
+    bool failed = false;
+    if (prev.valid() && cur.valid()) {
+      if (prev.f() > 0.0 && cur.f() <= 0.0) {
+        bracket = {prev, cur, false};
+        return IntersectionStatus::Converged;
+      }
+    } else if (prev.valid() && prev.f() > 0.0) {
+      if (bracket_at_exit(line, prev, cur, border_tol, bracket, failed))
+        return IntersectionStatus::Converged;
+    } else if (cur.valid() && cur.f() <= 0.0 && !prev.valid()) {
+      if (bracket_at_entry(line, prev, cur, border_tol, bracket, failed))
+        return IntersectionStatus::Converged;
     }
+    if (failed) return IntersectionStatus::InverseFailed;
+    line.start_from(cur.ground);  // the bisections moved the warm start
     prev = cur;
   }
   return saw_nodata  ? IntersectionStatus::NoData
@@ -211,13 +280,16 @@ IntersectionResult DemIntersector::intersect(const ImagePoint& image) const {
   const int steps = scan_steps(dem_, options_, upper, lowest);
   line.start_from(upper.ground);
   Bracket bracket;
-  const IntersectionStatus scanned = find_bracket(line, upper, lowest, steps, bracket);
+  const IntersectionStatus scanned =
+      find_bracket(line, upper, lowest, steps, options_.height_tolerance_m, bracket);
   if (scanned != IntersectionStatus::Converged) return failed(scanned);
 
-  const double tol = refinement_tolerance(inverse_, options_, bracket.upper.ground);
-  RayPoint best;
-  if (!refine(line, bracket, tol, options_.max_refinement_iterations, best))
-    return failed(IntersectionStatus::InverseFailed);
+  RayPoint best = bracket.upper;
+  if (!bracket.on_border) {
+    const double tol = refinement_tolerance(inverse_, options_, bracket.upper.ground);
+    if (!refine(line, bracket, tol, options_.max_refinement_iterations, best))
+      return failed(IntersectionStatus::InverseFailed);
+  }
   res.residual_px = best.inverse.residual_px;
   res.height_error_m = best.f();
   if (!(std::fabs(best.f()) <= options_.height_tolerance_m))

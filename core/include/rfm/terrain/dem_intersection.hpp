@@ -4,7 +4,11 @@
 // above, where it meets the DEM (the visible surface):
 //   1. scan down from above the DEM's highest height to below its lowest, in
 //      steps that move the line of sight by at most half a DEM pixel, until
-//      h - DEM(lon(h), lat(h)) changes sign;
+//      h - DEM(lon(h), lat(h)) changes sign; a step with one end where the
+//      DEM has no valid height (outside it, or no data) is bisected to the
+//      border of the valid data, so a crossing between the last valid scan
+//      point and the border is found too (and one at the border itself only
+//      when the height matches there to `height_tolerance_m`);
 //   2. refine the bracket (Illinois regula falsi) until the height matches the
 //      DEM to `height_tolerance_m` and to the inverse's pixel tolerance (1e-9
 //      px by default) through d(col,row)/dh; every point of the curve is an
