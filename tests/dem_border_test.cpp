@@ -6,6 +6,7 @@
 // to convergence) is the oracle where it converges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -69,9 +70,19 @@ constexpr double kPx = 1.0 / 1200.0;
 constexpr double kWest = -108.25, kEast = -108.0, kNorth = 39.3;
 const std::array<double, 6> kGt = {kWest, kPx, 0.0, kNorth, 0.0, -kPx};
 
-// Rolling terrain between about 30 and 130 m (the RPC's height range).
+// Rolling terrain between about 30 and 130 m (the RPC's height range). In
+// the outer half pixel of a border a sampler has no cell beyond the edge:
+// rfm holds the edge column's bilinear value; GDAL 3.6.2 gives, at the east
+// border, heights up to 0.07 m off that where the terrain slopes in latitude
+// (as if it took the nearest cell there). So that both describe the same
+// surface and their crossings can be compared up to the border, the terrain
+// is constant in longitude over the two outermost columns of the east and
+// west borders, and flat altogether along the east border (the latitude
+// term fades out over the 20 pixels before it).
 double hills(double lon, double lat) {
-  return 80.0 + 30.0 * std::sin((lon + 108.1) * 40.0) + 20.0 * std::cos((lat - 39.2) * 50.0);
+  const double l = std::min(std::max(lon, kWest + 2.0 * kPx), kEast - 2.0 * kPx);
+  const double fade = std::min(1.0, (kEast - 2.0 * kPx - l) / (20.0 * kPx));
+  return 80.0 + 30.0 * std::sin((l + 108.1) * 40.0) + 20.0 * fade * std::cos((lat - 39.2) * 50.0);
 }
 
 struct BorderCase {

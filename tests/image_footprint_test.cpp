@@ -49,7 +49,8 @@ double signed_area2(const json& ring) {
 // `rfm info --geojson IMAGE`: one Polygon per height, closed, counter-
 // clockwise, whose vertices are GDAL's RPC transformer applied to the image
 // corners (0,0), (w,0), (w,h), (0,h) at that height, within 1 m (in fact far
-// closer: both iterate to convergence). Returns the largest difference.
+// closer: both iterate to convergence; GDAL 3.6's iteration does not always
+// reach 1e-9 px, 1e-6 px it does). Returns the largest difference.
 double check_image_geojson(const std::string& image, int width, int height) {
   int rc = -1;
   const std::string out = test::stdout_of(test::kCli + " info --geojson '" + image + "'", &rc);
@@ -59,7 +60,7 @@ double check_image_geojson(const std::string& image, int width, int height) {
   const json& features = fc["features"];
   EXPECT_EQ(features.size(), 2u);
   const KeyValues kv = test::gdal_rpc_domain(image);
-  const test::GdalRpcOracle gdal(kv, {"RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"});
+  const test::GdalRpcOracle gdal(kv, {"RPC_PIXEL_ERROR_THRESHOLD=1e-6", "RPC_MAX_ITERATIONS=100"});
   const RfmModel m = model_from_rpc_metadata(kv, image);
   const GroundBox domain = m.ground_domain();
   const double corners[4][2] = {
@@ -250,7 +251,7 @@ TEST(ImageFootprint, AntimeridianFootprintIsCutInTwo) {
     whole += lon[c] * f[0].ground[(c + 1) % 4].lat - lon[(c + 1) % 4] * f[0].ground[c].lat;
   EXPECT_NEAR(area, std::fabs(whole), 1e-9 * std::fabs(whole));
   // Each corner agrees with GDAL's RPC transformer (longitudes modulo 360).
-  const test::GdalRpcOracle gdal(kv, {"RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"});
+  const test::GdalRpcOracle gdal(kv, {"RPC_PIXEL_ERROR_THRESHOLD=1e-6", "RPC_MAX_ITERATIONS=100"});
   for (int c = 0; c < 4; ++c) {
     GroundPoint g;
     ASSERT_TRUE(gdal.image_to_ground(f[0].image[c], 50.0, g));
@@ -261,17 +262,18 @@ TEST(ImageFootprint, AntimeridianFootprintIsCutInTwo) {
 TEST(ImageFootprint, FailedCornerGivesNullGeometry) {
   Footprint f;
   f.height = 10.0;
-  for (int c = 0; c < 4; ++c) f.ground[c] = {1.0 + (c == 1 || c == 2), 1.0 + (c >= 2), 10.0};
+  // Top-left (1, 2), top-right (2, 2), bottom-right (2, 1), bottom-left (1, 1):
+  // clockwise, as the corners of a north-up image are.
+  for (int c = 0; c < 4; ++c) f.ground[c] = {1.0 + (c == 1 || c == 2), 2.0 - (c >= 2), 10.0};
   f.status[3] = InverseStatus::Diverged;
   const json fc = json::parse(footprints_to_geojson({f}, "x", ""));
   EXPECT_TRUE(fc["features"][0]["geometry"].is_null());
   EXPECT_EQ(fc["features"][0]["properties"]["failed_corners"][0]["corner"], "bottom-left");
-  // With the corner back: a unit square, clockwise corners made counter-
-  // clockwise.
+  // With the corner back: the unit square, made counter-clockwise.
   f.status[3] = InverseStatus::Converged;
   const json ok = json::parse(footprints_to_geojson({f}, "x", ""));
   EXPECT_EQ(ok["features"][0]["geometry"]["coordinates"][0],
-            json::parse("[[1,1],[1,2],[2,2],[2,1],[1,1]]"));
+            json::parse("[[1.0,1.0],[2.0,1.0],[2.0,2.0],[1.0,2.0],[1.0,1.0]]"));
 }
 
 TEST(ImageFootprint, GeoJsonRefusesAProjectedGround) {
