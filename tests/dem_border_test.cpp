@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/terrain/dem.hpp"
 #include "rfm/terrain/dem_intersection.hpp"
+#include "support/cli_runner.hpp"
 #include "support/dem_writer.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
@@ -216,6 +218,51 @@ TEST(DemBorder, NoCrossingReportedBeyondTheBorder) {
       }
     }
   EXPECT_EQ(reported, 0);
+}
+
+TEST(DemBorder, EvalInverseDemFindsThemToo) {
+  // `rfm eval --inverse --dem` on the east strip's image points: no line
+  // fails, each is the ground point it was projected from.
+  const BorderCase c;
+  const Dem dem(c.dem_path);
+  std::string vrt =
+      "<VRTDataset rasterXSize=\"6600\" rasterYSize=\"4400\">\n<Metadata "
+      "domain=\"RPC\">\n";
+  for (const auto& [k, v] : c.rpc) vrt += "<MDI key=\"" + k + "\">" + v + "</MDI>\n";
+  vrt += "</Metadata>\n<VRTRasterBand dataType=\"Byte\" band=\"1\"/>\n</VRTDataset>\n";
+  const std::string image = c.dir.file("image.vrt"), points = c.dir.file("points.txt");
+  test::write_all(image, vrt);
+  const std::vector<GroundPoint> truth = border_strip(dem, kEast, -1.0);
+  std::string in;
+  char buf[96];
+  for (const GroundPoint& t : truth) {
+    const ImagePoint p = ground_to_image(c.model, t);
+    std::snprintf(buf, sizeof buf, "%.17g %.17g\n", p.col, p.row);
+    in += buf;
+  }
+  test::write_all(points, in);
+  int rc = -1;
+  const std::string out = test::stdout_of(
+      test::kCli + " eval --inverse --dem '" + c.dem_path + "' '" + image + "' < '" + points + "'",
+      &rc);
+  ASSERT_EQ(rc, 0) << out;
+  std::istringstream lines(out);
+  std::string line;
+  std::size_t n = 0;
+  int failed = 0;
+  double worst = 0.0;
+  while (std::getline(lines, line) && n < truth.size()) {
+    double lon = 0.0, lat = 0.0, h = 0.0;
+    if (std::sscanf(line.c_str(), "%lf %lf %lf", &lon, &lat, &h) != 3) {
+      ++failed;
+    } else {
+      worst = std::max(worst, std::hypot(lon - truth[n].lon, lat - truth[n].lat));
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, truth.size());
+  EXPECT_EQ(failed, 0);
+  EXPECT_LT(worst, 1e-8) << "printed to 1e-9 deg or better";
 }
 
 }  // namespace

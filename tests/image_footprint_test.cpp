@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -93,7 +94,9 @@ double check_image_geojson(const std::string& image, int width, int height) {
 TEST(ImageFootprint, WorldView3CropMatchesGdal) {
   const std::string image = test::shared_data("rpc/shareloc/wv3_20.NTF");
   const double worst = check_image_geojson(image, 500, 500);
-  ::testing::Test::RecordProperty("max_difference_m", std::to_string(worst));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", worst);
+  ::testing::Test::RecordProperty("max_difference_m", buf);
   // The 500 x 500 crop at 0.3 m: about 150-200 m a side, not the 14 km of
   // the normalization box.
   int rc = -1;
@@ -110,7 +113,9 @@ TEST(ImageFootprint, WorldView3CropMatchesGdal) {
 TEST(ImageFootprint, QuickBirdCropMatchesGdal) {
   const double worst =
       check_image_geojson(test::shared_data("rpc/orthority/qb2_basic1b.tif"), 850, 1450);
-  ::testing::Test::RecordProperty("max_difference_m", std::to_string(worst));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", worst);
+  ::testing::Test::RecordProperty("max_difference_m", buf);
 }
 
 TEST(ImageFootprint, ModelWithoutImageUsesItsNormalizationBox) {
