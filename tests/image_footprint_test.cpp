@@ -3,7 +3,9 @@
 // WorldView-3 and QuickBird crops against GDAL's own RPC transformer applied
 // to the image corners, the antimeridian cut, images without a size, the
 // validity box that encloses no area.
+#include <gdal.h>
 #include <gtest/gtest.h>
+#include <ogr_api.h>
 
 #include <array>
 #include <cmath>
@@ -97,6 +99,24 @@ TEST(ImageFootprint, WorldView3CropMatchesGdal) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", worst);
   ::testing::Test::RecordProperty("max_difference_m", buf);
+  // GDAL reads it: two features with valid polygons (GEOS) of about
+  // 150-200 m a side.
+  test::TempDir dir;
+  const std::string path = dir.file("footprint.geojson");
+  ASSERT_EQ(test::run_command(test::kCli + " info --geojson '" + image + "' > '" + path + "'"), 0);
+  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr);
+  ASSERT_NE(ds, nullptr);
+  OGRLayerH layer = GDALDatasetGetLayer(ds, 0);
+  EXPECT_EQ(OGR_L_GetFeatureCount(layer, TRUE), 2);
+  OGR_L_ResetReading(layer);
+  while (OGRFeatureH feature = OGR_L_GetNextFeature(layer)) {
+    OGRGeometryH g = OGR_F_GetGeometryRef(feature);
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(wkbFlatten(OGR_G_GetGeometryType(g)), wkbPolygon);
+    EXPECT_TRUE(OGR_G_IsValid(g));
+    OGR_F_Destroy(feature);
+  }
+  GDALClose(ds);
   // The 500 x 500 crop at 0.3 m: about 150-200 m a side, not the 14 km of
   // the normalization box.
   int rc = -1;

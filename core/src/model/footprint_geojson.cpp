@@ -72,7 +72,7 @@ std::vector<Ring> footprint_rings(const Footprint& f) {
 
 std::string footprints_to_geojson(const std::vector<Footprint>& footprints,
                                   const std::string& source, const std::string& ground_crs) {
-  using nlohmann::json;
+  using json = nlohmann::ordered_json;  // "type" first, as GeoJSON is read
   if (!ground_crs.empty())
     throw Error(
         ErrorKind::Unsupported, ErrorLocation(source).with_key("ground_crs"),
