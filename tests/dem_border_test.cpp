@@ -265,5 +265,32 @@ TEST(DemBorder, EvalInverseDemFindsThemToo) {
   EXPECT_LT(worst, 1e-8) << "printed to 1e-9 deg or better";
 }
 
+TEST(DemBorder, CrossingsNearANoDataHole) {
+  // No data east of column 249 inside the DEM: the valid data ends at that
+  // column's centre (bilinear needs both neighbours), and crossings up to it
+  // are found as at the DEM's own border.
+  const BorderCase c;
+  const std::string holed = c.dir.file("holed.tif");
+  test::write_dem(holed, "EPSG:4326", kGt, 300, 300, hills, [](int i, int) { return i >= 250; });
+  const ImageToGround inv(c.model);
+  const Dem dem(holed);
+  const DemIntersector isect(inv, dem);
+  const double edge = kWest + 249.5 * kPx;
+  const std::vector<GroundPoint> truth = border_strip(dem, edge, -1.0);
+  ASSERT_EQ(truth.size(), 1200u);
+  int misses = 0;
+  for (const GroundPoint& t : truth) {
+    const ImagePoint p = ground_to_image(c.model, t);
+    const IntersectionResult r = isect.intersect(p);
+    if (!r.ok()) {
+      ++misses;
+      continue;
+    }
+    EXPECT_NEAR(r.ground.lon, t.lon, 1e-9);
+    EXPECT_NEAR(r.ground.lat, t.lat, 1e-9);
+  }
+  EXPECT_EQ(misses, 0);
+}
+
 }  // namespace
 }  // namespace rfm
