@@ -104,52 +104,31 @@ struct Bracket {
 // half-pixel step is far below the refinement's tolerances.
 constexpr int kBorderBisections = 48;
 
-// The line of sight leaves the DEM's valid data between `inside` (valid,
-// above the terrain) and `outside` (invalid): bisects towards the last valid
-// point, stopping early at a valid point on or below the terrain (a bracket
-// with `inside`). Without one, the last valid point is a crossing only when
-// it meets the terrain to `tol` metres. False when there is no crossing or
-// an inverse fails (`failed` set).
-bool bracket_at_exit(LineOfSight& line, RayPoint inside, RayPoint outside, double tol,
-                     Bracket& bracket, bool& failed) {
+// `valid` and `invalid` are neighbouring scan points, the line of sight
+// leaving the DEM's valid data (outside it, or no data) between them, with
+// `valid` above the terrain (it leaves downwards) or on or below it (it
+// enters downwards). Bisects towards the border of the valid data, stopping
+// at a valid point on the other side of the terrain from `valid` (a bracket
+// with it). Without one, the valid point at the border is a crossing only
+// when it meets the terrain to `tol` metres. False when there is no crossing
+// or an inverse fails (`failed` set).
+bool bracket_at_border(LineOfSight& line, RayPoint valid, RayPoint invalid, double tol,
+                       Bracket& bracket, bool& failed) {
+  const bool above = valid.f() > 0.0;
   for (int i = 0; i < kBorderBisections; ++i) {
-    const RayPoint mid = line.at(0.5 * (inside.h + outside.h));
+    const RayPoint mid = line.at(0.5 * (valid.h + invalid.h));
     if (!mid.inverse.ok()) return !(failed = true);
     if (!mid.valid()) {
-      outside = mid;
-    } else if (mid.f() > 0.0) {
-      inside = mid;
+      invalid = mid;
+    } else if ((mid.f() > 0.0) == above) {
+      valid = mid;
     } else {
-      bracket = {inside, mid, false};
+      bracket = above ? Bracket{valid, mid, false} : Bracket{mid, valid, false};
       return true;
     }
   }
-  if (std::fabs(inside.f()) > tol) return false;
-  bracket = {inside, inside, true};
-  return true;
-}
-
-// The line of sight enters the DEM's valid data between `outside` (invalid)
-// and `inside` (valid, on or below the terrain): bisects towards the first
-// valid point, stopping early at a valid point above the terrain (a bracket
-// with `inside`). Without one, the first valid point is a crossing only when
-// it meets the terrain to `tol` metres.
-bool bracket_at_entry(LineOfSight& line, RayPoint outside, RayPoint inside, double tol,
-                      Bracket& bracket, bool& failed) {
-  for (int i = 0; i < kBorderBisections; ++i) {
-    const RayPoint mid = line.at(0.5 * (outside.h + inside.h));
-    if (!mid.inverse.ok()) return !(failed = true);
-    if (!mid.valid()) {
-      outside = mid;
-    } else if (mid.f() <= 0.0) {
-      inside = mid;
-    } else {
-      bracket = {mid, inside, false};
-      return true;
-    }
-  }
-  if (std::fabs(inside.f()) > tol) return false;
-  bracket = {inside, inside, true};
+  if (std::fabs(valid.f()) > tol) return false;
+  bracket = {valid, valid, true};
   return true;
 }
 
@@ -174,11 +153,11 @@ IntersectionStatus find_bracket(LineOfSight& line, const RayPoint& upper, const 
         bracket = {prev, cur, false};
         return IntersectionStatus::Converged;
       }
-    } else if (prev.valid() && prev.f() > 0.0) {
-      if (bracket_at_exit(line, prev, cur, border_tol, bracket, failed))
+    } else if (prev.valid() && prev.f() > 0.0) {  // leaves the valid data above the terrain
+      if (bracket_at_border(line, prev, cur, border_tol, bracket, failed))
         return IntersectionStatus::Converged;
-    } else if (cur.valid() && cur.f() <= 0.0 && !prev.valid()) {
-      if (bracket_at_entry(line, prev, cur, border_tol, bracket, failed))
+    } else if (cur.valid() && cur.f() <= 0.0) {  // enters it on or below the terrain
+      if (bracket_at_border(line, cur, prev, border_tol, bracket, failed))
         return IntersectionStatus::Converged;
     }
     if (failed) return IntersectionStatus::InverseFailed;
