@@ -342,5 +342,24 @@ TEST(ImageFootprint, DegenerateValidityBoxIsIgnoredWithAWarning) {
       << out;
 }
 
+TEST(ImageFootprint, ImageBeyondTheNormalizationBoxIsTold) {
+  // md_dg.RPB's normalization box spans columns -301.5 .. 2002.5: an image of
+  // 5000 x 1700 px reaches far beyond it, one of 1700 x 1700 does not.
+  const RfmModel m = read_model(test::kDgRpb);
+  auto told = [](const ModelDescription& d) {
+    for (const std::string& w : d.warnings)
+      if (w.find("beyond the model's normalization box") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(told(describe_model(m, ImageBox{0.0, 5000.0, 0.0, 1700.0})));
+  EXPECT_FALSE(told(describe_model(m, ImageBox{0.0, 1700.0, 0.0, 1700.0})));
+  // The real crops lie inside theirs.
+  for (const char* image : {"rpc/shareloc/wv3_20.NTF", "rpc/orthority/qb2_basic1b.tif"}) {
+    std::string out;
+    ASSERT_EQ(test::run_command(test::kCli + " info '" + test::shared_data(image) + "'", &out), 0);
+    EXPECT_EQ(out.find("Warning"), std::string::npos) << out;
+  }
+}
+
 }  // namespace
 }  // namespace rfm

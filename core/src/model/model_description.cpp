@@ -48,6 +48,18 @@ bool degenerate(const GroundBox& b) {
   return !(b.max_lon > b.min_lon) || !(b.max_lat > b.min_lat);
 }
 
+// How far a point lies beyond a box, as a fraction of the box's extent on
+// that axis (0 inside); longitudes relative to the offset, so that a box
+// across the antimeridian works.
+double excess_beyond(const GroundBox& b, double lon_off, const GroundPoint& g) {
+  const double lon = wrapped_longitude_difference(g.lon, lon_off);
+  const double lo = wrapped_longitude_difference(b.min_lon, lon_off);
+  const double hi = wrapped_longitude_difference(b.max_lon, lon_off);
+  const double ex = std::max({lo - lon, lon - hi, 0.0}) / (hi - lo);
+  const double ey = std::max({b.min_lat - g.lat, g.lat - b.max_lat, 0.0}) / (b.max_lat - b.min_lat);
+  return std::max(ex, ey);
+}
+
 GroundBox normalization_box(const RfmModel& m) {
   RfmModel plain = m;
   plain.ground_validity.reset();
@@ -122,6 +134,24 @@ ModelDescription describe_model(const RfmModel& m, const std::optional<ImageBox>
                            " corner has no ground position at the domain's lowest or highest "
                            "height (" +
                            to_string(lo.corner_ok(c) ? hi.status[c] : lo.status[c]) + ")");
+  }
+  if (d.footprint_from == ModelDescription::FootprintImage::Image) {
+    // An image beyond the box the RPC's coefficients were fitted over (its
+    // normalization box; a validity box may be narrower, GDAL's NITF reader
+    // makes one of offset +- scale/2): the model extrapolates there. Corners
+    // at the extreme heights go a little beyond it by parallax alone (about
+    // 1-2% for whole scenes): only more than 5% of its extent is told.
+    const GroundBox fitted = normalization_box(m);
+    double excess = 0.0;
+    for (const Footprint& f : d.footprints)
+      for (int c = 0; c < 4; ++c)
+        if (f.corner_ok(c))
+          excess = std::max(excess, excess_beyond(fitted, m.norm.lon_off, f.ground[c]));
+    if (excess > 0.05)
+      d.warnings.push_back(
+          "the image's footprint extends beyond the model's normalization box (offset +- "
+          "scale) by up to " +
+          fixed(100.0 * excess, 0) + "% of its extent: the RPC extrapolates there");
   }
 
   denominator_ratios(m, d.ground_domain, d.line_den_min_ratio, d.samp_den_min_ratio);
