@@ -4,8 +4,8 @@
 #include <optional>
 
 #include "option_table.hpp"
+#include "rfm/formats/model_image.hpp"
 #include "rfm/formats/model_io.hpp"
-#include "rfm/gcps/gcp_io.hpp"
 #include "rfm/model/footprint_geojson.hpp"
 #include "rfm/model/model_description.hpp"
 #include "standard_input.hpp"
@@ -41,15 +41,6 @@ const CommandSpec& info_spec() {
   return spec;
 }
 
-// The image's own box when the model was read from a GDAL raster (an image
-// with its RPC), whose size is the image's.
-std::optional<ImageBox> image_of_source(const std::string& source, const RfmModel& model) {
-  if (model.source_format.rfind("GDAL_", 0) != 0) return std::nullopt;
-  const ImageBox box = image_box_of_image(source);
-  if (!(box.max_col > 0.0 && box.max_row > 0.0)) return std::nullopt;
-  return box;
-}
-
 int run_info(const ParsedArgs& args) {
   const std::vector<std::string>& pos = args.positionals();
   if (pos.size() != 1) throw UsageError("expected exactly one SOURCE");
@@ -57,7 +48,7 @@ int run_info(const ParsedArgs& args) {
     throw UsageError("--json and --geojson do not go together: choose one output");
   const std::string source = input_path(pos[0], StandardInputKind::Model, "SOURCE");
   RfmModel model = read_model(source);
-  const std::optional<ImageBox> image = image_of_source(source, model);
+  const std::optional<ImageBox> image = image_box_of_model_source(model);
   model.source_path = display_name(model.source_path);
   const ModelDescription d = describe_model(model, image);
   if (args.flag("--geojson")) {

@@ -11,9 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "rfm/formats/model_image.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/footprint.hpp"
@@ -359,6 +361,20 @@ TEST(ImageFootprint, ImageBeyondTheNormalizationBoxIsTold) {
     ASSERT_EQ(test::run_command(test::kCli + " info '" + test::shared_data(image) + "'", &out), 0);
     EXPECT_EQ(out.find("Warning"), std::string::npos) << out;
   }
+}
+
+TEST(ImageFootprint, ImageBoxOfTheModelsSource) {
+  // A model read from an image knows the image's size; one read from a
+  // sidecar or a model file does not.
+  const std::optional<ImageBox> qb =
+      image_box_of_model_source(read_model(test::shared_data("rpc/orthority/qb2_basic1b.tif")));
+  ASSERT_TRUE(qb.has_value());
+  EXPECT_EQ(qb->max_col, 850.0);
+  EXPECT_EQ(qb->max_row, 1450.0);
+  EXPECT_EQ(qb->min_col, 0.0);
+  EXPECT_FALSE(image_box_of_model_source(read_model(test::kDgRpb)).has_value());
+  EXPECT_FALSE(image_box_of_model_source(read_model(test::shared_data("rpc/rpcm/rpc_PLEIADES.xml")))
+                   .has_value());
 }
 
 }  // namespace

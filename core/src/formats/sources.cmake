@@ -6,6 +6,7 @@ set(RFM_FORMATS_SOURCES
   src/formats/dimap_rpc_format.cpp
   src/formats/gdal_rpc_source.cpp
   src/formats/json_model_format.cpp
+  src/formats/model_image.cpp
   src/formats/model_io.cpp
   src/formats/rpb_format.cpp
   src/formats/rpc_metadata.cpp
@@ -27,6 +28,7 @@ set(RFM_FORMATS_PRIVATE_HEADERS
 set(RFM_FORMATS_HEADERS
   include/rfm/formats.hpp
   include/rfm/formats/attach_model.hpp
+  include/rfm/formats/model_image.hpp
   include/rfm/formats/model_io.hpp
   include/rfm/formats/rpc_metadata.hpp
 )
