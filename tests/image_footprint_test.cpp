@@ -377,5 +377,36 @@ TEST(ImageFootprint, ImageBoxOfTheModelsSource) {
                    .has_value());
 }
 
+TEST(ImageFootprint, AntimeridianThroughTheCommandLine) {
+  // The transformer_15 image as a VRT: `rfm info --geojson` cuts both
+  // footprints, and GDAL reads them back as valid MultiPolygons.
+  test::TempDir dir;
+  std::string vrt =
+      "<VRTDataset rasterXSize=\"6600\" rasterYSize=\"4400\">\n<Metadata domain=\"RPC\">\n";
+  for (const auto& [k, v] : antimeridian_rpc()) vrt += "<MDI key=\"" + k + "\">" + v + "</MDI>\n";
+  vrt += "</Metadata>\n<VRTRasterBand dataType=\"Byte\" band=\"1\"/>\n</VRTDataset>\n";
+  const std::string image = dir.file("antimeridian.vrt"), path = dir.file("fp.geojson");
+  test::write_all(image, vrt);
+  ASSERT_EQ(test::run_command(test::kCli + " info --geojson '" + image + "' > '" + path + "'"), 0);
+  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr);
+  ASSERT_NE(ds, nullptr);
+  OGRLayerH layer = GDALDatasetGetLayer(ds, 0);
+  EXPECT_EQ(OGR_L_GetFeatureCount(layer, TRUE), 2);
+  OGR_L_ResetReading(layer);
+  while (OGRFeatureH feature = OGR_L_GetNextFeature(layer)) {
+    OGRGeometryH g = OGR_F_GetGeometryRef(feature);
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(wkbFlatten(OGR_G_GetGeometryType(g)), wkbMultiPolygon);
+    EXPECT_EQ(OGR_G_GetGeometryCount(g), 2);
+    EXPECT_TRUE(OGR_G_IsValid(g));
+    OGREnvelope e;
+    OGR_G_GetEnvelope(g, &e);
+    EXPECT_DOUBLE_EQ(e.MinX, -180.0);
+    EXPECT_DOUBLE_EQ(e.MaxX, 180.0);
+    OGR_F_Destroy(feature);
+  }
+  GDALClose(ds);
+}
+
 }  // namespace
 }  // namespace rfm
