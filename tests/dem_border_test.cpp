@@ -124,10 +124,29 @@ TEST(DemBorder, Transformer13CaseMatchesGdal) {
   // of a half-pixel step inside the DEM.
   EXPECT_LT(kEast - ours.ground.lon, 0.5 * kPx);
   EXPECT_GT(kEast - ours.ground.lon, 0.0);
+  const test::GdalRpcOracle gdal = c.gdal();
   GroundPoint g;
-  ASSERT_TRUE(c.gdal().image_to_ground(p, 0.0, g));
+  ASSERT_TRUE(gdal.image_to_ground(p, 0.0, g));
   EXPECT_NEAR(g.lon, ours.ground.lon, 1e-7);
   EXPECT_NEAR(g.lat, ours.ground.lat, 1e-7);
+  // The whole right edge of the image, which runs along the DEM's east
+  // border: wherever GDAL finds a crossing on the DEM, so do we, the same.
+  int compared = 0, misses = 0;
+  for (int row = 0; row <= 4400; row += 10) {
+    const ImagePoint q{6600.0, static_cast<double>(row)};
+    GroundPoint gq;
+    if (!gdal.image_to_ground(q, 0.0, gq) || !(gq.lon < kEast)) continue;
+    ++compared;
+    const IntersectionResult r = isect.intersect(q);
+    if (!r.ok()) {
+      ++misses;
+      continue;
+    }
+    EXPECT_NEAR(gq.lon, r.ground.lon, 1e-7) << "row " << row;
+    EXPECT_NEAR(gq.lat, r.ground.lat, 1e-7) << "row " << row;
+  }
+  EXPECT_GE(compared, 100);
+  EXPECT_EQ(misses, 0) << "of " << compared;
 }
 
 // Ground points within one DEM pixel of a border (inside), at the DEM's
