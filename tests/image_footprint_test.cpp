@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/json_model_format.hpp"
 #include "rfm/formats/model_image.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
@@ -406,6 +407,42 @@ TEST(ImageFootprint, AntimeridianThroughTheCommandLine) {
     OGR_F_Destroy(feature);
   }
   GDALClose(ds);
+}
+
+TEST(ImageFootprint, ProjectedGroundCrsInItsOwnCoordinates) {
+  // A closed-form model in UTM 32N: col = 300 + 300 (L + 0.15 H),
+  // row = 200 + 200 (-P + 0.05 H) (GDAL convention), L = (E - E0) / 600,
+  // P = (N - N0) / 400, H = (h - 500) / 500.
+  auto coefficients = [](std::initializer_list<double> head) {
+    std::string s = "[";
+    int i = 0;
+    for (double v : head) s += (i++ ? ", " : "") + std::to_string(v);
+    for (; i < 20; ++i) s += ", 0";
+    return s + "]";
+  };
+  const std::string text =
+      std::string(R"({"format": "rfm-model", "version": 1, "ground_crs": "EPSG:32632",
+    "pixel_convention": "rpc00b-center",
+    "normalization": {"line_off": 199.5, "samp_off": 299.5, "lat_off": 4984896.17,
+      "lon_off": 342369.36, "height_off": 500, "line_scale": 200, "samp_scale": 300,
+      "lat_scale": 400, "lon_scale": 600, "height_scale": 500},
+    "line_num_coeff": )") +
+      coefficients({0, 0, -1, 0.05}) + R"(, "line_den_coeff": )" + coefficients({1}) +
+      R"(, "samp_num_coeff": )" + coefficients({0, 1, 0, 0.15}) + R"(, "samp_den_coeff": )" +
+      coefficients({1}) + "}";
+  const RfmModel m = parse_json_model(text, "utm.json");
+  const ModelDescription d = describe_model(m, ImageBox{100.0, 500.0, 100.0, 300.0});
+  // Bottom-left (100, 300) at h = 0 (H = -1): L = -2/3 + 0.15, P = -0.5 - 0.05.
+  EXPECT_NEAR(d.footprints[0].ground[3].lon, 342369.36 + 600.0 * (-2.0 / 3.0 + 0.15), 1e-6);
+  EXPECT_NEAR(d.footprints[0].ground[3].lat, 4984896.17 + 400.0 * (-0.5 - 0.05), 1e-6);
+  // Eastings are not wrapped as longitudes: inside its box, nothing told.
+  for (const std::string& w : d.warnings)
+    EXPECT_EQ(w.find("beyond the model's normalization box"), std::string::npos) << w;
+  const ModelDescription wide = describe_model(m, ImageBox{0.0, 1200.0, 0.0, 400.0});
+  bool told = false;
+  for (const std::string& w : wide.warnings)
+    told = told || w.find("beyond the model's normalization box") != std::string::npos;
+  EXPECT_TRUE(told);
 }
 
 }  // namespace

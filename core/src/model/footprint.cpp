@@ -1,6 +1,9 @@
 #include "rfm/model/footprint.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "model/easting_frame.hpp"
 
 namespace rfm {
 
@@ -11,7 +14,8 @@ bool Footprint::complete() const {
 
 std::vector<Footprint> image_footprint(const RfmModel& model, const ImageBox& image,
                                        const std::vector<double>& heights) {
-  const ImageToGround inverse(model);
+  const EastingFrame frame(model);
+  const ImageToGround inverse(frame.eval);
   const std::array<ImagePoint, 4> corners = {
       ImagePoint{image.min_col, image.min_row}, ImagePoint{image.max_col, image.min_row},
       ImagePoint{image.max_col, image.max_row}, ImagePoint{image.min_col, image.max_row}};
@@ -31,6 +35,7 @@ std::vector<Footprint> image_footprint(const RfmModel& model, const ImageBox& im
       }
       const InverseResult r = inverse.solve(rfm_pixel, h);
       f.ground[c] = r.ground;
+      f.ground[c].lon = frame.from_eval(r.ground.lon);
       f.status[c] = r.status;
     }
     out.push_back(f);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "model/easting_frame.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/util/number_text.hpp"
@@ -17,8 +18,13 @@ namespace {
 // Smallest denominator over a dense grid of the domain, relative to its
 // value at the centre: below 0 the denominator changes sign (the model has a
 // pole inside its own domain), near 0 it comes close to one.
-void denominator_ratios(const RfmModel& m, const GroundBox& b, double& line_ratio,
+void denominator_ratios(const RfmModel& model, const GroundBox& box, double& line_ratio,
                         double& samp_ratio) {
+  const EastingFrame frame(model);
+  const RfmModel& m = frame.eval;
+  GroundBox b = box;
+  b.min_lon = frame.to_eval(box.min_lon);
+  b.max_lon = frame.to_eval(box.max_lon);
   double line_c = 0.0, samp_c = 0.0;
   denominators_at(m, {m.norm.lon_off, m.norm.lat_off, m.norm.height_off}, line_c, samp_c);
   line_ratio = samp_ratio = 1.0;
@@ -49,12 +55,15 @@ bool degenerate(const GroundBox& b) {
 }
 
 // How far a point lies beyond a box, as a fraction of the box's extent on
-// that axis (0 inside); longitudes relative to the offset, so that a box
-// across the antimeridian works.
-double excess_beyond(const GroundBox& b, double lon_off, const GroundPoint& g) {
-  const double lon = wrapped_longitude_difference(g.lon, lon_off);
-  const double lo = wrapped_longitude_difference(b.min_lon, lon_off);
-  const double hi = wrapped_longitude_difference(b.max_lon, lon_off);
+// that axis (0 inside); longitudes relative to the offset, wrapped (so that
+// a box across the antimeridian works) unless x is not a longitude (a model
+// with a ground CRS).
+double excess_beyond(const GroundBox& b, const RfmModel& m, const GroundPoint& g) {
+  const double off = m.norm.lon_off;
+  auto rel = [&](double x) {
+    return m.ground_crs.empty() ? wrapped_longitude_difference(x, off) : x - off;
+  };
+  const double lon = rel(g.lon), lo = rel(b.min_lon), hi = rel(b.max_lon);
   const double ex = std::max({lo - lon, lon - hi, 0.0}) / (hi - lo);
   const double ey = std::max({b.min_lat - g.lat, g.lat - b.max_lat, 0.0}) / (b.max_lat - b.min_lat);
   return std::max(ex, ey);
@@ -145,8 +154,7 @@ ModelDescription describe_model(const RfmModel& m, const std::optional<ImageBox>
     double excess = 0.0;
     for (const Footprint& f : d.footprints)
       for (int c = 0; c < 4; ++c)
-        if (f.corner_ok(c))
-          excess = std::max(excess, excess_beyond(fitted, m.norm.lon_off, f.ground[c]));
+        if (f.corner_ok(c)) excess = std::max(excess, excess_beyond(fitted, m, f.ground[c]));
     if (excess > 0.05)
       d.warnings.push_back(
           "the image's footprint extends beyond the model's normalization box (offset +- "

@@ -10,6 +10,7 @@ set(RFM_MODEL_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_MODEL_PRIVATE_HEADERS
+  src/model/easting_frame.hpp
   src/model/simd.hpp
 )
 # The public API of model: installed.
