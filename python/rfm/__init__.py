@@ -155,37 +155,18 @@ class Model:
                 f" ({self.source_format or 'fitted'})>")
 
     def footprint(self, heights: Optional[Union[float, Sequence[float]]] = None) -> Dict[str, Any]:
-        """The image outline on the ground as a GeoJSON FeatureCollection.
+        """The image's outline on the ground as a GeoJSON FeatureCollection:
+        ``rfm info --geojson``.
 
-        One Polygon per height (metres above the WGS84 ellipsoid; default: the
-        lowest and highest height of the domain), through the image corners
-        and points along its edges (10 per edge), counter-clockwise, closed.
-        Each feature has properties ``height`` and ``failed`` (points that did
-        not converge; the polygon leaves them out).
+        One polygon per height (metres above the WGS84 ellipsoid; default: the
+        lowest and highest height of the domain) through the image's corners
+        (the raster's size when the model was read from it, else the image
+        validity or normalization box), cut at the antimeridian. Raises
+        :class:`UnsupportedError` for a model with a ground CRS.
         """
-        if heights is None:
-            d = self.ground_domain
-            heights = (d[2], d[5])
-        heights = np.atleast_1d(np.asarray(heights, dtype=np.float64))
-        c0, r0, c1, r1 = self.image_domain
-        t = np.linspace(0.0, 1.0, 11)[:-1]
-        # top edge left->right, right edge down, bottom right->left, left up:
-        # clockwise in the image, counter-clockwise on a north-up map.
-        col = np.concatenate([c0 + t * (c1 - c0), np.full_like(t, c1), c1 - t * (c1 - c0),
-                              np.full_like(t, c0)])
-        row = np.concatenate([np.full_like(t, r0), r0 + t * (r1 - r0), np.full_like(t, r1),
-                              r1 - t * (r1 - r0)])
-        features = []
-        for h in heights:
-            lon, lat, _ = self.localize(col, row, h=float(h))
-            ok = np.isfinite(lon) & np.isfinite(lat)
-            ring = [[float(x), float(y)] for x, y in zip(lon[ok], lat[ok])]
-            if ring:
-                ring.append(ring[0])
-            geometry = {"type": "Polygon", "coordinates": [ring]} if len(ring) >= 4 else None
-            features.append({"type": "Feature", "geometry": geometry,
-                             "properties": {"height": float(h), "failed": int((~ok).sum())}})
-        return {"type": "FeatureCollection", "features": features}
+        if heights is not None:
+            heights = [float(h) for h in np.atleast_1d(np.asarray(heights, dtype=np.float64))]
+        return json.loads(self._m.footprint_geojson(heights))
 
     # -- evaluation ----------------------------------------------------------
     def project(self, lon: ArrayLike, lat: ArrayLike, h: ArrayLike, return_status: bool = False):

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,13 @@
 #include "rfm/fit/gcp_fit_job.hpp"
 #include "rfm/fit/refine_job.hpp"
 #include "rfm/fit/sensor_fit.hpp"
+#include "rfm/formats/model_image.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/gdal/ortho_report.hpp"
 #include "rfm/gdal/orthorectify.hpp"
+#include "rfm/model/footprint.hpp"
+#include "rfm/model/footprint_geojson.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/model/model_description.hpp"
@@ -46,9 +50,13 @@ constexpr std::uint8_t kFailedStatus = 255;
 /// thread-safe).
 class Model {
  public:
-  explicit Model(rfm::RfmModel m) : model_(std::move(m)) {}
+  explicit Model(rfm::RfmModel m, std::optional<rfm::ImageBox> image = std::nullopt)
+      : model_(std::move(m)), image_(image) {}
 
   const rfm::RfmModel& model() const { return model_; }
+  /// The image the model was read with (a GDAL raster), as `rfm info` uses it.
+  const std::optional<rfm::ImageBox>& image() const { return image_; }
+  rfm::ModelDescription describe() const { return rfm::describe_model(model_, image_); }
   bool plain() const { return rfm::is_plain_rpc00b(model_); }
 
   const rfm::ImageToGround& inverse() {
@@ -65,6 +73,7 @@ class Model {
 
  private:
   rfm::RfmModel model_;
+  std::optional<rfm::ImageBox> image_;
   std::shared_ptr<rfm::ImageToGround> inverse_;
   std::shared_ptr<rfm::RfmTransformer> transformer_;
 };
@@ -531,11 +540,13 @@ PYBIND11_MODULE(_rfm, m) {
           "read",
           [](const std::string& path) {
             rfm::RfmModel model;
+            std::optional<rfm::ImageBox> image;
             {
               py::gil_scoped_release release;
               model = rfm::read_model(path);
+              image = rfm::image_box_of_model_source(model);
             }
-            return Model(std::move(model));
+            return Model(std::move(model), image);
           },
           py::arg("path"))
       .def_static(
@@ -559,14 +570,22 @@ PYBIND11_MODULE(_rfm, m) {
       .def(py::pickle(
           [](const Model& self) {
             const rfm::RfmModel& model = self.model();
-            return py::make_tuple(rfm::model_to_json(model), model.source_path,
-                                  model.source_format);
+            py::object image = py::none();
+            if (const auto& b = self.image())
+              image = py::make_tuple(b->min_col, b->max_col, b->min_row, b->max_row);
+            return py::make_tuple(rfm::model_to_json(model), model.source_path, model.source_format,
+                                  image);
           },
           [](const py::tuple& t) {
             rfm::RfmModel model = rfm::model_from_json(t[0].cast<std::string>(), "pickled model");
             model.source_path = t[1].cast<std::string>();
             model.source_format = t[2].cast<std::string>();
-            return Model(std::move(model));
+            std::optional<rfm::ImageBox> image;
+            if (!t[3].is_none()) {
+              const auto b = t[3].cast<std::array<double, 4>>();
+              image = rfm::ImageBox{b[0], b[1], b[2], b[3]};
+            }
+            return Model(std::move(model), image);
           }))
       .def("to_gdal_metadata",
            [](const Model& self) {
@@ -588,14 +607,18 @@ PYBIND11_MODULE(_rfm, m) {
            [](const Model&, const std::string& path) {
              return rfm::to_string(rfm::format_for_destination(path));
            })
-      .def("info_json",
-           [](const Model& self) {
-             return rfm::description_to_json(rfm::describe_model(self.model()));
-           })
-      .def("info_text",
-           [](const Model& self) {
-             return rfm::description_to_text(rfm::describe_model(self.model()));
-           })
+      .def("info_json", [](const Model& self) { return rfm::description_to_json(self.describe()); })
+      .def("info_text", [](const Model& self) { return rfm::description_to_text(self.describe()); })
+      .def(
+          "footprint_geojson",
+          [](const Model& self, const std::optional<std::vector<double>>& heights) {
+            const rfm::ModelDescription d = self.describe();
+            const rfm::RfmModel& model = self.model();
+            return rfm::footprints_to_geojson(
+                heights ? rfm::image_footprint(model, d.footprint_image, *heights) : d.footprints,
+                model.source_path, model.ground_crs);
+          },
+          py::arg("heights") = py::none())
       .def("project", &project)
       .def("localize", &localize)
       .def("localize_on_dem", &localize_on_dem)

@@ -159,19 +159,15 @@ def test_vsi_paths(tmp_path):
     assert m.to_gdal_metadata() == rfm.read(DG_RPB).to_gdal_metadata()
 
 
-def test_footprint_corners_are_the_cli_footprint(dg):
-    info = dg.info()
-    fp = dg.footprint()
-    assert [f["properties"]["height"] for f in fp["features"]] == [
-        info["footprint"]["low"]["height"], info["footprint"]["high"]["height"]]
-    for feature, level in zip(fp["features"], ("low", "high")):
-        ring = feature["geometry"]["coordinates"][0]
-        assert ring[0] == ring[-1] and len(ring) == 41
-        # The corners (every 10th point: TL, TR, BR, BL) are `rfm info`'s footprint.
-        corners = [ring[k] for k in (0, 10, 20, 30)]
-        assert np.allclose(corners, info["footprint"][level]["corners"], atol=1e-9, rtol=0)
-    fp2 = dg.footprint(100.0)
-    assert len(fp2["features"]) == 1 and fp2["features"][0]["properties"]["failed"] == 0
+@pytest.mark.parametrize("path", [DG_RPB, shared("rpc/gdal_autotest/byte_rpc.tif")])
+def test_footprint_is_rfm_info_geojson(path):
+    m = rfm.read(path)
+    assert m.footprint() == cli_json("info", path, "--geojson")
+    info = m.info()
+    assert len(m.footprint(100.0)["features"]) == 1
+    # At the domain's lowest height: the corners rfm info --json reports.
+    low = m.footprint(info["footprint"]["low"]["height"])
+    assert low["features"] == m.footprint()["features"][:1]
 
 
 @pytest.mark.parametrize("path", [DG_RPB, str(ORTHO_DIR / "ortho_affine.json")])
