@@ -2,9 +2,11 @@
 // rfm convert SOURCE --attach IMAGE [--as rpb|rpctxt|aux] [-overwrite]
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "option_table.hpp"
 #include "rfm/formats/attach_model.hpp"
+#include "rfm/formats/image_gcps.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/model_description.hpp"
 #include "standard_input.hpp"
@@ -32,6 +34,9 @@ const CommandSpec& convert_spec() {
              {{"rpb", {}}, {"rpctxt", {"rpc-txt", "rpc_txt", "txt"}}, {"aux", {"aux.xml", "pam"}}},
              "with --attach: IMAGE-basename.RPB (rpb, the default), IMAGE-basename_RPC.TXT "
              "(rpctxt) or the RPC domain of IMAGE.aux.xml (aux, merged into an existing one)"),
+         flag({"--drop-gcps"},
+              "with --attach on an image with GCPs (QGIS prefers them to the RPC): write its "
+              "GCP-free version (IMAGE.aux.xml without GCPs, or IMAGE.nogcps.vrt)"),
          flag({"-overwrite", "--overwrite"},
               "replace an existing DEST or sidecar (never done otherwise)"),
          flag({"--json"},
@@ -68,6 +73,8 @@ int run_convert(const ParsedArgs& args) {
   const std::vector<std::string>& pos = args.positionals();
   if (attach && pos.size() != 1) throw UsageError("with --attach, give only SOURCE");
   if (!attach && as) throw UsageError("--as goes with --attach");
+  const bool drop = args.flag("--drop-gcps");
+  if (!attach && drop) throw UsageError("--drop-gcps goes with --attach");
   if (!attach && pos.size() != 2) throw UsageError("expected SOURCE and DEST");
 
   const std::string source = input_path(pos[0], StandardInputKind::Model, "SOURCE");
@@ -78,18 +85,27 @@ int run_convert(const ParsedArgs& args) {
                                    {"variant", variant_json(model)}};
   if (attach) {
     const AttachAs kind = as ? attach_as_from_string(*as) : AttachAs::Rpb;
-    const AttachResult r = attach_model(model, *attach, kind, overwrite);
+    AttachResult r = attach_model(model, *attach, kind, overwrite);
+    std::optional<std::string> gcp_free;
+    if (r.gcp_count > 0 && drop)
+      gcp_free = drop_gcps(*attach, overwrite);
+    else if (r.gcp_count > 0)
+      r.warnings.push_back(gcp_precedence_warning(*attach, r.gcp_count) + " (--drop-gcps)");
     for (const std::string& w : r.warnings) std::fprintf(stderr, "Warning: %s\n", w.c_str());
     report["outputs"] = {{{"path", r.written_path},
                           {"format", attached_format(kind)},
                           {"attached_to", *attach},
                           {"gdal_driver", r.driver}}};
+    if (gcp_free)
+      report["outputs"].push_back({{"path", *gcp_free}, {"format", "GCP-free version"}});
     report["warnings"] = r.warnings;
     if (json)
       std::printf("%s\n", report.dump(2).c_str());
     else if (!quiet)
       std::printf("Wrote %s (GDAL's %s driver reads it for %s)\n", r.written_path.c_str(),
                   r.driver.c_str(), attach->c_str());
+    if (gcp_free && !json && !quiet)
+      std::printf("Wrote the GCP-free version %s\n", gcp_free->c_str());
     return 0;
   }
   write_model(model, pos[1], overwrite);

@@ -18,14 +18,23 @@
 namespace rfm::cli {
 namespace {
 
+// --config KEY VALUE (GDAL's): a configuration option for this run.
+Option config_option() {
+  Option o = repeated(text({"--config"}, "KEY VALUE", "GDAL configuration option (repeatable)"));
+  o.count = 2;
+  return o;
+}
+
 const CommandSpec& ortho_spec() {
   static const CommandSpec spec{
       "ortho",
       {"IMAGE OUT [--model MODEL] (--dem DEM | --height H) [options]"},
       "Orthorectifies IMAGE with MODEL (default: the RPC GDAL finds for IMAGE) onto a north-up\n"
       "grid. Any model rfm reads works, including the affine-corrected RFM (JSON\n"
-      "\"affine_correction\"). -of VRT writes a warped VRT that GDAL opens with the plugin\n"
-      "gdal_RFM.so (docs/plugin.md). IMAGE, MODEL and DEM may be GDAL virtual files\n"
+      "\"affine_correction\"). -of VRT writes a warped VRT: with GDAL's own RPC transformer\n"
+      "for a plain RPC00B model (it opens everywhere), else with the plugin gdal_RFM.so's\n"
+      "(docs/plugin.md). Options shared with gdalwarp mean what they mean there.\n"
+      "IMAGE, MODEL and DEM may be GDAL virtual files\n"
       "(/vsizip/, /vsicurl/, ...); --model - reads the model from standard input.",
       {{"Options",
         {text({"--model"}, "MODEL", "model file (RPB, _RPC.TXT, DIMAP, JSON, ...)"),
@@ -37,6 +46,23 @@ const CommandSpec& ortho_spec() {
          text({"-t_srs", "--t_srs"}, "SRS", "output CRS (default EPSG:4326)"),
          numbers({"-tr"}, "XRES YRES", 2, "output pixel size (default: the image's sampling)"),
          numbers({"-te"}, "XMIN YMIN XMAX YMAX", 4, "output extent (default: the footprint)"),
+         text({"-te_srs"}, "SRS", "the CRS of -te (default: the output CRS)"),
+         numbers({"-ts"}, "WIDTH HEIGHT", 2,
+                 "output size in pixels (0 for one of them: square pixels); not with -tr"),
+         flag({"-tap"}, "align the extent to multiples of -tr"),
+         text({"-ot"}, "TYPE",
+              "output band type: Byte, UInt16, Int16, Float32, ... (default: the "
+              "source's)"),
+         text({"-srcnodata"}, "\"V...\"|None",
+              "source nodata, one value per band (default: the bands'); None ignores it"),
+         text({"-dstnodata"}, "\"V...\"|None",
+              "output nodata, one value per band (default: the source's); None: none"),
+         flag({"-dstalpha"}, "add an alpha band (transparent where no source pixel)"),
+         number({"-wm"}, "MEM", "warp memory: MB below 10000, bytes otherwise"),
+         repeated(text({"-to"}, "NAME=VALUE",
+                       "GDAL RPC transformer option: RPC_HEIGHT, RPC_DEM, RPC_DEMINTERPOLATION, "
+                       "RPC_DEM_MISSING_VALUE, RPC_DEM_APPLY_VDATUM_SHIFT, METHOD=RPC")),
+         config_option(),
          choice({"-r"}, "ALG",
                 {{"near", {"nearest"}},
                  "bilinear",
@@ -54,7 +80,13 @@ const CommandSpec& ortho_spec() {
                  "sum"},
                 "resampling: near (default), bilinear, cubic, cubicspline, lanczos, average, rms, "
                 "mode, max, min, med, q1, q3 or sum"),
-         choice({"-of"}, "", {"GTiff", "VRT"}, "output format (default GTiff)"),
+         text({"-of"}, "FORMAT",
+              "any GDAL raster driver that can write: GTiff (default), COG, VRT, PNG, ..."),
+         flag({"--vrt-plugin"},
+              "-of VRT: store the plugin's transformer even where GDAL's RPC one would do"),
+         flag({"--vrt-relative-dem"},
+              "-of VRT: the DEM path relative to the VRT (GDAL 3.6 resolves it from the current "
+              "folder)"),
          repeated(text({"-co"}, "KEY=VALUE", "creation option (repeatable)")),
          repeated(text({"-wo"}, "KEY=VALUE", "warp option, e.g. NUM_THREADS=2 (repeatable)")),
          flag({"-multi", "--multi"}, "overlap reading and warping (GDALChunkAndWarpMulti)"),
@@ -82,12 +114,39 @@ int run_ortho(const ParsedArgs& args) {
   const std::optional<std::string> dem = args.value("--dem");
   const std::optional<double> height = args.number("--height");
   if (dem && height) throw UsageError("give --dem or --height, not both");
-  if (!dem && !height) throw UsageError("give --dem DEM or --height H");
+  bool to_heights = false;
+  for (const std::string& kv : args.values("-to"))
+    to_heights |= kv.rfind("RPC_DEM=", 0) == 0 || kv.rfind("RPC_HEIGHT=", 0) == 0;
+  if (!dem && !height && !to_heights)
+    throw UsageError("give --dem DEM or --height H (or -to RPC_DEM=DEM / -to RPC_HEIGHT=H)");
   if (dem) o.heights.dem_path = *dem;
   if (height) o.heights.constant = *height;
   if (args.value("--dem-interpolation") == std::optional<std::string>("cubic"))
     o.heights.dem.interpolation = rfm::DemInterpolation::Cubic;
   if (const auto f = args.number("--fallback-height")) o.heights.dem.fallback_height = *f;
+  const std::vector<std::string> config = args.values("--config");
+  for (std::size_t i = 0; i + 1 < config.size(); i += 2)
+    CPLSetConfigOption(config[i].c_str(), config[i + 1].c_str());
+  const std::vector<double> ts = args.numbers("-ts");
+  if (!ts.empty()) {
+    for (double v : ts)
+      if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))
+        throw UsageError("-ts expects two integers >= 0");
+    o.size = std::array<int, 2>{static_cast<int>(ts[0]), static_cast<int>(ts[1])};
+  }
+  o.extent_srs = args.value("-te_srs").value_or("");
+  o.target_aligned = args.flag("-tap");
+  o.output_type = args.value("-ot").value_or("");
+  o.src_nodata = args.value("-srcnodata").value_or("");
+  o.dst_nodata = args.value("-dstnodata").value_or("");
+  o.dst_alpha = args.flag("-dstalpha");
+  if (const auto wm = args.number("-wm")) {
+    if (!(*wm > 0)) throw UsageError("-wm expects a positive amount of memory");
+    o.warp_memory = *wm;
+  }
+  o.transformer_options = args.values("-to");
+  o.vrt_plugin_transformer = args.flag("--vrt-plugin");
+  o.vrt_relative_dem = args.flag("--vrt-relative-dem");
   o.target_srs = args.value("-t_srs").value_or("EPSG:4326");
   o.resampling = args.value("-r").value_or("near");
   o.format = args.value("-of").value_or("GTiff");
@@ -116,14 +175,17 @@ int run_ortho(const ParsedArgs& args) {
   if (json) {
     std::printf(
         "{\"output\": %s, \"width\": %d, \"height\": %d, \"geotransform\": [%s, %s, %s, %s, "
-        "%s, %s], \"points\": %llu, \"exact_points\": %llu}\n",
+        "%s, %s], \"points\": %llu, \"exact_points\": %llu%s}\n",
         rfm::json_quoted(o.output_path).c_str(), r.width, r.height,
         rfm::format_double(r.geotransform[0]).c_str(),
         rfm::format_double(r.geotransform[1]).c_str(),
         rfm::format_double(r.geotransform[2]).c_str(),
         rfm::format_double(r.geotransform[3]).c_str(),
         rfm::format_double(r.geotransform[4]).c_str(),
-        rfm::format_double(r.geotransform[5]).c_str(), r.points, r.exact_points);
+        rfm::format_double(r.geotransform[5]).c_str(), r.points, r.exact_points,
+        r.vrt_transformer.empty()
+            ? ""
+            : (", \"vrt_transformer\": " + rfm::json_quoted(r.vrt_transformer)).c_str());
   }
   return 0;
 }

@@ -41,6 +41,9 @@ const CommandSpec& refine_spec() {
              {"--as"}, "",
              {{"rpb", {}}, {"rpctxt", {"rpc-txt", "rpc_txt", "txt"}}, {"aux", {"aux.xml", "pam"}}},
              "the sidecar kind for --attach (default rpb)"),
+         flag({"--drop-gcps"},
+              "with --attach on an image with GCPs (QGIS prefers them to the RPC): write its "
+              "GCP-free version (IMAGE.aux.xml without GCPs, or IMAGE.nogcps.vrt)"),
          text({"--report"}, "FILE.json", "the report as JSON"),
          flag({"--json"}, "print the report as JSON"),
          flag({"-q", "--quiet"}, "no report: only errors and --json"),
@@ -57,6 +60,7 @@ void print_text(const RefineJobResult& r, const std::string& gcps_path) {
     std::printf("wrote %s (%s)\n", out.path.c_str(),
                 out.exact ? "exact corrected model" : "standard RPC");
   if (r.attached_path) std::printf("attached %s\n", r.attached_path->c_str());
+  if (r.gcp_free_path) std::printf("wrote the GCP-free version %s\n", r.gcp_free_path->c_str());
 }
 
 int run_refine(const ParsedArgs& a) {
@@ -80,9 +84,15 @@ int run_refine(const ParsedArgs& a) {
   job.gcps = gcp_source(g);
   job.outputs = outputs;
   job.attach_image = attach;
+  job.drop_gcps = a.flag("--drop-gcps");
+  if (job.drop_gcps && !attach) throw UsageError("--drop-gcps goes with --attach");
   job.report_path = report_path;
   job.overwrite = overwrite;
   const RefineJobResult r = run_refine_job(job);
+  for (const std::string& w : r.attach_warnings) {
+    const bool gcps = w.find(" GCPs: QGIS") != std::string::npos;
+    std::fprintf(stderr, "Warning: %s%s\n", w.c_str(), gcps ? " (--drop-gcps)" : "");
+  }
   if (json)
     std::fputs(with_display_names(r.report_json + "\n").c_str(), stdout);
   else if (!quiet)

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs what rfm needs on Debian 12 (bookworm): compilers, CMake, GDAL 3.6,
 # PROJ 9.1, Eigen 3.4, nlohmann-json, GoogleTest, clang for the fuzzers, the
-# locale definitions a test compiles a decimal-comma locale from.
+# locale definitions a test compiles a decimal-comma locale from, QGIS's
+# Python bindings for the QGIS rendering test (tests/qgis_render.py).
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config git
           gdal-bin libgdal-dev libproj-dev proj-bin libeigen3-dev nlohmann-json3-dev
-          libgtest-dev googletest clang libclang-rt-14-dev python3-gdal locales)
+          libgtest-dev googletest clang libclang-rt-14-dev python3-gdal locales
+          python3-qgis)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

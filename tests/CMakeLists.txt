@@ -33,6 +33,13 @@ gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
 add_test(NAME InstallPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
                  ${RFM_SHARED_DATA_DIR}/rpc/gdal_autotest/md_dg.RPB)
+# gdal_RFM.so installs into the folder GDAL searches by itself.
+if(RFM_BUILD_PLUGIN)
+  add_test(NAME PluginInstall
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/plugin_install_test.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PluginInstall PROPERTIES DEPENDS InstallPackage)
+endif()
 
 # The core's layers (core/layers.txt): no include points up a layer, and the
 # check itself fails on a planted upward include.

@@ -4,7 +4,10 @@
 set -euo pipefail
 build=$1; here=$(cd "$(dirname "$0")" && pwd); rpb=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+# DESTDIR keeps every file, the plugin in GDAL's own folder included, inside $tmp.
+prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
+DESTDIR="$tmp/root" cmake --install "$build" >/dev/null
+mkdir -p "$tmp/prefix" && mv "$tmp/root$prefix"/* "$tmp/prefix/"
 cmake -S "$here" -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
 cmake --build "$tmp/consumer" >/dev/null
 got=$(LD_LIBRARY_PATH="$tmp/prefix/lib" "$tmp/consumer/c" "$rpb")

@@ -4,5 +4,6 @@
 #pragma once
 
 #include "rfm/formats/attach_model.hpp"
+#include "rfm/formats/image_gcps.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"

@@ -1,6 +1,7 @@
 #include "rfm/fit/refine_job.hpp"
 
 #include "fit/output_checks.hpp"
+#include "rfm/formats/image_gcps.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
@@ -32,10 +33,16 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
     write_model(exact ? r.refinement.corrected : r.refinement.standard.model, out, o.overwrite);
     r.outputs.push_back({out, exact});
   }
-  if (o.attach_image)
-    r.attached_path =
-        attach_model(r.refinement.standard.model, *o.attach_image, o.attach_as, o.overwrite)
-            .written_path;
+  if (o.attach_image) {
+    const AttachResult a =
+        attach_model(r.refinement.standard.model, *o.attach_image, o.attach_as, o.overwrite);
+    r.attached_path = a.written_path;
+    r.attach_warnings = a.warnings;
+    if (a.gcp_count > 0 && o.drop_gcps)
+      r.gcp_free_path = drop_gcps(*o.attach_image, o.overwrite);
+    else if (a.gcp_count > 0)
+      r.attach_warnings.push_back(gcp_precedence_warning(*o.attach_image, a.gcp_count));
+  }
   r.report_json = format_refine_json(r.refinement);
   if (o.report_path) write_file_atomically(*o.report_path, r.report_json + "\n", o.overwrite);
   return r;

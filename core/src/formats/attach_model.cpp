@@ -14,6 +14,7 @@
 #include "formats/gdal_rpc_source.hpp"
 #include "formats/rpb_format.hpp"
 #include "formats/rpc_txt_format.hpp"
+#include "rfm/formats/image_gcps.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
@@ -344,6 +345,8 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
                 problem + "; the file was " + (previous ? "restored" : "removed") +
                     ". See docs/attach.md for what each driver reads");
   }
+  // QGIS georeferences by the GCPs when an image has both.
+  result.gcp_count = image_gcps(image_path).count;
   return result;
 }
 

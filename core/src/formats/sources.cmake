@@ -5,6 +5,7 @@ set(RFM_FORMATS_SOURCES
   src/formats/dg_xml_rpc_format.cpp
   src/formats/dimap_rpc_format.cpp
   src/formats/gdal_rpc_source.cpp
+  src/formats/image_gcps.cpp
   src/formats/json_model_format.cpp
   src/formats/model_io.cpp
   src/formats/rpb_format.cpp
@@ -27,6 +28,7 @@ set(RFM_FORMATS_PRIVATE_HEADERS
 set(RFM_FORMATS_HEADERS
   include/rfm/formats.hpp
   include/rfm/formats/attach_model.hpp
+  include/rfm/formats/image_gcps.hpp
   include/rfm/formats/model_io.hpp
   include/rfm/formats/rpc_metadata.hpp
 )

@@ -15,6 +15,8 @@
 #include <limits>
 #include <memory>
 
+#include "gdal/gdal_rpc_warp.hpp"
+#include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
@@ -87,16 +89,30 @@ std::string temporary_path(const std::string& target) {
 // Removes the temporary output (and its GDAL side files) unless released.
 class TemporaryOutput {
  public:
-  explicit TemporaryOutput(std::string path) : path_(std::move(path)) {}
+  /// `all_files`: the output may have side files (.hdr, .aux.xml, world
+  /// files): they are deleted and renamed with it, through GDAL.
+  explicit TemporaryOutput(std::string path, bool all_files = false)
+      : path_(std::move(path)), all_files_(all_files) {}
   ~TemporaryOutput() {
     if (path_.empty()) return;
     std::error_code ec;
+    if (all_files_ && fs::exists(path_, ec)) {
+      const CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+      GDALDeleteDataset(nullptr, path_.c_str());
+    }
     fs::remove(path_, ec);
     fs::remove(path_ + ".aux.xml", ec);
   }
   const std::string& path() const { return path_; }
   void commit(const std::string& target) {
     std::error_code ec;
+    if (all_files_) {
+      if (GDALRenameDataset(nullptr, target.c_str(), path_.c_str()) != CE_None)
+        throw Error(ErrorKind::Io, target,
+                    "cannot rename the temporary output into place: " + last_gdal_error());
+      path_.clear();
+      return;
+    }
     fs::rename(path_, target, ec);
     if (ec)
       throw Error(ErrorKind::Io, target,
@@ -107,6 +123,7 @@ class TemporaryOutput {
 
  private:
   std::string path_;
+  bool all_files_ = false;
 };
 
 // Local paths become absolute (a warped VRT must find its sources from
@@ -177,9 +194,19 @@ namespace {
 
 // Option checks that need no file: they fail before anything is opened.
 void check_options(const OrthoOptions& opt) {
-  if (opt.format != "GTiff" && opt.format != "VRT")
-    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.format"),
-                "expected GTiff or VRT, found '" + opt.format + "'");
+  if (opt.format != "VRT") gdal::output_driver(opt.format);
+  if (!opt.output_type.empty()) gdal::data_type_named(opt.output_type);
+  if (opt.size && opt.resolution)
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.size"),
+                "give the output size or the resolution, not both (-ts or -tr)");
+  if (opt.size &&
+      ((*opt.size)[0] < 0 || (*opt.size)[1] < 0 || ((*opt.size)[0] == 0 && (*opt.size)[1] == 0)))
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.size"),
+                "expected a width and a height >= 0, not both 0");
+  if (opt.target_aligned && !opt.resolution)
+    throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.target_aligned"),
+                "aligning the extent to the pixel size needs the resolution (-tap needs -tr)");
+  if (opt.warp_memory != 0.0) gdal::warp_memory_bytes(opt.warp_memory);
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output exists; refusing to replace it");
@@ -206,12 +233,19 @@ class SourceImage {
     nodata = GDALGetRasterNoDataValue(first, &has);
     has_nodata = has != 0;
     type = GDALGetRasterDataType(first);
+    for (int b = 1; b <= bands; ++b) {
+      int band_has = 0;
+      const double v = GDALGetRasterNoDataValue(GDALGetRasterBand(handle(), b), &band_has);
+      band_nodata.push_back(band_has ? v : nodata);
+    }
   }
   GDALDatasetH handle() const { return detail::handle_of(ds_); }
 
   int width = 0, height = 0, bands = 0;
   bool has_nodata = false;
   double nodata = 0.0;
+  /// Each band's nodata (band 1's where a band has none).
+  std::vector<double> band_nodata;
   GDALDataType type = GDT_Unknown;
 
  private:
@@ -349,24 +383,60 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
   return {res, res};
 }
 
-// The given -te, else the footprint.
-Extent output_extent(const OrthoOptions& opt, const Extent& footprint) {
+// The given -te (in -te_srs when given: as gdalwarp 3.6, its lower-left and
+// upper-right corners transformed), else the footprint.
+Extent output_extent(const OrthoOptions& opt, const Extent& footprint, const TargetCrs& crs) {
   if (!opt.extent) return footprint;
-  const Extent e{(*opt.extent)[0], (*opt.extent)[1], (*opt.extent)[2], (*opt.extent)[3]};
+  Extent e{(*opt.extent)[0], (*opt.extent)[1], (*opt.extent)[2], (*opt.extent)[3]};
   if (!(e.maxx > e.minx) || !(e.maxy > e.miny))
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.extent"),
                 "expected xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
-  return e;
+  if (opt.extent_srs.empty()) return e;
+  const OGRSpatialReference from =
+      make_srs(opt.extent_srs, ErrorLocation().with_option("OrthoOptions.extent_srs"));
+  const CoordinateTransformationPtr ct(OGRCreateCoordinateTransformation(&from, &crs.srs));
+  std::vector<double> x{e.minx, e.maxx}, y{e.miny, e.maxy};
+  std::vector<int> ok;
+  if (!ct || !transform_points(*ct, x, y, ok))
+    throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.extent_srs"),
+                "the extent cannot be transformed from '" + opt.extent_srs + "' to the output CRS");
+  const Extent t{x[0], y[0], x[1], y[1]};
+  if (!(t.maxx > t.minx) || !(t.maxy > t.miny))
+    throw Error(ErrorKind::Numerical, ErrorLocation().with_option("OrthoOptions.extent_srs"),
+                "the extent transformed from '" + opt.extent_srs + "' is empty");
+  return t;
 }
 
 // The output grid: size and geotransform of `area` at pixel size `res`.
-OrthoResult output_grid(const OrthoOptions& opt, const Extent& area,
-                        const std::array<double, 2>& res, const std::string& target_wkt) {
-  const double wd = (area.maxx - area.minx) / res[0], hd = (area.maxy - area.miny) / res[1];
+OrthoResult output_grid(const OrthoOptions& opt, Extent area, std::array<double, 2> res,
+                        const std::string& target_wkt) {
   OrthoResult grid;
+  if (opt.size) {
+    // As gdalwarp -ts: the extent divided into the pixels; a 0 keeps the
+    // pixels square.
+    const double w = area.maxx - area.minx, h = area.maxy - area.miny;
+    const int nx = (*opt.size)[0], ny = (*opt.size)[1];
+    res[0] = nx ? w / nx : h / ny;
+    res[1] = ny ? h / ny : res[0];
+    if (!nx) res[0] = res[1];
+    grid.width = nx ? nx : static_cast<int>(w / res[0] + 0.5);
+    grid.height = ny ? ny : static_cast<int>(h / res[1] + 0.5);
+    grid.geotransform = {area.minx, res[0], 0.0, area.maxy, 0.0, -res[1]};
+    grid.srs_wkt = target_wkt;
+    if (grid.width >= 1 && grid.height >= 1) return grid;
+  }
+  if (opt.target_aligned) {
+    // As gdalwarp -tap: the extent snapped outwards to the pixel size.
+    area.minx = std::floor(area.minx / res[0]) * res[0];
+    area.maxx = std::ceil(area.maxx / res[0]) * res[0];
+    area.miny = std::floor(area.miny / res[1]) * res[1];
+    area.maxy = std::ceil(area.maxy / res[1]) * res[1];
+  }
+  const double wd = (area.maxx - area.minx) / res[0], hd = (area.maxy - area.miny) / res[1];
   // As gdalwarp: -te and -tr together give round(extent / resolution).
-  grid.width = static_cast<int>(opt.extent ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
-  grid.height = static_cast<int>(opt.extent ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
+  const bool rounded = opt.extent || opt.target_aligned;
+  grid.width = static_cast<int>(rounded ? std::floor(wd + 0.5) : std::ceil(wd - 1e-9));
+  grid.height = static_cast<int>(rounded ? std::floor(hd + 0.5) : std::ceil(hd - 1e-9));
   if (grid.width < 1 || grid.height < 1 || wd > 1e6 || hd > 1e6)
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.resolution"),
                 "the output grid (extent / resolution) would be " + std::to_string(wd) + " x " +
@@ -432,15 +502,54 @@ class WarpSetup {
   detail::WarpOptionsPtr options_;
 };
 
-int default_knot_spacing(const OrthoOptions& opt) {
+int default_knot_spacing(const OrthoOptions& opt, const HeightSource& heights) {
   if (opt.knot_spacing > 0) return opt.knot_spacing;
   // A DEM's cell edges bend the mapping.
-  return opt.heights.dem_path.empty() ? 64 : 16;
+  return heights.dem_path.empty() ? 64 : 16;
 }
 
-// All bands, the source no-data value on both sides, the -wo options.
+// The nodata values of the warp, as gdalwarp sets them: the source's from
+// -srcnodata or the bands, the output's from -dstnodata or the source's.
+struct NodataPlan {
+  std::vector<double> src, dst;  ///< per band; empty: none
+  bool dst_alpha = false;
+  GDALDataType output_type = GDT_Unknown;
+  std::size_t band_count = 0;
+  int output_bands() const { return static_cast<int>(band_count) + (dst_alpha ? 1 : 0); }
+};
+
+NodataPlan plan_nodata(const OrthoOptions& opt, const SourceImage& src) {
+  NodataPlan p;
+  p.band_count = static_cast<std::size_t>(src.bands);
+  p.dst_alpha = opt.dst_alpha;
+  p.output_type = opt.output_type.empty() ? src.type : gdal::data_type_named(opt.output_type);
+  const gdal::NodataSetting s = gdal::parse_nodata(opt.src_nodata, "OrthoOptions.src_nodata");
+  const gdal::NodataSetting d = gdal::parse_nodata(opt.dst_nodata, "OrthoOptions.dst_nodata");
+  for (int b = 0; b < src.bands; ++b) {
+    if (s.given && !s.none)
+      p.src.push_back(s.of_band(b));
+    else if (!s.given && src.has_nodata)
+      p.src.push_back(src.band_nodata[static_cast<std::size_t>(b)]);
+  }
+  if (d.given) {
+    if (!d.none)
+      for (int b = 0; b < src.bands; ++b) p.dst.push_back(d.of_band(b));
+  } else {
+    p.dst = p.src;
+  }
+  return p;
+}
+
+double* copy_of(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  auto* out = static_cast<double*>(CPLMalloc(sizeof(double) * v.size()));
+  std::copy(v.begin(), v.end(), out);
+  return out;
+}
+
+// All bands, the nodata plan, the -wo options.
 void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampleAlg alg,
-                       const SourceImage& src) {
+                       const SourceImage& src, const NodataPlan& nodata) {
   const int bands = src.bands;
   wo->eResampleAlg = alg;
   wo->hSrcDS = src.handle();
@@ -448,15 +557,19 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
   wo->panSrcBands = static_cast<int*>(CPLMalloc(sizeof(int) * bands));
   wo->panDstBands = static_cast<int*>(CPLMalloc(sizeof(int) * bands));
   for (int b = 0; b < bands; ++b) wo->panSrcBands[b] = wo->panDstBands[b] = b + 1;
-  if (src.has_nodata) {
-    wo->padfSrcNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * bands));
-    wo->padfDstNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double) * bands));
-    for (int b = 0; b < bands; ++b)
-      wo->padfSrcNoDataReal[b] = wo->padfDstNoDataReal[b] = src.nodata;
-  }
+  wo->padfSrcNoDataReal = copy_of(nodata.src);
+  wo->padfDstNoDataReal = copy_of(nodata.dst);
+  if (nodata.dst_alpha) wo->nDstAlphaBand = bands + 1;
+  if (opt.warp_memory != 0.0) wo->dfWarpMemoryLimit = gdal::warp_memory_bytes(opt.warp_memory);
   wo->papszWarpOptions =
-      CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", src.has_nodata ? "NO_DATA" : "0");
+      CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", nodata.dst.empty() ? "0" : "NO_DATA");
+  // As gdalwarp: explicit source nodata values apply to all bands at once.
+  if (!opt.src_nodata.empty() && !nodata.src.empty() && bands > 1)
+    wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "UNIFIED_SRC_NODATA", "YES");
   wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "SAMPLE_GRID", "YES");
+  // As gdalwarp -of VRT: a margin for the reads at other resolutions.
+  if (opt.format == "VRT")
+    wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "SOURCE_EXTRA", "5");
   for (const std::string& kv : opt.warp_options) {
     char* key = nullptr;
     const char* value = CPLParseNameValue(kv.c_str(), &key);
@@ -468,71 +581,112 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
   }
   wo->pfnProgress = opt.progress ? opt.progress : GDALDummyProgress;
   wo->pProgressArg = opt.progress_arg;
-  wo->eWorkingDataType = src.type;
+  // GDT_Unknown: the warper takes the widest of the source and output types
+  // and the nodata values, as in gdalwarp.
+  wo->eWorkingDataType = GDT_Unknown;
 }
 
-// A warped VRT: the warp itself happens whenever the VRT is read.
-void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
-                      WarpSetup& warp) {
-  double gt[6];
-  std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
-  GDALDatasetUniquePtr warped = detail::own_dataset(
-      GDALCreateWarpedVRT(src.handle(), grid.width, grid.height, gt, warp.options()));
-  // The warped VRT owns the transformer from here on.
-  warp.transformer_taken();
-  warp.destroy();
-  const GDALDatasetH vrt = detail::handle_of(warped);
-  if (!vrt)
-    throw Error(ErrorKind::Io, opt.output_path,
-                "GDAL cannot create the warped VRT: " + last_gdal_error());
-  GDALSetProjection(vrt, grid.srs_wkt.c_str());
-  if (src.has_nodata)
-    for (int b = 1; b <= src.bands; ++b)
-      GDALSetRasterNoDataValue(GDALGetRasterBand(vrt, b), src.nodata);
-  // Paths in the VRT are relative to where it will be.
-  GDALSetDescription(vrt, absolute(opt.output_path).c_str());
-  char** xml = GDALGetMetadata(vrt, "xml:VRT");
-  const std::string text = (xml && xml[0]) ? xml[0] : "";
-  GDALSetDescription(vrt, "");
-  warped.reset();
-  if (text.empty())
-    throw Error(ErrorKind::Io, opt.output_path, "GDAL did not serialize the warped VRT");
-  write_file_atomically(opt.output_path, text, opt.overwrite);
-}
-
-// A GeoTIFF with the output grid, the source's band colours and no-data.
-GDALDatasetUniquePtr create_gtiff(const OrthoOptions& opt, const SourceImage& src,
-                                  const OrthoResult& grid, const std::string& path) {
-  GDALDriverH drv = GDALGetDriverByName("GTiff");
-  CPLStringList co;
-  for (const std::string& kv : opt.creation_options) co.AddString(kv.c_str());
-  GDALDatasetUniquePtr created = detail::own_dataset(
-      GDALCreate(drv, path.c_str(), grid.width, grid.height, src.bands, src.type, co.List()));
-  const GDALDatasetH dst = detail::handle_of(created);
-  if (!dst)
-    throw Error(ErrorKind::Io, opt.output_path,
-                "GDAL cannot create the output: " + last_gdal_error());
+// The output grid, the source's band colours, the planned nodata and alpha.
+void describe_output(GDALDatasetH dst, const SourceImage& src, const OrthoResult& grid,
+                     const NodataPlan& nodata) {
   double gt[6];
   std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
   GDALSetGeoTransform(dst, gt);
   GDALSetProjection(dst, grid.srs_wkt.c_str());
   for (int b = 1; b <= src.bands; ++b) {
     GDALRasterBandH sb = GDALGetRasterBand(src.handle(), b), db = GDALGetRasterBand(dst, b);
-    if (src.has_nodata) GDALSetRasterNoDataValue(db, src.nodata);
+    if (!nodata.dst.empty())
+      GDALSetRasterNoDataValue(db, nodata.dst[static_cast<std::size_t>(b - 1)]);
     GDALSetRasterColorInterpretation(db, GDALGetRasterColorInterpretation(sb));
   }
+  if (nodata.dst_alpha)
+    GDALSetRasterColorInterpretation(GDALGetRasterBand(dst, src.bands + 1), GCI_AlphaBand);
+}
+
+// The DEM path of a warped VRT's transformer (GDAL's <DEMPath>, the
+// plugin's <DEM>) made relative to the VRT's folder, when the DEM is a local
+// file.
+void relative_dem_paths(CPLXMLNode* node, const fs::path& vrt_dir) {
+  for (CPLXMLNode* n = node; n; n = n->psNext) {
+    if (n->eType != CXT_Element) continue;
+    if ((EQUAL(n->pszValue, "DEMPath") || EQUAL(n->pszValue, "DEM")) && n->psChild &&
+        n->psChild->eType == CXT_Text) {
+      const std::string path = n->psChild->pszValue;
+      if (path.rfind("/vsi", 0) != 0 && fs::path(path).is_absolute()) {
+        const std::string rel = fs::path(path).lexically_relative(vrt_dir).string();
+        if (!rel.empty()) {
+          CPLFree(n->psChild->pszValue);
+          n->psChild->pszValue = CPLStrdup(rel.c_str());
+        }
+      }
+      continue;
+    }
+    relative_dem_paths(n->psChild, vrt_dir);
+  }
+}
+
+// A warped VRT, made as gdalwarp -of VRT makes it (the VRT driver's
+// VRTWarpedDataset, GDALInitializeWarpedVRT): the warp itself happens
+// whenever the VRT is read.
+void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                      const NodataPlan& nodata, WarpSetup& warp) {
+  const char* const create_options[] = {"SUBCLASS=VRTWarpedDataset", nullptr};
+  GDALDatasetUniquePtr vrt_ds = detail::own_dataset(
+      GDALCreate(GDALGetDriverByName("VRT"), "", grid.width, grid.height, nodata.output_bands(),
+                 nodata.output_type, const_cast<char**>(create_options)));
+  const GDALDatasetH vrt = detail::handle_of(vrt_ds);
+  if (!vrt)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the warped VRT: " + last_gdal_error());
+  describe_output(vrt, src, grid, nodata);
+  warp.options()->hDstDS = vrt;
+  const CPLErr err = GDALInitializeWarpedVRT(vrt, warp.options());
+  // The warped VRT owns the transformer from here on.
+  warp.transformer_taken();
+  warp.destroy();
+  if (err != CE_None)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the warped VRT: " + last_gdal_error());
+  // Paths in the VRT are relative to where it will be.
+  const std::string where = absolute(opt.output_path);
+  GDALSetDescription(vrt, where.c_str());
+  char** xml = GDALGetMetadata(vrt, "xml:VRT");
+  std::string text = (xml && xml[0]) ? xml[0] : "";
+  GDALSetDescription(vrt, "");
+  vrt_ds.reset();
+  if (text.empty())
+    throw Error(ErrorKind::Io, opt.output_path, "GDAL did not serialize the warped VRT");
+  if (opt.vrt_relative_dem) {
+    const CPLXMLTreeCloser tree(CPLParseXMLString(text.c_str()));
+    if (tree) {
+      relative_dem_paths(tree.get(), fs::path(where).parent_path());
+      const detail::CplCharPtr out(CPLSerializeXMLTree(tree.get()));
+      if (out) text = out.get();
+    }
+  }
+  write_file_atomically(opt.output_path, text, opt.overwrite);
+}
+
+// A raster of `driver` (one that can Create) with the output grid.
+GDALDatasetUniquePtr create_output(GDALDriverH driver, const OrthoOptions& opt,
+                                   const SourceImage& src, const OrthoResult& grid,
+                                   const NodataPlan& nodata, const std::string& path,
+                                   const CPLStringList& co) {
+  GDALDatasetUniquePtr created =
+      detail::own_dataset(GDALCreate(driver, path.c_str(), grid.width, grid.height,
+                                     nodata.output_bands(), nodata.output_type, co.List()));
+  const GDALDatasetH dst = detail::handle_of(created);
+  if (!dst)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL cannot create the output: " + last_gdal_error());
+  describe_output(dst, src, grid, nodata);
   return created;
 }
 
-// Warps into a temporary GeoTIFF and renames it into place.
-void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
-                        WarpSetup& warp) {
-  TemporaryOutput tmp(temporary_path(opt.output_path));
-  std::error_code ec;
-  fs::remove(tmp.path(), ec);
-  GDALDatasetUniquePtr output = create_gtiff(opt, src, grid, tmp.path());
-  const GDALDatasetH dst = detail::handle_of(output);
-  warp.options()->hDstDS = dst;
+// Warps into `dst` (closed afterwards); rfm::Error when the warp fails.
+void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoResult& grid,
+               WarpSetup& warp) {
+  warp.options()->hDstDS = detail::handle_of(dst);
   CPLErr err = CE_Failure;
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
     err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
@@ -540,9 +694,44 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
   }
   const std::string warp_error = last_gdal_error();
   warp.destroy();
-  GDALFlushCache(dst);
-  output.reset();
+  GDALFlushCache(detail::handle_of(dst));
+  dst.reset();
   if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
+}
+
+// Warps into a temporary file of the output format and renames it into
+// place. A format that can only CreateCopy (COG, PNG, JPEG, ...) is warped
+// into a temporary GeoTIFF first and copied, as gdalwarp does.
+void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                         const NodataPlan& nodata, WarpSetup& warp) {
+  GDALDriverH driver = gdal::output_driver(opt.format);
+  const bool gtiff = EQUAL(opt.format.c_str(), "GTiff");
+  const bool direct = gdal::driver_can_create(driver);
+  CPLStringList co;
+  for (const std::string& kv : opt.creation_options) co.AddString(kv.c_str());
+  TemporaryOutput tmp(temporary_path(opt.output_path), !gtiff);
+  std::error_code ec;
+  fs::remove(tmp.path(), ec);
+  if (direct) {
+    warp_into(create_output(driver, opt, src, grid, nodata, tmp.path(), co), opt, grid, warp);
+  } else {
+    TemporaryOutput stage(temporary_path(opt.output_path + ".tif"));
+    fs::remove(stage.path(), ec);
+    const char* const tiled[] = {"TILED=YES", "BIGTIFF=IF_SAFER", nullptr};
+    warp_into(create_output(GDALGetDriverByName("GTiff"), opt, src, grid, nodata, stage.path(),
+                            CPLStringList(CSLDuplicate(const_cast<char**>(tiled)))),
+              opt, grid, warp);
+    GDALDatasetUniquePtr staged = detail::own_dataset(GDALOpen(stage.path().c_str(), GA_ReadOnly));
+    GDALDatasetUniquePtr copy;
+    if (staged)
+      copy =
+          detail::own_dataset(GDALCreateCopy(driver, tmp.path().c_str(), detail::handle_of(staged),
+                                             FALSE, co.List(), GDALDummyProgress, nullptr));
+    if (!copy)
+      throw Error(ErrorKind::Io, opt.output_path,
+                  "GDAL's " + opt.format + " driver cannot write the output: " + last_gdal_error());
+    copy.reset();
+  }
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output appeared meanwhile; refusing to replace it");
@@ -552,32 +741,53 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
 }  // namespace
 
 OrthoResult orthorectify(const OrthoOptions& opt) {
+  GDALAllRegister();
   check_options(opt);
   const GDALResampleAlg alg = resample_alg(opt.resampling);
-  GDALAllRegister();
+  HeightSource heights = opt.heights;
+  gdal::apply_transformer_options(opt.transformer_options, heights);
   const SourceImage src(opt.image_path);
   const RfmModel model = resolve_model(opt);
-  const RfmTransformer transformer = make_rfm_transformer(model, opt.heights);
+  const RfmTransformer transformer = make_rfm_transformer(model, heights);
   const TargetCrs crs = make_target_crs(opt.target_srs);
+  const NodataPlan nodata = plan_nodata(opt, src);
 
   const Extent footprint = image_footprint(src, transformer, model, crs, opt.target_srs);
   const std::array<double, 2> res = output_pixel_size(opt, src, transformer, crs);
-  const Extent area = output_extent(opt, footprint);
+  const Extent area = output_extent(opt, footprint, crs);
   OrthoResult result = output_grid(opt, area, res, crs.wkt);
   check_output_area(opt, area, footprint, transformer, model, crs);
 
   GDALTransformerFunc func = nullptr;
-  void* targ = create_ortho_transformer(transformer, crs.wkt, result.geotransform, opt.max_error,
-                                        default_knot_spacing(opt), &func, opt.terrain_approx);
+  void* targ = nullptr;
+  if (opt.format == "VRT") {
+    // GDAL's own transformer where it maps exactly as ours: the VRT then
+    // opens without the plugin.
+    result.vrt_plugin_reason =
+        opt.vrt_plugin_transformer
+            ? std::string("asked for")
+            : gdal::gdal_rpc_limitation(model, transformer.options().heights);
+    if (result.vrt_plugin_reason.empty()) {
+      result.vrt_transformer = "RPC";
+      targ =
+          gdal::create_gdal_rpc_ortho_transformer(model, transformer.options().heights, {}, crs.wkt,
+                                                  result.geotransform, opt.max_error, &func);
+    } else {
+      result.vrt_transformer = "RFM";
+    }
+  }
+  if (!targ)
+    targ = create_ortho_transformer(transformer, crs.wkt, result.geotransform, opt.max_error,
+                                    default_knot_spacing(opt, heights), &func, opt.terrain_approx);
   WarpSetup warp(func, targ);
-  fill_warp_options(warp.options(), opt, alg, src);
+  fill_warp_options(warp.options(), opt, alg, src, nodata);
   const gdal::ApproxCounters before = gdal::approx_counters();
   CPLErrorReset();
   if (opt.format == "VRT") {
-    write_warped_vrt(opt, src, result, warp);
+    write_warped_vrt(opt, src, result, nodata, warp);
     return result;
   }
-  write_warped_gtiff(opt, src, result, warp);
+  write_warped_raster(opt, src, result, nodata, warp);
   const gdal::ApproxCounters after = gdal::approx_counters();
   result.points = after.points - before.points;
   result.exact_points = after.exact - before.exact;

@@ -1,10 +1,14 @@
 # gdal: explicit lists; a file is part of the library only when it is named here.
 set(RFM_GDAL_SOURCES
   src/gdal/gdal_rfm_transformer.cpp
+  src/gdal/gdal_rpc_warp.cpp
   src/gdal/orthorectify.cpp
+  src/gdal/warp_settings.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_GDAL_PRIVATE_HEADERS
+  src/gdal/gdal_rpc_warp.hpp
+  src/gdal/warp_settings.hpp
 )
 # The public API of gdal: installed.
 set(RFM_GDAL_HEADERS

@@ -27,6 +27,9 @@ struct RefineJobOptions {
   /// Also write the standard RPC where GDAL reads it for this image.
   std::optional<std::string> attach_image;
   AttachAs attach_as = AttachAs::Rpb;
+  /// When the image has GCPs (QGIS prefers them): write its GCP-free version
+  /// (drop_gcps, image_gcps.hpp); otherwise a warning says so.
+  bool drop_gcps = false;
   std::optional<std::string> report_path;  ///< format_refine_json, as a file
   bool overwrite = false;
 };
@@ -42,6 +45,8 @@ struct RefineJobResult {
   RefineResult refinement;
   std::vector<RefineOutput> outputs;
   std::optional<std::string> attached_path;  ///< the sidecar written for attach_image
+  std::optional<std::string> gcp_free_path;  ///< what drop_gcps wrote
+  std::vector<std::string> attach_warnings;  ///< attach_model's, and the GCP one
   std::string report_json;                   ///< format_refine_json(refinement)
 };
 

@@ -32,6 +32,9 @@ struct AttachResult {
   /// Things the caller should show the user (e.g. other RPC sources that are
   /// now shadowed by the attached one).
   std::vector<std::string> warnings;
+  /// GCPs GDAL reports for the image: QGIS prefers them to the RPC
+  /// (gcp_precedence_warning, drop_gcps in image_gcps.hpp).
+  int gcp_count = 0;
 };
 
 /// Writes MODEL for IMAGE_PATH (temporary file + rename). Throws rfm::Error

@@ -2,8 +2,9 @@
 // holds) onto a north-up grid, with GDAL's warper: the exact mapping is
 // GenImgProjTransformer(source = RFMTransformer, reprojection, output
 // geotransform), and by default RFMApproxTransformer approximates it within
-// `max_error` pixels (gdal_rfm_transformer.hpp). The output is a GeoTIFF or a
-// warped VRT that GDAL opens through the plugin gdal_RFM.so.
+// `max_error` pixels (gdal_rfm_transformer.hpp). The output is any raster
+// format GDAL writes, or a warped VRT: with GDAL's own RPC transformer for a
+// plain RPC00B model (it opens everywhere), else with the plugin gdal_RFM.so's.
 //
 // Outputs are written to a temporary file in the destination folder and
 // renamed; on any failure nothing is left behind, and an existing output is
@@ -39,9 +40,42 @@ struct OrthoOptions {
   std::optional<std::array<double, 4>> extent;
   /// GDAL's names: near, bilinear, cubic, cubicspline, lanczos, average, ...
   std::string resampling = "near";
-  /// "GTiff" or "VRT".
+  /// Output pixel count (-ts WIDTH HEIGHT; 0 for one of them keeps square
+  /// pixels), instead of `resolution`.
+  std::optional<std::array<int, 2>> size;
+  /// The CRS of `extent` (-te_srs); empty: target_srs.
+  std::string extent_srs;
+  /// -tap: the extent snapped outwards to multiples of `resolution`.
+  bool target_aligned = false;
+  /// Any GDAL raster driver that can Create or CreateCopy (GTiff, COG, PNG,
+  /// ...), or "VRT" for a warped VRT.
   std::string format = "GTiff";
-  std::vector<std::string> creation_options;  ///< -co KEY=VALUE (GTiff)
+  /// -ot: the output band type (Byte, UInt16, Float32, ...); empty: the
+  /// source's.
+  std::string output_type;
+  /// -srcnodata: "None" (ignore the bands' nodata) or values, one per band
+  /// (the last one repeats); empty: the bands' own.
+  std::string src_nodata;
+  /// -dstnodata: "None" or values as above; empty: the source nodata.
+  std::string dst_nodata;
+  /// -dstalpha: an alpha band after the image bands (0 where no source).
+  bool dst_alpha = false;
+  /// -wm: warp memory, MB when below 10000, bytes otherwise; 0: GDAL's.
+  double warp_memory = 0.0;
+  /// -to NAME=VALUE with the names of GDAL's RPC transformer: RPC_HEIGHT,
+  /// RPC_DEM, RPC_DEMINTERPOLATION, RPC_DEM_MISSING_VALUE,
+  /// RPC_DEM_APPLY_VDATUM_SHIFT (they set `heights`), METHOD=RPC.
+  std::vector<std::string> transformer_options;
+  /// A warped VRT stores GDAL's own RPC transformer when it holds the model
+  /// and heights exactly (a plain RPC00B model; gdal_rpc_warp.hpp), so that it
+  /// opens without the plugin; otherwise, or with `vrt_plugin_transformer`,
+  /// the plugin's RFMApproxTransformer.
+  bool vrt_plugin_transformer = false;
+  /// The DEM path in a warped VRT relative to the VRT's folder (GDAL 3.6
+  /// resolves it against the current directory, so the VRT then opens from
+  /// its folder only); default: absolute.
+  bool vrt_relative_dem = false;
+  std::vector<std::string> creation_options;  ///< -co KEY=VALUE
   std::vector<std::string> warp_options;      ///< -wo KEY=VALUE
   bool multi = false;                         ///< GDALChunkAndWarpMulti
   bool overwrite = false;
@@ -62,6 +96,9 @@ struct OrthoResult {
   std::string srs_wkt;
   /// Points the warper asked for and exact evaluations made (approximation).
   unsigned long long points = 0, exact_points = 0;
+  /// The transformer a warped VRT stores: "RPC" (GDAL's own) or "RFM" (the
+  /// plugin's); with "RFM", why GDAL's RPC transformer could not be used.
+  std::string vrt_transformer, vrt_plugin_reason;
 };
 
 /// Runs it. Throws rfm::Error naming the file at fault: unreadable image,
