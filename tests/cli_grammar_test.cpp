@@ -193,7 +193,8 @@ TEST(CliGrammar, ParserConventions) {
   EXPECT_EQ(p.values("-co"), (std::vector<std::string>{"TILED=YES", "COMPRESS=LZW"}));
   EXPECT_THROW(parse_arguments(spec, {"--dem", "a.tif", "--dem", "b.tif"}), UsageError);
   // Case-insensitive choices give the listed spelling.
-  EXPECT_EQ(parse_arguments(spec, {"-of", "vrt"}).value("-of"), "VRT");
+  EXPECT_EQ(parse_arguments(spec, {"--dem-interpolation", "Cubic"}).value("--dem-interpolation"),
+            "cubic");
   EXPECT_EQ(parse_arguments(spec, {"-r", "Nearest"}).value("-r"), "near");
   // Malformed: the message says what was expected.
   const auto message = [&](const std::vector<std::string>& args) {
@@ -247,8 +248,8 @@ TEST(CliGrammar, EveryUsageErrorExitsTwo) {
   } cases[] = {
       {"ortho " + image + " " + dir.file("o.tif") + " --height 500 -r foo",
        "-r: expected near, bilinear, cubic"},
-      {"ortho " + image + " " + dir.file("o.tif") + " --height 500 -of PNG",
-       "-of: expected GTiff or VRT, found 'PNG'"},
+      {"ortho " + image + " " + dir.file("o.tif") + " --height 500 -of NOSUCHDRIVER",
+       "GDAL has no driver named 'NOSUCHDRIVER'"},
       {"ortho " + image + " " + dir.file("o.tif") + " --dem-interpolation nearest --height 1",
        "--dem-interpolation: expected bilinear or cubic, found 'nearest'"},
       {"ortho " + image + " " + dir.file("o.tif") + " --height", "--height expects a value (H)"},

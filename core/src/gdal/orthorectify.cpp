@@ -192,9 +192,14 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
 
 namespace {
 
+// -of VRT (GDAL's driver names are case-insensitive): a warped VRT.
+bool is_vrt(const OrthoOptions& opt) {
+  return EQUAL(opt.format.c_str(), "VRT");
+}
+
 // Option checks that need no file: they fail before anything is opened.
 void check_options(const OrthoOptions& opt) {
-  if (opt.format != "VRT") gdal::output_driver(opt.format);
+  if (!is_vrt(opt)) gdal::output_driver(opt.format);
   if (!opt.output_type.empty()) gdal::data_type_named(opt.output_type);
   if (opt.size && opt.resolution)
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.size"),
@@ -568,7 +573,7 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "UNIFIED_SRC_NODATA", "YES");
   wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "SAMPLE_GRID", "YES");
   // As gdalwarp -of VRT: a margin for the reads at other resolutions.
-  if (opt.format == "VRT")
+  if (is_vrt(opt))
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "SOURCE_EXTRA", "5");
   for (const std::string& kv : opt.warp_options) {
     char* key = nullptr;
@@ -760,7 +765,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
 
   GDALTransformerFunc func = nullptr;
   void* targ = nullptr;
-  if (opt.format == "VRT") {
+  if (is_vrt(opt)) {
     // GDAL's own transformer where it maps exactly as ours: the VRT then
     // opens without the plugin.
     result.vrt_plugin_reason =
@@ -783,7 +788,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   fill_warp_options(warp.options(), opt, alg, src, nodata);
   const gdal::ApproxCounters before = gdal::approx_counters();
   CPLErrorReset();
-  if (opt.format == "VRT") {
+  if (is_vrt(opt)) {
     write_warped_vrt(opt, src, result, nodata, warp);
     return result;
   }
