@@ -123,6 +123,35 @@ TEST(AttachGcps, GcpsInTheAuxXmlAreRemovedFromIt) {
   EXPECT_EQ(file_bytes(img + ".aux.xml").find("GCPList"), std::string::npos);
 }
 
+// rfm refine --attach: the same warning, and --drop-gcps.
+TEST(AttachGcps, RefineAttachWarnsAndDrops) {
+  rfm::test::TempDir dir;
+  const std::string img = dir.file("scene.tif");
+  std::string out;
+  ASSERT_EQ(run_command("gdal_translate -q" + std::string(kGcps) + " " + sample("ortho_image.tif") +
+                            " " + img,
+                        &out),
+            0)
+      << out;
+  // GCPs where the sample's RPC puts these points, shifted by 1.5 columns.
+  std::ofstream(dir.file("gcps.csv"))
+      << "col,row,lon,lat,h\n315.59,202.40,7.0,45.0,650\n109.99,261.18,6.995,44.999,600\n"
+         "479.98,145.00,7.004,45.001,700\n373.87,308.44,7.002,44.998,500\n"
+         "202.76,92.91,6.997,45.002,640\n";
+  const std::string refine = kCli + " refine " + sample("ortho_image.RPB") + " --gcps " +
+                             dir.file("gcps.csv") + " --correction shift --attach " + img;
+  ASSERT_EQ(run_command(refine, &out), 0) << out;
+  EXPECT_NE(out.find("has 4 GCPs: QGIS georeferences an image by its GCPs"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--drop-gcps"), std::string::npos) << out;
+  ASSERT_EQ(run_command(refine + " --drop-gcps --overwrite", &out), 0) << out;
+  EXPECT_NE(out.find("wrote the GCP-free version"), std::string::npos) << out;
+  const Opened vrt = open_image(dir.file("scene.nogcps.vrt"));
+  EXPECT_EQ(vrt.gcps, 0);
+  EXPECT_TRUE(vrt.rpc);
+  EXPECT_EQ(vrt.checksum, open_image(img).checksum);
+}
+
 TEST(AttachGcps, DropGcpsNeedsAttach) {
   std::string out;
   EXPECT_EQ(

@@ -394,3 +394,33 @@ TEST(OrthoFormats, CreateCopyAndMultiFileDrivers) {
 }
 
 }  // namespace
+
+namespace {
+
+// QGIS (headless) renders the plain-RPC VRT with no plugin anywhere, with
+// the pixels GDAL reads from it.
+TEST(OrthoVrt, QgisRendersThePlainRpcVrtWithoutThePlugin) {
+  if (run_command("QT_QPA_PLATFORM=offscreen /usr/bin/python3 -c 'import qgis.core'") != 0)
+    GTEST_SKIP() << "python3-qgis is not installed (scripts/install-deps.sh installs it)";
+  rfm::test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(run(kCli + " ortho -q " + sample("ortho_image.tif") + " " + dir.file("v.vrt") +
+                    " --dem " + sample("ortho_dem.tif") + " " + kGrid + " -of VRT",
+                &out),
+            0)
+      << out;
+  ASSERT_EQ(
+      run_command(kNoPluginEnv + "gdal_translate -q " + dir.file("v.vrt") + " " + dir.file("v.tif"),
+                  &out),
+      0)
+      << out;
+  ASSERT_EQ(run_command(kNoPluginEnv + "QT_QPA_PLATFORM=offscreen /usr/bin/python3 " +
+                            std::string(RFM_SOURCE_DIR) + "/tests/qgis_render.py " +
+                            dir.file("v.vrt") + " " + dir.file("v.png") + " " + dir.file("v.tif"),
+                        &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("rendered"), std::string::npos) << out;
+}
+
+}  // namespace
