@@ -258,6 +258,25 @@ TEST(OrthoVrt, PlainRpcOpensWithoutThePlugin) {
   std::printf("rfm GeoTIFF vs the VRT: %zu pixels differ; checksums %s / %s\n", differ,
               checksum(kNoPluginEnv, dir.file("r.tif"), &rc).c_str(), without.c_str());
   EXPECT_LE(differ, static_cast<std::size_t>(750 * 350 / 100));
+  // The exact mapping (-et 0, no approximation anywhere): the VRT without
+  // the plugin, rfm's GeoTIFF and gdalwarp's GeoTIFF have one checksum.
+  for (const std::string f : {"e.vrt -of VRT", "e.tif"})
+    ASSERT_EQ(run(kCli + " ortho -q " + image + " " + dir.file(f) + " --dem " + dem + " " + kGrid +
+                      " -et 0",
+                  &out),
+              0)
+        << out;
+  ASSERT_EQ(run("gdalwarp -q -rpc -et 0 -to RPC_DEM=" + dem + " " + kGrid + " " + image + " " +
+                    dir.file("ge.tif"),
+                &out),
+            0)
+      << out;
+  const std::string exact = checksum(kNoPluginEnv, dir.file("e.vrt"), &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(exact, checksum(kNoPluginEnv, dir.file("e.tif"), &rc));
+  EXPECT_EQ(exact, checksum(kNoPluginEnv, dir.file("ge.tif"), &rc));
+  std::printf("-et 0: VRT without the plugin %s, rfm GeoTIFF and gdalwarp GeoTIFF the same\n",
+              exact.c_str());
   // --vrt-plugin asks for the plugin's transformer: then the plugin is needed.
   ASSERT_EQ(run(kCli + " ortho -q " + image + " " + dir.file("p.vrt") + " --dem " + dem + " " +
                     kGrid + " -of VRT --vrt-plugin",
