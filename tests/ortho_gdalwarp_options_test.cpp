@@ -12,6 +12,7 @@
 #include <gdal.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -44,7 +45,8 @@ struct Raster {
   std::vector<GDALDataType> types;
   std::vector<std::string> nodata;  ///< "" when none
   std::vector<GDALColorInterp> colours;
-  std::vector<double> v;  ///< all bands, band after band
+  std::vector<std::string> metadata;  ///< the dataset's, default domain
+  std::vector<double> v;              ///< all bands, band after band
 };
 
 Raster read_raster(const std::string& path) {
@@ -57,6 +59,8 @@ Raster read_raster(const std::string& path) {
   r.height = GDALGetRasterYSize(ds);
   r.bands = GDALGetRasterCount(ds);
   GDALGetGeoTransform(ds, r.gt.data());
+  for (char** m = GDALGetMetadata(ds, nullptr); m && *m; ++m) r.metadata.push_back(*m);
+  std::sort(r.metadata.begin(), r.metadata.end());
   const std::size_t n = static_cast<std::size_t>(r.width) * r.height;
   r.v.resize(n * r.bands);
   for (int b = 1; b <= r.bands; ++b) {
@@ -79,7 +83,7 @@ Raster read_raster(const std::string& path) {
 // Everything but the pixels is equal; returns the count of values that
 // differ by more than `tolerance` (0: any difference).
 std::size_t compare(const Raster& want, const Raster& got, const std::string& what,
-                    bool colours = true, double tolerance = 0.0) {
+                    bool details = true, double tolerance = 0.0) {
   EXPECT_TRUE(want.opened && got.opened) << what;
   EXPECT_EQ(got.width, want.width) << what;
   EXPECT_EQ(got.height, want.height) << what;
@@ -89,8 +93,12 @@ std::size_t compare(const Raster& want, const Raster& got, const std::string& wh
         << what << " geotransform " << i;
   EXPECT_EQ(got.types, want.types) << what;
   EXPECT_EQ(got.nodata, want.nodata) << what;
-  if (colours) {
+
+  // Colours and metadata that drivers add themselves (ENVI, PNG, GTiff's
+  // AREA_OR_POINT) are compared only between the same drivers.
+  if (details) {
     EXPECT_EQ(got.colours, want.colours) << what;
+    EXPECT_EQ(got.metadata, want.metadata) << what;
   }
   if (got.v.size() != want.v.size()) return std::max(got.v.size(), want.v.size());
   std::size_t n = 0;
@@ -170,6 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
         OptionCase{"srcnodata_dstnodata", kGrid + " -srcnodata 200 -dstnodata 17"},
         OptionCase{"dstalpha", kGrid + " -dstalpha"},
         OptionCase{"dstalpha_dstnodata", kGrid + " -dstalpha -dstnodata 5"},
+        OptionCase{"nomd", kGrid + " -nomd"},
         OptionCase{"ts", "-te 6.9925 44.9965 7.0075 45.0035 -ts 300 140"},
         OptionCase{"ts_width_only", "-te 6.99251 44.99651 7.00749 45.00349 -ts 300 0"},
         OptionCase{"ts_height_only", "-te 6.99251 44.99651 7.00749 45.00349 -ts 0 100"},
@@ -254,7 +263,7 @@ TEST(OrthoVrt, PlainRpcOpensWithoutThePlugin) {
       0)
       << out;
   const std::size_t differ =
-      compare(read_raster(dir.file("r.tif")), read_raster(dir.file("v.vrt")), "rfm GeoTIFF");
+      compare(read_raster(dir.file("r.tif")), read_raster(dir.file("v.vrt")), "rfm GeoTIFF", false);
   std::printf("rfm GeoTIFF vs the VRT: %zu pixels differ; checksums %s / %s\n", differ,
               checksum(kNoPluginEnv, dir.file("r.tif"), &rc).c_str(), without.c_str());
   EXPECT_LE(differ, static_cast<std::size_t>(750 * 350 / 100));

@@ -591,9 +591,22 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
   wo->eWorkingDataType = GDT_Unknown;
 }
 
-// The output grid, the source's band colours, the planned nodata and alpha.
+// The output grid, the source's band colours, the planned nodata and alpha;
+// as gdalwarp (without -nomd), the source's dataset and band metadata and
+// band descriptions.
 void describe_output(GDALDatasetH dst, const SourceImage& src, const OrthoResult& grid,
-                     const NodataPlan& nodata) {
+                     const NodataPlan& nodata, bool copy_metadata) {
+  if (copy_metadata) {
+    // Asking for the RPC makes the GeoTIFF driver read the sidecars (.RPB,
+    // .IMD), which add their items to the default domain, as in gdalwarp.
+    GDALGetMetadata(src.handle(), "RPC");
+    GDALSetMetadata(dst, GDALGetMetadata(src.handle(), nullptr), nullptr);
+    for (int b = 1; b <= src.bands; ++b) {
+      GDALRasterBandH sb = GDALGetRasterBand(src.handle(), b), db = GDALGetRasterBand(dst, b);
+      GDALSetMetadata(db, GDALGetMetadata(sb, nullptr), nullptr);
+      GDALSetDescription(db, GDALGetDescription(sb));
+    }
+  }
   double gt[6];
   std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
   GDALSetGeoTransform(dst, gt);
@@ -643,7 +656,7 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
   if (!vrt)
     throw Error(ErrorKind::Io, opt.output_path,
                 "GDAL cannot create the warped VRT: " + last_gdal_error());
-  describe_output(vrt, src, grid, nodata);
+  describe_output(vrt, src, grid, nodata, opt.copy_metadata);
   warp.options()->hDstDS = vrt;
   const CPLErr err = GDALInitializeWarpedVRT(vrt, warp.options());
   // The warped VRT owns the transformer from here on.
@@ -684,7 +697,7 @@ GDALDatasetUniquePtr create_output(GDALDriverH driver, const OrthoOptions& opt,
   if (!dst)
     throw Error(ErrorKind::Io, opt.output_path,
                 "GDAL cannot create the output: " + last_gdal_error());
-  describe_output(dst, src, grid, nodata);
+  describe_output(dst, src, grid, nodata, opt.copy_metadata);
   return created;
 }
 

@@ -60,6 +60,9 @@ struct OrthoOptions {
   std::string dst_nodata;
   /// -dstalpha: an alpha band after the image bands (0 where no source).
   bool dst_alpha = false;
+  /// The source's dataset and band metadata (default domain) and band
+  /// descriptions go to the output, as in gdalwarp; false = -nomd.
+  bool copy_metadata = true;
   /// -wm: warp memory, MB when below 10000, bytes otherwise; 0: GDAL's.
   double warp_memory = 0.0;
   /// -to NAME=VALUE with the names of GDAL's RPC transformer: RPC_HEIGHT,
