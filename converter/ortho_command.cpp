@@ -58,6 +58,7 @@ const CommandSpec& ortho_spec() {
          text({"-dstnodata"}, "\"V...\"|None",
               "output nodata, one value per band (default: the source's); None: none"),
          flag({"-dstalpha"}, "add an alpha band (transparent where no source pixel)"),
+         flag({"-nosrcalpha"}, "warp a last alpha band of the source as data, not as its alpha"),
          flag({"-nomd"}, "do not copy the source's metadata and band descriptions"),
          number({"-wm"}, "MEM", "warp memory: MB below 10000, bytes otherwise"),
          repeated(text({"-to"}, "NAME=VALUE",
@@ -142,6 +143,7 @@ int run_ortho(const ParsedArgs& args) {
   o.dst_nodata = args.value("-dstnodata").value_or("");
   o.dst_alpha = args.flag("-dstalpha");
   o.copy_metadata = !args.flag("-nomd");
+  o.no_src_alpha = args.flag("-nosrcalpha");
   if (const auto wm = args.number("-wm")) {
     if (!(*wm > 0)) throw UsageError("-wm expects a positive amount of memory");
     o.warp_memory = *wm;

@@ -452,3 +452,45 @@ TEST(OrthoVrt, QgisRendersThePlainRpcVrtWithoutThePlugin) {
 }
 
 }  // namespace
+
+namespace {
+
+// A source whose last band is alpha: gdalwarp takes it as the source alpha
+// and writes an output alpha band (with or without -dstalpha); -nosrcalpha
+// warps it as data.
+TEST(OrthoAlpha, SourceAlphaAsGdalwarp) {
+  rfm::test::TempDir dir;
+  const std::string img = dir.file("rgba.tif"), dem = sample("ortho_dem.tif");
+  std::string out;
+  ASSERT_EQ(run("gdal_translate -q -b 1 -b 1 -b 1 -b 1 -colorinterp red,green,blue,alpha " +
+                    sample("ortho_image.tif") + " " + img,
+                &out),
+            0)
+      << out;
+  fs::copy_file(sample("ortho_image.RPB"), dir.file("rgba.RPB"));
+  int i = 0;
+  for (const std::string args : {"", "-dstalpha", "-nosrcalpha", "-nosrcalpha -dstalpha"}) {
+    const std::string n = std::to_string(i++);
+    ASSERT_EQ(run("gdalwarp -q -rpc -et 0.01 -to RPC_DEM=" + dem + " " + kGrid + " " + args + " " +
+                      img + " " + dir.file(n + "g.tif") + " && gdalwarp -q -of VRT -rpc -et 0.01 " +
+                      "-to RPC_DEM=" + dem + " " + kGrid + " " + args + " " + img + " " +
+                      dir.file(n + "g.vrt"),
+                  &out),
+              0)
+        << out;
+    for (const std::string& f : {n + "r.tif", n + "r.vrt -of VRT"})
+      ASSERT_EQ(run(kCli + " ortho -q " + img + " " + dir.file(f) + " --dem " + dem + " " + kGrid +
+                        " " + args,
+                    &out),
+                0)
+          << out;
+    const Raster g = read_raster(dir.file(n + "g.tif"));
+    EXPECT_EQ(g.bands, args.find("-nosrcalpha -dstalpha") != std::string::npos ? 5 : 4) << args;
+    EXPECT_EQ(compare(read_raster(dir.file(n + "g.vrt")), read_raster(dir.file(n + "r.vrt")),
+                      "VRT " + args),
+              0u);
+    EXPECT_LE(compare(g, read_raster(dir.file(n + "r.tif")), "GeoTIFF " + args), g.v.size() / 100);
+  }
+}
+
+}  // namespace

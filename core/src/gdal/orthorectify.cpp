@@ -513,24 +513,30 @@ int default_knot_spacing(const OrthoOptions& opt, const HeightSource& heights) {
   return heights.dem_path.empty() ? 64 : 16;
 }
 
-// The nodata values of the warp, as gdalwarp sets them: the source's from
-// -srcnodata or the bands, the output's from -dstnodata or the source's.
+// The bands and nodata values of the warp, as gdalwarp sets them: the
+// source's nodata from -srcnodata or the bands, the output's from -dstnodata
+// or the source's; a last source band that is alpha is the source alpha
+// (unless -nosrcalpha) and becomes the output's alpha band.
 struct NodataPlan {
-  std::vector<double> src, dst;  ///< per band; empty: none
-  bool dst_alpha = false;
+  std::vector<double> src, dst;  ///< per warped band; empty: none
+  bool src_alpha = false, dst_alpha = false;
   GDALDataType output_type = GDT_Unknown;
-  std::size_t band_count = 0;
-  int output_bands() const { return static_cast<int>(band_count) + (dst_alpha ? 1 : 0); }
+  std::size_t band_count = 0;  ///< the bands warped as data
+  int data_bands() const { return static_cast<int>(band_count); }
+  int output_bands() const { return data_bands() + (dst_alpha ? 1 : 0); }
 };
 
 NodataPlan plan_nodata(const OrthoOptions& opt, const SourceImage& src) {
   NodataPlan p;
-  p.band_count = static_cast<std::size_t>(src.bands);
-  p.dst_alpha = opt.dst_alpha;
+  p.src_alpha =
+      !opt.no_src_alpha && src.bands > 1 &&
+      GDALGetRasterColorInterpretation(GDALGetRasterBand(src.handle(), src.bands)) == GCI_AlphaBand;
+  p.band_count = static_cast<std::size_t>(src.bands - (p.src_alpha ? 1 : 0));
+  p.dst_alpha = opt.dst_alpha || p.src_alpha;
   p.output_type = opt.output_type.empty() ? src.type : gdal::data_type_named(opt.output_type);
   const gdal::NodataSetting s = gdal::parse_nodata(opt.src_nodata, "OrthoOptions.src_nodata");
   const gdal::NodataSetting d = gdal::parse_nodata(opt.dst_nodata, "OrthoOptions.dst_nodata");
-  for (int b = 0; b < src.bands; ++b) {
+  for (int b = 0; b < p.data_bands(); ++b) {
     if (s.given && !s.none)
       p.src.push_back(s.of_band(b));
     else if (!s.given && src.has_nodata)
@@ -538,7 +544,7 @@ NodataPlan plan_nodata(const OrthoOptions& opt, const SourceImage& src) {
   }
   if (d.given) {
     if (!d.none)
-      for (int b = 0; b < src.bands; ++b) p.dst.push_back(d.of_band(b));
+      for (int b = 0; b < p.data_bands(); ++b) p.dst.push_back(d.of_band(b));
   } else {
     p.dst = p.src;
   }
@@ -555,7 +561,7 @@ double* copy_of(const std::vector<double>& v) {
 // All bands, the nodata plan, the -wo options.
 void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampleAlg alg,
                        const SourceImage& src, const NodataPlan& nodata) {
-  const int bands = src.bands;
+  const int bands = nodata.data_bands();
   wo->eResampleAlg = alg;
   wo->hSrcDS = src.handle();
   wo->nBandCount = bands;
@@ -564,6 +570,7 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
   for (int b = 0; b < bands; ++b) wo->panSrcBands[b] = wo->panDstBands[b] = b + 1;
   wo->padfSrcNoDataReal = copy_of(nodata.src);
   wo->padfDstNoDataReal = copy_of(nodata.dst);
+  if (nodata.src_alpha) wo->nSrcAlphaBand = src.bands;
   if (nodata.dst_alpha) wo->nDstAlphaBand = bands + 1;
   if (opt.warp_memory != 0.0) wo->dfWarpMemoryLimit = gdal::warp_memory_bytes(opt.warp_memory);
   wo->papszWarpOptions =
@@ -611,14 +618,15 @@ void describe_output(GDALDatasetH dst, const SourceImage& src, const OrthoResult
   std::copy(grid.geotransform.begin(), grid.geotransform.end(), gt);
   GDALSetGeoTransform(dst, gt);
   GDALSetProjection(dst, grid.srs_wkt.c_str());
-  for (int b = 1; b <= src.bands; ++b) {
+  for (int b = 1; b <= nodata.data_bands(); ++b) {
     GDALRasterBandH sb = GDALGetRasterBand(src.handle(), b), db = GDALGetRasterBand(dst, b);
     if (!nodata.dst.empty())
       GDALSetRasterNoDataValue(db, nodata.dst[static_cast<std::size_t>(b - 1)]);
     GDALSetRasterColorInterpretation(db, GDALGetRasterColorInterpretation(sb));
   }
   if (nodata.dst_alpha)
-    GDALSetRasterColorInterpretation(GDALGetRasterBand(dst, src.bands + 1), GCI_AlphaBand);
+    GDALSetRasterColorInterpretation(GDALGetRasterBand(dst, nodata.data_bands() + 1),
+                                     GCI_AlphaBand);
 }
 
 // The DEM path of a warped VRT's transformer (GDAL's <DEMPath>, the

@@ -58,8 +58,11 @@ struct OrthoOptions {
   std::string src_nodata;
   /// -dstnodata: "None" or values as above; empty: the source nodata.
   std::string dst_nodata;
-  /// -dstalpha: an alpha band after the image bands (0 where no source).
+  /// -dstalpha: an alpha band after the image bands (0 where no source). A
+  /// source whose last band is alpha gets one anyway: that band is the
+  /// source alpha, as in gdalwarp, unless `no_src_alpha` (-nosrcalpha).
   bool dst_alpha = false;
+  bool no_src_alpha = false;
   /// The source's dataset and band metadata (default domain) and band
   /// descriptions go to the output, as in gdalwarp; false = -nomd.
   bool copy_metadata = true;
