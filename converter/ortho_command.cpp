@@ -1,6 +1,7 @@
 // rfm ortho IMAGE OUT [--model MODEL] (--dem DEM | --height H) [gdalwarp-like
 // options]: orthorectification through GDAL's warper (rfm/gdal/orthorectify.hpp).
 #include <cpl_conv.h>
+#include <cpl_string.h>
 #include <gdal.h>
 
 #include <cmath>
@@ -118,7 +119,7 @@ int run_ortho(const ParsedArgs& args) {
   if (dem && height) throw UsageError("give --dem or --height, not both");
   bool to_heights = false;
   for (const std::string& kv : args.values("-to"))
-    to_heights |= kv.rfind("RPC_DEM=", 0) == 0 || kv.rfind("RPC_HEIGHT=", 0) == 0;
+    to_heights |= EQUALN(kv.c_str(), "RPC_DEM=", 8) || EQUALN(kv.c_str(), "RPC_HEIGHT=", 11);
   if (!dem && !height && !to_heights)
     throw UsageError("give --dem DEM or --height H (or -to RPC_DEM=DEM / -to RPC_HEIGHT=H)");
   if (dem) o.heights.dem_path = *dem;
