@@ -5,5 +5,6 @@
 
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/image_gcps.hpp"
+#include "rfm/formats/model_image.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
