@@ -460,7 +460,11 @@ def refine(model: Union[Model, PathLike], gcps: Union[PathLike, Dict[str, ArrayL
 
 _ORTHO_ALIASES = {"t_srs": "target_srs", "tr": "resolution", "te": "extent", "r": "resampling",
                   "of": "format", "co": "creation_options", "wo": "warp_options",
-                  "et": "max_error", "fallback_height": "fallback_height"}
+                  "et": "max_error", "ts": "size", "te_srs": "extent_srs",
+                  "tap": "target_aligned", "ot": "output_type", "srcnodata": "src_nodata",
+                  "dstnodata": "dst_nodata", "dstalpha": "dst_alpha",
+                  "nosrcalpha": "no_src_alpha", "wm": "warp_memory",
+                  "to": "transformer_options"}
 
 
 def ortho(image: PathLike, out: PathLike, dem: Optional[PathLike] = None,
@@ -473,10 +477,16 @@ def ortho(image: PathLike, out: PathLike, dem: Optional[PathLike] = None,
     for the image). gdalwarp-like options, by gdalwarp's name or the
     library's: ``t_srs``/``target_srs``, ``tr``/``resolution`` (x, y),
     ``te``/``extent`` (xmin, ymin, xmax, ymax), ``r``/``resampling``,
-    ``of``/``format`` ("GTiff", "VRT"), ``co``/``creation_options``,
-    ``wo``/``warp_options``, ``multi``, ``et``/``max_error``,
-    ``knot_spacing``, ``terrain_approx``, ``overwrite``, and the DEM's
-    ``interpolation``, ``fallback_height``. ``progress(fraction, message)``
+    ``of``/``format`` (any GDAL raster driver, or "VRT"),
+    ``co``/``creation_options``, ``wo``/``warp_options``, ``multi``,
+    ``et``/``max_error``, ``ts``/``size``, ``te_srs``/``extent_srs``,
+    ``tap``/``target_aligned``, ``ot``/``output_type``,
+    ``srcnodata``/``src_nodata``, ``dstnodata``/``dst_nodata``,
+    ``dstalpha``/``dst_alpha``, ``nosrcalpha``/``no_src_alpha``, ``nomd``
+    (``copy_metadata=False``), ``wm``/``warp_memory``,
+    ``to``/``transformer_options``, ``vrt_plugin_transformer``,
+    ``vrt_relative_dem``, ``knot_spacing``, ``terrain_approx``,
+    ``overwrite``, and the DEM's ``interpolation``, ``fallback_height``. ``progress(fraction, message)``
     is called as GDAL's progress; return False to cancel.
 
     Returns the dict ``rfm ortho --json`` prints (output, width, height,
@@ -499,7 +509,13 @@ def ortho(image: PathLike, out: PathLike, dem: Optional[PathLike] = None,
     elif model is not None:
         o.model_path = _path(model)
     opts = {_ORTHO_ALIASES.get(k, k): v for k, v in options.items()}
-    for k in ("creation_options", "warp_options"):
+    if opts.pop("nomd", False):
+        opts["copy_metadata"] = False
+    for k in ("src_nodata", "dst_nodata"):
+        if k in opts and not isinstance(opts[k], str):
+            v = opts[k]
+            opts[k] = " ".join(map(str, v)) if isinstance(v, (list, tuple)) else str(v)
+    for k in ("creation_options", "warp_options", "transformer_options"):
         if k in opts:
             opts[k] = [opts[k]] if isinstance(opts[k], str) else list(opts[k])
     _apply(o, opts, "ortho")

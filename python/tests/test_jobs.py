@@ -173,6 +173,17 @@ def test_ortho_equals_rfm_ortho(tmp_path):
         rfm.ortho(img, out, dem=dem)
     rfm.ortho(img, out, height=450.0, overwrite=True, tr=(0.0001, 0.0001))
     assert gdal.Open(out).GetGeoTransform()[1] == pytest.approx(0.0001)
+    # gdalwarp's -ts, -ot and -dstalpha by their names, as `rfm ortho` takes them.
+    cli_out = str(tmp_path / "cli_ts.tif")
+    want = cli_json("ortho", img, cli_out, "--height", "450", "-ts", "200", "100", "-ot",
+                    "UInt16", "-dstalpha", "--json")
+    got = rfm.ortho(img, tmp_path / "py_ts.tif", height=450.0, ts=(200, 100), ot="UInt16",
+                    dstalpha=True)
+    assert without(got, "output") == without(want, "output")
+    ds = gdal.Open(str(tmp_path / "py_ts.tif"))
+    assert (ds.RasterXSize, ds.RasterYSize, ds.RasterCount) == (200, 100, 2)
+    assert ds.GetRasterBand(1).DataType == gdal.GDT_UInt16
+    np.testing.assert_array_equal(ds.ReadAsArray(), gdal.Open(cli_out).ReadAsArray())
 
 
 def test_ortho_with_a_model_and_cancel(tmp_path):

@@ -12,7 +12,10 @@ std::string ortho_result_json(const OrthoResult& r, const std::string& output_pa
   return "{\"output\": " + json_quoted(output_path) + ", \"width\": " + std::to_string(r.width) +
          ", \"height\": " + std::to_string(r.height) + ", \"geotransform\": [" + gt +
          "], \"points\": " + std::to_string(r.points) +
-         ", \"exact_points\": " + std::to_string(r.exact_points) + "}";
+         ", \"exact_points\": " + std::to_string(r.exact_points) +
+         (r.vrt_transformer.empty() ? ""
+                                    : ", \"vrt_transformer\": " + json_quoted(r.vrt_transformer)) +
+         "}";
 }
 
 }  // namespace rfm

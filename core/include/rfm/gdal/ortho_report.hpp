@@ -9,7 +9,8 @@
 namespace rfm {
 
 /// {"output", "width", "height", "geotransform", "points", "exact_points"}
-/// on one line (no newline at the end).
+/// and, for a warped VRT, "vrt_transformer", on one line (no newline at the
+/// end).
 std::string ortho_result_json(const OrthoResult& result, const std::string& output_path);
 
 }  // namespace rfm
