@@ -39,6 +39,12 @@ const char* to_string(DemStatus status) {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Tiled DEMs: 256 x 256 cells per tile; a whole read up to 128 MB, a tile
+// cache of 64 MB per Dem.
+constexpr int kTileShift = 8;
+constexpr int kTile = 1 << kTileShift;
+constexpr std::size_t kResidentBytes = std::size_t{128} << 20;
+constexpr std::size_t kCacheBytes = std::size_t{64} << 20;
 
 struct GdalInit {
   GdalInit() { GDALAllRegister(); }
@@ -49,27 +55,51 @@ using detail::proj_error;
 
 }  // namespace
 
-// The heights and georeferencing, read once; shared by clones.
+// The georeferencing and, for a whole-read DEM, the heights; shared by clones.
 struct Dem::Raster {
   int width = 0, height = 0;
   double gt[6] = {0, 1, 0, 0, 0, 1};
   double inv_gt[6] = {0, 1, 0, 0, 0, 1};
-  std::vector<double> values;  // row-major, NaN where there is no data
-  std::string crs_wkt;         // the DEM's CRS (WKT2)
+  std::string crs_wkt;  // the DEM's CRS (WKT2)
   double valid_min = kNaN, valid_max = kNaN;
+  // How band values become heights (NaN where there is no data).
+  bool has_nodata = false, single = true;  // single: stored as float
+  double nodata = 0.0, scale = 1.0, offset = 0.0;
+  // Whole-read heights (row-major), one of the two; both empty when tiled.
+  std::vector<float> f;
+  std::vector<double> d;
+  bool resident() const { return !f.empty() || !d.empty(); }
+  int tiles_x() const { return (width + kTile - 1) / kTile; }
+  int tiles_y() const { return (height + kTile - 1) / kTile; }
 
-  double at(int i, int j) const { return values[static_cast<std::size_t>(j) * width + i]; }
+  double convert(double v) const {
+    if (!std::isfinite(v) || (has_nodata && v == nodata)) return kNaN;
+    return v * scale + offset;
+  }
 };
 
-// PROJ objects of one Dem; one context each, so clones are independent.
-struct Dem::Projection {
+// Per Dem (clone): PROJ objects, and for a tiled DEM its dataset and cache.
+struct Dem::State {
   PJ_CONTEXT* ctx = nullptr;
   PjPtr horizontal;  // EPSG:4326 (lon, lat) -> DEM horizontal CRS (east, north order)
   PjPtr vertical;    // DEM CRS (x, y, H) -> EPSG:4979 (lon, lat, h); null when none
   std::mutex mutex;
+  // Tile cache (tiled DEMs): slot_of[tile] is its slot or -1; slots are
+  // reused in the order they were filled.
+  GDALDatasetUniquePtr dataset;
+  GDALRasterBandH band = nullptr;
+  std::vector<int> slot_of;
+  struct Slot {
+    long long tile = -1;
+    std::vector<float> f;
+    std::vector<double> d;
+  };
+  std::vector<Slot> slots;
+  std::size_t next_slot = 0;
+  bool reported_io_error = false;
 
-  Projection() : ctx(proj_context_create()) { proj_log_level(ctx, PJ_LOG_NONE); }
-  ~Projection() {
+  State() : ctx(proj_context_create()) { proj_log_level(ctx, PJ_LOG_NONE); }
+  ~State() {
     horizontal.reset();
     vertical.reset();
     proj_context_destroy(ctx);
@@ -147,6 +177,94 @@ PjPtr make_vertical_operation(PJ_CONTEXT* ctx, const PJ* source, const ErrorLoca
 
 }  // namespace
 
+namespace {
+
+// Band types whose every value a float holds exactly.
+bool fits_in_float(GDALDataType t) {
+  switch (t) {
+    case GDT_Byte:
+    case GDT_Int16:
+    case GDT_UInt16:
+    case GDT_Float32:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Reads a w x h window at (x0, y0) into `out` (row stride `stride`),
+// converted to heights.
+template <typename T>
+bool read_window(GDALRasterBandH band, const Dem::Raster& r, int x0, int y0, int w, int h, T* out,
+                 int stride) {
+  constexpr GDALDataType type = sizeof(T) == 4 ? GDT_Float32 : GDT_Float64;
+  if (GDALRasterIO(band, GF_Read, x0, y0, w, h, out, w, h, type, 0,
+                   static_cast<GSpacing>(stride) * static_cast<GSpacing>(sizeof(T))) != CE_None)
+    return false;
+  for (int j = 0; j < h; ++j) {
+    T* row = out + static_cast<std::size_t>(j) * stride;
+    for (int i = 0; i < w; ++i) row[i] = static_cast<T>(r.convert(row[i]));
+  }
+  return true;
+}
+
+// Cell values of a whole-read DEM.
+template <typename T>
+struct ResidentCells {
+  const T* v;
+  int width;
+  double operator()(int i, int j) const { return v[static_cast<std::size_t>(j) * width + i]; }
+};
+
+}  // namespace
+
+// Cell values of a tiled DEM through the Dem's cache; the caller holds the
+// State's mutex. A value is read out at once: a later tile may reuse a slot.
+template <typename T>
+struct TiledCells {
+  const Dem::Raster& r;
+  Dem::State& st;
+  const std::string& path;
+
+  const std::vector<T>& data(Dem::State::Slot& s) const {
+    if constexpr (sizeof(T) == 4)
+      return s.f;
+    else
+      return s.d;
+  }
+
+  double operator()(int i, int j) const {
+    const int ti = i >> kTileShift, tj = j >> kTileShift;
+    const long long tile = static_cast<long long>(tj) * r.tiles_x() + ti;
+    int slot = st.slot_of[static_cast<std::size_t>(tile)];
+    if (slot < 0) slot = load(tile, ti, tj);
+    return data(st.slots[static_cast<std::size_t>(slot)])[static_cast<std::size_t>(
+        ((j & (kTile - 1)) << kTileShift) + (i & (kTile - 1)))];
+  }
+
+  int load(long long tile, int ti, int tj) const {
+    const int slot = static_cast<int>(st.next_slot);
+    st.next_slot = (st.next_slot + 1) % st.slots.size();
+    Dem::State::Slot& s = st.slots[static_cast<std::size_t>(slot)];
+    if (s.tile >= 0) st.slot_of[static_cast<std::size_t>(s.tile)] = -1;
+    auto& v = const_cast<std::vector<T>&>(data(s));
+    v.resize(static_cast<std::size_t>(kTile) * kTile);
+    const int x0 = ti * kTile, y0 = tj * kTile;
+    const int w = std::min(kTile, r.width - x0), h = std::min(kTile, r.height - y0);
+    if (!read_window(st.band, r, x0, y0, w, h, v.data(), kTile)) {
+      // A failed read gives no data there, said once.
+      std::fill(v.begin(), v.end(), static_cast<T>(kNaN));
+      if (!st.reported_io_error)
+        CPLError(CE_Failure, CPLE_FileIO, "%s: cannot read DEM tile at %d,%d: %s", path.c_str(), x0,
+                 y0, CPLGetLastErrorMsg());
+      st.reported_io_error = true;
+    }
+    s.tile = tile;
+    st.slot_of[static_cast<std::size_t>(tile)] = slot;
+    return slot;
+  }
+};
+
 Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
   static const GdalInit gdal_init;
   auto raster = std::make_shared<Raster>();
@@ -179,45 +297,90 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   raster->width = GDALGetRasterXSize(ds);
   raster->height = GDALGetRasterYSize(ds);
   GDALRasterBandH band = GDALGetRasterBand(ds, options_.band);
-  try {
-    raster->values.resize(static_cast<std::size_t>(raster->width) * raster->height);
-  } catch (const std::bad_alloc&) {
-    throw Error(ErrorKind::Io, path,
-                "out of memory while reading the DEM (" + std::to_string(raster->width) + " x " +
-                    std::to_string(raster->height) + " pixels)");
-  }
-  if (GDALRasterIO(band, GF_Read, 0, 0, raster->width, raster->height, raster->values.data(),
-                   raster->width, raster->height, GDT_Float64, 0, 0) != CE_None)
-    throw Error(ErrorKind::Io, path,
-                "cannot read band " + std::to_string(options_.band) + ": " + CPLGetLastErrorMsg());
   int has_nodata = 0;
-  double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
+  raster->nodata = GDALGetRasterNoDataValue(band, &has_nodata);
+  raster->has_nodata = has_nodata != 0;
   if (options_.nodata) {
-    nodata = *options_.nodata;
-    has_nodata = 1;
+    raster->nodata = *options_.nodata;
+    raster->has_nodata = true;
   }
   int has_scale = 0, has_offset = 0;
   const double scale = GDALGetRasterScale(band, &has_scale);
   const double offset = GDALGetRasterOffset(band, &has_offset);
-  double lo = INFINITY, hi = -INFINITY;
-  for (double& v : raster->values) {
-    if (!std::isfinite(v) || (has_nodata && v == nodata)) {
-      v = kNaN;
-      continue;
+  if (has_scale) raster->scale = scale;
+  if (has_offset) raster->offset = offset;
+  raster->single =
+      fits_in_float(GDALGetRasterDataType(band)) && raster->scale == 1.0 && raster->offset == 0.0;
+  const std::size_t cells = static_cast<std::size_t>(raster->width) * raster->height;
+  const std::size_t bytes = cells * (raster->single ? sizeof(float) : sizeof(double));
+  if (bytes <= kResidentBytes) {
+    // Read whole: exact height bounds, no lock to sample it.
+    bool read = false;
+    try {
+      if (raster->single) {
+        raster->f.resize(cells);
+        read = read_window(band, *raster, 0, 0, raster->width, raster->height, raster->f.data(),
+                           raster->width);
+      } else {
+        raster->d.resize(cells);
+        read = read_window(band, *raster, 0, 0, raster->width, raster->height, raster->d.data(),
+                           raster->width);
+      }
+    } catch (const std::bad_alloc&) {
+      throw Error(ErrorKind::Io, path,
+                  "out of memory while reading the DEM (" + std::to_string(raster->width) + " x " +
+                      std::to_string(raster->height) + " pixels)");
     }
-    v = v * (has_scale ? scale : 1.0) + (has_offset ? offset : 0.0);
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  if (lo <= hi) {
-    raster->valid_min = lo;
-    raster->valid_max = hi;
+    if (!read)
+      throw Error(
+          ErrorKind::Io, path,
+          "cannot read band " + std::to_string(options_.band) + ": " + CPLGetLastErrorMsg());
+    double lo = INFINITY, hi = -INFINITY;
+    auto bounds = [&](const auto& values) {
+      for (const auto v : values)
+        if (v == v)
+          lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
+    };
+    if (raster->single)
+      bounds(raster->f);
+    else
+      bounds(raster->d);
+    if (lo <= hi) {
+      raster->valid_min = lo;
+      raster->valid_max = hi;
+    }
+  } else {
+    // Tiled: the band's own bounds when it states them, else GDAL's
+    // approximate ones widened (a sampled minimum and maximum can miss a peak).
+    int has_min = 0, has_max = 0;
+    double lo = GDALGetRasterMinimum(band, &has_min), hi = GDALGetRasterMaximum(band, &has_max);
+    if (!(has_min && has_max)) {
+      double mm[2] = {kNaN, kNaN};
+      if (GDALComputeRasterMinMax(band, TRUE, mm) == CE_None && mm[0] <= mm[1]) {
+        const double margin = 0.25 * (mm[1] - mm[0]) + 10.0;
+        lo = mm[0] - margin;
+        hi = mm[1] + margin;
+      } else {
+        lo = hi = kNaN;
+      }
+    }
+    lo = raster->convert(lo);
+    hi = raster->convert(hi);
+    if (lo <= hi) {
+      raster->valid_min = lo;
+      raster->valid_max = hi;
+    } else if (hi < lo) {
+      raster->valid_min = hi;  // a negative scale
+      raster->valid_max = lo;
+    }
   }
   raster_ = raster;
-  // Reuse the clone path for PROJ: one code path builds the transformations.
+  // Reuse the clone path for PROJ and the tile cache: one code path builds them.
   Dem tmp(*this, 0);
-  projection_ = std::move(tmp.projection_);
+  state_ = std::move(tmp.state_);
   converts_vertical_ = tmp.converts_vertical_;
+  projects_ = tmp.projects_;
+  locks_ = tmp.locks_;
   min_height_ = tmp.min_height_;
   max_height_ = tmp.max_height_;
 }
@@ -226,9 +389,9 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
     : path_(from.path_),
       options_(from.options_),
       raster_(from.raster_),
-      projection_(std::make_unique<Projection>()) {
+      state_(std::make_unique<State>()) {
   const Raster& r = *raster_;
-  PJ_CONTEXT* ctx = projection_->ctx;
+  PJ_CONTEXT* ctx = state_->ctx;
   PjPtr crs(proj_create(ctx, r.crs_wkt.c_str()));
   if (!crs)
     throw Error(ErrorKind::Unsupported, path_,
@@ -238,16 +401,21 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
   horizontal_crs.reset(compound ? proj_crs_get_sub_crs(ctx, crs.get(), 0)
                                 : proj_clone(ctx, crs.get()));
   if (!horizontal_crs) throw Error(ErrorKind::Unsupported, path_, "PROJ: " + proj_error(ctx));
+  const PJ_TYPE htype = proj_get_type(horizontal_crs.get());
+  geographic_ = htype == PJ_TYPE_GEOGRAPHIC_2D_CRS || htype == PJ_TYPE_GEOGRAPHIC_3D_CRS;
   {
     PjPtr wgs84(proj_create(ctx, "EPSG:4326"));
+    // WGS84 lon/lat itself (any axis order): the geotransform alone maps it.
+    projects_ =
+        !(wgs84 && proj_is_equivalent_to_with_ctx(ctx, horizontal_crs.get(), wgs84.get(),
+                                                  PJ_COMP_EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS));
     PjPtr op(
         proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), horizontal_crs.get(), nullptr, nullptr));
     if (!op)
       throw Error(ErrorKind::Unsupported, path_,
                   "PROJ cannot transform WGS84 lon/lat to the DEM's CRS: " + proj_error(ctx));
-    projection_->horizontal.reset(proj_normalize_for_visualization(ctx, op.get()));
-    if (!projection_->horizontal)
-      throw Error(ErrorKind::Unsupported, path_, "PROJ: " + proj_error(ctx));
+    state_->horizontal.reset(proj_normalize_for_visualization(ctx, op.get()));
+    if (!state_->horizontal) throw Error(ErrorKind::Unsupported, path_, "PROJ: " + proj_error(ctx));
   }
 
   // The DEM's extent in lon/lat: the area of interest for the vertical
@@ -262,7 +430,7 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
     }
   for (const auto& m : probe) {
     PJ_COORD c = proj_coord(m[0], m[1], 0, 0);
-    c = proj_trans(projection_->horizontal.get(), PJ_INV, c);
+    c = proj_trans(state_->horizontal.get(), PJ_INV, c);
     if (!std::isfinite(c.xy.x) || !std::isfinite(c.xy.y)) continue;
     area[0] = std::min(area[0], c.xy.x);
     area[1] = std::min(area[1], c.xy.y);
@@ -286,14 +454,14 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
   }
   double n_lo = 0.0, n_hi = 0.0;
   if (vertical_source) {
-    projection_->vertical = make_vertical_operation(ctx, vertical_source.get(), path_, area);
+    state_->vertical = make_vertical_operation(ctx, vertical_source.get(), path_, area);
     converts_vertical_ = true;
     // Range of the vertical shift over the DEM (geoids are smooth; a 9x9
     // probe plus a metre of margin bounds it).
     n_lo = INFINITY;
     n_hi = -INFINITY;
     for (const auto& m : probe) {
-      PJ_COORD c = proj_trans(projection_->vertical.get(), PJ_FWD, proj_coord(m[0], m[1], 0, 0));
+      PJ_COORD c = proj_trans(state_->vertical.get(), PJ_FWD, proj_coord(m[0], m[1], 0, 0));
       if (!std::isfinite(c.xyz.z) || std::fabs(c.xyz.z) > 1e5) continue;
       n_lo = std::min(n_lo, c.xyz.z);
       n_hi = std::max(n_hi, c.xyz.z);
@@ -309,6 +477,20 @@ Dem::Dem(const Dem& from, int /*clone tag*/)
     min_height_ = std::min(min_height_, *options_.fallback_height);
     max_height_ = std::max(max_height_, *options_.fallback_height);
   }
+
+  if (!r.resident()) {
+    // Its own dataset: GDAL datasets are not thread-safe.
+    state_->dataset = detail::own_dataset(GDALOpen(path_.c_str(), GA_ReadOnly));
+    if (!state_->dataset)
+      throw Error(detail::open_failure_kind(path_), path_,
+                  "cannot open the DEM with GDAL: " + std::string(CPLGetLastErrorMsg()));
+    state_->band = GDALGetRasterBand(detail::handle_of(state_->dataset), options_.band);
+    const std::size_t tile_bytes =
+        static_cast<std::size_t>(kTile) * kTile * (r.single ? sizeof(float) : sizeof(double));
+    state_->slots.resize(std::max<std::size_t>(16, kCacheBytes / tile_bytes));
+    state_->slot_of.assign(static_cast<std::size_t>(r.tiles_x()) * r.tiles_y(), -1);
+  }
+  locks_ = projects_ || converts_vertical_ || !r.resident();
 }
 
 Dem::~Dem() = default;
@@ -324,17 +506,45 @@ int Dem::height() const {
   return raster_->height;
 }
 
-bool Dem::to_pixel(double lon, double lat, double& x, double& y) const {
-  PJ_COORD c;
-  {
-    std::lock_guard<std::mutex> lock(projection_->mutex);
-    c = proj_trans(projection_->horizontal.get(), PJ_FWD, proj_coord(lon, lat, 0, 0));
+namespace {
+
+// A lock of the State's mutex when the Dem needs one.
+std::unique_lock<std::mutex> guard(std::mutex& m, bool needed) {
+  return needed ? std::unique_lock<std::mutex>(m) : std::unique_lock<std::mutex>();
+}
+
+}  // namespace
+
+bool Dem::map_to_pixel(double mx, double my, double& x, double& y) const {
+  if (!std::isfinite(mx) || !std::isfinite(my) || mx == HUGE_VAL) return false;
+  const Raster& r = *raster_;
+  const double* ig = r.inv_gt;
+  x = ig[0] + mx * ig[1] + my * ig[2];
+  y = ig[3] + mx * ig[4] + my * ig[5];
+  if (geographic_ && !(x >= 0.0 && x <= r.width)) {
+    // The same longitude 360 degrees east or west, when that is inside.
+    for (const double shift : {360.0, -360.0}) {
+      const double wx = ig[0] + (mx + shift) * ig[1] + my * ig[2];
+      const double wy = ig[3] + (mx + shift) * ig[4] + my * ig[5];
+      if (wx >= 0.0 && wx <= r.width && wy >= 0.0 && wy <= r.height) {
+        x = wx;
+        y = wy;
+        break;
+      }
+    }
   }
-  if (!std::isfinite(c.xy.x) || !std::isfinite(c.xy.y) || c.xy.x == HUGE_VAL) return false;
-  const double* ig = raster_->inv_gt;
-  x = ig[0] + c.xy.x * ig[1] + c.xy.y * ig[2];
-  y = ig[3] + c.xy.x * ig[4] + c.xy.y * ig[5];
   return true;
+}
+
+bool Dem::to_pixel_unlocked(double lon, double lat, double& x, double& y) const {
+  if (!projects_) return map_to_pixel(lon, lat, x, y);
+  const PJ_COORD c = proj_trans(state_->horizontal.get(), PJ_FWD, proj_coord(lon, lat, 0, 0));
+  return map_to_pixel(c.xy.x, c.xy.y, x, y);
+}
+
+bool Dem::to_pixel(double lon, double lat, double& x, double& y) const {
+  const auto lock = guard(state_->mutex, projects_);
+  return to_pixel_unlocked(lon, lat, x, y);
 }
 
 namespace {
@@ -350,85 +560,102 @@ inline void keys_weights(double t, double w[4]) {
   w[3] = far(2 - t);
 }
 
-}  // namespace
+// Bilinear between cell centres; in the outer half pixel the edge value is
+// held. NaN where a cell has no data.
+template <typename Cells>
+inline double bilinear(const Cells& at, int width, int height, double fx, double fy) {
+  int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
+  double tx = fx - i0, ty = fy - j0;
+  if (i0 < 0) i0 = 0, tx = 0.0;
+  if (i0 >= width - 1) i0 = width - 1, tx = 0.0;
+  if (j0 < 0) j0 = 0, ty = 0.0;
+  if (j0 >= height - 1) j0 = height - 1, ty = 0.0;
+  const int i1 = tx > 0.0 ? i0 + 1 : i0, j1 = ty > 0.0 ? j0 + 1 : j0;
+  const double v00 = at(i0, j0), v10 = at(i1, j0), v01 = at(i0, j1), v11 = at(i1, j1);
+  return (1 - ty) * ((1 - tx) * v00 + tx * v10) + ty * ((1 - tx) * v01 + tx * v11);
+}
 
-DemSample Dem::sample_raw(double x, double y) const {
+// Keys cubic on the 4 x 4 cells around (fx, fy); cells beyond the edge are
+// extrapolated linearly from the two nearest rows/columns, so that a plane is
+// reproduced up to the edge.
+template <typename Cells>
+double cubic(const Cells& at, int width, int height, double fx, double fy) {
+  const int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
+  double wx[4], wy[4];
+  keys_weights(fx - i0, wx);
+  keys_weights(fy - j0, wy);
+  auto extend = [](int k, int n, int& near_k, int& next_k, double& f) {
+    // v(k) = v(near_k) + f * (v(near_k) - v(next_k))
+    if (k < 0) {
+      near_k = 0, next_k = 1, f = static_cast<double>(-k);
+    } else if (k > n - 1) {
+      near_k = n - 1, next_k = n - 2, f = static_cast<double>(k - (n - 1));
+    } else {
+      near_k = next_k = k, f = 0.0;
+    }
+  };
+  auto value = [&](int i, int j) {
+    int ia = 0, ib = 0, ja = 0, jb = 0;
+    double fi = 0.0, fj = 0.0;
+    extend(i, width, ia, ib, fi);
+    extend(j, height, ja, jb, fj);
+    auto along_x = [&](int jj) {
+      const double va = at(ia, jj);
+      return fi == 0.0 ? va : va + fi * (va - at(ib, jj));
+    };
+    const double va = along_x(ja);
+    return fj == 0.0 ? va : va + fj * (va - along_x(jb));
+  };
+  double acc = 0.0;
+  for (int dj = 0; dj < 4; ++dj) {
+    double row_acc = 0.0;
+    for (int di = 0; di < 4; ++di) row_acc += wx[di] * value(i0 - 1 + di, j0 - 1 + dj);
+    acc += wy[dj] * row_acc;
+  }
+  return acc;
+}
+
+template <typename Cells>
+DemSample interpolate(const Cells& at, int width, int height, bool use_cubic, double x, double y) {
   // Pixel-centre convention: value (i, j) sits at (i + 0.5, j + 0.5).
-  const Raster& r = *raster_;
   DemSample s;
   s.height = kNaN;
-  if (!(x >= 0.0 && x <= r.width && y >= 0.0 && y <= r.height)) {
+  if (!(x >= 0.0 && x <= width && y >= 0.0 && y <= height)) {
     s.status = DemStatus::Outside;
     return s;
   }
   const double fx = x - 0.5, fy = y - 0.5;
-  // Bilinear; in the outer half pixel the edge value is held.
-  auto bilinear = [&](double& out) {
-    int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
-    double tx = fx - i0, ty = fy - j0;
-    if (i0 < 0) i0 = 0, tx = 0.0;
-    if (i0 >= r.width - 1) i0 = r.width - 1, tx = 0.0;
-    if (j0 < 0) j0 = 0, ty = 0.0;
-    if (j0 >= r.height - 1) j0 = r.height - 1, ty = 0.0;
-    const int i1 = tx > 0.0 ? i0 + 1 : i0, j1 = ty > 0.0 ? j0 + 1 : j0;
-    const double v00 = r.at(i0, j0), v10 = r.at(i1, j0), v01 = r.at(i0, j1), v11 = r.at(i1, j1);
-    out = (1 - ty) * ((1 - tx) * v00 + tx * v10) + ty * ((1 - tx) * v01 + tx * v11);
-    return std::isfinite(out);
-  };
-  double v = kNaN;
-  if (!bilinear(v)) {
+  double v = bilinear(at, width, height, fx, fy);
+  if (!std::isfinite(v)) {
     s.status = DemStatus::NoData;
     return s;
   }
-  if (options_.interpolation == DemInterpolation::Cubic && r.width >= 2 && r.height >= 2) {
-    const int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
-    double wx[4], wy[4];
-    keys_weights(fx - i0, wx);
-    keys_weights(fy - j0, wy);
-    // Cells beyond the edge are extrapolated linearly from the two nearest
-    // rows/columns, so that a plane is reproduced up to the edge.
-    auto extend = [](int k, int n, int& near_k, int& next_k, double& f) {
-      // v(k) = v(near_k) + f * (v(near_k) - v(next_k))
-      if (k < 0) {
-        near_k = 0, next_k = 1, f = static_cast<double>(-k);
-      } else if (k > n - 1) {
-        near_k = n - 1, next_k = n - 2, f = static_cast<double>(k - (n - 1));
-      } else {
-        near_k = next_k = k, f = 0.0;
-      }
-    };
-    auto value = [&](int i, int j) {
-      int ia = 0, ib = 0, ja = 0, jb = 0;
-      double fi = 0.0, fj = 0.0;
-      extend(i, r.width, ia, ib, fi);
-      extend(j, r.height, ja, jb, fj);
-      auto along_x = [&](int jj) {
-        const double va = r.at(ia, jj);
-        return fi == 0.0 ? va : va + fi * (va - r.at(ib, jj));
-      };
-      const double va = along_x(ja);
-      return fj == 0.0 ? va : va + fj * (va - along_x(jb));
-    };
-    double acc = 0.0;
-    for (int dj = 0; dj < 4; ++dj) {
-      double row_acc = 0.0;
-      for (int di = 0; di < 4; ++di) row_acc += wx[di] * value(i0 - 1 + di, j0 - 1 + dj);
-      acc += wy[dj] * row_acc;
-    }
-    if (std::isfinite(acc)) v = acc;  // else keep bilinear (no data among the 16)
+  if (use_cubic && width >= 2 && height >= 2) {
+    const double c = cubic(at, width, height, fx, fy);
+    if (std::isfinite(c)) v = c;  // else keep bilinear (no data among the 16)
   }
   s.height = v;
   s.status = DemStatus::Ok;
   return s;
 }
 
-DemSample Dem::sample(double lon, double lat) const {
-  double x = 0, y = 0;
-  if (!std::isfinite(lon) || !std::isfinite(lat) || !to_pixel(lon, lat, x, y)) x = y = kNaN;
-  return sample_pixel(x, y);
+}  // namespace
+
+DemSample Dem::sample_raw(double x, double y) const {
+  const Raster& r = *raster_;
+  const bool use_cubic = options_.interpolation == DemInterpolation::Cubic;
+  if (!r.f.empty())
+    return interpolate(ResidentCells<float>{r.f.data(), r.width}, r.width, r.height, use_cubic, x,
+                       y);
+  if (!r.d.empty())
+    return interpolate(ResidentCells<double>{r.d.data(), r.width}, r.width, r.height, use_cubic, x,
+                       y);
+  if (r.single)
+    return interpolate(TiledCells<float>{r, *state_, path_}, r.width, r.height, use_cubic, x, y);
+  return interpolate(TiledCells<double>{r, *state_, path_}, r.width, r.height, use_cubic, x, y);
 }
 
-DemSample Dem::sample_pixel(double x, double y) const {
+DemSample Dem::sample_pixel_unlocked(double x, double y) const {
   DemSample s;
   s.height = kNaN;
   if (!std::isfinite(x) || !std::isfinite(y)) {
@@ -438,11 +665,8 @@ DemSample Dem::sample_pixel(double x, double y) const {
     if (s.status == DemStatus::Ok && converts_vertical_) {
       const double* g = raster_->gt;
       const double mx = g[0] + x * g[1] + y * g[2], my = g[3] + x * g[4] + y * g[5];
-      PJ_COORD c;
-      {
-        std::lock_guard<std::mutex> lock(projection_->mutex);
-        c = proj_trans(projection_->vertical.get(), PJ_FWD, proj_coord(mx, my, s.height, 0));
-      }
+      const PJ_COORD c =
+          proj_trans(state_->vertical.get(), PJ_FWD, proj_coord(mx, my, s.height, 0));
       if (!std::isfinite(c.xyz.z) || c.xyz.z == HUGE_VAL) {
         s.height = kNaN;
         s.status = DemStatus::NoData;  // the geoid grid does not cover the point
@@ -458,12 +682,53 @@ DemSample Dem::sample_pixel(double x, double y) const {
   return s;
 }
 
-void Dem::sample(std::size_t n, const double* lon, const double* lat, double* height,
-                 DemStatus* status) const {
+DemSample Dem::sample_pixel(double x, double y) const {
+  const auto lock = guard(state_->mutex, locks_);
+  return sample_pixel_unlocked(x, y);
+}
+
+DemSample Dem::sample(double lon, double lat) const {
+  const auto lock = guard(state_->mutex, locks_);
+  double x = 0, y = 0;
+  if (!std::isfinite(lon) || !std::isfinite(lat) || !to_pixel_unlocked(lon, lat, x, y))
+    x = y = kNaN;
+  return sample_pixel_unlocked(x, y);
+}
+
+void Dem::sample_pixels(std::size_t n, const double* x, const double* y, double* height,
+                        DemStatus* status) const {
+  const auto lock = guard(state_->mutex, locks_);
   for (std::size_t i = 0; i < n; ++i) {
-    const DemSample s = sample(lon[i], lat[i]);
+    const DemSample s = sample_pixel_unlocked(x[i], y[i]);
     height[i] = s.ok() ? s.height : kNaN;
     if (status) status[i] = s.status;
+  }
+}
+
+void Dem::sample(std::size_t n, const double* lon, const double* lat, double* height,
+                 DemStatus* status) const {
+  const auto lock = guard(state_->mutex, locks_);
+  // Chunks on the stack: PROJ transforms each with one proj_trans_generic.
+  constexpr std::size_t kChunk = 256;
+  double mx[kChunk], my[kChunk];
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = std::min(kChunk, n - start);
+    for (std::size_t k = 0; k < m; ++k) {
+      const double lo = lon[start + k], la = lat[start + k];
+      const bool finite = std::isfinite(lo) && std::isfinite(la);
+      mx[k] = finite ? lo : HUGE_VAL;
+      my[k] = finite ? la : HUGE_VAL;
+    }
+    if (projects_)
+      proj_trans_generic(state_->horizontal.get(), PJ_FWD, mx, sizeof(double), m, my,
+                         sizeof(double), m, nullptr, 0, 0, nullptr, 0, 0);
+    for (std::size_t k = 0; k < m; ++k) {
+      double x = kNaN, y = kNaN;
+      if (!map_to_pixel(mx[k], my[k], x, y)) x = y = kNaN;
+      const DemSample s = sample_pixel_unlocked(x, y);
+      height[start + k] = s.ok() ? s.height : kNaN;
+      if (status) status[start + k] = s.status;
+    }
   }
 }
 

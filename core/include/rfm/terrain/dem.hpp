@@ -13,14 +13,26 @@
 //   declare them with vertical_crs ("EPSG:5773" for EGM96, "EPSG:3855" for
 //   EGM2008).
 //
-// Memory: the whole band is read as doubles (8 bytes per cell); crop a large
-// DEM to the scene (gdal_translate -projwin) before use.
+// * Geographic DEMs: a longitude outside the DEM's span is tried again 360
+//   degrees east or west, as GDAL's RPC_DEM does (lon 180.02 on a DEM from
+//   -180 to 180 reads near -179.98).
 //
-// Thread safety: the constructor reads the band into memory and closes the
-// GDAL dataset (GDAL datasets are not thread-safe, so none is kept). The PROJ
-// objects are guarded by a mutex, so every const method may be called from
-// several threads at once; for throughput give each thread its own clone(),
-// which shares the heights and has its own PROJ context.
+// Memory: a DEM of up to 128 MB (heights as float when the band's type fits in
+// one exactly, else double) is read whole once and shared by clones; a larger
+// one is read in 256 x 256 tiles through a cache of 64 MB per Dem (clone), so
+// a continent-sized VRT works in bounded memory. Its height bounds then come
+// from the band's statistics or GDAL's approximate minimum and maximum,
+// widened by a quarter of the range on each side.
+//
+// Speed: when the DEM's horizontal CRS is WGS84 lon/lat (EPSG:4326), lon/lat
+// map to DEM pixels through the inverse geotransform alone, without PROJ; the
+// batch sample() transforms points with proj_trans_generic otherwise.
+//
+// Thread safety: every const method may be called from several threads at
+// once. A whole-read lon/lat DEM without vertical conversion is read without
+// any lock; PROJ calls and the tile cache are guarded by a mutex of the Dem,
+// so for throughput give each thread its own clone(), which shares the whole-
+// read heights and has its own PROJ objects, tile cache and GDAL dataset.
 #pragma once
 
 #include <cstddef>
@@ -67,7 +79,8 @@ struct DemSample {
 
 class Dem {
  public:
-  /// Opens `path` with GDAL and reads the band. Throws rfm::Error (naming the
+  /// Opens `path` with GDAL and reads the band (or its georeferencing only,
+  /// for a tiled DEM). Throws rfm::Error (naming the
   /// path) when GDAL cannot open it, it has no CRS or geotransform, or the
   /// vertical conversion cannot be built.
   explicit Dem(const std::string& path, DemOptions options = {});
@@ -88,6 +101,10 @@ class Dem {
   /// n points; `status` may be nullptr. Failed points get NaN.
   void sample(std::size_t n, const double* lon, const double* lat, double* height,
               DemStatus* status) const;
+  /// n points at DEM pixel coordinates; `status` may be nullptr. Failed points
+  /// get NaN (unless there is a fallback height).
+  void sample_pixels(std::size_t n, const double* x, const double* y, double* height,
+                     DemStatus* status) const;
 
   /// DEM pixel coordinates (GDAL convention, corner based) of a lon/lat; false
   /// when the transformation fails.
@@ -105,17 +122,27 @@ class Dem {
   bool converts_vertical() const { return converts_vertical_; }
   const DemOptions& options() const { return options_; }
 
- private:
+  // Implementation (dem.cpp): the shared georeferencing and heights, and the
+  // per-Dem PROJ objects and tile cache.
   struct Raster;
-  struct Projection;
+  struct State;
+
+ private:
   Dem(const Dem& from, int /*clone tag*/);
+  // The unguarded steps; callers hold the State's mutex when locks_ says so.
+  bool map_to_pixel(double mx, double my, double& x, double& y) const;
+  bool to_pixel_unlocked(double lon, double lat, double& x, double& y) const;
+  DemSample sample_pixel_unlocked(double x, double y) const;
   DemSample sample_raw(double x, double y) const;
 
   std::string path_;
   DemOptions options_;
   std::shared_ptr<const Raster> raster_;
-  std::unique_ptr<Projection> projection_;
+  std::unique_ptr<State> state_;
   bool converts_vertical_ = false;
+  bool geographic_ = false;  ///< the DEM's horizontal CRS is geographic (longitude wrap)
+  bool projects_ = false;    ///< lon/lat -> DEM CRS needs PROJ
+  bool locks_ = false;       ///< PROJ calls or the tile cache: take the State's mutex
   double min_height_ = 0.0, max_height_ = 0.0;
 };
 
