@@ -91,8 +91,10 @@ ImageToGround::ImageToGround(const RfmModel& model, InverseOptions options)
   // A cubic least-squares fit of the inverse (u, v, h) -> (l, p) on a grid over
   // the ground domain: it is the starting point of Newton's iteration. RFMs are
   // close to affine over a scene, so the cubic fit is typically within a
-  // small fraction of a pixel and Newton needs one or two steps.
-  const int nl = 21, np = 21, nh = 5;
+  // small fraction of a pixel and Newton needs one or two steps. 9 x 9 x 4
+  // samples determine the 20 terms 16 times over and keep the set-up short
+  // (it is paid by every transformer and every clone).
+  const int nl = 9, np = 9, nh = 4;
   const double l0 = (dom.min_lon - n.lon_off) / n.lon_scale;
   const double l1 = (dom.max_lon - n.lon_off) / n.lon_scale;
   const double p0 = (dom.min_lat - n.lat_off) / n.lat_scale;

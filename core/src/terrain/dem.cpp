@@ -379,6 +379,7 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
   Dem tmp(*this, 0);
   state_ = std::move(tmp.state_);
   converts_vertical_ = tmp.converts_vertical_;
+  geographic_ = tmp.geographic_;
   projects_ = tmp.projects_;
   locks_ = tmp.locks_;
   min_height_ = tmp.min_height_;

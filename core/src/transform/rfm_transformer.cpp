@@ -263,7 +263,7 @@ void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double
     // Ground -> image in one vectorized RFM evaluation (ground_to_image's
     // batch form: each point's value does not depend on the others).
     struct Scratch {
-      std::vector<double> lon, lat, h, col, row;
+      std::vector<double> lon, lat, h, col, row, dem_h;
       std::vector<std::size_t> index;
     };
     thread_local Scratch scratch;
@@ -271,14 +271,19 @@ void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double
     auto &lon = sc.lon, &lat = sc.lat, &h = sc.h, &col = sc.col, &row = sc.row;
     auto& index = sc.index;
     lon.clear(), lat.clear(), h.clear(), index.clear();
+    // The DEM's heights in one batch (one lock and one PROJ call per chunk
+    // when the DEM needs them); NaN where it fails.
+    if (dem_) {
+      sc.dem_h.resize(n);
+      dem_->sample(n, x, y, sc.dem_h.data(), nullptr);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       success[i] = 0;
       if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
       double height = options_.heights.constant;
       if (dem_) {
-        const DemSample s = dem_->sample(x[i], y[i]);
-        if (!s.ok()) continue;
-        height = s.height;
+        height = sc.dem_h[i];
+        if (std::isnan(height)) continue;
       }
       const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
       GroundPoint m;

@@ -14,8 +14,9 @@
 //   EGM2008).
 //
 // * Geographic DEMs: a longitude outside the DEM's span is tried again 360
-//   degrees east or west, as GDAL's RPC_DEM does (lon 180.02 on a DEM from
-//   -180 to 180 reads near -179.98).
+//   degrees west or east: lon 180.02 on a DEM from -180 to 180 reads at
+//   -179.98, as GDAL's RPC_DEM does; -179.98 on a DEM from 0 to 360 reads at
+//   180.02 (GDAL 3.6 fails there).
 //
 // Memory: a DEM of up to 128 MB (heights as float when the band's type fits in
 // one exactly, else double) is read whole once and shared by clones; a larger
