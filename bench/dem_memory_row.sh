@@ -8,7 +8,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
 n=1024
 work=/tmp/rfm_bench_ortho_$n
-set -- $("$build/bench/ortho_error_bench" scene "$work" "$n")
+set -- $("$build/bench/ortho_error_bench" scene "$work" "$n" "$here/../../shared/data/rpc/orthority/qb2_basic1b.tif")
 image=$1
 shift
 grid="$* -r near -overwrite -q"

@@ -1,9 +1,9 @@
 // Helper of bench/ortho_row.sh (not run by CI).
-//   ortho_error_bench scene WORK N
-//     writes WORK/dem.tif (a synthetic 1" DEM under the QuickBird-2 crop of
-//     ../shared/data) and WORK/floor.vrt (the image with a plain
-//     geotransform over its footprint), prints "-te ... -tr ..." for an
-//     N x N output grid in EPSG:4326.
+//   ortho_error_bench scene WORK N IMAGE
+//     writes WORK/dem.tif (a synthetic 1" DEM under IMAGE, the QuickBird-2
+//     crop of ../shared/data) and WORK/floor.vrt (the image with a plain
+//     geotransform over its footprint), prints "IMAGE -te ... -tr ..." for
+//     an N x N output grid in EPSG:4326.
 //   ortho_error_bench error IMAGE DEM|height=H ET KNOTS XMIN YMIN XMAX YMAX N
 //     prints the largest distance (source pixels) between each side's
 //     mapping at threshold ET and its exact mapping, over every output pixel
@@ -63,10 +63,7 @@ double max_deviation(GDALTransformerFunc fa, void* a, GDALTransformerFunc fe, vo
   return worst;
 }
 
-int scene(const std::string& work, int n) {
-  const fs::path root = fs::path(__FILE__).parent_path().parent_path();
-  const std::string qb =
-      (root.parent_path() / "shared/data/rpc/orthority/qb2_basic1b.tif").string();
+int scene(const std::string& work, int n, const std::string& qb) {
   if (!fs::exists(qb)) {
     std::fprintf(stderr, "missing %s\n", qb.c_str());
     return 1;
@@ -169,10 +166,10 @@ int error(int argc, char** argv) {
 int main(int argc, char** argv) {
   GDALAllRegister();
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "scene" && argc == 4) return scene(argv[2], std::atoi(argv[3]));
+  if (mode == "scene" && argc == 5) return scene(argv[2], std::atoi(argv[3]), argv[4]);
   if (mode == "error") return error(argc, argv);
   std::fprintf(stderr,
-               "usage: ortho_error_bench scene WORK N\n"
+               "usage: ortho_error_bench scene WORK N IMAGE\n"
                "       ortho_error_bench error IMAGE DEM|height=H ET KNOTS XMIN YMIN XMAX YMAX N "
                "[terrain]\n");
   return 2;

@@ -20,7 +20,7 @@ pairs=${4:-3}
 work=/tmp/rfm_bench_ortho_$n
 helper=$build/bench/ortho_error_bench
 rfm=$build/converter/rfm
-set -- $("$helper" scene "$work" "$n")
+set -- $("$helper" scene "$work" "$n" "$here/../../shared/data/rpc/orthority/qb2_basic1b.tif")
 image=$1
 shift
 grid="$* -r near -overwrite -q"
