@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -206,9 +207,21 @@ void* approx_deserialize(CPLXMLNode* node) {
 // one y, one z)? That is what GDAL's warp kernel asks for, row by row.
 bool unit_row(int n, const double* x, const double* y, const double* z) {
   if (n < 1 || !std::isfinite(x[0]) || !std::isfinite(y[0]) || std::fabs(x[0]) > 1e9) return false;
-  for (int i = 0; i < n; ++i)
-    if (y[i] != y[0] || (z && z[i] != z[0]) || x[i] != x[0] + i) return false;
-  return true;
+  // Bit patterns, OR-ed without an early exit: the compiler vectorizes it
+  // (stricter than ==, e.g. for -0.0, which only sends a row to the exact
+  // path).
+  auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  const double x0 = x[0];
+  const std::uint64_t y0 = bits(y[0]), z0 = z ? bits(z[0]) : 0;
+  std::uint64_t other = 0;
+  for (int i = 0; i < n; ++i) other |= (bits(y[i]) ^ y0) | (bits(x[i]) ^ bits(x0 + i));
+  if (z)
+    for (int i = 0; i < n; ++i) other |= bits(z[i]) ^ z0;
+  return other == 0;
 }
 
 // Terrain mode set-up: from the base's XML, the RFM source and a copy of the
@@ -511,8 +524,8 @@ class LinearRow {
         sc_(thread_scratch<Scratch>()) {
     sc_.ex.resize(row.m);
     sc_.ey.resize(row.m);
-    sc_.ok.assign(row.m, 0);
-    sc_.known.assign(row.m, 0);
+    sc_.ok.resize(row.m);  // read only where evaluated
+    sc_.evaluated.clear();
   }
 
   int run(double* x, double* y, int* success) {
@@ -526,7 +539,7 @@ class LinearRow {
   struct Scratch {
     std::vector<double> ex, ey;
     std::vector<int> ok;
-    std::vector<char> known;
+    std::vector<long long> evaluated;  // columns with exact values
     BisectionScratch bisection;
   };
 
@@ -540,8 +553,8 @@ class LinearRow {
       sc_.ex[i] = b.bx[q];
       sc_.ey[i] = b.by[q];
       sc_.ok[i] = b.bs[q] && std::isfinite(b.bx[q]) && std::isfinite(b.by[q]);
-      sc_.known[i] = 1;
     }
+    sc_.evaluated.insert(sc_.evaluated.end(), at.begin(), at.end());
     return true;
   }
 
@@ -553,28 +566,42 @@ class LinearRow {
     return !(dx * dx + dy * dy > half2_);
   }
 
-  // Every other column lies between two known ones of an accepted interval.
+  // The inside of every accepted interval (a column's value depends only on
+  // its interval, so every chunking of a row agrees), then the exact columns.
   void write(double* x, double* y, int* success) const {
     const auto &ex = sc_.ex, &ey = sc_.ey;
-    const auto& known = sc_.known;
-    std::size_t prev = 0, nxt = 0;
-    for (std::size_t i = 0; i < row_.m; ++i) {
-      if (known[i]) prev = i;
-      const long long col = row_.ka + static_cast<long long>(i);
-      if (col < row_.j0 || col > row_.j1) continue;
-      const std::size_t out = static_cast<std::size_t>(col - row_.j0);
-      if (known[i]) {
-        x[out] = sc_.ok[i] ? ex[i] : HUGE_VAL;
-        y[out] = sc_.ok[i] ? ey[i] : HUGE_VAL;
-        success[out] = sc_.ok[i];
-        continue;
+    const long long ka = row_.ka, j0 = row_.j0 - ka, j1 = row_.j1 - ka;  // offsets from ka
+    const long long shift = ka - row_.j0;
+    // Linear between neighbouring exact columns: an accepted interval's ends
+    // and its midpoint.
+    auto fill = [&](long long lo, long long hi) {
+      const long long from = std::max(lo + 1, j0), to = std::min(hi - 1, j1);
+      if (from > to) return;
+      const auto l = static_cast<std::size_t>(lo), h = static_cast<std::size_t>(hi);
+      const double inv = 1.0 / static_cast<double>(hi - lo);
+      const double ax = ex[l], dx = ex[h] - ex[l], ay = ey[l], dy = ey[h] - ey[l];
+      double* const xo = x + shift;
+      double* const yo = y + shift;
+      int* const so = success + shift;
+      for (long long c = from; c <= to; ++c) {
+        const double t = static_cast<double>(c - lo) * inv;
+        xo[c] = ax + t * dx;
+        yo[c] = ay + t * dy;
+        so[c] = 1;
       }
-      if (nxt <= i)  // the next known column, found once per segment
-        for (nxt = i + 1; !known[nxt];) ++nxt;
-      const double t = static_cast<double>(i - prev) / static_cast<double>(nxt - prev);
-      x[out] = ex[prev] + t * (ex[nxt] - ex[prev]);
-      y[out] = ey[prev] + t * (ey[nxt] - ey[prev]);
-      success[out] = 1;
+    };
+    for (const auto& [lo, hi] : sc_.bisection.accepted) {
+      const long long mid = (lo + hi) / 2;
+      fill(lo, mid);
+      fill(mid, hi);
+    }
+    for (const long long c : sc_.evaluated) {
+      if (c < j0 || c > j1) continue;
+      const auto i = static_cast<std::size_t>(c);
+      const auto out = static_cast<std::size_t>(c + shift);
+      x[out] = sc_.ok[i] ? ex[i] : HUGE_VAL;
+      y[out] = sc_.ok[i] ? ey[i] : HUGE_VAL;
+      success[out] = sc_.ok[i];
     }
   }
 
