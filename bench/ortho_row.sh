@@ -40,7 +40,7 @@ case $kind in
   height)
     ours="$rfm ortho $image $work/r.tif --height 703 -et 0.01 $grid"
     peer="gdalwarp -rpc -to RPC_HEIGHT=703 -et 0.01 $grid $image $work/g.tif"
-    note=$("$helper" error "$image" height=703 0.01 0 $te "$n")
+    note=$("$helper" error "$image" height=703 0.01 64 $te "$n")
     label="ortho constant height ${n}², -et 0.01";;
   floor)
     ours="$rfm ortho $image $work/r.tif --dem $dem -et 0.01 $grid"

@@ -20,7 +20,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 if command -v otbcli_ReadImageInfo >/dev/null 2>&1; then otb=yes; else otb="no (not installed)"; fi
 
-echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"\
+echo "Machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"\
   "$(gdal-config --version 2>/dev/null | sed 's/^/GDAL /'), load $(cut -d' ' -f1-3 /proc/loadavg); OTB: $otb"
 echo "| row | rfm (median) | peer (median) | ratio wall min/med/max | ratio CPU min/med/max | accuracy |"
 echo "|---|---|---|---|---|---|"
