@@ -136,8 +136,15 @@ int main(int argc, char** argv) {
   const rfm::RfmModel m = rfm::model_from_rpc_metadata(kv, path);
   std::printf("dataset: %s\npoints: %zu, single thread, best of %d runs (thread CPU time)\n\n",
               path.c_str(), n, repeats);
-  std::printf("start polynomial of the inverse: worst %.3g px over its fitting grid\n\n",
+  std::printf("start polynomial of the inverse: worst %.3g px over its fitting grid\n",
               rfm::ImageToGround(m).initial_fit_residual_px());
+  // Set-up, paid once per transformer (and per clone): rfm's inverse (its
+  // start polynomial) against GDAL's RPC transformer creation.
+  const double setup_rfm = best_time(repeats, [&] { const rfm::ImageToGround inv(m); });
+  const double setup_gdal =
+      best_time(repeats, [&] { GDALDestroyRPCTransformer(gdal_transformer(md, {})); });
+  std::printf("set-up: rfm ImageToGround %.3f ms, GDAL RPC transformer %.3f ms\n\n",
+              1e3 * setup_rfm, 1e3 * setup_gdal);
 
   // Random ground points over the model's domain (fixed seed).
   const rfm::GroundBox dom = m.ground_domain();
