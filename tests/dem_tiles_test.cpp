@@ -178,6 +178,19 @@ TEST(DemTiles, HugeVrtIsReadByTilesInBoundedMemory) {
     EXPECT_NEAR(dem.sample(lon, lat).height, s.height, 1e-6);
   }
   EXPECT_EQ(worst, 0.0);
+  // Cubic through the tiles: Keys' kernel passes through the cell values,
+  // across a tile corner too (cells 255..256 of both axes).
+  DemOptions cubic;
+  cubic.interpolation = DemInterpolation::Cubic;
+  const Dem dem_cubic(vrt, cubic);
+  for (const auto& [i, j] :
+       {std::pair{255, 255}, std::pair{256, 256}, std::pair{25599, 5}, std::pair{25600, 25600}}) {
+    float cell = 0;
+    ASSERT_EQ(GDALRasterIO(band, GF_Read, i, j, 1, 1, &cell, 1, 1, GDT_Float32, 0, 0), CE_None);
+    const DemSample s = dem_cubic.sample_pixel(i + 0.5, j + 0.5);
+    ASSERT_TRUE(s.ok());
+    EXPECT_NEAR(s.height, cell, 1e-9) << i << " " << j;
+  }
   // Between two different cells: bilinear, across a tile edge (column 255|256
   // lies inside the block 200..299 of equal values, so use a block edge that
   // is also a tile edge: column 25599|25600, row 5 -> blocks 255 and 256).
