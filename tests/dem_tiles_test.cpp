@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <ogr_srs_api.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -13,9 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "rfm/formats/model_io.hpp"
 #include "rfm/formats/rpc_metadata.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/terrain/dem.hpp"
+#include "support/affine_rfm.hpp"
+#include "support/cli_runner.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
 
@@ -204,6 +209,67 @@ TEST(DemTiles, HugeVrtIsReadByTilesInBoundedMemory) {
   // Far below the 40 GB (or 80 GB in doubles) a whole read would take.
   const long grown_mb = (max_rss_kb() - rss_before) / 1024;
   EXPECT_LE(grown_mb, 300) << "peak RSS grew by " << grown_mb << " MB";
+}
+
+// Runs a shell command with standard input from `in` and standard output to
+// `out`; its exit code and peak RSS (MB) from wait4.
+int run_measured(const std::string& command, const std::string& in, const std::string& out,
+                 long& peak_mb) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string full = command + " < " + in + " > " + out;
+    execl("/bin/sh", "sh", "-c", full.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage u{};
+  wait4(pid, &status, 0, &u);
+  peak_mb = u.ru_maxrss / 1024;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(DemTiles, EvalWithAHugeVrtDemStaysInBoundedMemory) {
+  test::TempDir dir;
+  const std::string small = dir.file("small.tif"), vrt = dir.file("huge.vrt");
+  // Around the affine test model (lon 7 +- 0.2, lat 45 +- 0.1).
+  write_lonlat_dem(small, {6.5, 0.001, 0.0, 45.5, 0.0, -0.001}, 1000, 1000, plane);
+  {
+    std::ofstream out(vrt);
+    out << R"(<VRTDataset rasterXSize="100000" rasterYSize="100000">
+  <SRS>EPSG:4326</SRS>
+  <GeoTransform>6.5, 0.00001, 0.0, 45.5, 0.0, -0.00001</GeoTransform>
+  <VRTRasterBand dataType="Float32" band="1">
+    <SimpleSource>
+      <SourceFilename relativeToVRT="1">small.tif</SourceFilename>
+      <SourceBand>1</SourceBand>
+      <SrcRect xOff="0" yOff="0" xSize="1000" ySize="1000"/>
+      <DstRect xOff="0" yOff="0" xSize="100000" ySize="100000"/>
+    </SimpleSource>
+  </VRTRasterBand>
+</VRTDataset>
+)";
+  }
+  const std::string model = dir.file("affine.json"), points = dir.file("points.txt");
+  write_model(test::affine_rfm(), model, false);
+  {
+    std::ofstream out(points);
+    for (int k = 0; k < 2000; ++k)
+      out << 6.85 + 0.3 * (k % 53) / 53.0 << " " << 44.93 + 0.14 * (k % 47) / 47.0 << "\n";
+  }
+  long peak_mb = 0;
+  const std::string result = dir.file("result.txt");
+  ASSERT_EQ(run_measured(test::kCli + " eval " + model + " --dem " + vrt, points, result, peak_mb),
+            0);
+  std::ifstream in(result);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_EQ(line.find("failed"), std::string::npos) << line;
+  }
+  EXPECT_EQ(lines, 2000);
+  // 40 GB as float if it were read whole.
+  EXPECT_LE(peak_mb, 300) << "rfm eval --dem peaked at " << peak_mb << " MB";
 }
 
 }  // namespace
