@@ -33,3 +33,5 @@ echo "|---|---|---|---|---|---|"
 "$here/inverse_row.sh" 1000000 "$build" "$pairs"
 "$here/dem_memory_row.sh" "$build"
 # Fit rows: one line per script, like the rows above.
+# The Python module against GDAL's Python transformer and rpcm (several lines).
+"$here/python_bench.sh" "$build"
