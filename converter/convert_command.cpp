@@ -6,6 +6,7 @@
 #include "option_table.hpp"
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/model_description.hpp"
 #include "standard_input.hpp"
 
@@ -34,6 +35,7 @@ const CommandSpec& convert_spec() {
              "(rpctxt) or the RPC domain of IMAGE.aux.xml (aux, merged into an existing one)"),
          flag({"-overwrite", "--overwrite"},
               "replace an existing DEST or sidecar (never done otherwise)"),
+         flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          flag({"--json"},
               "print what was written as JSON: source, its format and variant, the written "
               "files and their formats (docs/cli.md)"),
@@ -78,6 +80,7 @@ int run_convert(const ParsedArgs& args) {
                                    {"variant", variant_json(model)}};
   if (attach) {
     const AttachAs kind = as ? attach_as_from_string(*as) : AttachAs::Rpb;
+    if (!args.flag("--allow-poles")) require_no_pole(model, *attach);
     const AttachResult r = attach_model(model, *attach, kind, overwrite);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "Warning: %s\n", w.c_str());
     report["outputs"] = {{{"path", r.written_path},
@@ -92,6 +95,7 @@ int run_convert(const ParsedArgs& args) {
                   r.driver.c_str(), attach->c_str());
     return 0;
   }
+  if (!args.flag("--allow-poles")) require_no_pole(model, pos[1]);
   write_model(model, pos[1], overwrite);
   report["outputs"] = {{{"path", pos[1]}, {"format", to_string(format_for_destination(pos[1]))}}};
   if (json)

@@ -12,6 +12,7 @@ namespace {
 /// fields (location key, label "option"); only the CLI knows its flags.
 constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"overwrite", "--overwrite"},
+    {"allow_poles", "--allow-poles"},
     {"as", "--as"},
     {"check_fraction", "--check-fraction"},
     {"model_format", "--model-format"},

@@ -80,6 +80,7 @@ const CommandSpec& fit_spec() {
          flag({"--json"}, "print the report as JSON instead of text (and no progress bar)"),
          flag({"-q", "--quiet"},
               "no progress bar and no report: only errors, warnings (stderr) and --json"),
+         flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          flag({"-overwrite", "--overwrite"}, "replace existing outputs")}}},
       "ERR_RAND of the written model is the check-point RMS per horizontal axis (metres)."};
   return spec;
@@ -173,6 +174,7 @@ int run_fit(const ParsedArgs& a) {
   const bool json = a.flag("--json");
   const bool quiet = a.flag("--quiet");
   job.overwrite = a.flag("--overwrite");
+  job.allow_poles = a.flag("--allow-poles");
   const std::vector<std::string>& rest = a.positionals();
   if (!rest.empty()) throw UsageError("unexpected argument '" + rest.front() + "'");
   if (!model_path) throw UsageError("--model MODEL is required");

@@ -23,23 +23,30 @@ const CommandSpec& fit_gcps_spec() {
       "fit",
       {"--gcps GCPS -o OUT [-o OUT2 ...] [--dem DEM] [--gcp-srs CRS]",
        "        [--order 1|2|3|auto] [--denominator separate|common|none|auto]",
-       "        [--regularization none|auto|VALUE] [--folds K]",
+       "        [--regularization none|auto|VALUE] [--folds K] [--allow-poles]",
        "        [--check-fraction F] [--outlier-threshold PX] [--image IMAGE]",
-       "        [--report FILE.json] [--json] [-overwrite]"},
+       "        [--report FILE.json] [--plot FILE.svg] [--json] [-overwrite]"},
       "Fits a Rational Function Model to ground control points (the terrain-dependent\n"
-      "scheme of Gong & Zhang 2003). With --order auto and/or --denominator auto the\n"
+      "scheme of Gong & Zhang 2003). By default (--order auto --denominator auto) the\n"
       "variant and the regularization are chosen by cross-validation (leave-one-out\n"
-      "up to 40 points, else 10-fold); the report shows each candidate's score. GCPs\n"
-      "whose residual exceeds --outlier-threshold are removed, worst first, and listed.\n"
-      "GCPs at one height are refused (no 3D model); at two or three heights the\n"
-      "height terms they cannot determine are dropped and the report says so.",
+      "up to 40 points, else 10-fold) among the candidates without a pole in their\n"
+      "domain; the report shows each candidate's score and the expected error (the\n"
+      "chosen one's cross-validation RMS, also written as ERR_RAND without check\n"
+      "points). Gross errors are found first by a high-breakdown screen (least median\n"
+      "of squares), then by the residual test with the chosen model (--outlier-threshold),\n"
+      "which re-admits the points it explains; more than 40% outliers is refused.\n"
+      "GCPs at one height or on one line are refused (no 3D model); at two or three\n"
+      "heights the height terms they cannot determine are dropped and the report says so.",
       {{"Options",
         {repeated(
              text({"-o", "--output"}, "FILE", "output model (.RPB, _RPC.TXT, .json); repeatable")),
-         text({"--order"}, "1|2|3|auto", "polynomial order (default 3)"),
+         text({"--order"}, "1|2|3|auto", "polynomial order (default auto: by cross-validation)"),
          choice({"--denominator"}, "D|auto", {"separate", "common", "none", "auto"},
-                "separate (default), common, none, or auto (by cross-validation)"),
-         text({"--regularization"}, "R", "none, auto (default, GCV) or a lambda"),
+                "separate, common, none, or auto (default: by cross-validation)"),
+         text({"--regularization"}, "R",
+              "none, auto (default: GCV, and none vs GCV by cross-validation) or a lambda"),
+         flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
+         text({"--plot"}, "FILE.svg", "draw the GCP residual vectors and the candidates' scores"),
          number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 40 points)"),
          text({"--report"}, "FILE.json", "the accuracy report as JSON"),
          flag({"--json"}, "print the report as JSON"),
@@ -95,16 +102,21 @@ int run_fit_gcps(const ParsedArgs& a) {
     if (*order == "auto") {
       opt.auto_order = true;
     } else {
+      opt.auto_order = false;
       const double o = parse_number(*order, "--order");
       if (o != 1 && o != 2 && o != 3)
         throw UsageError("--order expects 1, 2, 3 or auto, got " + *order);
       opt.fit.order = static_cast<int>(o);
     }
   }
-  if (denominator && *denominator == "auto")
+  if (denominator && *denominator == "auto") {
     opt.auto_denominator = true;
-  else if (denominator)
+  } else if (denominator) {
+    opt.auto_denominator = false;
     opt.fit.denominator = denominator_from_string(*denominator);
+  }
+  opt.fixed_regularization = regularization.has_value() && *regularization != "auto";
+  opt.allow_poles = a.flag("--allow-poles");
   try {
     if (regularization) opt.fit.regularization = regularization_from_string(*regularization);
   } catch (const Error& e) {

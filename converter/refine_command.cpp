@@ -18,14 +18,17 @@ namespace {
 const CommandSpec& refine_spec() {
   static const CommandSpec spec{
       "refine",
-      {"SOURCE --gcps GCPS [--correction shift|shift-drift|affine]",
+      {"SOURCE --gcps GCPS [--correction auto|shift|shift-drift|affine] [--allow-poles]",
        "           -o OUT [-o OUT2 ...] [--attach IMAGE [--as rpb|rpctxt|aux]]",
        "           [--check-fraction F] [--outlier-threshold PX]",
-       "           [--report FILE.json] [--json] [-overwrite]"},
+       "           [--report FILE.json] [--plot FILE.svg] [--json] [-overwrite]"},
       "Refines the RPC of SOURCE (any model rfm reads; '-' for standard input) with GCPs: the\n"
       "correction maps the RPC's image coordinates to the measured ones (affine-corrected RFM,\n"
       "u1*r + v1*c + w1 = p1/p2, u2*r + v2*c + w2 = p3/p4). shift: 2 parameters, >= 1 GCP;\n"
-      "shift-drift: shift plus a drift along the lines, 4, >= 2; affine (default): 6, >= 3.\n"
+      "shift-drift: shift plus a drift along the lines, 4, >= 2; affine: 6, >= 3; auto\n"
+      "(default): the simplest within 10% of the best leave-one-out error. Gross errors:\n"
+      "high-breakdown screen, then the residual test (more than 40% outliers is refused);\n"
+      "GCPs far outside the RPC's domain (swapped lon/lat, wrong CRS) are refused.\n"
       "Residuals before and after at the control points, held out one at a time, and at\n"
       "check points.",
       {{"Options",
@@ -34,8 +37,10 @@ const CommandSpec& refine_spec() {
                        "a standard RPC with the correction folded into the coefficients (exact "
                        "for a shift, or when line and sample share the denominator; otherwise "
                        "refitted, the approximation error is reported). Repeatable.")),
-         choice({"--correction"}, "", {"shift", {"shift-drift", {"shift_drift"}}, "affine"},
-                "the correction (default affine)"),
+         choice({"--correction"}, "", {"auto", "shift", {"shift-drift", {"shift_drift"}}, "affine"},
+                "the correction (default auto: by leave-one-out error)"),
+         flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
+         text({"--plot"}, "FILE.svg", "draw the GCP residual vectors before and after"),
          text({"--attach"}, "IMAGE", "also write the standard RPC where GDAL reads it for IMAGE"),
          choice(
              {"--as"}, "",
@@ -74,7 +79,11 @@ int run_refine(const ParsedArgs& a) {
   GcpCommandOptions g = gcp_options_from(a);
   RefineJobOptions job;
   job.refine.outlier_threshold_px = g.outlier_threshold;
-  if (correction) job.refine.kind = correction_from_string(*correction);
+  if (correction && *correction != "auto") {
+    job.refine.auto_kind = false;
+    job.refine.kind = correction_from_string(*correction);
+  }
+  job.allow_poles = a.flag("--allow-poles");
   if (as) job.attach_as = attach_as_from_string(*as);
   job.source_path = input_path(pos.front(), StandardInputKind::Model, "SOURCE");
   job.gcps = gcp_source(g);

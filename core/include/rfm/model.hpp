@@ -4,6 +4,7 @@
 #pragma once
 
 #include "rfm/model/affine_correction.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/model/image_to_ground.hpp"

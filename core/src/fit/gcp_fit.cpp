@@ -8,10 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fit/gross_error_screen.hpp"
 #include "fit/outlier_rejection.hpp"
 #include "rfm/fit/fit_requirements.hpp"
+#include "rfm/fit/fitted_model_finish.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
 
 namespace rfm {
@@ -106,8 +110,9 @@ Candidates candidates_of(const GcpFitOptions& opt) {
           : std::vector<Denominator>{opt.fit.denominator};
   c.automatic = opt.auto_order || opt.auto_denominator;
   c.regularizations =
-      c.automatic ? std::vector<Regularization>{Regularization::none(), Regularization::automatic()}
-                  : std::vector<Regularization>{opt.fit.regularization};
+      c.automatic && !opt.fixed_regularization
+          ? std::vector<Regularization>{Regularization::none(), Regularization::automatic()}
+          : std::vector<Regularization>{opt.fit.regularization};
   return c;
 }
 
@@ -162,47 +167,123 @@ std::vector<CandidateScore> cross_validate(const FitPoints& p, const Candidates&
   return scores;
 }
 
-// The simplest candidate within 2% of the best score: fewer unknowns and no
-// regularization win ties, as the paper advises a lower order. Returns
-// `base` with the chosen variant and regularization.
-FitOptions choose_candidate(const std::vector<CandidateScore>& scores, std::size_t points,
-                            FitOptions base) {
-  const CandidateScore* best = nullptr;
-  for (const CandidateScore& s : scores)
-    if (s.fitted && (!best || s.cv_rms_px < best->cv_rms_px)) best = &s;
-  if (!best) {
-    std::string why;
-    for (const CandidateScore& s : scores)
-      why += "\n  " + variant_text(s.order, s.denominator) + ": " + s.error;
-    throw Error(ErrorKind::Numerical, {},
-                "GCPs: no candidate variant could be cross-validated with " +
-                    std::to_string(points) +
-                    " points; these points support: " + supported_variants(points) + why);
-  }
-  const CandidateScore* pick = best;
-  for (const CandidateScore& s : scores) {
-    if (!s.fitted || s.cv_rms_px > 1.02 * best->cv_rms_px) continue;
+// The simplest eligible candidate within 2% of the best eligible score:
+// fewer unknowns and no regularization win ties, as the paper advises a
+// lower order. Returns its index, or scores.size() when none is eligible.
+std::size_t pick_candidate(const std::vector<CandidateScore>& scores) {
+  auto usable = [](const CandidateScore& s) { return s.fitted && s.ineligible.empty(); };
+  std::size_t best = scores.size();
+  for (std::size_t i = 0; i < scores.size(); ++i)
+    if (usable(scores[i]) &&
+        (best == scores.size() || scores[i].cv_rms_px < scores[best].cv_rms_px))
+      best = i;
+  if (best == scores.size()) return best;
+  std::size_t pick = best;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const CandidateScore& s = scores[i];
+    if (!usable(s) || s.cv_rms_px > 1.02 * scores[best].cv_rms_px) continue;
+    const CandidateScore& p = scores[pick];
     const bool simpler =
-        unknowns(s) < unknowns(*pick) ||
-        (unknowns(s) == unknowns(*pick) && s.regularization.mode == Regularization::Mode::None &&
-         pick->regularization.mode != Regularization::Mode::None);
-    if (simpler) pick = &s;
+        unknowns(s) < unknowns(p) ||
+        (unknowns(s) == unknowns(p) && s.regularization.mode == Regularization::Mode::None &&
+         p.regularization.mode != Regularization::Mode::None);
+    if (simpler) pick = i;
   }
-  base.order = pick->order;
-  base.denominator = pick->denominator;
-  base.regularization = pick->regularization;
+  return pick;
+}
+
+FitOptions options_of(const CandidateScore& c, FitOptions base) {
+  base.order = c.order;
+  base.denominator = c.denominator;
+  base.regularization = c.regularization;
   return base;
 }
 
-// The iterative residual test (outlier_rejection.hpp) with the chosen
-// variant: returns the inliers; the outliers and a note go to `result`.
-FitPoints remove_outliers(const FitPoints& pts, const FitOptions& chosen, const GcpFitOptions& opt,
-                          GcpFitResult& result) {
-  if (opt.outlier_threshold_px <= 0.0) return pts;
+// The model of `fo` on `pts` with the validity domain it will be written
+// with (the points' ground box), so that the pole test sees that domain.
+RfmModel fit_as_written(const FitPoints& pts, const FitOptions& fo) {
+  RfmModel m = fit_rfm(pts, fo).model;
+  m.ground_validity = ground_box_of_points(pts, m.norm.lon_off);
+  return m;
+}
+
+std::string candidate_list(const std::vector<CandidateScore>& scores) {
+  std::string why;
+  for (const CandidateScore& s : scores)
+    why += "\n  " + variant_text(s.order, s.denominator) + ", regularization " +
+           to_string(s.regularization) + ": " +
+           (!s.fitted               ? s.error
+            : !s.ineligible.empty() ? s.ineligible
+                                    : "eligible");
+  return why;
+}
+
+// The chosen candidate: the best by cross-validation whose model, fitted to
+// all the points, has no pole in its domain (unless poles are allowed);
+// candidates with a pole are marked ineligible. Throws when none is left.
+FitOptions choose_candidate(std::vector<CandidateScore>& scores, const FitPoints& pts,
+                            const GcpFitOptions& opt, double& cv_rms) {
+  for (;;) {
+    const std::size_t i = pick_candidate(scores);
+    if (i == scores.size()) {
+      bool any_fitted = false;
+      for (const CandidateScore& s : scores) any_fitted |= s.fitted;
+      throw Error(ErrorKind::Numerical, {},
+                  "GCPs: no eligible candidate variant with " + std::to_string(pts.size()) +
+                      " points" +
+                      (any_fitted ? " (every model that could be fitted has a pole in its "
+                                    "domain; --allow-poles writes one anyway)"
+                                  : "; these points support: " + supported_variants(pts.size())) +
+                      "; the candidates:" + candidate_list(scores));
+    }
+    const FitOptions fo = options_of(scores[i], opt.fit);
+    if (!opt.allow_poles) {
+      const std::string pole = pole_description(fit_as_written(pts, fo));
+      if (!pole.empty()) {
+        scores[i].ineligible = "pole: " + pole;
+        continue;
+      }
+    }
+    for (CandidateScore& s : scores) s.chosen = false;
+    scores[i].chosen = true;
+    cv_rms = scores[i].cv_rms_px;
+    return fo;
+  }
+}
+
+// More disagreeing points than the method can tell from the good ones: a
+// refusal that says how many and by how much.
+void refuse_if_inseparable(const FitPoints& pts, const std::vector<bool>& outlier,
+                           const std::vector<double>& residual, double threshold,
+                           const GcpFitOptions& opt) {
+  std::vector<double> bad;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (outlier[i]) bad.push_back(residual[i]);
+  if (static_cast<double>(bad.size()) <= opt.max_outlier_fraction * static_cast<double>(pts.size()))
+    return;
+  std::sort(bad.begin(), bad.end());
+  throw Error(ErrorKind::InvalidContent, {},
+              "GCPs: " + std::to_string(bad.size()) + " of " + std::to_string(pts.size()) +
+                  " points disagree with the model the others support by more than " +
+                  format_double(std::round(threshold * 100) / 100) + " px (median " +
+                  format_double(std::round(bad[bad.size() / 2] * 10) / 10) + " px, largest " +
+                  format_double(std::round(bad.back() * 10) / 10) + " px); more than " +
+                  format_double(opt.max_outlier_fraction * 100) +
+                  "% cannot be told apart from the good points, so no model is written; check "
+                  "the GCP file (point ids, pixel convention, ground CRS, lon/lat order) or "
+                  "remove the bad points");
+}
+
+// The residual test with the chosen variant, started from the screen's
+// outliers: every point the chosen model explains within the threshold is
+// (re-)admitted, the worst beyond it removed one at a time. No cap: too many
+// outliers are refused. Returns the outlier mask and their residuals.
+std::vector<bool> residual_test(const FitPoints& pts, const FitOptions& chosen,
+                                const GcpFitOptions& opt, const std::vector<bool>& screened,
+                                std::vector<double>& residual_px) {
   OutlierTestOptions test;
   test.threshold_px = opt.outlier_threshold_px;
-  test.max_outliers =
-      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(pts.size()));
+  test.max_outliers = pts.size();
   test.min_kept =
       static_cast<std::size_t>(fit_requirements(chosen.order, chosen.denominator).minimum_points);
   RfmModel last;
@@ -214,21 +295,97 @@ FitPoints remove_outliers(const FitPoints& pts, const FitOptions& chosen, const 
           if (kept[i]) subset.push_back(pts[i]);
         last = fit_rfm(subset, chosen).model;
       },
-      [&](std::size_t i, double& dr, double& dc) { residual(last, pts[i], dr, dc); });
-  FitPoints inliers;
+      [&](std::size_t i, double& dr, double& dc) { residual(last, pts[i], dr, dc); }, screened);
+  residual_px.assign(pts.size(), 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!outlier[i]) {
-      inliers.push_back(pts[i]);
-      continue;
-    }
     double dr = 0.0, dc = 0.0;
     residual(last, pts[i], dr, dc);
-    result.outliers.push_back({pts[i].id, dr, dc});
+    residual_px[i] = std::hypot(dr, dc);
   }
-  if (!result.outliers.empty())
-    result.notes.push_back(std::to_string(result.outliers.size()) + " outlier(s) beyond " +
-                           format_double(opt.outlier_threshold_px) + " px removed");
-  return inliers;
+  return outlier;
+}
+
+FitPoints kept_points(const FitPoints& pts, const std::vector<bool>& outlier) {
+  FitPoints out;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!outlier[i]) out.push_back(pts[i]);
+  return out;
+}
+
+// Principal spreads (standard deviations along and across the main axis)
+// of 2D positions.
+struct Spread {
+  double along = 0.0, across = 0.0;
+};
+template <class XY>
+Spread spread_of(std::size_t n, XY&& xy) {
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = 0.0, y = 0.0;
+    xy(i, x, y);
+    mx += x;
+    my += y;
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = 0.0, y = 0.0;
+    xy(i, x, y);
+    sxx += (x - mx) * (x - mx);
+    syy += (y - my) * (y - my);
+    sxy += (x - mx) * (y - my);
+  }
+  sxx /= static_cast<double>(n);
+  syy /= static_cast<double>(n);
+  sxy /= static_cast<double>(n);
+  const double mean = 0.5 * (sxx + syy);
+  const double d = std::sqrt(std::max(0.0, 0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy));
+  return {std::sqrt(mean + d), std::sqrt(std::max(0.0, mean - d))};
+}
+
+// Points (nearly) on one line determine nothing across it: refused, in the
+// image and on the ground, with the spreads.
+constexpr double kLineRatio = 0.05;
+void require_spread(const FitPoints& pts) {
+  const std::size_t n = pts.size();
+  if (n < 3) return;
+  const Spread img = spread_of(n, [&](std::size_t i, double& x, double& y) {
+    x = pts[i].col;
+    y = pts[i].row;
+  });
+  auto px = [](double v) { return format_double(std::round(v * 10) / 10); };
+  if (img.across <= kLineRatio * img.along) {
+    bool one_row = true, one_col = true;
+    for (const FitPoint& p : pts) {
+      one_row &= std::fabs(p.row - pts[0].row) < 0.5;
+      one_col &= std::fabs(p.col - pts[0].col) < 0.5;
+    }
+    const std::string where = one_row   ? "all lie on one image line (row " + px(pts[0].row) + ")"
+                              : one_col ? "all lie on one image column (col " + px(pts[0].col) + ")"
+                                        : "lie nearly on one line in the image (spread " +
+                                              px(img.across) + " px across it, " + px(img.along) +
+                                              " px along it)";
+    throw Error(ErrorKind::InvalidContent, {},
+                "GCPs: the " + std::to_string(n) + " GCPs " + where +
+                    ": they cannot determine the model away from that line; measure GCPs "
+                    "spread over the whole image");
+  }
+  double lat0 = 0.0;
+  for (const FitPoint& p : pts) lat0 += p.lat / static_cast<double>(n);
+  const MetresPerDegree mpd = metres_per_degree(lat0);
+  const Spread gnd = spread_of(n, [&](std::size_t i, double& x, double& y) {
+    x = pts[i].lon * mpd.east;
+    y = pts[i].lat * mpd.north;
+  });
+  if (gnd.across <= kLineRatio * gnd.along)
+    throw Error(ErrorKind::InvalidContent, {},
+                "GCPs: the " + std::to_string(n) +
+                    " GCPs lie nearly on one line on the ground (spread " + px(gnd.across) +
+                    " m across it, " + px(gnd.along) +
+                    " m along it): they cannot determine the model away from that line; "
+                    "measure GCPs spread over the whole scene (or check the ground "
+                    "coordinates: a constant longitude or latitude column?)");
 }
 
 // What the heights of the GCPs imply for the model's use: height terms
@@ -282,31 +439,95 @@ std::string supported_variants(std::size_t points) {
   return out.empty() ? "none (order 1 none needs 4)" : out;
 }
 
+double control_rms_px(const GcpFitResult& r) {
+  const AccuracyStats& c = r.report.control;
+  return std::sqrt((c.row_px.rms * c.row_px.rms + c.col_px.rms * c.col_px.rms) / 2.0);
+}
+
 GcpFitResult fit_rfm_to_gcps(const FitPoints& control, const FitPoints& check,
                              const GcpFitOptions& opt) {
   GcpFitResult result;
   const HeightSpan heights = require_height_span(control);
+  require_spread(control);
   const Candidates candidates = candidates_of(opt);
   require_a_supported_candidate(candidates, control.size());
-  FitOptions chosen = opt.fit;
-  if (candidates.automatic) {
-    result.candidates = cross_validate(control, candidates, opt);
-    chosen = choose_candidate(result.candidates, control.size(), opt.fit);
+
+  // 1. Gross errors by the high-breakdown screen, before any variant sees them.
+  std::vector<bool> screened(control.size(), false);
+  if (opt.outlier_threshold_px > 0.0) {
+    const detail::GrossErrorScreen screen =
+        detail::screen_gross_errors(control, opt.outlier_threshold_px);
+    screened = screen.outlier;
+    result.screen_noise_px = screen.noise_px;
+    result.screen_threshold_px = screen.threshold_px;
+    refuse_if_inseparable(control, screened, screen.residual_px, screen.threshold_px, opt);
   }
-  FitPoints pts = remove_outliers(control, chosen, opt, result);
-  if (!result.outliers.empty() && candidates.automatic) {
-    result.candidates = cross_validate(pts, candidates, opt);
-    chosen = choose_candidate(result.candidates, pts.size(), opt.fit);
+
+  // 2. The variant by cross-validation on the points the screen kept.
+  auto choose = [&](const FitPoints& pts) {
+    if (candidates.automatic) {
+      result.candidates = cross_validate(pts, candidates, opt);
+      return choose_candidate(result.candidates, pts, opt, result.expected_rms_px);
+    }
+    const std::vector<CandidateScore> one = cross_validate(pts, candidates, opt);
+    result.expected_rms_px = one.empty() || !one[0].fitted ? -1.0 : one[0].cv_rms_px;
+    return opt.fit;
+  };
+  FitOptions chosen = choose(kept_points(control, screened));
+
+  // 3. The residual test with the chosen model; when it changes the set, the
+  // choice is made again on the new set.
+  std::vector<bool> outlier = screened;
+  std::vector<double> residual_px(control.size(), 0.0);
+  if (opt.outlier_threshold_px > 0.0) {
+    outlier = residual_test(control, chosen, opt, screened, residual_px);
+    if (outlier != screened) {
+      chosen = choose(kept_points(control, outlier));
+      outlier = residual_test(control, chosen, opt, outlier, residual_px);
+    }
+    refuse_if_inseparable(control, outlier, residual_px, opt.outlier_threshold_px, opt);
   }
+  FitPoints pts = kept_points(control, outlier);
 
   result.report = fit_and_evaluate(pts, check, chosen, &result.model);
   if (!result.report.fitted)
     throw result.report.failure->restated(result.report.failure->location(),
                                           "GCPs: " + result.report.failure->message());
+  if (!opt.allow_poles) {
+    const std::string pole = pole_description(fit_as_written(pts, chosen));
+    if (!pole.empty())
+      throw Error(ErrorKind::Numerical, ErrorLocation().with_remedy("GcpFitOptions.allow_poles"),
+                  "GCPs: the " + variant_text(chosen.order, chosen.denominator) +
+                      " model has a pole: " + pole +
+                      "; use --order auto --denominator auto, a lower order or a common "
+                      "denominator");
+  }
+  for (std::size_t i = 0; i < control.size(); ++i) {
+    if (!outlier[i]) continue;
+    double dr = 0.0, dc = 0.0;
+    residual(result.model, control[i], dr, dc);
+    result.outliers.push_back({control[i].id, dr, dc, screened[i] ? "screen" : "residual"});
+  }
+  if (!result.outliers.empty())
+    result.notes.push_back(
+        std::to_string(result.outliers.size()) + " outlier(s) beyond " +
+        format_double(opt.outlier_threshold_px) +
+        " px of the chosen model removed (high-breakdown screen: noise " +
+        format_double(std::round(result.screen_noise_px * 1000) / 1000) + " px, threshold " +
+        format_double(std::round(result.screen_threshold_px * 1000) / 1000) + " px)");
   if (candidates.automatic)
     result.notes.push_back(
         "chosen by cross-validation: " + variant_text(chosen.order, chosen.denominator) +
         ", regularization " + to_string(chosen.regularization));
+  if (result.expected_rms_px >= 0.0) {
+    const double c = control_rms_px(result);
+    if (result.expected_rms_px > 3.0 * c && result.expected_rms_px > 0.05)
+      result.warnings.push_back(
+          "the expected error away from the GCPs (cross-validation RMS " +
+          format_double(std::round(result.expected_rms_px * 1000) / 1000) +
+          " px) is more than 3x the control RMS (" + format_double(std::round(c * 1000) / 1000) +
+          " px): the model follows the GCPs more closely than it holds between them");
+  }
   add_height_notes(pts, heights, result);
   result.control = std::move(pts);
   return result;
@@ -315,26 +536,41 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control, const FitPoints& check,
 std::string format_gcp_fit_text(const GcpFitResult& r) {
   std::ostringstream os;
   if (!r.candidates.empty()) {
-    os << "Cross-validation (held-out RMS per axis, px):\n";
+    os << "Cross-validation (held-out RMS per axis, px; * = chosen):\n";
     for (const CandidateScore& c : r.candidates) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "  %-18s reg %-6s ",
+      std::snprintf(buf, sizeof buf, "%s %-18s reg %-6s ", c.chosen ? "*" : " ",
                     variant_text(c.order, c.denominator).c_str(),
                     to_string(c.regularization).c_str());
-      os << buf << (c.fitted ? format_double(std::round(c.cv_rms_px * 1e4) / 1e4) : "-  " + c.error)
-         << "\n";
+      os << buf;
+      if (!c.fitted)
+        os << "-  " << c.error;
+      else
+        os << format_double(std::round(c.cv_rms_px * 1e4) / 1e4)
+           << (c.ineligible.empty() ? "" : "  not eligible: " + c.ineligible);
+      os << "\n";
     }
   }
   if (!r.outliers.empty()) {
-    os << "Outliers removed (residual model - measured, px):\n";
+    os << "Outliers removed (residual chosen model - measured, px):\n";
     for (const GcpOutlier& o : r.outliers) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "  %-20s row %9.3f  col %9.3f  |%.3f|\n", o.id.c_str(),
-                    o.row_px, o.col_px, o.norm_px());
+      char buf[240];
+      std::snprintf(buf, sizeof buf, "  %-20s row %9.3f  col %9.3f  |%.3f|  (%s)\n", o.id.c_str(),
+                    o.row_px, o.col_px, o.norm_px(),
+                    o.test == "screen" ? "high-breakdown screen" : "residual test");
       os << buf;
     }
   }
+  if (r.expected_rms_px >= 0.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "Expected error away from the GCPs (cross-validation RMS per axis): %.3f px "
+                  "(control RMS %.3f px)\n",
+                  r.expected_rms_px, control_rms_px(r));
+    os << buf;
+  }
   for (const std::string& n : r.notes) os << "Note: " << n << "\n";
+  for (const std::string& w : r.warnings) os << "Warning: " << w << "\n";
   return os.str();
 }
 
@@ -345,15 +581,27 @@ std::string format_gcp_fit_json(const GcpFitResult& r) {
     nlohmann::json e = {{"order", c.order},
                         {"denominator", to_string(c.denominator)},
                         {"regularization", to_string(c.regularization)},
-                        {"fitted", c.fitted}};
+                        {"fitted", c.fitted},
+                        {"eligible", c.fitted && c.ineligible.empty()},
+                        {"chosen", c.chosen}};
     e["cv_rms_px"] = c.fitted ? nlohmann::json(c.cv_rms_px) : nlohmann::json();
     if (!c.fitted) e["error"] = c.error;
+    if (!c.ineligible.empty()) e["ineligible"] = c.ineligible;
     j["candidates"].push_back(e);
   }
   j["outliers"] = nlohmann::json::array();
   for (const GcpOutlier& o : r.outliers)
-    j["outliers"].push_back({{"id", o.id}, {"row_px", o.row_px}, {"col_px", o.col_px}});
+    j["outliers"].push_back({{"id", o.id},
+                             {"row_px", o.row_px},
+                             {"col_px", o.col_px},
+                             {"norm_px", o.norm_px()},
+                             {"test", o.test}});
+  j["expected_rms_px"] =
+      r.expected_rms_px >= 0.0 ? nlohmann::json(r.expected_rms_px) : nlohmann::json();
+  j["control_rms_px"] = control_rms_px(r);
+  j["screen"] = {{"noise_px", r.screen_noise_px}, {"threshold_px", r.screen_threshold_px}};
   j["notes"] = r.notes;
+  j["warnings"] = r.warnings;
   j["control_points"] = r.control.size();
   return j.dump(2);
 }

@@ -2,7 +2,9 @@
 
 #include "fit/output_checks.hpp"
 #include "rfm/fit/fitted_model_finish.hpp"
+#include "rfm/fit/rpc_refinement.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 
@@ -31,7 +33,13 @@ GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
   finish.fitted_points = &r.fit.control;
   finish.image_validity = o.gcps.read.image_box;
   finish.err_rand = err_rand_from_check(r.fit.report.check);
+  // Without check points, ERR_RAND is the expected error: the
+  // cross-validation RMS in metres at the model's ground sample distance.
+  if (finish.err_rand < 0.0 && r.fit.expected_rms_px >= 0.0)
+    finish.err_rand = r.fit.expected_rms_px * ground_sample_distance_m(r.fit.model);
   finish_fitted_model(r.fit.model, finish);
+  if (!o.fit.allow_poles)
+    for (const std::string& out : o.outputs) require_no_pole(r.fit.model, out);
   for (const std::string& out : o.outputs) {
     write_model(r.fit.model, out, o.overwrite);
     r.written.push_back(out);

@@ -3,7 +3,8 @@
 // point is beyond it (or the limits are reached); then put back every removed
 // point that the final fit explains within the threshold, since a point
 // removed early may only have looked bad while the real outliers still
-// pulled the fit.
+// pulled the fit. It may start from the outliers of a high-breakdown screen
+// (gross_error_screen.hpp), which are then re-admitted by the same rule.
 #pragma once
 
 #include <cmath>
@@ -21,11 +22,13 @@ struct OutlierTestOptions {
 /// Returns the outlier mask of n points. `fit(kept)` fits on the points whose
 /// `kept` entry is true; `residual(i, dr, dc)` gives point i's row and column
 /// residual under the last fit. On return the last fit is the one on the
-/// final inliers.
+/// final inliers. `initial` (empty: none) marks points taken as outliers
+/// from the start.
 template <class Fit, class Residual>
 std::vector<bool> reject_outliers(std::size_t n, const OutlierTestOptions& options, Fit&& fit,
-                                  Residual&& residual) {
-  std::vector<bool> outlier(n, false);
+                                  Residual&& residual, std::vector<bool> initial = {}) {
+  std::vector<bool> outlier =
+      initial.size() == n ? std::move(initial) : std::vector<bool>(n, false);
   auto kept_mask = [&] {
     std::vector<bool> kept(n);
     for (std::size_t i = 0; i < n; ++i) kept[i] = !outlier[i];
@@ -37,6 +40,7 @@ std::vector<bool> reject_outliers(std::size_t n, const OutlierTestOptions& optio
     return std::hypot(dr, dc);
   };
   std::size_t rejected = 0;
+  for (bool o : outlier) rejected += o ? 1 : 0;
   fit(kept_mask());
   if (options.threshold_px <= 0.0) return outlier;
   while (rejected < options.max_outliers && n - rejected > options.min_kept) {

@@ -2,6 +2,7 @@
 
 #include "fit/output_checks.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 
@@ -27,6 +28,14 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
     throw e.restated(e.location().with_file(gcps.path), e.message());
   }
 
+  if (!o.allow_poles) {
+    for (const std::string& out : o.outputs)
+      require_no_pole(format_for_destination(out) == ModelFormat::Json
+                          ? r.refinement.corrected
+                          : r.refinement.standard.model,
+                      out);
+    if (o.attach_image) require_no_pole(r.refinement.standard.model, *o.attach_image);
+  }
   for (const std::string& out : o.outputs) {
     const bool exact = format_for_destination(out) == ModelFormat::Json;
     write_model(exact ? r.refinement.corrected : r.refinement.standard.model, out, o.overwrite);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "fit/outlier_rejection.hpp"
@@ -183,33 +184,181 @@ void require_enough_points(CorrectionKind kind, std::size_t points) {
                     std::to_string(points) + (points >= 1 ? "; use the shift correction" : ""));
 }
 
-// The correction from the control points by the iterative residual test
-// (outlier_rejection.hpp); the outliers go to `res`. Returns the outlier mask.
-std::vector<bool> estimate_without_outliers(const std::vector<Obs>& obs, const FitPoints& control,
-                                            const RefineOptions& opt, RefineResult& res) {
+// Corrected - measured (Euclidean px) of every observation.
+std::vector<double> residual_norms(const AffineCorrection& a, const std::vector<Obs>& obs) {
+  std::vector<double> r(obs.size());
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    double dr = 0.0, dc = 0.0;
+    after(a, obs[i], dr, dc);
+    r[i] = std::isfinite(dr) && std::isfinite(dc) ? std::hypot(dr, dc) : INFINITY;
+  }
+  return r;
+}
+
+double kth(std::vector<double> v, std::size_t k) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// The high-breakdown screen of the fit (gross_error_screen.hpp) for a
+// correction: least median of squares over minimal sets of the correction,
+// then the set the correction explains within max(threshold, 3.72 x the
+// robust noise), refitted until stable. Returns the outlier mask.
+std::vector<bool> screen_correction(const std::vector<Obs>& obs, CorrectionKind kind,
+                                    double threshold_px, double& screen_threshold) {
+  const std::size_t n = obs.size();
+  const std::size_t m = static_cast<std::size_t>(correction_minimum_points(kind));
+  std::vector<bool> outlier(n, false);
+  screen_threshold = threshold_px;
+  if (n < m + 3 || threshold_px <= 0.0) return outlier;
+  const std::size_t h = (n + m + 1) / 2;
+  std::mt19937 rng(20030101u);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  double best = INFINITY;
+  std::vector<double> best_r;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<std::size_t> s;
+    while (s.size() < m) {
+      const std::size_t i = pick(rng);
+      if (std::find(s.begin(), s.end(), i) == s.end()) s.push_back(i);
+    }
+    std::vector<Obs> subset;
+    for (std::size_t i : s) subset.push_back(obs[i]);
+    const AffineCorrection a = estimate(subset, kind);
+    if (!std::isfinite(a.determinant()) || std::fabs(a.determinant()) < 1e-6) continue;
+    std::vector<double> r = residual_norms(a, obs);
+    const double med = kth(r, h - 1);
+    if (med < best) {
+      best = med;
+      best_r = std::move(r);
+    }
+  }
+  if (best_r.empty()) return outlier;
+  std::vector<bool> kept(n);
+  for (std::size_t i = 0; i < n; ++i) kept[i] = best_r[i] <= best;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    std::vector<Obs> subset;
+    for (std::size_t i = 0; i < n; ++i)
+      if (kept[i]) subset.push_back(obs[i]);
+    const std::vector<double> r = residual_norms(estimate(subset, kind), obs);
+    std::vector<double> kr;
+    for (std::size_t i = 0; i < n; ++i)
+      if (kept[i]) kr.push_back(r[i]);
+    screen_threshold = std::max(threshold_px, 3.72 * kth(kr, kr.size() / 2) / 1.1774);
+    std::vector<bool> next(n);
+    for (std::size_t i = 0; i < n; ++i) next[i] = r[i] <= screen_threshold;
+    if (next == kept) break;
+    kept = next;
+  }
+  for (std::size_t i = 0; i < n; ++i) outlier[i] = !kept[i];
+  return outlier;
+}
+
+// The correction from the control points: the screen, then the iterative
+// residual test (outlier_rejection.hpp) started from its outliers, no cap.
+// Returns the outlier mask; the correction goes to `a`.
+std::vector<bool> estimate_without_outliers(const std::vector<Obs>& obs, CorrectionKind kind,
+                                            const RefineOptions& opt, AffineCorrection& a) {
+  double screen_threshold = 0.0;
+  std::vector<bool> screened = screen_correction(
+      obs, CorrectionKind::Affine == kind || obs.size() < 6 ? kind : CorrectionKind::Affine,
+      opt.outlier_threshold_px, screen_threshold);
   OutlierTestOptions test;
   test.threshold_px = opt.outlier_threshold_px;
-  test.max_outliers =
-      static_cast<std::size_t>(opt.max_outlier_fraction * static_cast<double>(control.size()));
-  test.min_kept = static_cast<std::size_t>(correction_minimum_points(opt.kind));
-  AffineCorrection a;
-  const std::vector<bool> outlier = reject_outliers(
+  test.max_outliers = obs.size();
+  test.min_kept = static_cast<std::size_t>(correction_minimum_points(kind));
+  return reject_outliers(
       obs.size(), test,
       [&](const std::vector<bool>& keep) {
         std::vector<Obs> subset;
         for (std::size_t i = 0; i < obs.size(); ++i)
           if (keep[i]) subset.push_back(obs[i]);
-        a = estimate(subset, opt.kind);
+        a = estimate(subset, kind);
       },
-      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); });
+      [&](std::size_t i, double& dr, double& dc) { after(a, obs[i], dr, dc); }, screened);
+}
+
+// Leave-one-out RMS per axis (px) of a correction over the inliers.
+double leave_one_out_rms(const std::vector<Obs>& obs, const std::vector<bool>& outlier,
+                         CorrectionKind kind) {
+  double s2 = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (outlier[i]) continue;
+    std::vector<Obs> others;
+    for (std::size_t j = 0; j < obs.size(); ++j)
+      if (j != i && !outlier[j]) others.push_back(obs[j]);
+    if (static_cast<int>(others.size()) < correction_minimum_points(kind)) continue;
+    double dr = 0.0, dc = 0.0;
+    after(estimate(others, kind), obs[i], dr, dc);
+    if (!std::isfinite(dr) || !std::isfinite(dc)) continue;
+    s2 += dr * dr + dc * dc;
+    count += 2;
+  }
+  return count ? std::sqrt(s2 / static_cast<double>(count)) : NAN;
+}
+
+// More outliers than the method can separate: refused with the numbers.
+void refuse_if_inseparable(const std::vector<Obs>& obs, const std::vector<bool>& outlier,
+                           const AffineCorrection& a, const RefineOptions& opt) {
+  std::vector<double> bad;
+  const std::vector<double> r = residual_norms(a, obs);
   for (std::size_t i = 0; i < obs.size(); ++i)
-    if (outlier[i]) {
-      double dr = 0.0, dc = 0.0;
-      after(a, obs[i], dr, dc);
-      res.outliers.push_back({control[i].id, dr, dc});
+    if (outlier[i]) bad.push_back(r[i]);
+  if (static_cast<double>(bad.size()) <= opt.max_outlier_fraction * static_cast<double>(obs.size()))
+    return;
+  std::sort(bad.begin(), bad.end());
+  throw Error(ErrorKind::InvalidContent, {},
+              "GCPs: " + std::to_string(bad.size()) + " of " + std::to_string(obs.size()) +
+                  " points disagree with the correction the others support by more than " +
+                  format_double(opt.outlier_threshold_px) + " px (median " +
+                  format_double(std::round(bad[bad.size() / 2] * 10) / 10) + " px, largest " +
+                  format_double(std::round(bad.back() * 10) / 10) + " px); more than " +
+                  format_double(opt.max_outlier_fraction * 100) +
+                  "% cannot be told apart from the good points, so no model is written; check "
+                  "the GCP file (point ids, pixel convention, ground CRS, lon/lat order)");
+}
+
+// GCPs far outside the RPC's ground domain: the usual cause is swapped
+// longitude and latitude or the wrong CRS; refused with that hint.
+void require_inside_domain(const RfmModel& source, const FitPoints& pts, double tolerance) {
+  const GroundBox b = source.ground_domain();
+  const double wl = std::max(b.max_lon - b.min_lon, 1e-9),
+               wp = std::max(b.max_lat - b.min_lat, 1e-9);
+  auto outside = [&](double lon, double lat) {
+    const double dl = std::max({b.min_lon - lon, lon - b.max_lon, 0.0}) / wl;
+    const double dp = std::max({b.min_lat - lat, lat - b.max_lat, 0.0}) / wp;
+    return std::max(dl, dp);
+  };
+  std::size_t far = 0, swapped_inside = 0;
+  double worst = 0.0;
+  const FitPoint* example = nullptr;
+  for (const FitPoint& p : pts) {
+    const double o = outside(p.lon, p.lat);
+    if (o > tolerance) {
+      ++far;
+      if (o > worst) {
+        worst = o;
+        example = &p;
+      }
+      if (outside(p.lat, p.lon) <= tolerance) ++swapped_inside;
     }
-  res.correction = a;
-  return outlier;
+  }
+  if (far == 0) return;
+  const bool swapped = swapped_inside * 2 > far;
+  throw Error(ErrorKind::InvalidContent, {},
+              "GCPs: " + std::to_string(far) + " of " + std::to_string(pts.size()) +
+                  " GCPs lie more than " + format_double(tolerance * 100) +
+                  "% of the RPC's ground domain beyond it (lon " + format_double(b.min_lon) +
+                  " to " + format_double(b.max_lon) + ", lat " + format_double(b.min_lat) + " to " +
+                  format_double(b.max_lat) + "; e.g. " + example->id + " at lon " +
+                  format_double(example->lon) + ", lat " + format_double(example->lat) + ", " +
+                  format_double(std::round(worst * 10) / 10) + " domain widths out): " +
+                  (swapped ? "with longitude and latitude swapped they would lie inside: the "
+                             "GCP file has lat,lon where lon,lat is expected (or the CRS's axis "
+                             "order is wrong)"
+                           : "the ground coordinates are probably in another CRS than the one "
+                             "assumed (give --gcp-srs) or belong to another image"));
 }
 
 // Residuals of the control points before and after the correction, and held
@@ -428,12 +577,69 @@ FoldedModel fold_affine_correction(const RfmModel& source, const AffineCorrectio
 RefineResult refine_rpc(const RfmModel& source, const FitPoints& control, const FitPoints& check,
                         const RefineOptions& opt) {
   RefineResult res;
-  res.kind = opt.kind;
-  require_enough_points(opt.kind, control.size());
+  require_inside_domain(source, control, opt.domain_tolerance);
+  require_inside_domain(source, check, opt.domain_tolerance);
   std::vector<Obs> obs;
   for (const FitPoint& p : control) obs.push_back(observe(source, p));
-  const std::vector<bool> outlier = estimate_without_outliers(obs, control, opt, res);
-  add_control_residuals(obs, control, outlier, opt.kind, res);
+  std::vector<CorrectionKind> kinds{opt.kind};
+  if (opt.auto_kind) {
+    require_enough_points(CorrectionKind::Shift, control.size());
+    kinds = {CorrectionKind::Shift, CorrectionKind::ShiftDrift, CorrectionKind::Affine};
+  } else {
+    require_enough_points(opt.kind, control.size());
+  }
+  // Each correction with its own outliers and leave-one-out score; the
+  // simplest within the parsimony margin of the best wins.
+  std::vector<std::vector<bool>> masks;
+  std::vector<AffineCorrection> fits;
+  for (CorrectionKind k : kinds) {
+    CorrectionScore sc;
+    sc.kind = k;
+    AffineCorrection a;
+    std::vector<bool> mask(obs.size(), false);
+    if (static_cast<int>(control.size()) >= correction_minimum_points(k)) {
+      mask = estimate_without_outliers(obs, k, opt, a);
+      sc.loo_rms_px = leave_one_out_rms(obs, mask, k);
+      for (bool o : mask) sc.outliers += o ? 1 : 0;
+      sc.scored = std::isfinite(sc.loo_rms_px);
+    }
+    if (!sc.scored) sc.error = "too few points for a leave-one-out score";
+    res.scores.push_back(sc);
+    masks.push_back(mask);
+    fits.push_back(a);
+  }
+  std::size_t pick = 0;
+  if (opt.auto_kind) {
+    std::size_t best = kinds.size();
+    for (std::size_t i = 0; i < kinds.size(); ++i)
+      if (res.scores[i].scored &&
+          (best == kinds.size() || res.scores[i].loo_rms_px < res.scores[best].loo_rms_px))
+        best = i;
+    if (best == kinds.size()) best = 0;
+    pick = best;
+    for (std::size_t i = 0; i < best; ++i)
+      if (res.scores[i].scored &&
+          res.scores[i].loo_rms_px <= (1.0 + opt.parsimony_margin) * res.scores[best].loo_rms_px) {
+        pick = i;
+        break;
+      }
+  }
+  res.scores[pick].chosen = true;
+  res.kind = kinds[pick];
+  res.correction = fits[pick];
+  const std::vector<bool>& outlier = masks[pick];
+  refuse_if_inseparable(obs, outlier, res.correction, opt);
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (outlier[i]) {
+      double dr = 0.0, dc = 0.0;
+      after(res.correction, obs[i], dr, dc);
+      res.outliers.push_back({control[i].id, dr, dc, "residual"});
+    }
+  if (opt.auto_kind)
+    res.notes.push_back(std::string("correction chosen by leave-one-out error: ") +
+                        to_string(res.kind) + " (the simplest within " +
+                        format_double(opt.parsimony_margin * 100) + "% of the best)");
+  add_control_residuals(obs, control, outlier, res.kind, res);
   add_check_residuals(source, check, res);
   finish_refinement(source, res);
   return res;
@@ -459,6 +665,18 @@ std::string format_refine_text(const RefineResult& r) {
   line("control", r.control_before, r.control_after);
   line("leave-one-out", r.loo_before, r.loo_after);
   line("check", r.check_before, r.check_after);
+  if (r.scores.size() > 1) {
+    os << "Corrections (leave-one-out RMS per axis, px; * = chosen):\n";
+    for (const CorrectionScore& c : r.scores) {
+      if (c.scored)
+        std::snprintf(buf, sizeof buf, "%s %-12s %10.4f  (%zu outliers)\n", c.chosen ? "*" : " ",
+                      to_string(c.kind), c.loo_rms_px, c.outliers);
+      else
+        std::snprintf(buf, sizeof buf, "%s %-12s -  %s\n", c.chosen ? "*" : " ", to_string(c.kind),
+                      c.error.c_str());
+      os << buf;
+    }
+  }
   if (!r.outliers.empty()) {
     os << "Outliers removed (corrected - measured, px):\n";
     for (const GcpOutlier& o : r.outliers) {
@@ -506,7 +724,17 @@ std::string format_refine_json(const RefineResult& r) {
                            {"leave_one_out", {num(p.loo_row), num(p.loo_col)}}});
   j["outliers"] = json::array();
   for (const GcpOutlier& o : r.outliers)
-    j["outliers"].push_back({{"id", o.id}, {"row_px", o.row_px}, {"col_px", o.col_px}});
+    j["outliers"].push_back({{"id", o.id},
+                             {"row_px", o.row_px},
+                             {"col_px", o.col_px},
+                             {"norm_px", o.norm_px()},
+                             {"test", o.test}});
+  j["corrections"] = json::array();
+  for (const CorrectionScore& c : r.scores)
+    j["corrections"].push_back({{"kind", to_string(c.kind)},
+                                {"loo_rms_px", c.scored ? json(c.loo_rms_px) : json()},
+                                {"outliers", c.outliers},
+                                {"chosen", c.chosen}});
   j["standard_rpc"] = {{"method", to_string(r.standard.method)},
                        {"max_error_px", r.standard.max_error_px}};
   j["err_bias_m"] = r.corrected.err_bias;

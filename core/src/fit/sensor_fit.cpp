@@ -7,6 +7,7 @@
 #include "fit/output_checks.hpp"
 #include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/linear_pushbroom.hpp"
@@ -180,6 +181,8 @@ SensorFitImage fit_image(const SensorModel& sensor, const std::string& name,
   finish.err_rand = err_rand_from_check(image.chosen.check);
   finish_fitted_model(image.model, finish);
 
+  if (!o.allow_poles)
+    for (const std::string& out : files.outputs) require_no_pole(image.model, out);
   for (const std::string& out : files.outputs) write_model(image.model, out, o.overwrite);
   image.outputs = files.outputs;
   image.report_json = format_fit_report_json(image.report);

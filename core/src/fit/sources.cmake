@@ -5,6 +5,7 @@ set(RFM_FIT_SOURCES
   src/fit/fit_requirements.cpp
   src/fit/fitted_model_finish.cpp
   src/fit/gcp_fit.cpp
+  src/fit/gross_error_screen.cpp
   src/fit/gcp_fit_job.cpp
   src/fit/gcp_source.cpp
   src/fit/output_checks.cpp
@@ -19,6 +20,7 @@ set(RFM_FIT_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_FIT_PRIVATE_HEADERS
+  src/fit/gross_error_screen.hpp
   src/fit/outlier_rejection.hpp
   src/fit/output_checks.hpp
   src/fit/rational_fit.hpp

@@ -1,5 +1,6 @@
 # model: explicit lists; a file is part of the library only when it is named here.
 set(RFM_MODEL_SOURCES
+  src/model/denominator_poles.cpp
   src/model/ground_to_image.cpp
   src/model/image_to_ground.cpp
   src/model/inverse_rfm.cpp
@@ -14,6 +15,7 @@ set(RFM_MODEL_PRIVATE_HEADERS
 set(RFM_MODEL_HEADERS
   include/rfm/model.hpp
   include/rfm/model/affine_correction.hpp
+  include/rfm/model/denominator_poles.hpp
   include/rfm/model/fit_point.hpp
   include/rfm/model/ground_to_image.hpp
   include/rfm/model/image_to_ground.hpp

@@ -29,6 +29,8 @@ struct RefineJobOptions {
   AttachAs attach_as = AttachAs::Rpb;
   std::optional<std::string> report_path;  ///< format_refine_json, as a file
   bool overwrite = false;
+  /// Write models whose denominators reach zero inside their domain.
+  bool allow_poles = false;
 };
 
 /// One model file written.

@@ -37,10 +37,31 @@ int correction_parameters(CorrectionKind k);
 int correction_minimum_points(CorrectionKind k);
 
 struct RefineOptions {
-  CorrectionKind kind = CorrectionKind::Affine;
-  /// Worst-first residual test (Euclidean px); <= 0 disables it.
+  /// The correction chosen by leave-one-out error (the default): the
+  /// simplest of shift, shift-drift and affine within `parsimony_margin` of
+  /// the best score.
+  bool auto_kind = true;
+  double parsimony_margin = 0.1;
+  CorrectionKind kind = CorrectionKind::Affine;  ///< when not auto_kind
+  /// Gross errors: the high-breakdown screen (least median of squares over
+  /// minimal sets), then the worst-first residual test (Euclidean px) that
+  /// re-admits what the correction explains; <= 0 disables both.
   double outlier_threshold_px = 3.0;
-  double max_outlier_fraction = 0.2;
+  /// More outliers than this share cannot be separated: refused.
+  double max_outlier_fraction = 0.4;
+  /// GCPs more than this share of the RPC's ground domain beyond it are
+  /// refused (swapped lon/lat, wrong CRS).
+  double domain_tolerance = 0.2;
+};
+
+/// The leave-one-out score of one correction.
+struct CorrectionScore {
+  CorrectionKind kind = CorrectionKind::Shift;
+  bool scored = false;
+  double loo_rms_px = 0.0;  ///< per axis, over its inliers
+  std::size_t outliers = 0;
+  bool chosen = false;
+  std::string error;
 };
 
 /// RMS per axis and the largest Euclidean residual of a set of points.
@@ -93,6 +114,7 @@ struct RefineResult {
   FoldedModel standard;
   std::vector<RefinedPoint> points;
   std::vector<GcpOutlier> outliers;
+  std::vector<CorrectionScore> scores;  ///< each correction tried (one unless auto_kind)
   ResidualSummary control_before, control_after;
   ResidualSummary check_before, check_after;
   ResidualSummary loo_before, loo_after;  ///< control points, held out one at a time

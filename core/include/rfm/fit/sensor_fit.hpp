@@ -58,6 +58,8 @@ struct SensorFitOptions {
   std::vector<std::string> outputs;
   std::optional<std::string> report_path;  ///< the accuracy report as JSON
   bool overwrite = false;
+  /// Write models whose denominators reach zero inside their domain.
+  bool allow_poles = false;
 
   /// Progress over the whole job (several images share it); may be null.
   GDALProgressFunc progress = nullptr;
