@@ -135,7 +135,10 @@ TEST(FittedModelFinish, GcpsAcrossTheAntimeridianGiveABoxAFewKilometresWide) {
   EXPECT_LT(max_lon - min_lon, 0.15);
   const RfmModel cli = read_model(dir.file("cli.json"));
   expect_box_holds(min_lon, max_lon, cli.norm.lon_off, gcps);
-  EXPECT_LT(cli.err_rand, 0.0);  // no check points: ERR_RAND unknown
+  // No check points: ERR_RAND is the expected error, the cross-validation
+  // RMS in metres (noise-free points: nearly 0).
+  EXPECT_GE(cli.err_rand, 0.0);
+  EXPECT_LT(cli.err_rand, 0.01);
 }
 
 TEST(FittedModelFinish, ErrRandNeedsACheckPointWithAGroundPosition) {

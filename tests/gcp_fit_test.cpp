@@ -70,6 +70,15 @@ double rms(const RfmModel& m, const FitPoints& truth) {
   return std::sqrt(s2 / (2.0 * static_cast<double>(truth.size())));
 }
 
+// The given variant, not chosen.
+GcpFitOptions fixed_variant(int order, Denominator d) {
+  GcpFitOptions o;
+  o.auto_order = o.auto_denominator = false;
+  o.fit.order = order;
+  o.fit.denominator = d;
+  return o;
+}
+
 const std::vector<double> kFourHeights{500.0, 1650.0, 2800.0, 4000.0};
 
 TEST(GcpFit, NoiseFreeGcpsReproduceTheModelAsWellAsTheRigorousFit) {
@@ -115,7 +124,7 @@ TEST(GcpFit, NoisyGcpsAtFourHeightsAutoOrder) {
       EXPECT_GT(c.cv_rms_px, 0.2);  // held out: at least the noise
     }
   // The fixed order 3 separate model overfits and is worse than the choice.
-  GcpFitOptions fixed;
+  const GcpFitOptions fixed = fixed_variant(3, Denominator::Separate);
   const GcpFitResult r3 = fit_rfm_to_gcps(gcps, {}, fixed);
   EXPECT_GE(rms(r3.model, check), e);
   EXPECT_TRUE(r.outliers.empty());
@@ -130,7 +139,7 @@ TEST(GcpFit, TwoHeightsDropTheHigherHeightTermsAndHoldInsideTheRange) {
               to_string(r.report.denominator), e);
   EXPECT_LE(e, 0.5);
   // A fixed order 3 drops every power of H above 1 and says so.
-  const GcpFitResult r3 = fit_rfm_to_gcps(gcps, {}, GcpFitOptions{});
+  const GcpFitResult r3 = fit_rfm_to_gcps(gcps, {}, fixed_variant(3, Denominator::Separate));
   bool said = false;
   for (const std::string& n : r3.notes) said |= n.find("2 heights") != std::string::npos;
   EXPECT_TRUE(said);
@@ -155,6 +164,7 @@ TEST(GcpFit, NarrowHeightRangeIsReported) {
   const FitPoints gcps = simulate(60, {1000.0, 1003.0}, 0.3, 45, true);
   GcpFitOptions o;
   o.fit.order = 1;
+  o.auto_order = false;
   const GcpFitResult r = fit_rfm_to_gcps(gcps, {}, o);
   bool said = false;
   for (const std::string& n : r.notes) said |= n.find("weakly determined") != std::string::npos;
@@ -167,7 +177,7 @@ TEST(GcpFit, NarrowHeightRangeIsReported) {
 TEST(GcpFit, TooFewPointsListsTheVariantsTheySupport) {
   const FitPoints gcps = simulate(12, kFourHeights, 0.0, 51);
   try {
-    fit_rfm_to_gcps(gcps, {}, GcpFitOptions{});
+    fit_rfm_to_gcps(gcps, {}, fixed_variant(3, Denominator::Separate));
     FAIL() << "expected an error";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -194,6 +204,7 @@ TEST(GcpFit, GrossOutliersAreFoundAndDoNotChangeTheResult) {
   const FitPoints check = simulate(300, {500.0, 4000.0}, 0.0, 63, true);
   GcpFitOptions o;
   o.fit.order = 2;
+  o.auto_order = false;
   const GcpFitResult with = fit_rfm_to_gcps(gcps, {}, o);
   const GcpFitResult without = fit_rfm_to_gcps(clean, {}, o);
   std::set<std::string> found;

@@ -24,6 +24,13 @@ using rfm::test::shared_data;
 using rfm::test::TempDir;
 
 // The distortion the GCPs reveal: true -> RFM, RPC00B pixels.
+RefineOptions fixed_correction(CorrectionKind k) {
+  RefineOptions o;
+  o.auto_kind = false;
+  o.kind = k;
+  return o;
+}
+
 AffineCorrection distortion() {
   AffineCorrection a;
   a.row = {1.00021, 3.1e-4, -4.37};
@@ -105,6 +112,7 @@ TEST_P(RefineVendorRpc, NoiseFreeFourGcpsGiveTheTruthThroughGdal) {
   const AffineCorrection truth = distortion();
   const FitPoints gcps = simulate(source, truth, 4, 0.0, 7);
   RefineOptions o;
+  o.auto_kind = false;
   const RefineResult r = refine_rpc(source, gcps, {}, o);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(r.correction.row[static_cast<std::size_t>(i)],
@@ -135,7 +143,7 @@ TEST_P(RefineVendorRpc, NoisyTenGcpsAtCheckPoints) {
   const FitPoints gcps = simulate(source, truth, 10, 0.3, 17);
   const FitPoints check = simulate(source, truth, 60, 0.3, 18);
   const FitPoints exact = simulate(source, truth, 60, 0.0, 18);  // same places, no noise
-  const RefineResult r = refine_rpc(source, gcps, check, RefineOptions{});
+  const RefineResult r = refine_rpc(source, gcps, check, fixed_correction(CorrectionKind::Affine));
   const double e = rms_vs_truth(r, source, truth, exact);
   std::printf("%s: 10 GCPs at 0.3 px, check RMS vs truth %.4f px, vs measured %.4f (before %.3f)\n",
               GetParam().path, e, r.check_after.rms_px, r.check_before.rms_px);
@@ -165,6 +173,7 @@ TEST(RefineRpc, ShiftFoldsIntoTheOffsetsExactly) {
   const FitPoints gcps = simulate(source, shift, 1, 0.0, 3);
   RefineOptions o;
   o.kind = CorrectionKind::Shift;
+  o.auto_kind = false;
   const RefineResult r = refine_rpc(source, gcps, {}, o);
   EXPECT_EQ(r.standard.method, FoldMethod::Offsets);
   EXPECT_NEAR(r.standard.model.norm.line_off, source.norm.line_off - 2.75, 1e-9);
@@ -203,7 +212,7 @@ TEST(RefineRpc, TooFewGcpsForTheCorrection) {
   const RfmModel source = read_model(shared_data("rpc/rpcm/rpc_IKONOS.txt"));
   const FitPoints gcps = simulate(source, distortion(), 2, 0.0, 1);
   try {
-    refine_rpc(source, gcps, {}, RefineOptions{});
+    refine_rpc(source, gcps, {}, fixed_correction(CorrectionKind::Affine));
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("affine correction (6 parameters) needs >= 3 control "
@@ -233,6 +242,7 @@ TEST(RefineRpc, QuickBirdCropWithItsGcpsLowersTheLeaveOneOutResiduals) {
        {CorrectionKind::Shift, CorrectionKind::ShiftDrift, CorrectionKind::Affine}) {
     RefineOptions o;
     o.kind = k;
+    o.auto_kind = false;
     const RefineResult r = refine_rpc(source, control, {}, o);
     std::printf("QuickBird %s: leave-one-out RMS %.3f -> %.3f px (max %.3f -> %.3f)\n",
                 to_string(k), r.loo_before.rms_px, r.loo_after.rms_px, r.loo_before.max_px,

@@ -10,6 +10,7 @@
 
 #include "fit/gross_error_screen.hpp"
 #include "fit/outlier_rejection.hpp"
+#include "fit/unwrapped_longitude.hpp"
 #include "rfm/fit/fit_requirements.hpp"
 #include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/model/denominator_poles.hpp"
@@ -375,7 +376,7 @@ void require_spread(const FitPoints& pts) {
   for (const FitPoint& p : pts) lat0 += p.lat / static_cast<double>(n);
   const MetresPerDegree mpd = metres_per_degree(lat0);
   const Spread gnd = spread_of(n, [&](std::size_t i, double& x, double& y) {
-    x = pts[i].lon * mpd.east;
+    x = detail::unwrapped_longitude(pts[i].lon, pts[0].lon) * mpd.east;
     y = pts[i].lat * mpd.north;
   });
   if (gnd.across <= kLineRatio * gnd.along)
