@@ -29,7 +29,7 @@ const CommandSpec& fit_gcps_spec() {
       "Fits a Rational Function Model to ground control points (the terrain-dependent\n"
       "scheme of Gong & Zhang 2003). By default (--order auto --denominator auto) the\n"
       "variant and the regularization are chosen by cross-validation (leave-one-out\n"
-      "up to 40 points, else 10-fold) among the candidates without a pole in their\n"
+      "up to 20 points, else 10-fold) among the candidates without a pole in their\n"
       "domain; the report shows each candidate's score and the expected error (the\n"
       "chosen one's cross-validation RMS, also written as ERR_RAND without check\n"
       "points). Gross errors are found first by a high-breakdown screen (least median\n"
@@ -47,7 +47,7 @@ const CommandSpec& fit_gcps_spec() {
               "none, auto (default: GCV, and none vs GCV by cross-validation) or a lambda"),
          flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          text({"--plot"}, "FILE.svg", "draw the GCP residual vectors and the candidates' scores"),
-         number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 40 points)"),
+         number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 20 points, else 10)"),
          text({"--report"}, "FILE.json", "the accuracy report as JSON"),
          flag({"--json"}, "print the report as JSON"),
          flag({"-q", "--quiet"}, "no report: only errors, warnings (stderr) and --json"),

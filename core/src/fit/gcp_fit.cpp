@@ -140,7 +140,7 @@ void require_a_supported_candidate(const Candidates& c, std::size_t n) {
 std::vector<CandidateScore> cross_validate(const FitPoints& p, const Candidates& c,
                                            const GcpFitOptions& opt) {
   const int folds = opt.folds > 0    ? std::min<int>(opt.folds, static_cast<int>(p.size()))
-                    : p.size() <= 40 ? static_cast<int>(p.size())
+                    : p.size() <= 20 ? static_cast<int>(p.size())
                                      : 10;
   const std::size_t train =
       p.size() - (p.size() + static_cast<std::size_t>(folds) - 1) / static_cast<std::size_t>(folds);

@@ -1,8 +1,10 @@
 // The high-breakdown screen that finds gross errors among GCPs before any
 // variant is fitted: least median of squares (Rousseeuw 1984) over random
 // minimal sets of the order-1 polynomial (row, col = a + b L + c P + d H in
-// normalized ground coordinates), then grown to the order-2 polynomial on the
-// points it explains, with a threshold from the robust noise estimate. Up to
+// normalized ground coordinates) and of the projective model (order-1
+// rational, common denominator), then grown, on the points it explains, to
+// the best of those and the order-2 polynomial, with a threshold from the
+// robust noise estimate. Up to
 // half the points may be wrong; the variant choice then sees only the
 // others. Internal header.
 #pragma once

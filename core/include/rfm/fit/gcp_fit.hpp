@@ -52,7 +52,7 @@ struct GcpFitOptions {
   bool fixed_regularization = false;
   /// Write (and choose) models whose denominators reach zero in the domain.
   bool allow_poles = false;
-  /// Cross-validation folds; 0: leave-one-out up to 40 points, else 10-fold.
+  /// Cross-validation folds; 0: leave-one-out up to 20 points, else 10-fold.
   int folds = 0;
   /// A point whose residual (Euclidean, px) exceeds this is removed, the
   /// worst first, then the model refitted; <= 0 disables the test.
