@@ -47,7 +47,8 @@ const CommandSpec& fit_gcps_spec() {
               "none, auto (default: GCV, and none vs GCV by cross-validation) or a lambda"),
          flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          text({"--plot"}, "FILE.svg", "draw the GCP residual vectors and the candidates' scores"),
-         number({"--folds"}, "K", "cross-validation folds (default: leave-one-out <= 20 points, else 10)"),
+         number({"--folds"}, "K",
+                "cross-validation folds (default: leave-one-out <= 20 points, else 10)"),
          text({"--report"}, "FILE.json", "the accuracy report as JSON"),
          flag({"--json"}, "print the report as JSON"),
          flag({"-q", "--quiet"}, "no report: only errors, warnings (stderr) and --json"),
@@ -132,6 +133,7 @@ int run_fit_gcps(const ParsedArgs& a) {
   job.fit = opt;
   job.outputs = outputs;
   job.report_path = report_path;
+  job.plot_path = a.value("--plot");
   job.overwrite = overwrite;
   const GcpFitJobResult r = run_gcp_fit_job(job);
   if (json)

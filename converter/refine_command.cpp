@@ -90,6 +90,7 @@ int run_refine(const ParsedArgs& a) {
   job.outputs = outputs;
   job.attach_image = attach;
   job.report_path = report_path;
+  job.plot_path = a.value("--plot");
   job.overwrite = overwrite;
   const RefineJobResult r = run_refine_job(job);
   if (json)

@@ -9,6 +9,7 @@
 #include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/fit/gcp_fit.hpp"
 #include "rfm/fit/gcp_fit_job.hpp"
+#include "rfm/fit/gcp_plot.hpp"
 #include "rfm/fit/gcp_source.hpp"
 #include "rfm/fit/refine_job.hpp"
 #include "rfm/fit/rfm_fit.hpp"

@@ -1,12 +1,47 @@
 #include "rfm/fit/refine_job.hpp"
 
+#include <cmath>
+#include <map>
+
 #include "fit/output_checks.hpp"
+#include "rfm/fit/gcp_plot.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/denominator_poles.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm {
+namespace {
+
+// Every GCP before and after the refinement; the corrections' scores.
+GcpPlot refine_plot(const RefineJobResult& r, const RfmModel& source, const std::string& title) {
+  GcpPlot plot;
+  plot.title = "GCP residuals: " + title;
+  plot.frame = source.image_domain();
+  PlotPanel before{"source RPC", {}},
+      after{"after refinement (" + std::string(to_string(r.refinement.kind)) + ")", {}};
+  std::map<std::string, const FitPoint*> measured;
+  for (const FitPoint& p : r.gcps.control) measured[p.id] = &p;
+  for (const FitPoint& p : r.gcps.check) measured[p.id] = &p;
+  for (const RefinedPoint& p : r.refinement.points) {
+    const auto m = measured.find(p.id);
+    if (m == measured.end()) continue;
+    const PlotPoint::Kind k = p.check     ? PlotPoint::Kind::Check
+                              : p.outlier ? PlotPoint::Kind::Removed
+                                          : PlotPoint::Kind::Control;
+    before.points.push_back({p.id, m->second->col, m->second->row, p.before_col, p.before_row, k});
+    after.points.push_back({p.id, m->second->col, m->second->row, p.after_col, p.after_row, k});
+  }
+  plot.panels = {before, after};
+  plot.score_title = "leave-one-out RMS (px)";
+  for (const CorrectionScore& c : r.refinement.scores) {
+    plot.scores.push_back({to_string(c.kind), c.scored ? c.loo_rms_px : NAN});
+    if (c.chosen) plot.chosen = to_string(c.kind);
+  }
+  return plot;
+}
+
+}  // namespace
 
 RefineJobResult run_refine_job(const RefineJobOptions& o) {
   if (o.outputs.empty() && !o.attach_image)
@@ -14,6 +49,7 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
                 "give an output and/or an image to attach the model to");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
+  if (o.plot_path) detail::require_writable_report(*o.plot_path, o.overwrite);
 
   const RfmModel source = read_model(o.source_path);
   GcpSource gcps = o.gcps;
@@ -47,6 +83,9 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
             .written_path;
   r.report_json = format_refine_json(r.refinement);
   if (o.report_path) write_file_atomically(*o.report_path, r.report_json + "\n", o.overwrite);
+  if (o.plot_path)
+    write_file_atomically(*o.plot_path, gcp_plot_svg(refine_plot(r, source, gcps.path)),
+                          o.overwrite);
   return r;
 }
 

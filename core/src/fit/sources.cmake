@@ -7,6 +7,7 @@ set(RFM_FIT_SOURCES
   src/fit/gcp_fit.cpp
   src/fit/gross_error_screen.cpp
   src/fit/gcp_fit_job.cpp
+  src/fit/gcp_plot.cpp
   src/fit/gcp_source.cpp
   src/fit/output_checks.cpp
   src/fit/rational_fit.cpp
@@ -36,6 +37,7 @@ set(RFM_FIT_HEADERS
   include/rfm/fit/fitted_model_finish.hpp
   include/rfm/fit/gcp_fit.hpp
   include/rfm/fit/gcp_fit_job.hpp
+  include/rfm/fit/gcp_plot.hpp
   include/rfm/fit/gcp_source.hpp
   include/rfm/fit/refine_job.hpp
   include/rfm/fit/rfm_fit.hpp

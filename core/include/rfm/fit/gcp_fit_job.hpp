@@ -21,6 +21,8 @@ struct GcpFitJobOptions {
   GcpFitOptions fit;
   std::vector<std::string> outputs;  ///< .RPB, _RPC.TXT, .json
   std::optional<std::string> report_path;
+  /// The residual picture (gcp_plot.hpp) as an SVG file.
+  std::optional<std::string> plot_path;
   bool overwrite = false;
 };
 

@@ -28,6 +28,8 @@ struct RefineJobOptions {
   std::optional<std::string> attach_image;
   AttachAs attach_as = AttachAs::Rpb;
   std::optional<std::string> report_path;  ///< format_refine_json, as a file
+  /// The residual picture before and after (gcp_plot.hpp) as an SVG file.
+  std::optional<std::string> plot_path;
   bool overwrite = false;
   /// Write models whose denominators reach zero inside their domain.
   bool allow_poles = false;
