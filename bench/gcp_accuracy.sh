@@ -1,0 +1,31 @@
+#!/bin/sh
+# rfm's GCP fit with its defaults against rpcfit (PyPI, its defaults) on the
+# same simulated GCP sets (bench/gcp_accuracy_bench.cpp): check RMS and max
+# over the image and height range. Accuracy only, no timings. Not run by CI.
+#   bench/gcp_accuracy.sh [BUILD_DIR] [PYTHON]
+# PYTHON must have rpcfit: python3 -m venv /tmp/venv-rpcfit &&
+#   /tmp/venv-rpcfit/bin/pip install rpcfit
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../build}
+python=${2:-/tmp/venv-rpcfit/bin/python}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+"$build/bench/gcp_accuracy_bench" "$here/../samples" "$tmp/g" > "$tmp/rfm.jsonl"
+cases=$(python3 -c 'import json,sys; print(" ".join(json.loads(l)["case"] for l in open(sys.argv[1])))' "$tmp/rfm.jsonl")
+"$python" "$here/gcp_accuracy_rpcfit.py" "$tmp/g" $cases > "$tmp/rpcfit.jsonl"
+python3 - "$tmp/rfm.jsonl" "$tmp/rpcfit.jsonl" <<'PY'
+import json, sys
+ours = [json.loads(l) for l in open(sys.argv[1])]
+peer = {r["case"]: r for r in map(json.loads, open(sys.argv[2]))}
+print(f"{'case':26s} {'rfm variant':18s} {'rfm RMS':>9s} {'rfm max':>9s} {'found':>7s} "
+      f"{'rpcfit RMS':>11s} {'rpcfit max':>11s}")
+for r in ours:
+    p = peer.get(r["case"], {})
+    found = f"{r['found']}/{r['blunders']}" + (f"+{r['good_removed']}" if r["good_removed"] else "")
+    variant = r["variant"] if r["result"] == "fitted" else r["result"][:18]
+    print(f"{r['case']:26s} {variant:18s} {r['check_rms_px']:9.3f} {r['check_max_px']:9.3f} "
+          f"{found:>7s} {p.get('check_rms_px', float('nan')):11.3f} "
+          f"{p.get('check_max_px', float('nan')):11.3f}")
+PY
