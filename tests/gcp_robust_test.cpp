@@ -8,7 +8,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <set>
+#include <string>
 
 #include "rfm/fit/fitted_model_finish.hpp"
 #include "rfm/fit/gcp_fit.hpp"
@@ -31,12 +33,17 @@ const std::vector<double> kSpotHeights2{500.0, 4000.0};
 const std::vector<double> kAerialHeights4{650.0, 750.0, 850.0, 950.0};
 
 struct Case {
+  const char* name;
   const char* sample;
   std::size_t n;
   std::vector<double> heights;
   double sigma;
   double limit_px;  // check RMS over the image and the height range
 };
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class GcpDefaults : public ::testing::TestWithParam<Case> {};
 
@@ -62,18 +69,25 @@ TEST_P(GcpDefaults, CheckRmsWithinTheLimitAndNoPole) {
 
 INSTANTIATE_TEST_SUITE_P(
     MustShow, GcpDefaults,
-    ::testing::Values(Case{"spot_pushbroom.json", 40, kSpotHeights5, 0.5, 0.5},
-                      Case{"spot_pushbroom.json", 60, kSpotHeights3, 1.0, 1.2},
-                      Case{"spot_pushbroom.json", 72, kSpotHeights2, 0.3, 0.5},
-                      Case{"spot_pushbroom.json", 200, kSpotHeights5, 0.3, 0.2},
-                      Case{"aerial_frame.json", 50, kAerialHeights4, 0.5, 0.6}));
+    ::testing::Values(
+        Case{"Spot40Gcps5Heights", "spot_pushbroom.json", 40, kSpotHeights5, 0.5, 0.5},
+        Case{"Spot60Gcps3Heights", "spot_pushbroom.json", 60, kSpotHeights3, 1.0, 1.2},
+        Case{"Spot72Gcps2Heights", "spot_pushbroom.json", 72, kSpotHeights2, 0.3, 0.5},
+        Case{"Spot200Gcps5Heights", "spot_pushbroom.json", 200, kSpotHeights5, 0.3, 0.2},
+        Case{"Aerial50Gcps4Heights", "aerial_frame.json", 50, kAerialHeights4, 0.5, 0.6}),
+    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 struct BlunderCase {
+  const char* name;
   const char* sample;
   std::size_t n;
   std::size_t blunders;
   std::vector<double> heights;
 };
+
+void PrintTo(const BlunderCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class GcpBlunders : public ::testing::TestWithParam<BlunderCase> {};
 
@@ -101,9 +115,10 @@ TEST_P(GcpBlunders, EveryBlunderFoundNoGoodPointAndTheCleanAccuracy) {
 
 INSTANTIATE_TEST_SUITE_P(
     MustShow, GcpBlunders,
-    ::testing::Values(BlunderCase{"spot_pushbroom.json", 40, 3, kSpotHeights5},
-                      BlunderCase{"spot_pushbroom.json", 100, 10, kSpotHeights5},
-                      BlunderCase{"aerial_frame.json", 50, 4, kAerialHeights4}));
+    ::testing::Values(BlunderCase{"Spot3In40", "spot_pushbroom.json", 40, 3, kSpotHeights5},
+                      BlunderCase{"Spot10In100", "spot_pushbroom.json", 100, 10, kSpotHeights5},
+                      BlunderCase{"Aerial4In50", "aerial_frame.json", 50, 4, kAerialHeights4}),
+    [](const ::testing::TestParamInfo<BlunderCase>& i) { return std::string(i.param.name); });
 
 TEST(GcpBlunders, NineInThirtyFoundOrRefusedWithTheCount) {
   const SensorModel& s = sample_sensor("spot_pushbroom.json");
