@@ -19,13 +19,17 @@ python3 - "$tmp/rfm.jsonl" "$tmp/rpcfit.jsonl" <<'PY'
 import json, sys
 ours = [json.loads(l) for l in open(sys.argv[1])]
 peer = {r["case"]: r for r in map(json.loads, open(sys.argv[2]))}
+def f(v):
+    return f"{v:.3f}" if isinstance(v, (int, float)) and v == v else "-"
 print(f"{'case':26s} {'rfm variant':18s} {'rfm RMS':>9s} {'rfm max':>9s} {'found':>7s} "
       f"{'rpcfit RMS':>11s} {'rpcfit max':>11s}")
 for r in ours:
     p = peer.get(r["case"], {})
     found = f"{r['found']}/{r['blunders']}" + (f"+{r['good_removed']}" if r["good_removed"] else "")
     variant = r["variant"] if r["result"] == "fitted" else r["result"][:18]
-    print(f"{r['case']:26s} {variant:18s} {r['check_rms_px']:9.3f} {r['check_max_px']:9.3f} "
-          f"{found:>7s} {p.get('check_rms_px', float('nan')):11.3f} "
-          f"{p.get('check_max_px', float('nan')):11.3f}")
+    print(f"{r['case']:26s} {variant:18s} {f(r['check_rms_px']):>9s} {f(r['check_max_px']):>9s} "
+          f"{found:>7s} {f(p.get('check_rms_px')):>11s} {f(p.get('check_max_px')):>11s}")
+for r in ours:
+    if r["result"] != "fitted":
+        print(f"{r['case']}: rfm {r['result']}")
 PY

@@ -80,6 +80,19 @@ void write_csv(const std::string& path, const FitPoints& pts) {
     out << p.lon << "," << p.lat << "," << p.height << "," << p.col << "," << p.row << "\n";
 }
 
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string json_safe(std::string s) {
+  for (char& c : s)
+    if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) c = '\'';
+  return s;
+}
+
 struct Case {
   const char* name;
   const char* sample;
@@ -137,11 +150,11 @@ int main(int argc, char** argv) {
       result = std::string("refused: ") + e.what();
     }
     std::printf(
-        "{\"case\": \"%s\", \"tool\": \"rfm\", \"variant\": \"%s\", \"check_rms_px\": %.6g, "
-        "\"check_max_px\": %.6g, \"blunders\": %zu, \"found\": %zu, \"good_removed\": %zu, "
+        "{\"case\": \"%s\", \"tool\": \"rfm\", \"variant\": \"%s\", \"check_rms_px\": %s, "
+        "\"check_max_px\": %s, \"blunders\": %zu, \"found\": %zu, \"good_removed\": %zu, "
         "\"result\": \"%s\"}\n",
-        c.name, variant.c_str(), rms, worst, c.blunders, found, good_removed,
-        result.substr(0, 60).c_str());
+        c.name, variant.c_str(), json_number(rms).c_str(), json_number(worst).c_str(), c.blunders,
+        found, good_removed, json_safe(result.substr(0, 90)).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -26,8 +26,9 @@ def main(prefix, cases):
                 np.max(np.hypot(d[:, 0], d[:, 1]))), "fitted"
         except Exception as e:  # a peer failure is a row, not the end of the table
             rms, worst, result = float("nan"), float("nan"), f"failed: {e}"[:60]
-        print(json.dumps({"case": case, "tool": "rpcfit", "check_rms_px": rms,
-                          "check_max_px": worst, "result": result}))
+        nan_to_none = lambda v: v if v == v else None
+        print(json.dumps({"case": case, "tool": "rpcfit", "check_rms_px": nan_to_none(rms),
+                          "check_max_px": nan_to_none(worst), "result": result}))
 
 
 if __name__ == "__main__":
