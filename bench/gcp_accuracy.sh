@@ -32,4 +32,6 @@ for r in ours:
 for r in ours:
     if r["result"] != "fitted":
         print(f"{r['case']}: rfm {r['result']}")
+    if peer.get(r["case"], {}).get("result", "fitted") != "fitted":
+        print(f"{r['case']}: rpcfit {peer[r['case']]['result']}")
 PY

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gcps/gcp_io.hpp"
@@ -206,6 +207,35 @@ TEST(RefineRpc, OutliersAreRemovedAndListed) {
   EXPECT_EQ(r.outliers[0].id, "p4");
   EXPECT_EQ(r.outliers[1].id, "p11");
   EXPECT_LT(r.control_after.rms_px, 0.4);
+}
+
+TEST(RefineRpc, ThirtyPercentBlundersFoundHalfRefused) {
+  const RfmModel source = read_model(shared_data("rpc/rpcm/rpc_IKONOS.txt"));
+  const AffineCorrection truth = distortion();
+  FitPoints gcps = simulate(source, truth, 30, 0.3, 29);
+  std::mt19937 rng(30);
+  std::uniform_real_distribution<double> size(20.0, 50.0), angle(0.0, 2.0 * M_PI);
+  auto blunder = [&](FitPoint& p) {
+    const double s = size(rng), a = angle(rng);
+    p.col += s * std::cos(a);
+    p.row += s * std::sin(a);
+  };
+  for (std::size_t i = 0; i < 9; ++i) blunder(gcps[3 * i + 1]);
+  const RefineResult r = refine_rpc(source, gcps, {}, RefineOptions{});
+  std::set<std::string> found;
+  for (const GcpOutlier& o : r.outliers) found.insert(o.id);
+  std::set<std::string> planted;
+  for (std::size_t i = 0; i < 9; ++i) planted.insert("p" + std::to_string(3 * i + 1));
+  EXPECT_EQ(found, planted);
+  EXPECT_LT(r.control_after.rms_px, 0.4);
+  // Half the points wrong: refused with the count.
+  for (std::size_t i = 0; i < 30; i += 2) blunder(gcps[i]);
+  try {
+    refine_rpc(source, gcps, {}, RefineOptions{});
+    FAIL() << "expected a refusal";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(" of 30 points disagree"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RefineRpc, TooFewGcpsForTheCorrection) {

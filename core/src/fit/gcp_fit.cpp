@@ -461,7 +461,6 @@ GcpFitResult fit_rfm_to_gcps(const FitPoints& control, const FitPoints& check,
     screened = screen.outlier;
     result.screen_noise_px = screen.noise_px;
     result.screen_threshold_px = screen.threshold_px;
-    refuse_if_inseparable(control, screened, screen.residual_px, screen.threshold_px, opt);
   }
 
   // 2. The variant by cross-validation on the points the screen kept.

@@ -185,7 +185,8 @@ GrossErrorScreen screen_gross_errors(const FitPoints& pts, double min_threshold_
       if (kept[i]) idx.push_back(static_cast<Eigen::Index>(i));
     double best_noise = INFINITY;
     for (Kind k : {Kind::Poly1, Kind::Rational1, Kind::Poly2}) {
-      if (2 * idx.size() < 2 * static_cast<std::size_t>(unknowns(k, d)) + 4) continue;
+      // Enough redundancy for a median-based noise estimate.
+      if (4 * idx.size() < 3 * static_cast<std::size_t>(unknowns(k, d)) + 8) continue;
       Model m;
       if (!solve(d, idx, k, m)) continue;
       const std::vector<double> rk = residuals(d, m);
