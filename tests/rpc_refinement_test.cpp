@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gcps/gcp_io.hpp"
@@ -24,6 +25,13 @@ using rfm::test::shared_data;
 using rfm::test::TempDir;
 
 // The distortion the GCPs reveal: true -> RFM, RPC00B pixels.
+RefineOptions fixed_correction(CorrectionKind k) {
+  RefineOptions o;
+  o.auto_kind = false;
+  o.kind = k;
+  return o;
+}
+
 AffineCorrection distortion() {
   AffineCorrection a;
   a.row = {1.00021, 3.1e-4, -4.37};
@@ -105,6 +113,7 @@ TEST_P(RefineVendorRpc, NoiseFreeFourGcpsGiveTheTruthThroughGdal) {
   const AffineCorrection truth = distortion();
   const FitPoints gcps = simulate(source, truth, 4, 0.0, 7);
   RefineOptions o;
+  o.auto_kind = false;
   const RefineResult r = refine_rpc(source, gcps, {}, o);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(r.correction.row[static_cast<std::size_t>(i)],
@@ -135,7 +144,7 @@ TEST_P(RefineVendorRpc, NoisyTenGcpsAtCheckPoints) {
   const FitPoints gcps = simulate(source, truth, 10, 0.3, 17);
   const FitPoints check = simulate(source, truth, 60, 0.3, 18);
   const FitPoints exact = simulate(source, truth, 60, 0.0, 18);  // same places, no noise
-  const RefineResult r = refine_rpc(source, gcps, check, RefineOptions{});
+  const RefineResult r = refine_rpc(source, gcps, check, fixed_correction(CorrectionKind::Affine));
   const double e = rms_vs_truth(r, source, truth, exact);
   std::printf("%s: 10 GCPs at 0.3 px, check RMS vs truth %.4f px, vs measured %.4f (before %.3f)\n",
               GetParam().path, e, r.check_after.rms_px, r.check_before.rms_px);
@@ -165,6 +174,7 @@ TEST(RefineRpc, ShiftFoldsIntoTheOffsetsExactly) {
   const FitPoints gcps = simulate(source, shift, 1, 0.0, 3);
   RefineOptions o;
   o.kind = CorrectionKind::Shift;
+  o.auto_kind = false;
   const RefineResult r = refine_rpc(source, gcps, {}, o);
   EXPECT_EQ(r.standard.method, FoldMethod::Offsets);
   EXPECT_NEAR(r.standard.model.norm.line_off, source.norm.line_off - 2.75, 1e-9);
@@ -199,11 +209,40 @@ TEST(RefineRpc, OutliersAreRemovedAndListed) {
   EXPECT_LT(r.control_after.rms_px, 0.4);
 }
 
+TEST(RefineRpc, ThirtyPercentBlundersFoundHalfRefused) {
+  const RfmModel source = read_model(shared_data("rpc/rpcm/rpc_IKONOS.txt"));
+  const AffineCorrection truth = distortion();
+  FitPoints gcps = simulate(source, truth, 30, 0.3, 29);
+  std::mt19937 rng(30);
+  std::uniform_real_distribution<double> size(20.0, 50.0), angle(0.0, 2.0 * M_PI);
+  auto blunder = [&](FitPoint& p) {
+    const double s = size(rng), a = angle(rng);
+    p.col += s * std::cos(a);
+    p.row += s * std::sin(a);
+  };
+  for (std::size_t i = 0; i < 9; ++i) blunder(gcps[3 * i + 1]);
+  const RefineResult r = refine_rpc(source, gcps, {}, RefineOptions{});
+  std::set<std::string> found;
+  for (const GcpOutlier& o : r.outliers) found.insert(o.id);
+  std::set<std::string> planted;
+  for (std::size_t i = 0; i < 9; ++i) planted.insert("p" + std::to_string(3 * i + 1));
+  EXPECT_EQ(found, planted);
+  EXPECT_LT(r.control_after.rms_px, 0.4);
+  // Half the points wrong: refused with the count.
+  for (std::size_t i = 0; i < 30; i += 2) blunder(gcps[i]);
+  try {
+    refine_rpc(source, gcps, {}, RefineOptions{});
+    FAIL() << "expected a refusal";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(" of 30 points disagree"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RefineRpc, TooFewGcpsForTheCorrection) {
   const RfmModel source = read_model(shared_data("rpc/rpcm/rpc_IKONOS.txt"));
   const FitPoints gcps = simulate(source, distortion(), 2, 0.0, 1);
   try {
-    refine_rpc(source, gcps, {}, RefineOptions{});
+    refine_rpc(source, gcps, {}, fixed_correction(CorrectionKind::Affine));
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("affine correction (6 parameters) needs >= 3 control "
@@ -233,6 +272,7 @@ TEST(RefineRpc, QuickBirdCropWithItsGcpsLowersTheLeaveOneOutResiduals) {
        {CorrectionKind::Shift, CorrectionKind::ShiftDrift, CorrectionKind::Affine}) {
     RefineOptions o;
     o.kind = k;
+    o.auto_kind = false;
     const RefineResult r = refine_rpc(source, control, {}, o);
     std::printf("QuickBird %s: leave-one-out RMS %.3f -> %.3f px (max %.3f -> %.3f)\n",
                 to_string(k), r.loo_before.rms_px, r.loo_after.rms_px, r.loo_before.max_px,

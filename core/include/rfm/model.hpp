@@ -4,6 +4,7 @@
 #pragma once
 
 #include "rfm/model/affine_correction.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/footprint.hpp"
 #include "rfm/model/footprint_geojson.hpp"

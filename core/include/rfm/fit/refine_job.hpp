@@ -35,7 +35,11 @@ struct RefineJobOptions {
   /// (drop_gcps, image_gcps.hpp); otherwise a warning says so.
   bool drop_gcps = false;
   std::optional<std::string> report_path;  ///< format_refine_json, as a file
+  /// The residual picture before and after (gcp_plot.hpp) as an SVG file.
+  std::optional<std::string> plot_path;
   bool overwrite = false;
+  /// Write models whose denominators reach zero inside their domain.
+  bool allow_poles = false;
 };
 
 /// One model file written.
