@@ -427,13 +427,14 @@ def fit_gcps(gcps: Union[PathLike, Dict[str, ArrayLike]], **options):
 
 
 def refine(model: Union[Model, PathLike], gcps: Union[PathLike, Dict[str, ArrayLike]],
-           correction: Optional[str] = None, **options):
+           correction: str = "auto", **options):
     """Refines an RPC with GCPs (``rfm refine``): the affine-corrected RFM.
 
     ``model`` is a :class:`Model` or a path; ``gcps`` as in :func:`fit_gcps`
     (points outside the model's image domain are refused unless
-    ``allow_outside=True``). ``correction``: "shift", "shift-drift",
-    "affine" (None: the library's default). Other options: the fields of
+    ``allow_outside=True``). ``correction``: "auto" (the default:
+    shift, shift-drift or affine chosen by leave-one-out error, as
+    ``rfm refine`` does), "shift", "shift-drift" or "affine". Other options: the fields of
     ``RefineJobOptions``, ``RefineOptions``, ``GcpSource`` and
     ``GcpReadOptions`` (``outlier_threshold_px``, ``check_fraction``,
     ``srs``, ``dem``, ``outputs``, ``attach_image``, ``report_path``, ...).
@@ -444,8 +445,7 @@ def refine(model: Union[Model, PathLike], gcps: Union[PathLike, Dict[str, ArrayL
     """
     job = _rfm.RefineJobOptions()
     options = dict(options)
-    if correction is not None:
-        options["correction"] = correction
+    options["correction"] = correction
     if isinstance(model, Model):
         job.source = model._m
         job.source_path = model.source_path or "model"

@@ -381,9 +381,14 @@ void bind_options(py::module_& m) {
   py::class_<rfm::RefineOptions>(m, "RefineOptions")
       .def(py::init<>())
       .def_property(
-          "correction", [](const rfm::RefineOptions& o) { return rfm::to_string(o.kind); },
+          "correction",
+          [](const rfm::RefineOptions& o) {
+            return o.auto_kind ? std::string("auto") : rfm::to_string(o.kind);
+          },
+          // "auto" chooses by leave-one-out error, as `rfm refine` does by default.
           [](rfm::RefineOptions& o, const std::string& s) {
-            o.kind = rfm::correction_from_string(s);
+            o.auto_kind = s == "auto";
+            if (!o.auto_kind) o.kind = rfm::correction_from_string(s);
           })
       .def_readwrite("outlier_threshold_px", &rfm::RefineOptions::outlier_threshold_px)
       .def_readwrite("max_outlier_fraction", &rfm::RefineOptions::max_outlier_fraction);

@@ -214,3 +214,11 @@ def test_batch_ortho_with_a_thread_pool(tmp_path):
     for i in (1, 2):
         np.testing.assert_array_equal(gdal.Open(str(tmp_path / f"scene{i}.tif")).ReadAsArray(),
                                       first)
+
+
+def test_refine_default_chooses_like_rfm_refine(tmp_path, dg_gcps):
+    path, _ = dg_gcps
+    want = cli_json("refine", DG_RPB, "--gcps", path, "-o", tmp_path / "cli.json", "--json")
+    _, report = rfm.refine(rfm.read(DG_RPB), path, outputs=[tmp_path / "py.json"])
+    assert report == json.loads(json.dumps(want).replace("cli.", "py."))
+    assert any(n.startswith("correction chosen by leave-one-out") for n in report["notes"])
