@@ -42,6 +42,7 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"SensorFitOptions.outputs", "-o"},
     {"SensorFitOptions.height_range", "--height-range"},
     {"SensorFitOptions.report_path", "--report"},
+    {"SensorFitOptions.image_correction", "--image-correction"},
     {"GcpFitJobOptions.outputs", "-o"},
     {"RefineJobOptions.outputs", "-o"},
 };

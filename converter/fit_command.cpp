@@ -15,6 +15,7 @@
 #include "fit_gcps.hpp"
 #include "option_table.hpp"
 #include "rfm/fit/fit_report.hpp"
+#include "rfm/fit/image_correction_fit.hpp"
 #include "rfm/fit/sensor_fit.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/json_text.hpp"
@@ -32,6 +33,7 @@ const CommandSpec& fit_spec() {
        "        [--check-grid 18x18] [--check-dem DEM]",
        "        [--order 1|2|3] [--denominator separate|common|none]",
        "        [--regularization none|auto|VALUE] [--all-variants] [--inverse]",
+       "        [--image-correction auto|none|distortion|grid]",
        "        [--pixel-size-mm MM] [--report FILE.json] [--json] [-q] [-overwrite]",
        "--gcps GCPS -o OUT ...   (from GCPs: rfm fit --gcps --help)"},
       "Fits a Rational Function Model to a rigorous sensor model (frame camera, linear\n"
@@ -74,6 +76,11 @@ const CommandSpec& fit_spec() {
          flag({"--inverse"},
               "also fit the image -> ground form (eq. 4); stored in .json outputs as the start "
               "of the exact inverse"),
+         choice({"--image-correction"}, "C", {"auto", "none", "distortion", "grid"},
+                "the image-space correction of .json outputs: auto (default: a frame camera's "
+                "lens distortion carried exactly, a correction grid for orbital models where it "
+                "pays), none, distortion, grid (the RFM first, then a grid to its residuals). "
+                ".RPB and _RPC.TXT get the plain RFM"),
          number({"--pixel-size-mm"}, "MM",
                 "pixel size for the report in mm (default: from the model)"),
          text({"--report"}, "FILE.json", "write the accuracy report as JSON"),
@@ -115,6 +122,7 @@ std::string json_summary(const SensorFitImage& image) {
      << (image.inverse_check ? "{\"rms\": " + format_double(image.inverse_check->rms_m) +
                                    ", \"max\": " + format_double(image.inverse_check->max_m) + "}"
                              : std::string("null"))
+     << ",\n\"image_correction\": " << format_image_correction_json(image.correction)
      << ",\n\"report\": " << image.report_json << "}";
   return os.str();
 }
@@ -141,6 +149,7 @@ void print_text(const SensorFitResult& result) {
           "axis, max %.3g m\n",
           image.inverse_check->at_check_points ? "check" : "control", image.inverse_check->rms_m,
           image.inverse_check->max_m);
+    std::printf("\n%s", format_image_correction_text(image.correction).c_str());
     for (const std::string& out : image.outputs) std::printf("wrote %s\n", out.c_str());
   }
 }
@@ -168,6 +177,8 @@ int run_fit(const ParsedArgs& a) {
   const std::optional<std::string> regularization = a.value("--regularization");
   job.all_variants = a.flag("--all-variants");
   job.inverse = a.flag("--inverse");
+  if (const std::optional<std::string> c = a.value("--image-correction"))
+    job.image_correction = image_correction_mode_from_string(*c);
   job.pixel_size_mm = a.number("--pixel-size-mm");
   const std::optional<std::string> report_path = a.value("--report");
   const bool json = a.flag("--json");

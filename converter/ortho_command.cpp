@@ -23,10 +23,11 @@ const CommandSpec& ortho_spec() {
       "ortho",
       {"IMAGE OUT [--model MODEL] (--dem DEM | --height H) [options]"},
       "Orthorectifies IMAGE with MODEL (default: the RPC GDAL finds for IMAGE) onto a north-up\n"
-      "grid. Any model rfm reads works, including the affine-corrected RFM (JSON\n"
-      "\"affine_correction\"). -of VRT writes a warped VRT that GDAL opens with the plugin\n"
-      "gdal_RFM.so (docs/plugin.md). IMAGE, MODEL and DEM may be GDAL virtual files\n"
-      "(/vsizip/, /vsicurl/, ...); --model - reads the model from standard input.",
+      "grid. Any model rfm reads works, including the image-space-corrected RFM (JSON\n"
+      "\"affine_correction\", \"distortion\", \"correction_grid\"). -of VRT writes a warped\n"
+      "VRT that GDAL opens with the plugin gdal_RFM.so (docs/plugin.md). IMAGE, MODEL and DEM\n"
+      "may be GDAL virtual files (/vsizip/, /vsicurl/, ...); --model - reads the model from\n"
+      "standard input.",
       {{"Options",
         {text({"--model"}, "MODEL", "model file (RPB, _RPC.TXT, DIMAP, JSON, ...)"),
          text({"--dem"}, "DEM",

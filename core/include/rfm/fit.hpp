@@ -10,6 +10,7 @@
 #include "rfm/fit/gcp_fit.hpp"
 #include "rfm/fit/gcp_fit_job.hpp"
 #include "rfm/fit/gcp_source.hpp"
+#include "rfm/fit/image_correction_fit.hpp"
 #include "rfm/fit/refine_job.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/rpc_refinement.hpp"

@@ -4,8 +4,11 @@
 #pragma once
 
 #include "rfm/model/affine_correction.hpp"
+#include "rfm/model/brown_conrady_distortion.hpp"
+#include "rfm/model/correction_grid.hpp"
 #include "rfm/model/fit_point.hpp"
 #include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/image_correction.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/model/model_description.hpp"

@@ -14,6 +14,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace rfm {
 namespace {
@@ -171,6 +172,10 @@ SensorFitImage fit_image(const SensorModel& sensor, const std::string& name,
   image.report.title = title;
   image.report.pixel_size_mm = o.pixel_size_mm ? o.pixel_size_mm : model_pixel_size_mm(sensor);
   fit_variants(points, o, image);
+  image.correction = fit_image_correction(sensor, points, point_options(o, sensor), o.fit,
+                                          image.model, o.image_correction, o.inverse);
+  if (image.correction.applied != ImageCorrectionMode::None)
+    image.corrected_model = image.correction.model;
   if (o.inverse) fit_inverse(points, o.fit, image);
 
   FittedModelFinish finish;
@@ -179,8 +184,20 @@ SensorFitImage fit_image(const SensorModel& sensor, const std::string& name,
       ImageBox{0.0, static_cast<double>(sensor.width()), 0.0, static_cast<double>(sensor.height())};
   finish.err_rand = err_rand_from_check(image.chosen.check);
   finish_fitted_model(image.model, finish);
+  if (image.corrected_model) {
+    image.corrected_model->inverse = image.correction.inverse;
+    finish.err_rand =
+        image.correction.err_rand >= 0.0 ? image.correction.err_rand : finish.err_rand;
+    finish_fitted_model(*image.corrected_model, finish);
+  }
 
-  for (const std::string& out : files.outputs) write_model(image.model, out, o.overwrite);
+  // Formats that cannot hold the correction get the plain RFM (the report
+  // states its error); .json gets the corrected model.
+  for (const std::string& out : files.outputs) {
+    const bool json = format_for_destination(out) == ModelFormat::Json;
+    write_model(json && image.corrected_model ? *image.corrected_model : image.model, out,
+                o.overwrite);
+  }
   image.outputs = files.outputs;
   image.report_json = format_fit_report_json(image.report);
   if (files.report) write_file_atomically(*files.report, image.report_json, o.overwrite);
@@ -221,6 +238,14 @@ SensorFitResult run_sensor_fit(const SensorFitOptions& o) {
     if (image.report_path) result.written.push_back(*image.report_path);
     for (const std::string& w : image.chosen.diagnostics.warnings)
       result.warnings.push_back(title + ": " + w);
+    if (image.corrected_model)
+      for (const std::string& out : image.outputs)
+        if (format_for_destination(out) != ModelFormat::Json)
+          result.warnings.push_back(
+              title + ": " + out + " holds the plain RFM (check points: max " +
+              format_double(image.correction.plain_check.max_px) + " px; with the image-space " +
+              "correction " + format_double(image.correction.corrected_check.max_px) +
+              " px): this format cannot hold the correction; write .json for it");
   }
   return result;
 }

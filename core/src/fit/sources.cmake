@@ -7,6 +7,7 @@ set(RFM_FIT_SOURCES
   src/fit/gcp_fit.cpp
   src/fit/gcp_fit_job.cpp
   src/fit/gcp_source.cpp
+  src/fit/image_correction_fit.cpp
   src/fit/output_checks.cpp
   src/fit/rational_fit.cpp
   src/fit/refine_job.cpp
@@ -35,6 +36,7 @@ set(RFM_FIT_HEADERS
   include/rfm/fit/gcp_fit.hpp
   include/rfm/fit/gcp_fit_job.hpp
   include/rfm/fit/gcp_source.hpp
+  include/rfm/fit/image_correction_fit.hpp
   include/rfm/fit/refine_job.hpp
   include/rfm/fit/rfm_fit.hpp
   include/rfm/fit/rpc_refinement.hpp

@@ -287,8 +287,10 @@ AttachResult attach_model(const RfmModel& model, const std::string& image_path, 
   if (!is_plain_rpc00b(model))
     throw Error(ErrorKind::Unsupported, model.source_path,
                 std::string("GDAL's RPC cannot hold ") +
-                    (model.affine_correction ? "an affine correction"
-                                             : "a ground CRS other than EPSG:4979") +
+                    (model.distortion || model.correction_grid
+                         ? "an image-space correction (lens distortion, correction grid)"
+                     : model.affine_correction ? "an affine correction"
+                                               : "a ground CRS other than EPSG:4979") +
                     "; orthorectify with rfm ortho (or write a warped VRT with it) instead");
   const OpenedState before = open_state(image_path, false);
   const OpenedState before_no_pam = open_state(image_path, true);

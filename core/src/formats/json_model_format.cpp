@@ -67,6 +67,27 @@ constexpr std::array<NumberField<ImageBox>, 4> kImageValidityFields{{
     {"max_row", &ImageBox::max_row},
 }};
 
+/// The Brown-Conrady distortion (brown_conrady_distortion.hpp), RPC00B pixels.
+constexpr std::array<NumberField<BrownConradyDistortion>, 9> kDistortionFields{{
+    {"principal_col", &BrownConradyDistortion::principal_col},
+    {"principal_row", &BrownConradyDistortion::principal_row},
+    {"scale_col", &BrownConradyDistortion::scale_col},
+    {"scale_row", &BrownConradyDistortion::scale_row},
+    {"k1", &BrownConradyDistortion::k1},
+    {"k2", &BrownConradyDistortion::k2},
+    {"k3", &BrownConradyDistortion::k3},
+    {"p1", &BrownConradyDistortion::p1},
+    {"p2", &BrownConradyDistortion::p2},
+}};
+
+/// The numbers of the correction grid's lattice (correction_grid.hpp).
+constexpr std::array<NumberField<CorrectionGrid>, 4> kGridLatticeFields{{
+    {"row_origin", &CorrectionGrid::row_origin},
+    {"col_origin", &CorrectionGrid::col_origin},
+    {"row_spacing", &CorrectionGrid::row_spacing},
+    {"col_spacing", &CorrectionGrid::col_spacing},
+}};
+
 template <class Record, std::size_t N>
 ordered_json number_fields_json(const Record& record,
                                 const std::array<NumberField<Record>, N>& fields) {
@@ -264,10 +285,11 @@ void check_document_header(const Reader& r, const json& doc) {
     r.fail("",
            std::string("expected a JSON object (an rfm-model document), found ") + type_name(doc));
   r.only_keys(doc, "",
-              {"format", "version", "comment", "ground_crs", "pixel_convention", "normalization",
-               "variant", "line_num_coeff", "line_den_coeff", "samp_num_coeff", "samp_den_coeff",
-               "err_bias", "err_rand", "ground_validity", "image_validity", "affine_correction",
-               "inverse", "fit_report"});
+              {"format",           "version",         "comment",        "ground_crs",
+               "pixel_convention", "normalization",   "variant",        "line_num_coeff",
+               "line_den_coeff",   "samp_num_coeff",  "samp_den_coeff", "err_bias",
+               "err_rand",         "ground_validity", "image_validity", "affine_correction",
+               "distortion",       "correction_grid", "inverse",        "fit_report"});
 
   const std::string format = r.string(doc, "", "format", "\"rfm-model\"");
   if (format != kFormatTag)
@@ -378,6 +400,58 @@ std::optional<AffineCorrection> read_affine_correction(const Reader& r, const js
   return c;
 }
 
+/// The lens distortion (docs/model-json.md): exactly the numbers of
+/// kDistortionFields; finite, positive scales (validate()).
+std::optional<BrownConradyDistortion> read_distortion(const Reader& r, const json& doc,
+                                                      const ErrorLocation& where) {
+  if (!doc.contains("distortion")) return std::nullopt;
+  const BrownConradyDistortion d = r.number_fields(doc, "distortion", kDistortionFields);
+  d.validate(where);
+  return d;
+}
+
+/// The correction grid (docs/model-json.md): the lattice, the node counts
+/// and rows x cols coefficients per component; validate() bounds its slope.
+std::optional<CorrectionGrid> read_correction_grid(const Reader& r, const json& doc,
+                                                   const ErrorLocation& where) {
+  if (!doc.contains("correction_grid")) return std::nullopt;
+  const char* key = "correction_grid";
+  const json& o = r.object(doc, "", key);
+  r.only_keys(
+      o, key,
+      {"row_origin", "col_origin", "row_spacing", "col_spacing", "rows", "cols", "d_row", "d_col"});
+  CorrectionGrid g;
+  for (const NumberField<CorrectionGrid>& f : kGridLatticeFields)
+    g.*f.member = r.number(o, key, f.key);
+  for (const auto& [name, target] : {std::pair{"rows", &g.rows}, std::pair{"cols", &g.cols}}) {
+    const json& v = r.member(o, key, name, "a positive integer");
+    if (!v.is_number_integer() && !v.is_number_unsigned())
+      r.fail(Reader::join(key, name),
+             "expected a positive integer, found " + Reader::excerpt(v.dump()));
+    const long long n = v.get<long long>();
+    if (n < 1 || n > (1 << 22))
+      r.fail(Reader::join(key, name), "expected 1 to 4194304 nodes, found " + v.dump());
+    *target = static_cast<int>(n);
+  }
+  const double count = static_cast<double>(g.rows) * static_cast<double>(g.cols);
+  if (count > static_cast<double>(1 << 22))
+    r.fail(Reader::join(key, "rows"), "rows x cols exceeds 4194304 nodes");
+  const std::size_t n = static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols);
+  for (const auto& [name, target] : {std::pair{"d_row", &g.d_row}, std::pair{"d_col", &g.d_col}}) {
+    const std::string path = Reader::join(key, name);
+    const json& v = r.member(o, key, name, "an array of rows x cols numbers");
+    if (!v.is_array() || v.size() != n)
+      r.fail(path,
+             "expected an array of rows x cols = " + std::to_string(n) + " numbers, found " +
+                 (v.is_array() ? std::to_string(v.size()) + " values" : std::string(type_name(v))));
+    target->resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      (*target)[i] = r.number(v[i], path + "[" + std::to_string(i) + "]");
+  }
+  g.validate(where);
+  return g;
+}
+
 /// The fitted inverse RFM (inverse_rfm.hpp, docs/plugin.md), 4 x 20
 /// coefficients; an empty object is accepted as "none".
 std::optional<InverseRfm> read_inverse(const Reader& r, const json& doc) {
@@ -413,6 +487,8 @@ RfmModel model_of_document(const json& doc, const ErrorLocation& where) {
   m.image_validity = read_image_validity(r, doc);
   check_variant(r, doc, m);
   m.affine_correction = read_affine_correction(r, doc);
+  m.distortion = read_distortion(r, doc, where);
+  m.correction_grid = read_correction_grid(r, doc, where);
   m.inverse = read_inverse(r, doc);
   // "fit_report" is reserved for later versions of this reader and ignored.
 
@@ -481,6 +557,16 @@ std::string format_json_model(const RfmModel& m) {
     const AffineCorrection& c = *m.affine_correction;
     doc["affine_correction"] = {{"row", {c.row[0], c.row[1], c.row[2]}},
                                 {"col", {c.col[0], c.col[1], c.col[2]}}};
+  }
+  if (m.distortion) doc["distortion"] = number_fields_json(*m.distortion, kDistortionFields);
+  if (m.correction_grid) {
+    const CorrectionGrid& g = *m.correction_grid;
+    ordered_json o = number_fields_json(g, kGridLatticeFields);
+    o["rows"] = g.rows;
+    o["cols"] = g.cols;
+    o["d_row"] = g.d_row;
+    o["d_col"] = g.d_col;
+    doc["correction_grid"] = std::move(o);
   }
   return doc.dump(2) + "\n";
 }

@@ -231,8 +231,11 @@ void write_model(const RfmModel& model, const std::string& dest, bool overwrite)
                   "this model's ground CRS is " + model.ground_crs +
                       ", which only the JSON format can store; write a .json file");
     throw Error(ErrorKind::Unsupported, dest,
-                std::string("this model has an affine correction, which only the JSON format "
-                            "can store; write a .json file"));
+                std::string("this model has ") +
+                    (model.distortion || model.correction_grid
+                         ? "an image-space correction (lens distortion, correction grid)"
+                         : "an affine correction") +
+                    ", which only the JSON format can store; write a .json file");
   }
   std::string content;
   switch (f) {

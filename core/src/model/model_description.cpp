@@ -56,12 +56,33 @@ ModelDescription describe_model(const RfmModel& m) {
   d.source_path = m.source_path;
   d.source_format = m.source_format;
   d.affine_correction = m.affine_correction;
+  d.distortion = m.distortion;
+  d.correction_grid = m.correction_grid;
+  if (m.distortion || m.correction_grid) {
+    // Largest displacement of each part over a 21 x 21 grid of the domain.
+    const ImageBox b = m.image_domain();
+    for (int i = 0; i <= 20; ++i)
+      for (int j = 0; j <= 20; ++j) {
+        const double r = b.min_row + (b.max_row - b.min_row) * i / 20.0 - kRpcToGdalPixelShift;
+        const double c = b.min_col + (b.max_col - b.min_col) * j / 20.0 - kRpcToGdalPixelShift;
+        double dr = 0.0, dc = 0.0;
+        if (m.distortion) {
+          m.distortion->distort(r, c, dr, dc);
+          d.distortion_max_px = std::max(d.distortion_max_px, std::hypot(dr - r, dc - c));
+        }
+        if (m.correction_grid) {
+          m.correction_grid->displacement(r, c, dr, dc);
+          d.correction_grid_max_px = std::max(d.correction_grid_max_px, std::hypot(dr, dc));
+        }
+      }
+  }
   d.ground_crs = m.ground_crs;
   d.has_inverse = m.inverse.has_value();
   if (!is_plain_rpc00b(m))
     d.warnings.push_back(
-        "the footprint is that of the plain RFM, in its own ground coordinates: the affine "
-        "correction and the ground CRS are applied by rfm eval, rfm ortho and the GDAL plugin");
+        "the footprint is that of the plain RFM, in its own ground coordinates: the image-space "
+        "correction (affine, lens distortion, correction grid) and the ground CRS are applied by "
+        "rfm eval, rfm ortho and the GDAL plugin");
 
   const ImageToGround inverse(m);
   const ImageBox& ib = d.image_domain;
@@ -110,6 +131,22 @@ std::string description_to_text(const ModelDescription& d) {
       << format_double(a.row[1]) << " c + " << format_double(a.row[2])
       << ", RFM col = " << format_double(a.col[0]) << " r + " << format_double(a.col[1]) << " c + "
       << format_double(a.col[2]) << "\n";
+  }
+  if (d.distortion) {
+    const BrownConradyDistortion& b = *d.distortion;
+    o << "Lens distortion (Brown-Conrady, RPC00B pixels): principal point col "
+      << format_double(b.principal_col) << " row " << format_double(b.principal_row) << ", scale "
+      << format_double(b.scale_col) << " x " << format_double(b.scale_row) << " px, k1 "
+      << format_double(b.k1) << " k2 " << format_double(b.k2) << " k3 " << format_double(b.k3)
+      << " p1 " << format_double(b.p1) << " p2 " << format_double(b.p2) << "; up to "
+      << fixed(d.distortion_max_px, 3) << " px over the image domain\n";
+  }
+  if (d.correction_grid) {
+    const CorrectionGrid& g = *d.correction_grid;
+    o << "Correction grid (cubic B-spline): " << g.rows << " x " << g.cols << " nodes, spacing "
+      << format_double(g.row_spacing) << " x " << format_double(g.col_spacing) << " px"
+      << (g.cols == 1 ? " (a function of the row only)" : "") << "; up to "
+      << fixed(d.correction_grid_max_px, 4) << " px over the image domain\n";
   }
   if (d.has_inverse) o << "Fitted inverse RFM (eq. 4): present\n";
   o << "Normalization (offset, scale):\n";
@@ -185,6 +222,31 @@ std::string description_to_json(const ModelDescription& d) {
     j["affine_correction"] = {{"row", d.affine_correction->row}, {"col", d.affine_correction->col}};
   else
     j["affine_correction"] = nullptr;
+  if (d.distortion) {
+    const BrownConradyDistortion& b = *d.distortion;
+    j["distortion"] = {{"principal_col", b.principal_col},
+                       {"principal_row", b.principal_row},
+                       {"scale_col", b.scale_col},
+                       {"scale_row", b.scale_row},
+                       {"k1", b.k1},
+                       {"k2", b.k2},
+                       {"k3", b.k3},
+                       {"p1", b.p1},
+                       {"p2", b.p2},
+                       {"max_displacement_px", d.distortion_max_px}};
+  } else {
+    j["distortion"] = nullptr;
+  }
+  if (d.correction_grid) {
+    const CorrectionGrid& grid = *d.correction_grid;
+    j["correction_grid"] = {{"rows", grid.rows},
+                            {"cols", grid.cols},
+                            {"row_spacing", grid.row_spacing},
+                            {"col_spacing", grid.col_spacing},
+                            {"max_displacement_px", d.correction_grid_max_px}};
+  } else {
+    j["correction_grid"] = nullptr;
+  }
   j["has_inverse"] = d.has_inverse;
   j["warnings"] = d.warnings;
   return j.dump(2) + "\n";

@@ -126,10 +126,13 @@ void RfmModel::validate(const ErrorLocation& where) const {
   if (samp_d == 0.0)
     throw Error(ErrorKind::InvalidContent, where.with_key("SAMP_DEN_COEFF"),
                 "the sample denominator is zero at the domain centre");
+  if (distortion) distortion->validate(where);
+  if (correction_grid) correction_grid->validate(where);
 }
 
 bool is_plain_rpc00b(const RfmModel& model) {
-  return !model.affine_correction && model.ground_crs.empty();
+  return !model.affine_correction && !model.distortion && !model.correction_grid &&
+         model.ground_crs.empty();
 }
 
 }  // namespace rfm

@@ -1,6 +1,9 @@
 # model: explicit lists; a file is part of the library only when it is named here.
 set(RFM_MODEL_SOURCES
+  src/model/brown_conrady_distortion.cpp
+  src/model/correction_grid.cpp
   src/model/ground_to_image.cpp
+  src/model/image_correction.cpp
   src/model/image_to_ground.cpp
   src/model/inverse_rfm.cpp
   src/model/model_description.cpp
@@ -14,8 +17,11 @@ set(RFM_MODEL_PRIVATE_HEADERS
 set(RFM_MODEL_HEADERS
   include/rfm/model.hpp
   include/rfm/model/affine_correction.hpp
+  include/rfm/model/brown_conrady_distortion.hpp
+  include/rfm/model/correction_grid.hpp
   include/rfm/model/fit_point.hpp
   include/rfm/model/ground_to_image.hpp
+  include/rfm/model/image_correction.hpp
   include/rfm/model/image_to_ground.hpp
   include/rfm/model/inverse_rfm.hpp
   include/rfm/model/model_description.hpp

@@ -1,4 +1,4 @@
-// RfmTransformer: heights (DEM or constant), the RFM, the affine correction
+// RfmTransformer: heights (DEM or constant), the RFM, the image-space correction
 // and the overview ratios in one image <-> ground mapping.
 #include "rfm/transform/rfm_transformer.hpp"
 
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rfm/model/ground_to_image.hpp"
+#include "rfm/model/image_correction.hpp"
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/util/error.hpp"
 
@@ -183,10 +184,12 @@ std::unique_ptr<RfmTransformer> RfmTransformer::clone() const {
 bool RfmTransformer::to_rfm_pixel(double pixel, double line, double& col, double& row) const {
   col = pixel * options_.ratio_x;
   row = line * options_.ratio_y;
-  if (model_->affine_correction) {
+  if (has_image_correction(*model_)) {
     // The correction works on RPC00B (centre based) pixels.
     double r = 0, c = 0;
-    model_->affine_correction->to_rfm(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r, c);
+    if (!rfm_from_image_pixel(*model_, row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r,
+                              c))
+      return false;
     row = r + kRpcToGdalPixelShift;
     col = c + kRpcToGdalPixelShift;
   }
@@ -194,10 +197,10 @@ bool RfmTransformer::to_rfm_pixel(double pixel, double line, double& col, double
 }
 
 bool RfmTransformer::from_rfm_pixel(double col, double row, double& pixel, double& line) const {
-  if (model_->affine_correction) {
+  if (has_image_correction(*model_)) {
     double r = 0, c = 0;
-    if (!model_->affine_correction->to_image(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift,
-                                             r, c))
+    if (!image_from_rfm_pixel(*model_, row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r,
+                              c))
       return false;
     row = r + kRpcToGdalPixelShift;
     col = c + kRpcToGdalPixelShift;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rfm/fit/fit_report.hpp"
+#include "rfm/fit/image_correction_fit.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
 #include "rfm/model/rfm_model.hpp"
@@ -50,6 +51,11 @@ struct SensorFitOptions {
   FitOptions fit;             ///< the variant written
   bool all_variants = false;  ///< also fit the other eight for the report
   bool inverse = false;       ///< also fit eq. 4, stored in .json outputs
+  /// The image-space correction (image_correction_fit.hpp): auto carries a
+  /// frame camera's lens distortion and adds a correction grid for orbital
+  /// models where it pays. Only .json outputs hold it; .RPB and _RPC.TXT get
+  /// the plain RFM, whose error the report states.
+  ImageCorrectionMode image_correction = ImageCorrectionMode::Auto;
   /// Pixel size for the report's millimetre columns; default: the model's.
   std::optional<double> pixel_size_mm;
 
@@ -73,9 +79,13 @@ struct InverseAccuracy {
 
 /// The fit of one image.
 struct SensorFitImage {
-  std::string name;         ///< the image's name in its file
-  std::string title;        ///< the report's title: the name in a batch, else the model path
-  RfmModel model;           ///< finished and written
+  std::string name;   ///< the image's name in its file
+  std::string title;  ///< the report's title: the name in a batch, else the model path
+  RfmModel model;     ///< the plain RFM, finished; written to .RPB and _RPC.TXT
+  /// The image-space correction's report, and the corrected model written to
+  /// .json outputs when it applied one (otherwise they get `model`).
+  ImageCorrectionResult correction;
+  std::optional<RfmModel> corrected_model;
   VariantReport chosen;     ///< the written variant on control and check points
   FitReport report;         ///< the chosen variant (and the others with all_variants)
   std::string report_json;  ///< format_fit_report_json(report)

@@ -28,6 +28,12 @@ struct ModelDescription {
   /// What GDAL's RPC cannot hold (JSON models only): shown, and the
   /// footprint is computed with the plain RFM (a note says so).
   std::optional<AffineCorrection> affine_correction;
+  /// The lens distortion and the correction grid (image_correction.hpp),
+  /// with the largest displacement each makes over the image domain (px).
+  std::optional<BrownConradyDistortion> distortion;
+  double distortion_max_px = 0.0;
+  std::optional<CorrectionGrid> correction_grid;
+  double correction_grid_max_px = 0.0;
   std::string ground_crs;
   bool has_inverse = false;
   /// Smallest |denominator| relative to its value at the centre, over a

@@ -16,6 +16,8 @@
 #include <string>
 
 #include "rfm/model/affine_correction.hpp"
+#include "rfm/model/brown_conrady_distortion.hpp"
+#include "rfm/model/correction_grid.hpp"
 #include "rfm/model/inverse_rfm.hpp"
 #include "rfm/model/polynomial_terms.hpp"
 #include "rfm/util/error.hpp"
@@ -71,6 +73,13 @@ struct RfmModel {
   /// evaluators (ground_to_image, ImageToGround) ignore it; RfmTransformer
   /// applies it. Only the JSON format can store it.
   std::optional<AffineCorrection> affine_correction;
+  /// The lens distortion and the residual correction grid of the
+  /// image-space-corrected RFM (image_correction.hpp: image =
+  /// affine^-1(grid(distortion(RFM)))), JSON keys "distortion" and
+  /// "correction_grid". Like the affine correction: ignored by the plain
+  /// evaluators, applied by RfmTransformer, stored only by the JSON format.
+  std::optional<BrownConradyDistortion> distortion;
+  std::optional<CorrectionGrid> correction_grid;
 
   /// The CRS of the ground coordinates (JSON "ground_crs"), when not WGS 84
   /// lon/lat/ellipsoidal height (empty): a geographic or projected CRS,
@@ -106,7 +115,8 @@ struct RfmModel {
 };
 
 /// Whether GDAL's RPC (RPC00B, the RPC metadata domain, .RPB and _RPC.TXT)
-/// holds the model exactly: no affine correction, ground coordinates WGS 84
+/// holds the model exactly: no image-space correction (affine, distortion,
+/// correction grid), ground coordinates WGS 84
 /// longitude, latitude and ellipsoidal height (no ground CRS). A fitted
 /// inverse does not count: it is only the Newton start, and dropping it
 /// changes no result. Models that are not plain need the JSON format and the

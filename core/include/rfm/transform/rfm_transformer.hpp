@@ -9,8 +9,9 @@
 // model pixel = ratio * overview pixel (similar()).
 //
 // Ground -> image (GDAL's bDstToSrc = TRUE): height = heights(lon, lat) + z,
-// then the RFM (eq. 1-3), then the inverse of the affine correction.
-// Image -> ground: the affine correction, then the exact Newton inverse
+// then the RFM (eq. 1-3), then the image-space correction C
+// (image_correction.hpp: distortion, grid, inverse affine correction).
+// Image -> ground: the inverse of C, then the exact Newton inverse
 // (image_to_ground.hpp; started from the model's fitted inverse RFM when it
 // has one, inverse_rfm.hpp) at the constant height + z, or the line of sight
 // intersected with the DEM (dem_intersection.hpp; z is not used there).

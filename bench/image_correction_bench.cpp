@@ -1,0 +1,122 @@
+// Image-space correction benchmark: ground -> image through RfmTransformer
+// (the plugin's and rfm ortho's path) for the plain RFM and for the same RFM
+// with a Brown-Conrady distortion and a correction grid, single thread, on
+// the same arrays, interleaved A B A B ... (7 pairs).
+//
+//   cmake --build build --target image_correction_bench
+//   build/bench/image_correction_bench [rpc_dataset] [points]
+//
+// Default dataset: ../shared/data/rpc/shareloc/wv3_20.NTF; 1000000 points.
+// It prints the time per point of each and the ratio corrected / plain
+// (min, median, max over the pairs). Times are the thread's CPU time.
+#include <gdal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "rfm/formats/model_io.hpp"
+#include "rfm/transform/rfm_transformer.hpp"
+
+namespace {
+
+std::string default_dataset() {
+  std::string here = __FILE__;  // <repo>/bench/image_correction_bench.cpp
+  const std::string repo = here.substr(0, here.rfind("/bench/"));
+  return repo + "/../shared/data/rpc/shareloc/wv3_20.NTF";
+}
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// A lens distortion about the image centre and a 128 x 8 node grid: the
+// work of the corrected model, whatever the values.
+rfm::RfmModel corrected(rfm::RfmModel m) {
+  const rfm::ImageBox b = m.image_domain();
+  const double w = b.max_col - b.min_col, h = b.max_row - b.min_row;
+  rfm::BrownConradyDistortion d;
+  d.principal_col = b.min_col + 0.5 * w;
+  d.principal_row = b.min_row + 0.5 * h;
+  d.scale_col = d.scale_row = std::max(w, h);
+  d.k1 = -0.26;
+  d.k2 = 0.10;
+  d.k3 = -0.026;
+  d.p1 = 7e-4;
+  d.p2 = 2.6e-4;
+  m.distortion = d;
+  rfm::CorrectionGrid g;
+  g.rows = 128;
+  g.cols = 8;
+  g.row_spacing = h / 125.0;
+  g.col_spacing = w / 5.0;
+  g.row_origin = b.min_row - g.row_spacing;
+  g.col_origin = b.min_col - g.col_spacing;
+  for (int i = 0; i < g.rows * g.cols; ++i) {
+    g.d_row.push_back(0.1 * std::sin(0.37 * i));
+    g.d_col.push_back(0.1 * std::cos(0.21 * i));
+  }
+  m.correction_grid = g;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  GDALAllRegister();
+  const std::string path = argc > 1 ? argv[1] : default_dataset();
+  const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1000000;
+  const rfm::RfmModel plain = rfm::read_model(path);
+  const rfm::RfmTransformer a(plain, {});
+  const rfm::RfmTransformer b(corrected(plain), {});
+
+  const rfm::GroundBox dom = plain.ground_domain();
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> ux(0.0, 1.0);
+  std::vector<double> lon(n), lat(n), h(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    lon[i] = dom.min_lon + (dom.max_lon - dom.min_lon) * ux(rng);
+    lat[i] = dom.min_lat + (dom.max_lat - dom.min_lat) * ux(rng);
+    h[i] = dom.min_height + (dom.max_height - dom.min_height) * ux(rng);
+  }
+  std::vector<double> x(n), y(n), z(n);
+  std::vector<int> ok(n);
+  // The constant height is 0; each point's height travels in z (GDAL's
+  // extra height), as in a warp over a DEM-less constant.
+  auto run = [&](const rfm::RfmTransformer& t) {
+    x = lon;
+    y = lat;
+    z = h;
+    const double t0 = thread_seconds();
+    t.transform(true, n, x.data(), y.data(), z.data(), ok.data());
+    return thread_seconds() - t0;
+  };
+  std::printf("dataset: %s\npoints: %zu, single thread, interleaved plain/corrected pairs\n",
+              path.c_str(), n);
+  std::vector<double> ratios, ta, tb;
+  run(a);
+  run(b);  // warm-up
+  for (int pair = 0; pair < 7; ++pair) {
+    const double pa = run(a);
+    const double pb = run(b);
+    ta.push_back(pa);
+    tb.push_back(pb);
+    ratios.push_back(pb / pa);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  std::sort(ta.begin(), ta.end());
+  std::sort(tb.begin(), tb.end());
+  const double per = 1e9 / static_cast<double>(n);
+  std::printf("ground -> image, plain RFM:             median %.1f ns/point\n", ta[3] * per);
+  std::printf("ground -> image, distortion + grid:     median %.1f ns/point\n", tb[3] * per);
+  std::printf("ratio corrected / plain: min %.2f median %.2f max %.2f\n", ratios.front(),
+              ratios[ratios.size() / 2], ratios.back());
+  return 0;
+}

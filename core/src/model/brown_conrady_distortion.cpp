@@ -1,0 +1,80 @@
+#include "rfm/model/brown_conrady_distortion.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace rfm {
+
+namespace {
+
+// The distortion in normalized coordinates and its Jacobian.
+struct Normalized {
+  double xd, yd, jxx, jxy, jyx, jyy;
+};
+
+Normalized evaluate(const BrownConradyDistortion& d, double x, double y) {
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  const double dradial = d.k1 + r2 * (2.0 * d.k2 + 3.0 * d.k3 * r2);  // d radial / d r^2
+  Normalized n;
+  n.xd = x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x);
+  n.yd = y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y;
+  n.jxx = radial + 2.0 * x * x * dradial + 2.0 * d.p1 * y + 6.0 * d.p2 * x;
+  n.jxy = 2.0 * x * y * dradial + 2.0 * d.p1 * x + 2.0 * d.p2 * y;
+  n.jyx = n.jxy;
+  n.jyy = radial + 2.0 * y * y * dradial + 6.0 * d.p1 * y + 2.0 * d.p2 * x;
+  return n;
+}
+
+}  // namespace
+
+void BrownConradyDistortion::distort(double row, double col, double& drow, double& dcol) const {
+  const double x = (col - principal_col) / scale_col, y = (row - principal_row) / scale_row;
+  const Normalized n = evaluate(*this, x, y);
+  dcol = principal_col + scale_col * n.xd;
+  drow = principal_row + scale_row * n.yd;
+}
+
+bool BrownConradyDistortion::undistort(double drow, double dcol, double& row, double& col) const {
+  const double xd = (dcol - principal_col) / scale_col, yd = (drow - principal_row) / scale_row;
+  double x = xd, y = yd;
+  for (int i = 0; i < 50; ++i) {
+    const Normalized n = evaluate(*this, x, y);
+    const double fx = n.xd - xd, fy = n.yd - yd;
+    // Converged when the distorted point is reproduced to 1e-10 px.
+    if (std::fabs(fx) * scale_col <= 1e-10 && std::fabs(fy) * scale_row <= 1e-10) {
+      col = principal_col + scale_col * x;
+      row = principal_row + scale_row * y;
+      return true;
+    }
+    const double det = n.jxx * n.jyy - n.jxy * n.jyx;
+    if (!(det > 0.0)) return false;  // folded over: no unique inverse here
+    x -= (n.jyy * fx - n.jxy * fy) / det;
+    y -= (n.jxx * fy - n.jyx * fx) / det;
+    if (!std::isfinite(x) || !std::isfinite(y)) return false;
+  }
+  return false;
+}
+
+void BrownConradyDistortion::validate(const ErrorLocation& where) const {
+  const std::pair<const char*, double> values[] = {{"principal_col", principal_col},
+                                                   {"principal_row", principal_row},
+                                                   {"scale_col", scale_col},
+                                                   {"scale_row", scale_row},
+                                                   {"k1", k1},
+                                                   {"k2", k2},
+                                                   {"k3", k3},
+                                                   {"p1", p1},
+                                                   {"p2", p2}};
+  for (const auto& [key, v] : values)
+    if (!std::isfinite(v))
+      throw Error(ErrorKind::InvalidContent, where.with_key(std::string("distortion.") + key),
+                  "expected a finite number");
+  for (const auto& [key, v] : {values[2], values[3]})
+    if (!(v > 0.0))
+      throw Error(
+          ErrorKind::InvalidContent, where.with_key(std::string("distortion.") + key),
+          "the normalization scale must be positive (pixels per unit), found " + std::to_string(v));
+}
+
+}  // namespace rfm
