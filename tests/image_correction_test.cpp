@@ -25,7 +25,6 @@
 #include "rfm/sensors/frame_camera.hpp"
 #include "rfm/sensors/readers/sensor_model_io.hpp"
 #include "rfm/transform/rfm_transformer.hpp"
-#include "rfm/util/gdal_handles.hpp"
 #include "support/cli_runner.hpp"
 #include "support/error_message.hpp"
 #include "support/test_data.hpp"
@@ -174,7 +173,7 @@ TEST(ImageCorrectionJson, RoundTripAndRefusals) {
   EXPECT_NE(refusal("\"rows\": 12", "\"rows\": 0").find("correction_grid.rows"), std::string::npos);
   EXPECT_NE(refusal("\"rows\": 12", "\"rows\": 12.5").find("correction_grid.rows"),
             std::string::npos);
-  EXPECT_NE(refusal("\"row_spacing\": 100", "\"row_spacing\": 0.001").find("slope bound"),
+  EXPECT_NE(refusal("\"row_spacing\": 100.0", "\"row_spacing\": 0.001").find("slope bound"),
             std::string::npos);
   EXPECT_NE(refusal("\"d_col\": [", "\"d_col\": [\"x\", ").find("correction_grid.d_col"),
             std::string::npos);
@@ -253,8 +252,11 @@ TEST(ImageCorrectionFit, OpenSfmImagesReproduceTheCamera) {
   const SensorFitResult result = run_sensor_fit(o);
   ASSERT_EQ(result.images.size(), 4u);
   // The RPB holds the plain RFM and a warning says so, with its error.
-  ASSERT_FALSE(result.warnings.empty());
-  EXPECT_NE(result.warnings.front().find("holds the plain RFM"), std::string::npos);
+  EXPECT_EQ(std::count_if(result.warnings.begin(), result.warnings.end(),
+                          [](const std::string& w) {
+                            return w.find("RPB holds the plain RFM") != std::string::npos;
+                          }),
+            4);
   const std::vector<double> heights{range.min, range.min + 17.0, range.max - 9.0, range.max};
   for (std::size_t i = 0; i < cams.size(); ++i) {
     const SensorFitImage& image = result.images[i];

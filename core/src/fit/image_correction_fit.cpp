@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -127,20 +128,17 @@ void fit_distortion(const FrameCamera& camera, const TerrainIndependentPoints& p
 // ---- grid: fitted to the residuals of the RFM.
 
 // Residuals (rigorous - model, RPC00B pixels) on an image grid at heights.
-struct ResidualSamples {
+// Sample points of the rigorous model: an image grid at heights, with their
+// ground positions (computed once, shared by both passes).
+struct SamplePoints {
   int rows = 0, cols = 0;  // samples per axis
   std::vector<double> row_at, col_at;
-  /// Per height, per sample (row-major): the residual and the model's
-  /// (corrected) position, where the grid is evaluated.
-  struct Sample {
-    double dr, dc, qr, qc;
-  };
-  std::vector<std::vector<Sample>> at_height;
+  std::vector<std::vector<GroundPoint>> at_height;  // row-major per height
 };
 
-ResidualSamples residual_samples(const SensorModel& sensor, const RfmModel& model, int rows,
-                                 int cols, double offset, const std::vector<double>& heights) {
-  ResidualSamples s;
+SamplePoints sample_points(const SensorModel& sensor, int rows, int cols, double offset,
+                           const std::vector<double>& heights) {
+  SamplePoints s;
   s.rows = rows;
   s.cols = cols;
   const double w = sensor.width(), h = sensor.height();
@@ -156,18 +154,41 @@ ResidualSamples residual_samples(const SensorModel& sensor, const RfmModel& mode
     for (int i = 0; i < rows; ++i)
       for (int j = 0; j < cols; ++j)
         ground.push_back(sensor.image_to_ground({s.col_at[j], s.row_at[i]}, height));
-    const std::vector<GroundPoint> geo = to_wgs84_geographic(sensor.crs(), ground);
+    s.at_height.push_back(to_wgs84_geographic(sensor.crs(), ground));
+  }
+  return s;
+}
+
+// Residuals (rigorous - model, RPC00B pixels) at the sample points.
+struct ResidualSamples {
+  int rows = 0, cols = 0;
+  std::vector<double> row_at, col_at;
+  /// Per height, per sample (row-major): the residual and the model's
+  /// (corrected) position, where the grid is evaluated.
+  struct Sample {
+    double dr, dc, qr, qc;
+  };
+  std::vector<std::vector<Sample>> at_height;
+};
+
+ResidualSamples residual_samples(const SamplePoints& p, const RfmModel& model) {
+  ResidualSamples s;
+  s.rows = p.rows;
+  s.cols = p.cols;
+  s.row_at = p.row_at;
+  s.col_at = p.col_at;
+  for (const std::vector<GroundPoint>& geo : p.at_height) {
     std::vector<ResidualSamples::Sample> layer;
     layer.reserve(geo.size());
-    for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < p.rows; ++i)
+      for (int j = 0; j < p.cols; ++j) {
         const ImagePoint q = ground_to_corrected_image(
-            model, geo[static_cast<std::size_t>(i) * cols + static_cast<std::size_t>(j)]);
+            model, geo[static_cast<std::size_t>(i) * p.cols + static_cast<std::size_t>(j)]);
         if (!std::isfinite(q.col) || !std::isfinite(q.row))
           throw Error(ErrorKind::Numerical, {},
-                      "the fitted RFM fails at image point (" + format_double(s.col_at[j]) + ", " +
-                          format_double(s.row_at[i]) + ")");
-        layer.push_back({s.row_at[i] - q.row, s.col_at[j] - q.col, q.row - kRpcToGdalPixelShift,
+                      "the fitted RFM fails at image point (" + format_double(p.col_at[j]) + ", " +
+                          format_double(p.row_at[i]) + ")");
+        layer.push_back({p.row_at[i] - q.row, p.col_at[j] - q.col, q.row - kRpcToGdalPixelShift,
                          q.col - kRpcToGdalPixelShift});
       }
     s.at_height.push_back(std::move(layer));
@@ -211,30 +232,48 @@ Eigen::MatrixXd axis_operator(const Axis& a, const std::vector<double>& at_gdal)
   return n_mat.ldlt().solve(b.transpose());
 }
 
-CorrectionGrid fit_grid(const ResidualSamples& s, int row_segments, int col_segments, double width,
-                        double height) {
-  const Axis ra = axis_lattice(row_segments, height), ca = axis_lattice(col_segments, width);
-  const Eigen::MatrixXd ar = axis_operator(ra, s.row_at), ac = axis_operator(ca, s.col_at);
-  // Least squares over every height = least squares to the mean residual
-  // (the basis depends on the image position only).
-  Eigen::MatrixXd mr = Eigen::MatrixXd::Zero(s.rows, s.cols), mc = mr;
+// One axis' lattice and least-squares operator.
+struct AxisFit {
+  Axis axis;
+  Eigen::MatrixXd op;
+};
+AxisFit axis_fit(int segments, double size, const std::vector<double>& at_gdal) {
+  AxisFit f;
+  f.axis = axis_lattice(segments, size);
+  f.op = axis_operator(f.axis, at_gdal);
+  return f;
+}
+
+// The samples' residuals averaged over the heights (rows x cols): least
+// squares over every height = least squares to the mean residual, the basis
+// depending on the image position only.
+struct MeanResiduals {
+  Eigen::MatrixXd row, col;
+};
+MeanResiduals mean_residuals(const ResidualSamples& s) {
+  MeanResiduals m{Eigen::MatrixXd::Zero(s.rows, s.cols), Eigen::MatrixXd::Zero(s.rows, s.cols)};
   for (const auto& layer : s.at_height)
     for (int i = 0; i < s.rows; ++i)
       for (int j = 0; j < s.cols; ++j) {
         const auto& v = layer[static_cast<std::size_t>(i) * s.cols + static_cast<std::size_t>(j)];
-        mr(i, j) += v.dr;
-        mc(i, j) += v.dc;
+        m.row(i, j) += v.dr;
+        m.col(i, j) += v.dc;
       }
-  mr /= static_cast<double>(s.at_height.size());
-  mc /= static_cast<double>(s.at_height.size());
-  const Eigen::MatrixXd xr = ar * mr * ac.transpose(), xc = ar * mc * ac.transpose();
+  m.row /= static_cast<double>(s.at_height.size());
+  m.col /= static_cast<double>(s.at_height.size());
+  return m;
+}
+
+CorrectionGrid fit_grid(const MeanResiduals& m, const AxisFit& rows, const AxisFit& cols) {
+  const Eigen::MatrixXd xr = rows.op * m.row * cols.op.transpose();
+  const Eigen::MatrixXd xc = rows.op * m.col * cols.op.transpose();
   CorrectionGrid g;
-  g.row_origin = ra.origin;
-  g.row_spacing = ra.spacing;
-  g.rows = ra.nodes;
-  g.col_origin = ca.origin;
-  g.col_spacing = ca.spacing;
-  g.cols = ca.nodes;
+  g.row_origin = rows.axis.origin;
+  g.row_spacing = rows.axis.spacing;
+  g.rows = rows.axis.nodes;
+  g.col_origin = cols.axis.origin;
+  g.col_spacing = cols.axis.spacing;
+  g.cols = cols.axis.nodes;
   g.d_row.resize(static_cast<std::size_t>(g.rows) * g.cols);
   g.d_col.resize(g.d_row.size());
   for (int i = 0; i < g.rows; ++i)
@@ -266,55 +305,130 @@ std::vector<double> between(const std::vector<double>& layers) {
   return h;
 }
 
-void fit_residual_grid(const SensorModel& sensor, const TerrainIndependentPoints& points,
-                       const RfmModel& plain, bool asked, ImageCorrectionResult& r) {
+// The grid chosen for the residuals of `model`, with the largest residual
+// left at the check samples (and without any grid).
+struct GridChoice {
+  std::optional<CorrectionGrid> grid;
+  double check_max = 0.0, plain_max = 0.0;
+};
+
+// The samples of the grid fit and of its resolution choice.
+struct GridSamples {
+  SamplePoints fit, check;
+};
+
+GridSamples grid_samples(const SensorModel& sensor, const std::vector<double>& layers) {
+  // Dense enough for a node every 16 rows and 128 columns, at most 1537 x 49;
+  // the layers' lowest, middle and highest heights. The check samples lie
+  // half a cell off, at the heights between the layers.
   const double w = sensor.width(), h = sensor.height();
-  // Samples dense enough for a node every 16 rows and 128 columns, at most
-  // 1537 x 49; the layers' lowest, middle and highest heights.
   const int rows = std::clamp(static_cast<int>(h / 16.0) + 1, 16, 1537);
   const int cols = std::clamp(static_cast<int>(w / 128.0) + 1, 8, 49);
-  const std::vector<double>& layers = points.layer_heights;
   std::vector<double> fit_heights = {layers.front()};
   if (layers.size() > 2) fit_heights.push_back(layers[layers.size() / 2]);
   if (layers.size() > 1) fit_heights.push_back(layers.back());
-  const ResidualSamples samples = residual_samples(sensor, plain, rows, cols, 0.0, fit_heights);
-  const ResidualSamples check =
-      residual_samples(sensor, plain, rows / 2, std::max(4, cols / 2), 0.5, between(layers));
+  GridSamples g;
+  g.fit = sample_points(sensor, rows, cols, 0.0, fit_heights);
+  g.check = sample_points(sensor, rows / 2, std::max(4, cols / 2), 0.5, between(layers));
+  return g;
+}
 
-  const double plain_max = max_left(check, nullptr);
+GridChoice choose_grid(const SensorModel& sensor, const GridSamples& points,
+                       const RfmModel& model) {
+  const double w = sensor.width(), h = sensor.height();
+  const int rows = points.fit.rows, cols = points.fit.cols;
+  const ResidualSamples samples = residual_samples(points.fit, model);
+  const ResidualSamples check = residual_samples(points.check, model);
+
+  GridChoice choice;
+  choice.plain_max = max_left(check, nullptr);
+  const MeanResiduals mean = mean_residuals(samples);
+  std::vector<AxisFit> row_fits, col_fits;
+  for (int rs = 1; rs * 3 <= rows; rs *= 2) row_fits.push_back(axis_fit(rs, h, samples.row_at));
+  for (int cs = 0; cs == 0 || cs * 3 <= cols; cs = cs == 0 ? 1 : cs * 2)
+    col_fits.push_back(axis_fit(cs, w, samples.col_at));
   struct Candidate {
-    int row_segments, col_segments;
+    CorrectionGrid grid;
     double check_max;
     std::size_t nodes;
   };
   std::vector<Candidate> candidates;
-  for (int cs = 0; cs == 0 || cs * 3 <= cols; cs = cs == 0 ? 1 : cs * 2)
-    for (int rs = 1; rs * 3 <= rows; rs *= 2) {
-      const CorrectionGrid g = fit_grid(samples, rs, cs, w, h);
+  for (const AxisFit& c : col_fits)
+    for (const AxisFit& k : row_fits) {
+      CorrectionGrid g = fit_grid(mean, k, c);
       if (!(g.slope_bound() < 0.5)) continue;
-      candidates.push_back({rs, cs, max_left(check, &g),
-                            static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols)});
+      const double left = max_left(check, &g);
+      const std::size_t nodes = static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols);
+      candidates.push_back({std::move(g), left, nodes});
     }
-  if (candidates.empty()) {
-    r.note = "no correction grid fits the residuals smoothly enough";
-    return;
-  }
+  if (candidates.empty()) return choice;
   double best = std::numeric_limits<double>::infinity();
   for (const Candidate& c : candidates) best = std::min(best, c.check_max);
   // The smallest grid within 5% (or 1e-4 px) of the best at the check samples.
   const Candidate* chosen = nullptr;
   for (const Candidate& c : candidates)
     if (c.check_max <= best * 1.05 + 1e-4 && (!chosen || c.nodes < chosen->nodes)) chosen = &c;
+  choice.grid = chosen->grid;
+  choice.check_max = chosen->check_max;
+  return choice;
+}
+
+// Points with the grid's displacement taken out of their image positions:
+// what the RFM under the grid should give.
+FitPoints without_grid(const FitPoints& points, const CorrectionGrid& grid) {
+  RfmModel only;
+  only.correction_grid = grid;
+  FitPoints out = points;
+  for (FitPoint& p : out) {
+    double r = 0.0, c = 0.0;
+    if (rfm_from_image_pixel(only, p.row - kRpcToGdalPixelShift, p.col - kRpcToGdalPixelShift, r,
+                             c)) {
+      p.row = r + kRpcToGdalPixelShift;
+      p.col = c + kRpcToGdalPixelShift;
+    }
+  }
+  return out;
+}
+
+void fit_residual_grid(const SensorModel& sensor, const TerrainIndependentPoints& points,
+                       const FitOptions& fit, const RfmModel& plain, bool asked, bool with_inverse,
+                       ImageCorrectionResult& r) {
+  const GridSamples samples = grid_samples(sensor, points.layer_heights);
+  const GridChoice first = choose_grid(sensor, samples, plain);
+  if (!first.grid) {
+    r.note = "no correction grid fits the residuals smoothly enough";
+    return;
+  }
   // Auto adds a grid only where it pays: 10% less at the check samples.
-  const double needed = asked ? plain_max : 0.9 * plain_max;
-  if (!(chosen->check_max < needed)) {
+  const double needed = asked ? first.plain_max : 0.9 * first.plain_max;
+  if (!(first.check_max < needed)) {
     r.note = "a correction grid does not improve the check points (plain max " +
-             format_double(plain_max) + " px, with the grid " + format_double(chosen->check_max) +
-             " px): none is added";
+             format_double(first.plain_max) + " px, with the grid " +
+             format_double(first.check_max) + " px): none is added";
     return;
   }
   RfmModel model = plain;
-  model.correction_grid = fit_grid(samples, chosen->row_segments, chosen->col_segments, w, h);
+  model.correction_grid = first.grid;
+  // The plain RFM has absorbed part of what the grid carries: a second pass
+  // refits the RFM to the points without the grid's displacement, then the
+  // grid to the new RFM's residuals (each solved alone, as the paper
+  // advises); kept when it leaves less at the check samples.
+  const FitPoints control = without_grid(points.control, *first.grid);
+  const FitPoints check = without_grid(points.check, *first.grid);
+  RfmModel refit;
+  const VariantReport v = fit_and_evaluate(control, check, fit, &refit);
+  bool second_pass = false;
+  if (v.fitted) {
+    const GridChoice second = choose_grid(sensor, samples, refit);
+    if (second.grid && second.check_max < first.check_max) {
+      refit.correction_grid = second.grid;
+      model = std::move(refit);
+      second_pass = true;
+      r.err_rand = err_rand_from_check(v.check);
+    }
+  }
+  if (with_inverse)
+    r.inverse = fit_inverse_rfm(second_pass ? control : points.control, fit).inverse;
   r.grid_rows = model.correction_grid->rows;
   r.grid_cols = model.correction_grid->cols;
   r.model = std::move(model);
@@ -329,8 +443,10 @@ void add_stats(nlohmann::ordered_json& j, const char* key, const CorrectionAccur
 
 std::string stats_line(const CorrectionAccuracy& a) {
   std::ostringstream o;
-  o << "RMS row " << format_double(a.row_px.rms) << " col " << format_double(a.col_px.rms)
-    << ", max " << format_double(a.max_px) << " px (" << a.points << " points)";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "RMS row %.3g col %.3g, max %.3g px (%zu points)", a.row_px.rms,
+                a.col_px.rms, a.max_px, a.points);
+  o << buf;
   return o.str();
 }
 
@@ -356,9 +472,8 @@ ImageCorrectionResult fit_image_correction(const SensorModel& sensor,
                       sensor.type() + (camera ? " without distortion" : ""));
     fit_distortion(*camera, points, fit, with_inverse, r);
   } else if (resolved == ImageCorrectionMode::Grid) {
-    fit_residual_grid(sensor, points, plain, mode == ImageCorrectionMode::Grid, r);
-    if (with_inverse && r.applied == ImageCorrectionMode::Grid)
-      r.inverse = fit_inverse_rfm(points.control, fit).inverse;
+    fit_residual_grid(sensor, points, fit, plain, mode == ImageCorrectionMode::Grid, with_inverse,
+                      r);
   } else if (mode == ImageCorrectionMode::Auto) {
     r.note = "no image-space correction for a " + std::string(sensor.type()) + " model";
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "fit/output_checks.hpp"
@@ -14,7 +15,6 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/metres_per_degree.hpp"
-#include "rfm/util/number_text.hpp"
 
 namespace rfm {
 namespace {
@@ -240,12 +240,15 @@ SensorFitResult run_sensor_fit(const SensorFitOptions& o) {
       result.warnings.push_back(title + ": " + w);
     if (image.corrected_model)
       for (const std::string& out : image.outputs)
-        if (format_for_destination(out) != ModelFormat::Json)
-          result.warnings.push_back(
-              title + ": " + out + " holds the plain RFM (check points: max " +
-              format_double(image.correction.plain_check.max_px) + " px; with the image-space " +
-              "correction " + format_double(image.correction.corrected_check.max_px) +
-              " px): this format cannot hold the correction; write .json for it");
+        if (format_for_destination(out) != ModelFormat::Json) {
+          char errors[128];
+          std::snprintf(
+              errors, sizeof errors, "check points: max %.3g px; with the correction %.3g",
+              image.correction.plain_check.max_px, image.correction.corrected_check.max_px);
+          result.warnings.push_back(title + ": " + out + " holds the plain RFM (" + errors +
+                                    " px): this format cannot hold the image-space correction; "
+                                    "write .json for it");
+        }
   }
   return result;
 }

@@ -8,7 +8,9 @@
 // * grid: the RFM is fitted first; then a correction grid
 //   (RfmModel::correction_grid) to its residuals on a dense image grid at
 //   the layers' heights, its resolution chosen by the residuals at
-//   independent check points (another grid at heights between the layers).
+//   independent check points (another grid at heights between the layers);
+//   a second pass refits the RFM to the points without the grid's
+//   displacement and the grid to its residuals (each alone, never jointly).
 // The report gives the plain and the corrected model's accuracy at the
 // control and the check points.
 #pragma once
