@@ -68,6 +68,15 @@ TEST(BrownConradyDistortion, InverseToOneNanopixel) {
               worst);
   EXPECT_GT(largest, 10.0);
   EXPECT_LT(worst, 1e-9);
+  // Inside the image the distortion is unfolded; three focal lengths out
+  // the polynomial has turned back (k3 < 0) and the point has no image.
+  EXPECT_TRUE(distortion_unfolded(d, 0.0, 0.0));
+  EXPECT_FALSE(distortion_unfolded(d, d.principal_row, d.principal_col + 3.0 * d.scale_col));
+  RfmModel folded;
+  folded.distortion = d;
+  double fr = 0, fc = 0;
+  EXPECT_FALSE(
+      image_from_rfm_pixel(folded, d.principal_row, d.principal_col + 3.0 * d.scale_col, fr, fc));
   // The formula at one point, by hand: x = 0.5, y = -0.25.
   double dr = 0, dc = 0;
   d.distort(d.principal_row - 0.25 * d.scale_row, d.principal_col + 0.5 * d.scale_col, dr, dc);
@@ -350,10 +359,17 @@ double ortho_vs_rigorous(const std::string& ortho, const SensorModel& cam, doubl
     }
   const std::vector<CartesianPoint> xyz = from_wgs84_geographic(cam.crs(), geo);
   double worst = 0.0;
+  std::size_t off = 0;
   for (std::size_t i = 0; i < xyz.size(); ++i) {
     const ImagePoint p = cam.ground_to_image(xyz[i]);
-    worst = std::max(worst, std::hypot(p.col - a[index[i]], p.row - b[index[i]]));
+    const double d = std::hypot(p.col - a[index[i]], p.row - b[index[i]]);
+    if (d > 0.02 && off++ < 5)
+      std::printf("  off by %.3f px at ortho pixel %zu, %zu (source %.2f, %.2f)\n", d,
+                  index[i] % static_cast<std::size_t>(w), index[i] / static_cast<std::size_t>(w),
+                  a[index[i]], b[index[i]]);
+    worst = std::max(worst, d);
   }
+  if (off) std::printf("  %zu pixels off by more than 0.02 px\n", off);
   *compared = xyz.size();
   return worst;
 }
@@ -514,7 +530,14 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
   const std::string ortho = test::kCli + " ortho '" + image + "' --model '" + model +
                             "' --height " + h + " -r bilinear -q ";
   ASSERT_EQ(test::run_command(ortho + "'" + dir.file("o.tif") + "'", &out), 0) << out;
-  ASSERT_EQ(test::run_command(ortho + "-of VRT '" + dir.file("o.vrt") + "'", &out), 0) << out;
+  // XSCALE/YSCALE = 1: GDAL's warper estimates the scale per block of a
+  // warped VRT and widens the bilinear kernel where the lens compresses the
+  // image (corners), which smooths the values there; the GeoTIFF's one chunk
+  // averages to scale 1. Fixed, both sample the same positions.
+  ASSERT_EQ(test::run_command(
+                ortho + "-wo XSCALE=1 -wo YSCALE=1 -of VRT '" + dir.file("o.vrt") + "'", &out),
+            0)
+      << out;
   const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
   ASSERT_EQ(test::run_command(env + "gdalinfo -checksum '" + dir.file("o.vrt") + "'", &out), 0)
       << out;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "rfm/model/image_correction.hpp"
+
 namespace rfm {
 
 namespace {
@@ -26,6 +28,29 @@ Normalized evaluate(const BrownConradyDistortion& d, double x, double y) {
   return n;
 }
 
+// Whether the radial part r (1 + k1 r^2 + k2 r^4 + k3 r^6) still grows at
+// every radius up to r^2 = u: its derivative g(u) = 1 + 3 k1 u + 5 k2 u^2 +
+// 7 k3 u^3 (g(0) = 1) stays positive on [0, u] when it is positive at u and
+// at the extrema of g inside (roots of g' = 3 k1 + 10 k2 u + 21 k3 u^2).
+bool radial_unfolded(const BrownConradyDistortion& d, double u) {
+  auto g = [&](double v) { return 1.0 + v * (3.0 * d.k1 + v * (5.0 * d.k2 + v * 7.0 * d.k3)); };
+  if (!(g(u) > 0.0)) return false;
+  const double a = 21.0 * d.k3, b = 10.0 * d.k2, c = 3.0 * d.k1;
+  if (a == 0.0) {
+    if (b != 0.0) {
+      const double v = -c / b;
+      if (v > 0.0 && v < u && !(g(v) > 0.0)) return false;
+    }
+    return true;
+  }
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return true;
+  const double s = std::sqrt(disc);
+  for (double v : {(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)})
+    if (v > 0.0 && v < u && !(g(v) > 0.0)) return false;
+  return true;
+}
+
 }  // namespace
 
 void BrownConradyDistortion::distort(double row, double col, double& drow, double& dcol) const {
@@ -33,6 +58,12 @@ void BrownConradyDistortion::distort(double row, double col, double& drow, doubl
   const Normalized n = evaluate(*this, x, y);
   dcol = principal_col + scale_col * n.xd;
   drow = principal_row + scale_row * n.yd;
+}
+
+bool distortion_unfolded(const BrownConradyDistortion& d, double row, double col) {
+  const double x = (col - d.principal_col) / d.scale_col, y = (row - d.principal_row) / d.scale_row;
+  const Normalized n = evaluate(d, x, y);
+  return n.jxx * n.jyy - n.jxy * n.jyx > 0.0 && radial_unfolded(d, x * x + y * y);
 }
 
 bool BrownConradyDistortion::undistort(double drow, double dcol, double& row, double& col) const {
@@ -45,7 +76,8 @@ bool BrownConradyDistortion::undistort(double drow, double dcol, double& row, do
     if (std::fabs(fx) * scale_col <= 1e-10 && std::fabs(fy) * scale_row <= 1e-10) {
       col = principal_col + scale_col * x;
       row = principal_row + scale_row * y;
-      return true;
+      // A solution beyond the fold is not the camera's.
+      return radial_unfolded(*this, x * x + y * y);
     }
     const double det = n.jxx * n.jyy - n.jxy * n.jyx;
     if (!(det > 0.0)) return false;  // folded over: no unique inverse here

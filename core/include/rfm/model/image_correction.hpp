@@ -20,6 +20,13 @@
 
 namespace rfm {
 
+/// Whether the distortion is defined at the ideal point (row, col): its
+/// Jacobian is positive and the radial part still grows at every radius up
+/// to the point's. Beyond that fold (e.g. k3 < 0 far outside the image) the
+/// polynomial turns back and would image points far outside the view a
+/// second time; the corrected model has no image point there.
+bool distortion_unfolded(const BrownConradyDistortion& d, double row, double col);
+
 /// Whether the model has any part of C (affine, distortion, grid).
 bool has_image_correction(const RfmModel& model);
 
