@@ -37,9 +37,10 @@ double thread_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// A lens distortion about the image centre and a 128 x 8 node grid: the
-// work of the corrected model, whatever the values.
-rfm::RfmModel corrected(rfm::RfmModel m) {
+// A lens distortion about the image centre and/or a 515 x 7 node grid (the
+// size of the WorldView-1 fit): the work of the corrected model, whatever
+// the values.
+rfm::RfmModel corrected(rfm::RfmModel m, bool distortion, bool grid) {
   const rfm::ImageBox b = m.image_domain();
   const double w = b.max_col - b.min_col, h = b.max_row - b.min_row;
   rfm::BrownConradyDistortion d;
@@ -51,17 +52,18 @@ rfm::RfmModel corrected(rfm::RfmModel m) {
   d.k3 = -0.026;
   d.p1 = 7e-4;
   d.p2 = 2.6e-4;
-  m.distortion = d;
+  if (distortion) m.distortion = d;
+  if (!grid) return m;
   rfm::CorrectionGrid g;
-  g.rows = 128;
-  g.cols = 8;
-  g.row_spacing = h / 125.0;
-  g.col_spacing = w / 5.0;
+  g.rows = 515;
+  g.cols = 7;
+  g.row_spacing = h / 512.0;
+  g.col_spacing = w / 4.0;
   g.row_origin = b.min_row - g.row_spacing;
   g.col_origin = b.min_col - g.col_spacing;
   for (int i = 0; i < g.rows * g.cols; ++i) {
-    g.d_row.push_back(0.1 * std::sin(0.37 * i));
-    g.d_col.push_back(0.1 * std::cos(0.21 * i));
+    g.d_row.push_back(0.01 * std::sin(0.37 * i));
+    g.d_col.push_back(0.01 * std::cos(0.21 * i));
   }
   m.correction_grid = g;
   return m;
@@ -71,11 +73,10 @@ rfm::RfmModel corrected(rfm::RfmModel m) {
 
 int main(int argc, char** argv) {
   GDALAllRegister();
-  const std::string path = argc > 1 ? argv[1] : default_dataset();
+  const std::string path = argc > 1 && argv[1][0] ? argv[1] : default_dataset();
   const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1000000;
   const rfm::RfmModel plain = rfm::read_model(path);
   const rfm::RfmTransformer a(plain, {});
-  const rfm::RfmTransformer b(corrected(plain), {});
 
   const rfm::GroundBox dom = plain.ground_domain();
   std::mt19937_64 rng(12345);
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
   std::vector<double> x(n), y(n), z(n);
   std::vector<int> ok(n);
   // The constant height is 0; each point's height travels in z (GDAL's
-  // extra height), as in a warp over a DEM-less constant.
+  // extra height).
   auto run = [&](const rfm::RfmTransformer& t) {
     x = lon;
     y = lat;
@@ -98,25 +99,36 @@ int main(int argc, char** argv) {
     t.transform(true, n, x.data(), y.data(), z.data(), ok.data());
     return thread_seconds() - t0;
   };
-  std::printf("dataset: %s\npoints: %zu, single thread, interleaved plain/corrected pairs\n",
-              path.c_str(), n);
-  std::vector<double> ratios, ta, tb;
-  run(a);
-  run(b);  // warm-up
-  for (int pair = 0; pair < 7; ++pair) {
-    const double pa = run(a);
-    const double pb = run(b);
-    ta.push_back(pa);
-    tb.push_back(pb);
-    ratios.push_back(pb / pa);
+  std::printf(
+      "dataset: %s\npoints: %zu, single thread, 7 interleaved pairs plain/corrected, "
+      "thread CPU time\n",
+      path.c_str(), n);
+  const struct {
+    const char* name;
+    bool distortion, grid;
+  } variants[] = {{"distortion", true, false},
+                  {"grid 515 x 7", false, true},
+                  {"distortion + grid", true, true}};
+  for (const auto& v : variants) {
+    const rfm::RfmTransformer b(corrected(plain, v.distortion, v.grid), {});
+    std::vector<double> ratios, ta, tb;
+    run(a);
+    run(b);  // warm-up
+    for (int pair = 0; pair < 7; ++pair) {
+      const double pa = run(a);
+      const double pb = run(b);
+      ta.push_back(pa);
+      tb.push_back(pb);
+      ratios.push_back(pb / pa);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    std::sort(ta.begin(), ta.end());
+    std::sort(tb.begin(), tb.end());
+    const double per = 1e9 / static_cast<double>(n);
+    std::printf(
+        "ground -> image %-18s plain %.1f ns/point, corrected %.1f ns/point; ratio "
+        "min %.2f median %.2f max %.2f\n",
+        v.name, ta[3] * per, tb[3] * per, ratios.front(), ratios[ratios.size() / 2], ratios.back());
   }
-  std::sort(ratios.begin(), ratios.end());
-  std::sort(ta.begin(), ta.end());
-  std::sort(tb.begin(), tb.end());
-  const double per = 1e9 / static_cast<double>(n);
-  std::printf("ground -> image, plain RFM:             median %.1f ns/point\n", ta[3] * per);
-  std::printf("ground -> image, distortion + grid:     median %.1f ns/point\n", tb[3] * per);
-  std::printf("ratio corrected / plain: min %.2f median %.2f max %.2f\n", ratios.front(),
-              ratios[ratios.size() / 2], ratios.back());
   return 0;
 }

@@ -61,8 +61,16 @@ void BrownConradyDistortion::distort(double row, double col, double& drow, doubl
 }
 
 bool distortion_unfolded(const BrownConradyDistortion& d, double row, double col) {
+  double drow = 0.0, dcol = 0.0;
+  return distort_unfolded(d, row, col, drow, dcol);
+}
+
+bool distort_unfolded(const BrownConradyDistortion& d, double row, double col, double& drow,
+                      double& dcol) {
   const double x = (col - d.principal_col) / d.scale_col, y = (row - d.principal_row) / d.scale_row;
   const Normalized n = evaluate(d, x, y);
+  dcol = d.principal_col + d.scale_col * n.xd;
+  drow = d.principal_row + d.scale_row * n.yd;
   return n.jxx * n.jyy - n.jxy * n.jyx > 0.0 && radial_unfolded(d, x * x + y * y);
 }
 

@@ -25,6 +25,13 @@ void CorrectionGrid::displacement(double row, double col, double& drow, double& 
   double rw[4], cw[4];
   axis_weights((row - row_origin) / row_spacing, rows, ri, rw);
   axis_weights((col - col_origin) / col_spacing, cols, ci, cw);
+  if (cols == 1) {  // a function of the row only
+    drow =
+        rw[0] * d_row[ri[0]] + rw[1] * d_row[ri[1]] + rw[2] * d_row[ri[2]] + rw[3] * d_row[ri[3]];
+    dcol =
+        rw[0] * d_col[ri[0]] + rw[1] * d_col[ri[1]] + rw[2] * d_col[ri[2]] + rw[3] * d_col[ri[3]];
+    return;
+  }
   double a = 0.0, b = 0.0;
   for (int k = 0; k < 4; ++k) {
     const std::size_t base = static_cast<std::size_t>(ri[k]) * static_cast<std::size_t>(cols);

@@ -21,10 +21,7 @@ RfmModel without_image_correction(RfmModel m) {
 bool image_from_rfm_pixel(const RfmModel& m, double rfm_row, double rfm_col, double& row,
                           double& col) {
   double r = rfm_row, c = rfm_col;
-  if (m.distortion) {
-    if (!distortion_unfolded(*m.distortion, r, c)) return false;
-    m.distortion->distort(r, c, r, c);
-  }
+  if (m.distortion && !distort_unfolded(*m.distortion, r, c, r, c)) return false;
   if (m.correction_grid) {
     double dr = 0.0, dc = 0.0;
     m.correction_grid->displacement(r, c, dr, dc);

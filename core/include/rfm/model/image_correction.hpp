@@ -26,6 +26,10 @@ namespace rfm {
 /// polynomial turns back and would image points far outside the view a
 /// second time; the corrected model has no image point there.
 bool distortion_unfolded(const BrownConradyDistortion& d, double row, double col);
+/// distort() where distortion_unfolded(); false (the output unspecified)
+/// beyond the fold.
+bool distort_unfolded(const BrownConradyDistortion& d, double row, double col, double& drow,
+                      double& dcol);
 
 /// Whether the model has any part of C (affine, distortion, grid).
 bool has_image_correction(const RfmModel& model);
