@@ -2,6 +2,8 @@
 set(RFM_MODEL_SOURCES
   src/model/brown_conrady_distortion.cpp
   src/model/correction_grid.cpp
+  src/model/footprint.cpp
+  src/model/footprint_geojson.cpp
   src/model/ground_to_image.cpp
   src/model/image_correction.cpp
   src/model/image_to_ground.cpp
@@ -11,6 +13,7 @@ set(RFM_MODEL_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_MODEL_PRIVATE_HEADERS
+  src/model/easting_frame.hpp
   src/model/simd.hpp
 )
 # The public API of model: installed.
@@ -20,6 +23,8 @@ set(RFM_MODEL_HEADERS
   include/rfm/model/brown_conrady_distortion.hpp
   include/rfm/model/correction_grid.hpp
   include/rfm/model/fit_point.hpp
+  include/rfm/model/footprint.hpp
+  include/rfm/model/footprint_geojson.hpp
   include/rfm/model/ground_to_image.hpp
   include/rfm/model/image_correction.hpp
   include/rfm/model/image_to_ground.hpp
