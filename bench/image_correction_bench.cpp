@@ -4,9 +4,10 @@
 // the same arrays, interleaved A B A B ... (7 pairs).
 //
 //   cmake --build build --target image_correction_bench
-//   build/bench/image_correction_bench [rpc_dataset] [points]
+//   cd build && bench/image_correction_bench [rpc_dataset|""] [points] [scanlines]
 //
-// Default dataset: ../shared/data/rpc/shareloc/wv3_20.NTF; 1000000 points.
+// Default dataset: ../shared/data/rpc/shareloc/wv3_20.NTF; 1000000 points in
+// random order, or with "scanlines" in the order of an output grid's rows.
 // It prints the time per point of each and the ratio corrected / plain
 // (min, median, max over the pairs). Times are the thread's CPU time.
 #include <gdal.h>
@@ -78,13 +79,22 @@ int main(int argc, char** argv) {
   const rfm::RfmModel plain = rfm::read_model(path);
   const rfm::RfmTransformer a(plain, {});
 
+  // Two orders of the same kind of points over the model's domain: random
+  // (fixed seed), and scanlines of an output grid as GDAL's warper asks for
+  // them (west to east, north to south, a random height each).
   const rfm::GroundBox dom = plain.ground_domain();
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> ux(0.0, 1.0);
   std::vector<double> lon(n), lat(n), h(n);
+  const bool scanlines = argc > 3 && std::string(argv[3]) == "scanlines";
+  const std::size_t side = static_cast<std::size_t>(std::sqrt(static_cast<double>(n))) + 1;
   for (std::size_t i = 0; i < n; ++i) {
-    lon[i] = dom.min_lon + (dom.max_lon - dom.min_lon) * ux(rng);
-    lat[i] = dom.min_lat + (dom.max_lat - dom.min_lat) * ux(rng);
+    const double fx =
+        scanlines ? (static_cast<double>(i % side) + 0.5) / static_cast<double>(side) : ux(rng);
+    const double fy =
+        scanlines ? (static_cast<double>(i / side) + 0.5) / static_cast<double>(side) : ux(rng);
+    lon[i] = dom.min_lon + (dom.max_lon - dom.min_lon) * fx;
+    lat[i] = dom.max_lat - (dom.max_lat - dom.min_lat) * fy;
     h[i] = dom.min_height + (dom.max_height - dom.min_height) * ux(rng);
   }
   std::vector<double> x(n), y(n), z(n);
@@ -100,9 +110,9 @@ int main(int argc, char** argv) {
     return thread_seconds() - t0;
   };
   std::printf(
-      "dataset: %s\npoints: %zu, single thread, 7 interleaved pairs plain/corrected, "
+      "dataset: %s\npoints: %zu (%s), single thread, 7 interleaved pairs plain/corrected, "
       "thread CPU time\n",
-      path.c_str(), n);
+      path.c_str(), n, scanlines ? "scanline order" : "random order");
   const struct {
     const char* name;
     bool distortion, grid;
