@@ -6,30 +6,67 @@
 
 namespace rfm {
 
-void CorrectionGrid::axis_weights(double s, int n, int index[4], double weight[4]) {
+namespace {
+
+// floor() of a bounded value without the library call.
+inline int floor_int(double s) {
+  const int i = static_cast<int>(s);
+  return s < i ? i - 1 : i;
+}
+
+// The lattice position's cell and the four uniform cubic B-spline weights.
+inline int cell_weights(double s, int n, double weight[4]) {
   // Far outside the lattice every index clamps to the edge: bound s first so
-  // that floor() stays an int.
+  // that the cell stays an int.
   s = std::clamp(s, -4.0, static_cast<double>(n) + 4.0);
-  const double f = std::floor(s);
-  const double u = s - f, u2 = u * u, u3 = u2 * u;
-  const int i = static_cast<int>(f);
-  weight[0] = (1.0 - u) * (1.0 - u) * (1.0 - u) / 6.0;
-  weight[1] = (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0;
-  weight[2] = (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0;
-  weight[3] = u3 / 6.0;
+  const int i = floor_int(s);
+  const double u = s - i, u2 = u * u, u3 = u2 * u, v = 1.0 - u;
+  constexpr double kSixth = 1.0 / 6.0;
+  weight[0] = v * v * v * kSixth;
+  weight[1] = (3.0 * u3 - 6.0 * u2 + 4.0) * kSixth;
+  weight[2] = (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) * kSixth;
+  weight[3] = u3 * kSixth;
+  return i;
+}
+
+}  // namespace
+
+void CorrectionGrid::axis_weights(double s, int n, int index[4], double weight[4]) {
+  const int i = cell_weights(s, n, weight);
   for (int k = 0; k < 4; ++k) index[k] = std::clamp(i - 1 + k, 0, n - 1);
 }
 
 void CorrectionGrid::displacement(double row, double col, double& drow, double& dcol) const {
-  int ri[4], ci[4];
   double rw[4], cw[4];
-  axis_weights((row - row_origin) / row_spacing, rows, ri, rw);
-  axis_weights((col - col_origin) / col_spacing, cols, ci, cw);
+  const int i = cell_weights((row - row_origin) / row_spacing, rows, rw);
+  const int j = cell_weights((col - col_origin) / col_spacing, cols, cw);
+  const double* pr = d_row.data();
+  const double* pc = d_col.data();
+  if (i >= 1 && i + 2 < rows && j >= 1 && j + 2 < cols) {
+    // Inside the lattice: 4 x 4 coefficients from (i - 1, j - 1), no clamping.
+    const std::size_t stride = static_cast<std::size_t>(cols);
+    std::size_t at = static_cast<std::size_t>(i - 1) * stride + static_cast<std::size_t>(j - 1);
+    double a = 0.0, b = 0.0;
+    for (int k = 0; k < 4; ++k, at += stride) {
+      const double ra =
+          cw[0] * pr[at] + cw[1] * pr[at + 1] + cw[2] * pr[at + 2] + cw[3] * pr[at + 3];
+      const double rb =
+          cw[0] * pc[at] + cw[1] * pc[at + 1] + cw[2] * pc[at + 2] + cw[3] * pc[at + 3];
+      a += rw[k] * ra;
+      b += rw[k] * rb;
+    }
+    drow = a;
+    dcol = b;
+    return;
+  }
+  int ri[4], ci[4];
+  for (int k = 0; k < 4; ++k) {
+    ri[k] = std::clamp(i - 1 + k, 0, rows - 1);
+    ci[k] = std::clamp(j - 1 + k, 0, cols - 1);
+  }
   if (cols == 1) {  // a function of the row only
-    drow =
-        rw[0] * d_row[ri[0]] + rw[1] * d_row[ri[1]] + rw[2] * d_row[ri[2]] + rw[3] * d_row[ri[3]];
-    dcol =
-        rw[0] * d_col[ri[0]] + rw[1] * d_col[ri[1]] + rw[2] * d_col[ri[2]] + rw[3] * d_col[ri[3]];
+    drow = rw[0] * pr[ri[0]] + rw[1] * pr[ri[1]] + rw[2] * pr[ri[2]] + rw[3] * pr[ri[3]];
+    dcol = rw[0] * pc[ri[0]] + rw[1] * pc[ri[1]] + rw[2] * pc[ri[2]] + rw[3] * pc[ri[3]];
     return;
   }
   double a = 0.0, b = 0.0;
@@ -37,8 +74,8 @@ void CorrectionGrid::displacement(double row, double col, double& drow, double& 
     const std::size_t base = static_cast<std::size_t>(ri[k]) * static_cast<std::size_t>(cols);
     double ra = 0.0, rb = 0.0;
     for (int l = 0; l < 4; ++l) {
-      ra += cw[l] * d_row[base + static_cast<std::size_t>(ci[l])];
-      rb += cw[l] * d_col[base + static_cast<std::size_t>(ci[l])];
+      ra += cw[l] * pr[base + static_cast<std::size_t>(ci[l])];
+      rb += cw[l] * pc[base + static_cast<std::size_t>(ci[l])];
     }
     a += rw[k] * ra;
     b += rw[k] * rb;
