@@ -34,3 +34,5 @@ echo "|---|---|---|---|---|---|"
 "$here/dem_memory_row.sh" "$build"
 "$build/bench/image_correction_bench" "$here/../../shared/data/rpc/shareloc/wv3_20.NTF" 1000000 scanlines | sed -n 's/^ground -> image \(.*\)$/| ground -> image with image correction: \1 |/p'
 # Fit rows: one line per script, like the rows above.
+# The Python module against GDAL's Python transformer and rpcm (several lines).
+"$here/python_bench.sh" "$build"

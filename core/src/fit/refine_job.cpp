@@ -9,13 +9,10 @@
 namespace rfm {
 
 RefineJobResult run_refine_job(const RefineJobOptions& o) {
-  if (o.outputs.empty() && !o.attach_image)
-    throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineJobOptions.outputs"),
-                "give an output and/or an image to attach the model to");
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 
-  const RfmModel source = read_model(o.source_path);
+  const RfmModel source = o.source ? *o.source : read_model(o.source_path);
   // The refinement works on the plain RFM's output; a lens distortion or a
   // correction grid lies between it and the image (image_correction.hpp).
   if (source.distortion || source.correction_grid)
