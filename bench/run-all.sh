@@ -32,6 +32,7 @@ echo "|---|---|---|---|---|---|"
 "$here/inverse_row.sh" 1000 "$build" "$pairs"
 "$here/inverse_row.sh" 1000000 "$build" "$pairs"
 "$here/dem_memory_row.sh" "$build"
+"$build/bench/image_correction_bench" "$here/../../shared/data/rpc/shareloc/wv3_20.NTF" 1000000 scanlines | sed -n 's/^ground -> image \(.*\)$/| ground -> image with image correction: \1 |/p'
 # Fit rows: one line per script, like the rows above.
 # The Python module against GDAL's Python transformer and rpcm (several lines).
 "$here/python_bench.sh" "$build"

@@ -30,11 +30,11 @@ const CommandSpec& ortho_spec() {
       "ortho",
       {"IMAGE OUT [--model MODEL] (--dem DEM | --height H) [options]"},
       "Orthorectifies IMAGE with MODEL (default: the RPC GDAL finds for IMAGE) onto a north-up\n"
-      "grid. Any model rfm reads works, including the affine-corrected RFM (JSON\n"
-      "\"affine_correction\"). -of VRT writes a warped VRT: with GDAL's own RPC transformer\n"
-      "for a plain RPC00B model (it opens everywhere), else with the plugin gdal_RFM.so's\n"
-      "(docs/plugin.md). Options shared with gdalwarp mean what they mean there.\n"
-      "IMAGE, MODEL and DEM may be GDAL virtual files\n"
+      "grid. Any model rfm reads works, including the image-space-corrected RFM (JSON\n"
+      "\"affine_correction\", \"distortion\", \"correction_grid\"). -of VRT writes a warped\n"
+      "VRT: with GDAL's own RPC transformer for a plain RPC00B model (it opens everywhere),\n"
+      "else with the plugin gdal_RFM.so's (docs/plugin.md). Options shared with gdalwarp mean\n"
+      "what they mean there. IMAGE, MODEL and DEM may be GDAL virtual files\n"
       "(/vsizip/, /vsicurl/, ...); --model - reads the model from standard input.",
       {{"Options",
         {text({"--model"}, "MODEL", "model file (RPB, _RPC.TXT, DIMAP, JSON, ...)"),

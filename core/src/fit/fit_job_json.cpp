@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "rfm/fit/image_correction_fit.hpp"
 #include "rfm/util/json_text.hpp"
 #include "rfm/util/number_text.hpp"
 
@@ -29,6 +30,7 @@ std::string sensor_fit_image_json(const SensorFitImage& image) {
      << (image.inverse_check ? "{\"rms\": " + format_double(image.inverse_check->rms_m) +
                                    ", \"max\": " + format_double(image.inverse_check->max_m) + "}"
                              : std::string("null"))
+     << ",\n\"image_correction\": " << format_image_correction_json(image.correction)
      << ",\n\"report\": " << image.report_json << "}";
   return os.str();
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model/easting_frame.hpp"
+#include "rfm/model/image_correction.hpp"
 
 namespace rfm {
 
@@ -26,12 +27,13 @@ std::vector<Footprint> image_footprint(const RfmModel& model, const ImageBox& im
     f.image = corners;
     for (int c = 0; c < 4; ++c) {
       ImagePoint rfm_pixel = corners[c];
-      if (model.affine_correction) {
-        // True image -> RFM pixel, in the RPC00B convention of the correction.
+      if (has_image_correction(model)) {
+        // True image -> RFM pixel (the inverse of the image-space
+        // correction), in the RPC00B convention of the correction.
         double r = 0.0, col = 0.0;
-        model.affine_correction->to_rfm(corners[c].row - kRpcToGdalPixelShift,
-                                        corners[c].col - kRpcToGdalPixelShift, r, col);
-        rfm_pixel = {col + kRpcToGdalPixelShift, r + kRpcToGdalPixelShift};
+        if (rfm_from_image_pixel(model, corners[c].row - kRpcToGdalPixelShift,
+                                 corners[c].col - kRpcToGdalPixelShift, r, col))
+          rfm_pixel = {col + kRpcToGdalPixelShift, r + kRpcToGdalPixelShift};
       }
       const InverseResult r = inverse.solve(rfm_pixel, h);
       f.ground[c] = r.ground;
