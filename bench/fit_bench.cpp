@@ -1,16 +1,20 @@
-// Fit time and check accuracy of rfm's RFM fit, on the terrain-independent
-// points of a rigorous model; writes the same points as CSV so that
-// bench/fit_vs_rpcfit.sh can give them to rpcfit (PyPI) side by side.
+// rfm's side of bench/fit-vs-peers.py: writes the terrain-independent points
+// of a rigorous model as CSV (the same files go to every tool), and times
+// rfm's RFM fit on them.
 //
-//   fit_bench MODEL.json MIN_H MAX_H GRID LAYERS CHECK_GRID OUT_PREFIX
+//   fit_bench points MODEL.json MIN_H MAX_H GRID LAYERS CHECK_GRID PREFIX
+//   fit_bench fit PREFIX REGULARIZATION REPEATS
 //
-// Prints one JSON object per fit on stdout.
+// `fit` prints one JSON object: the median time of REPEATS fits (order 3,
+// separate denominators, the given regularization), the time of reading the
+// points (set-up), the check error and the solver's diagnostics.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "rfm/fit/rfm_fit.hpp"
 #include "rfm/fit/terrain_independent_points.hpp"
@@ -19,6 +23,12 @@
 #include "rfm/util/error.hpp"
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 void write_csv(const std::string& path, const rfm::FitPoints& pts) {
   FILE* f = std::fopen(path.c_str(), "w");
@@ -29,16 +39,50 @@ void write_csv(const std::string& path, const rfm::FitPoints& pts) {
   std::fclose(f);
 }
 
-void run(const char* label, const rfm::FitPoints& control, const rfm::FitPoints& check,
-         rfm::FitOptions o, int repeats) {
-  double best = 1e300;
+rfm::FitPoints read_csv(const std::string& path) {
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) throw rfm::Error(rfm::ErrorKind::Io, path, "cannot read");
+  char header[256];
+  if (!std::fgets(header, sizeof header, f)) throw rfm::Error(rfm::ErrorKind::Io, path, "empty");
+  rfm::FitPoints pts;
+  rfm::FitPoint p;
+  while (std::fscanf(f, "%lf,%lf,%lf,%lf,%lf", &p.lon, &p.lat, &p.height, &p.col, &p.row) == 5)
+    pts.push_back(p);
+  std::fclose(f);
+  return pts;
+}
+
+int write_points(char** argv) {
+  const auto sensor = rfm::read_rigorous_model(argv[0]);
+  rfm::TerrainPointOptions tp;
+  tp.heights = rfm::HeightRange{std::atof(argv[1]), std::atof(argv[2])};
+  tp.control_grid = std::atoi(argv[3]);
+  tp.layers = std::atoi(argv[4]);
+  tp.check_grid = std::atoi(argv[5]);
+  const rfm::TerrainIndependentPoints pts = rfm::make_terrain_independent_points(*sensor, tp);
+  const std::string prefix = argv[6];
+  write_csv(prefix + "_control.csv", pts.control);
+  write_csv(prefix + "_check.csv", pts.check);
+  return 0;
+}
+
+int time_fit(char** argv) {
+  const std::string prefix = argv[0];
+  rfm::FitOptions o;  // order 3, separate denominators
+  o.regularization = rfm::regularization_from_string(argv[1]);
+  const int repeats = std::max(1, std::atoi(argv[2]));
+  const Clock::time_point s0 = Clock::now();
+  const rfm::FitPoints control = read_csv(prefix + "_control.csv");
+  const rfm::FitPoints check = read_csv(prefix + "_check.csv");
+  const double setup = seconds_since(s0);
+  std::vector<double> times;
   rfm::FitResult fit;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Clock::time_point t0 = Clock::now();
     fit = rfm::fit_rfm(control, o);
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+    times.push_back(seconds_since(t0));
   }
+  std::sort(times.begin(), times.end());
   double s2 = 0.0, mx = 0.0;
   for (const rfm::FitPoint& p : check) {
     const rfm::ImagePoint q = rfm::ground_to_image(fit.model, {p.lon, p.lat, p.height});
@@ -49,41 +93,27 @@ void run(const char* label, const rfm::FitPoints& control, const rfm::FitPoints&
   const double rms = std::sqrt(s2 / (2.0 * static_cast<double>(check.size())));
   std::printf(
       "{\"tool\": \"rfm\", \"variant\": \"%s\", \"control\": %zu, \"check\": %zu, "
-      "\"time_s\": %.6g, \"check_rms_px\": %.6g, \"check_max_px\": %.6g, \"lambda\": %.3g, "
-      "\"iterations\": %d}\n",
-      label, control.size(), check.size(), best, rms, mx, fit.diagnostics.max_lambda(),
+      "\"time_s\": %.6g, \"setup_s\": %.6g, \"check_rms_px\": %.6g, \"check_max_px\": %.6g, "
+      "\"lambda\": %.3g, \"condition\": %.3g, \"iterations\": %d}\n",
+      argv[1], control.size(), check.size(), times[times.size() / 2], setup, rms, mx,
+      fit.diagnostics.max_lambda(), fit.diagnostics.max_condition_number(),
       fit.diagnostics.max_iterations());
-  std::fflush(stdout);
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 8) {
-    std::fprintf(stderr,
-                 "usage: fit_bench MODEL.json MIN_H MAX_H GRID LAYERS CHECK_GRID OUT_PREFIX\n");
-    return 2;
-  }
+  const std::string mode = argc > 1 ? argv[1] : "";
   try {
-    const auto sensor = rfm::read_rigorous_model(argv[1]);
-    rfm::TerrainPointOptions tp;
-    tp.heights = rfm::HeightRange{std::atof(argv[2]), std::atof(argv[3])};
-    tp.control_grid = std::atoi(argv[4]);
-    tp.layers = std::atoi(argv[5]);
-    tp.check_grid = std::atoi(argv[6]);
-    const rfm::TerrainIndependentPoints pts = rfm::make_terrain_independent_points(*sensor, tp);
-    const std::string prefix = argv[7];
-    write_csv(prefix + "_control.csv", pts.control);
-    write_csv(prefix + "_check.csv", pts.check);
-    const int repeats = pts.control.size() > 10000 ? 1 : 5;
-    rfm::FitOptions o;  // order 3, separate denominators
-    o.regularization = rfm::Regularization::automatic();
-    run("order 3 separate, auto (GCV)", pts.control, pts.check, o, repeats);
-    o.regularization = rfm::Regularization::none();
-    run("order 3 separate, none", pts.control, pts.check, o, repeats);
+    if (mode == "points" && argc == 9) return write_points(argv + 2);
+    if (mode == "fit" && argc == 5) return time_fit(argv + 2);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fit_bench: %s\n", e.what());
     return 1;
   }
-  return 0;
+  std::fprintf(stderr,
+               "usage: fit_bench points MODEL.json MIN_H MAX_H GRID LAYERS CHECK_GRID PREFIX\n"
+               "       fit_bench fit PREFIX none|auto|LAMBDA REPEATS\n");
+  return 2;
 }

@@ -16,6 +16,14 @@ foreach(concept IN LISTS RFM_CORE_CONCEPTS)
   list(APPEND RFM_CORE_HEADERS ${RFM_${var}_HEADERS})
 endforeach()
 
+# The x86-64-v3 copy of the least-squares kernels (picked at run time when
+# the CPU has AVX2 and FMA; see src/fit/least_squares_kernels.hpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND
+   CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/fit/least_squares_kernels_x86_64_v3.cpp
+                              PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3")
+endif()
+
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/rfm/version.hpp @ONLY)
 

@@ -167,21 +167,29 @@ class System {
   void build(bool gauss_newton) {
     const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
     const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
-    a_.setZero(equations(), cols_);
+    // Column by column (the design is column-major); with one axis every
+    // element is written, with two the off-diagonal blocks are 0.
+    if (na > 1)
+      a_.setZero(equations(), cols_);
+    else
+      a_.resize(equations(), cols_);
     b_.resize(equations());
     for (Eigen::Index q = 0; q < na; ++q) {
       const int ax = axes_[q];
       const Eigen::VectorXd& y = in_.target[ax];
       const Eigen::VectorXd& w = in_.weight[ax];
-      for (Eigen::Index i = 0; i < n_; ++i) {
-        const Eigen::Index row = q * n_ + i;
-        const double wd = w[i] / den_[i];
-        for (Eigen::Index j = 0; j < k; ++j) a_(row, q * k + j) = wd * in_.terms(i, num_terms_[j]);
-        const double yd = gauss_newton ? model_[q][i] : y[i];
-        for (std::size_t j = 0; j < den_terms_.size(); ++j)
-          a_(row, na * k + static_cast<Eigen::Index>(j)) = -wd * yd * in_.terms(i, den_terms_[j]);
-        b_[row] = gauss_newton ? w[i] * (y[i] - model_[q][i] + model_[q][i] / den_[i]) : wd * y[i];
-      }
+      const Eigen::VectorXd& yd = gauss_newton ? model_[q] : y;
+      wd_ = w.cwiseQuotient(den_);
+      for (Eigen::Index j = 0; j < k; ++j)
+        a_.col(q * k + j).segment(q * n_, n_) = wd_.cwiseProduct(in_.terms.col(num_terms_[j]));
+      wyd_ = -wd_.cwiseProduct(yd);
+      for (std::size_t j = 0; j < den_terms_.size(); ++j)
+        a_.col(na * k + static_cast<Eigen::Index>(j)).segment(q * n_, n_) =
+            wyd_.cwiseProduct(in_.terms.col(den_terms_[j]));
+      if (gauss_newton)
+        b_.segment(q * n_, n_) = w.cwiseProduct(y - model_[q] + model_[q].cwiseQuotient(den_));
+      else
+        b_.segment(q * n_, n_) = wd_.cwiseProduct(y);
     }
   }
 
@@ -227,6 +235,7 @@ class System {
   Eigen::Index n_ = 0, cols_ = 0;
   Eigen::MatrixXd a_;
   Eigen::VectorXd b_, x_, den_;
+  Eigen::VectorXd wd_, wyd_;  // per point w / B and -w y / B of the axis being built
   std::vector<Eigen::VectorXd> model_;
 };
 

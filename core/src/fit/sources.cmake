@@ -7,6 +7,8 @@ set(RFM_FIT_SOURCES
   src/fit/gcp_fit.cpp
   src/fit/gcp_fit_job.cpp
   src/fit/gcp_source.cpp
+  src/fit/least_squares_kernels.cpp
+  src/fit/least_squares_kernels_x86_64_v3.cpp
   src/fit/output_checks.cpp
   src/fit/rational_fit.cpp
   src/fit/refine_job.cpp
@@ -19,6 +21,9 @@ set(RFM_FIT_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_FIT_PRIVATE_HEADERS
+  src/fit/least_squares_kernels.hpp
+  src/fit/least_squares_kernels_impl.hpp
+  src/fit/least_squares_kernels_x86_64_v3.hpp
   src/fit/outlier_rejection.hpp
   src/fit/output_checks.hpp
   src/fit/rational_fit.hpp

@@ -1,5 +1,10 @@
-"""rpcfit (PyPI) on the points that fit_bench wrote: fit time and check
-accuracy, one JSON object per line (the peer of bench/fit_bench.cpp)."""
+"""rpcfit (PyPI) on the points bench/fit_bench wrote: the rpcfit side of
+bench/fit-vs-peers.py. Prints one JSON object: the median time of REPEATS
+fits (rpcfit's defaults: separate denominators, L-curve regularization), the
+time of reading the points (set-up) and the check error.
+
+    python rpcfit_peer.py PREFIX REPEATS
+"""
 import json
 import sys
 import time
@@ -14,21 +19,24 @@ def load(path):
 
 
 def main(prefix, repeats):
+    s0 = time.perf_counter()
     locs, target = load(prefix + "_control.csv")
     check_locs, check_target = load(prefix + "_check.csv")
-    best = float("inf")
+    setup = time.perf_counter() - s0
+    times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         rpc = rpc_fit.calibrate_rpc(target, locs, separate=True)
-        best = min(best, time.perf_counter() - t0)
+        times.append(time.perf_counter() - t0)
+    times.sort()
     col, row = rpc.projection(check_locs[:, 0], check_locs[:, 1], check_locs[:, 2])
     err = np.hstack([np.asarray(col).reshape(-1, 1) - check_target[:, :1],
                      np.asarray(row).reshape(-1, 1) - check_target[:, 1:2]])
-    print(json.dumps({"tool": "rpcfit", "variant": "separate, L-curve (defaults)",
-                      "control": len(locs), "check": len(check_locs), "time_s": best,
-                      "check_rms_px": float(np.sqrt(np.mean(err ** 2))),
+    print(json.dumps({"tool": "rpcfit", "variant": "defaults", "control": len(locs),
+                      "check": len(check_locs), "time_s": times[len(times) // 2],
+                      "setup_s": setup, "check_rms_px": float(np.sqrt(np.mean(err ** 2))),
                       "check_max_px": float(np.max(np.abs(err)))}))
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 1)
+    main(sys.argv[1], int(sys.argv[2]))
