@@ -41,10 +41,9 @@ std::vector<Point> load(const std::string& path) {
 
 // RPC00B term order (OTB's RPCParam documents the same order).
 double poly(const double* c, double x, double y, double z) {
-  const double t[20] = {1,         x,         y,         z,         x * y,     x * z,    y * z,
-                        x * x,     y * y,     z * z,     x * y * z, x * x * x, x * y * y,
-                        x * z * z, x * x * y, y * y * y, y * z * z, x * x * z, y * y * z,
-                        z * z * z};
+  const double t[20] = {1,         x,         y,         z,         x * y,     x * z,     y * z,
+                        x * x,     y * y,     z * z,     x * y * z, x * x * x, x * y * y, x * z * z,
+                        x * x * y, y * y * y, y * z * z, x * x * z, y * y * z, z * z * z};
   double s = 0.0;
   for (int i = 0; i < 20; ++i) s += c[i] * t[i];
   return s;
@@ -74,18 +73,20 @@ int main(int argc, char** argv) {
     gr[2] = p.h;
     gcps.emplace_back(img, gr);
   }
-  const double setup =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
   std::vector<double> times;
   otb::Projection::RPCParam rpc;
   double rms = 0.0;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     otb::RPCSolver::Solve(gcps, rms, rpc);
-    times.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(times.begin(), times.end());
+  // RPCSolver fits the image coordinates half a pixel lower (OTB's
+  // pixel-centre convention; GCPs here are GDAL corner-based): its model is
+  // judged after adding the half pixel back.
+  constexpr double kOtbShift = 0.5;
   double s2 = 0.0, mx = 0.0;
   for (const Point& p : check) {
     const double x = (p.lon - rpc.LonOffset) / rpc.LonScale;
@@ -93,9 +94,9 @@ int main(int argc, char** argv) {
     const double z = (p.h - rpc.HeightOffset) / rpc.HeightScale;
     const double row =
         rpc.LineOffset + rpc.LineScale * poly(rpc.LineNum, x, y, z) / poly(rpc.LineDen, x, y, z);
-    const double col = rpc.SampleOffset +
-                       rpc.SampleScale * poly(rpc.SampleNum, x, y, z) / poly(rpc.SampleDen, x, y, z);
-    const double dr = row - p.row, dc = col - p.col;
+    const double col = rpc.SampleOffset + rpc.SampleScale * poly(rpc.SampleNum, x, y, z) /
+                                              poly(rpc.SampleDen, x, y, z);
+    const double dr = row + kOtbShift - p.row, dc = col + kOtbShift - p.col;
     s2 += dr * dr + dc * dc;
     mx = std::max({mx, std::fabs(dr), std::fabs(dc)});
   }

@@ -33,19 +33,29 @@ bool use_v3() {
 
 }  // namespace
 
-void gram(const double* a, long m, long n, const double* b, double* g, double* atb) {
 #if RFM_LSQ_HAVE_V3
-  if (use_v3()) return gram_x86_64_v3(a, m, n, b, g, atb);
+#define RFM_DISPATCH(call)                    \
+  if (use_v3()) return x86_64_v3_entry::call; \
+  return baseline::call
+#else
+#define RFM_DISPATCH(call) return baseline::call
 #endif
-  baseline::gram(a, m, n, b, g, atb);
+
+void householder_qr(double* a, long m, long n, double* b) {
+  RFM_DISPATCH(householder_qr(a, m, n, b));
 }
 
-double residual(const double* a, long m, long n, const double* b, const double* x, double* r,
-                double* atr) {
-#if RFM_LSQ_HAVE_V3
-  if (use_v3()) return residual_x86_64_v3(a, m, n, b, x, r, atr);
-#endif
-  return baseline::residual(a, m, n, b, x, r, atr);
+void sampled_r(const double* a, long m, long n, const long* rows, long k, double* r) {
+  RFM_DISPATCH(sampled_r(a, m, n, rows, k, r));
+}
+
+void preconditioned_gram(const double* a, long m, long n, const double* p, const double* b,
+                         double* g, double* h) {
+  RFM_DISPATCH(preconditioned_gram(a, m, n, p, b, g, h));
+}
+
+double residual(const double* a, long m, long n, const double* b, const double* x, double* atr) {
+  RFM_DISPATCH(residual(a, m, n, b, x, atr));
 }
 
 const char* variant() {

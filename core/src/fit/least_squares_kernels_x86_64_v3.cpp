@@ -7,16 +7,21 @@
 #define RFM_KERNEL_VARIANT x86_64_v3
 #include "fit/least_squares_kernels_impl.hpp"
 
-namespace rfm::detail::kernels {
+namespace rfm::detail::kernels::x86_64_v3_entry {
 
-void gram_x86_64_v3(const double* a, long m, long n, const double* b, double* g, double* atb) {
-  x86_64_v3::gram(a, m, n, b, g, atb);
+void householder_qr(double* a, long m, long n, double* b) {
+  x86_64_v3::householder_qr(a, m, n, b);
+}
+void sampled_r(const double* a, long m, long n, const long* rows, long k, double* r) {
+  x86_64_v3::sampled_r(a, m, n, rows, k, r);
+}
+void preconditioned_gram(const double* a, long m, long n, const double* p, const double* b,
+                         double* g, double* h) {
+  x86_64_v3::preconditioned_gram(a, m, n, p, b, g, h);
+}
+double residual(const double* a, long m, long n, const double* b, const double* x, double* atr) {
+  return x86_64_v3::residual(a, m, n, b, x, atr);
 }
 
-double residual_x86_64_v3(const double* a, long m, long n, const double* b, const double* x,
-                          double* r, double* atr) {
-  return x86_64_v3::residual(a, m, n, b, x, r, atr);
-}
-
-}  // namespace rfm::detail::kernels
+}  // namespace rfm::detail::kernels::x86_64_v3_entry
 #endif

@@ -9,10 +9,12 @@
 #define RFM_LSQ_HAVE_V3 0
 #endif
 
-namespace rfm::detail::kernels {
+namespace rfm::detail::kernels::x86_64_v3_entry {
 
-void gram_x86_64_v3(const double* a, long m, long n, const double* b, double* g, double* atb);
-double residual_x86_64_v3(const double* a, long m, long n, const double* b, const double* x,
-                          double* r, double* atr);
+void householder_qr(double* a, long m, long n, double* b);
+void sampled_r(const double* a, long m, long n, const long* rows, long k, double* r);
+void preconditioned_gram(const double* a, long m, long n, const double* p, const double* b,
+                         double* g, double* h);
+double residual(const double* a, long m, long n, const double* b, const double* x, double* atr);
 
-}  // namespace rfm::detail::kernels
+}  // namespace rfm::detail::kernels::x86_64_v3_entry

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "fit/least_squares_kernels.hpp"
 #include "rfm/util/error.hpp"
@@ -92,60 +93,72 @@ double choose_lambda_gcv(const Spectrum& sp, double tol) {
 
 namespace {
 
-// Semi-normal equations are used up to this condition number of the
-// column-scaled design: the Gram matrix squares it (eps * kappa^2 <= 1e-4),
-// and refinement steps against the true residual bring the solution to the
-// accuracy of a QR factorization (each step multiplies the error by about
-// eps * kappa^2). Beyond it the design is factorized by Householder QR.
-constexpr double kSemiNormalMaxCondition = 1e6;
+// Everything below this many rows per unknown is factorized directly.
+constexpr long kDirectRowsPerUnknown = 16;
+// Rows of the sample whose R factor preconditions the design, per unknown.
+constexpr long kSampleRowsPerUnknown = 8;
+// The preconditioned design B = A R_s^-1 is used when the condition number
+// of its Gram matrix (estimated from its Cholesky factor) stays below this:
+// then B^T B loses nothing of what a QR factorization of A would keep.
+constexpr double kMaxPreconditionedGramCondition = 1e6;
 
-// The spectrum and solution from the Gram matrix G = A^T A of the tall
-// design: G S^-1 = V diag(s^2) V^T for the column-scaled design A S^-1, the
-// unregularized solution by corrected semi-normal equations (x = G^-1 A^T b,
-// then x += G^-1 A^T (b - A x)), beta = diag(s) V^T x and the part of b
-// outside the range of A as the residual of that solution. Returns false
-// (and leaves the QR factorization to the caller) when the design is too
-// ill-conditioned for it.
-bool semi_normal_spectrum(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp,
-                          Eigen::MatrixXd& v, Eigen::VectorXd& scale, double& tol) {
+// The R factor and Q^T b of the tall design A (column-scaled afterwards)
+// without factorizing A by Householder reflections: a Householder QR of a
+// sample of rows gives R_s; B = A R_s^-1 is then well-conditioned, and the
+// Cholesky factor R_B of B^T B (one triangular solve and rank-k update per
+// block of rows) gives A = Q R with R = R_B R_s, Q^T b = R_B^-T B^T b
+// (preconditioned Cholesky QR). One step of corrected semi-normal equations
+// (q += R^-T A^T (b - A R^-1 q)) removes what the Gram matrix lost, and the
+// residual of the final solution is the part of b outside the range of A.
+// Returns false (the caller then factorizes A by Householder QR) for designs
+// too small to gain from it, rank-deficient or too ill-conditioned ones.
+bool preconditioned_spectrum(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp,
+                             Eigen::MatrixXd& v, Eigen::VectorXd& scale, double& tol) {
   const Eigen::Index m = a.rows(), n = a.cols();
-  Eigen::MatrixXd g(n, n);
-  Eigen::VectorXd atb(n);
-  kernels::gram(a.data(), m, n, b.data(), g.data(), atb.data());
-  scale = g.diagonal().cwiseSqrt();
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (!(scale[j] > 0.0)) return false;  // an all-zero column: rank deficient
-  const Eigen::VectorXd inv = scale.cwiseInverse();
-  g = inv.asDiagonal() * g * inv.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g);
-  if (eig.info() != Eigen::Success) return false;
-  // Eigenvalues come in increasing order; singular values decreasing.
-  const Eigen::VectorXd ev = eig.eigenvalues().reverse();
-  v = eig.eigenvectors().rowwise().reverse();
-  if (!(ev[n - 1] > 0.0)) return false;
-  sp.s = ev.cwiseSqrt();
-  const double smax = sp.s[0];
-  tol = smax * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
-  if (!(smax / sp.s[n - 1] <= kSemiNormalMaxCondition) || !(sp.s[n - 1] > tol)) return false;
+  if (m < kDirectRowsPerUnknown * n) return false;
+  const Eigen::Index k = kSampleRowsPerUnknown * n;
+  std::vector<long> rows(static_cast<std::size_t>(k));
+  for (Eigen::Index i = 0; i < k; ++i)  // evenly spread over the rows
+    rows[static_cast<std::size_t>(i)] = static_cast<long>((2 * i + 1) * m / (2 * k));
+  Eigen::MatrixXd rs(n, n);
+  kernels::sampled_r(a.data(), m, n, rows.data(), k, rs.data());
+  const Eigen::VectorXd rs_diag = rs.diagonal().cwiseAbs();
+  if (!(rs_diag.minCoeff() > 1e-12 * rs_diag.maxCoeff())) return false;
 
-  // Solution of the scaled unknowns: V diag(1/s^2) V^T c.
-  const Eigen::VectorXd inv_s2 = ev.cwiseInverse();
-  auto solve = [&](const Eigen::VectorXd& c) -> Eigen::VectorXd {
-    return v * inv_s2.cwiseProduct(v.adjoint() * c);
-  };
-  Eigen::VectorXd x = solve(inv.cwiseProduct(atb));
-  Eigen::VectorXd r(m), atr(n), xu(n);
-  const double cond = smax / sp.s[n - 1];
-  const int steps = cond <= 1e4 ? 1 : 2;
+  Eigen::MatrixXd g(n, n);
+  Eigen::VectorXd h(n);
+  kernels::preconditioned_gram(a.data(), m, n, rs.data(), b.data(), g.data(), h.data());
+  Eigen::LLT<Eigen::MatrixXd> llt(g);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::MatrixXd rb = llt.matrixU();
+  const Eigen::VectorXd rb_diag = rb.diagonal().cwiseAbs();
+  const double ratio = rb_diag.maxCoeff() / rb_diag.minCoeff();
+  if (!(ratio * ratio <= kMaxPreconditionedGramCondition)) return false;
+
+  Eigen::MatrixXd r = rb.triangularView<Eigen::Upper>() * rs;
+  r.triangularView<Eigen::StrictlyLower>().setZero();
+  Eigen::VectorXd qtb = rb.adjoint().triangularView<Eigen::Lower>().solve(h);
+  const auto ru = r.triangularView<Eigen::Upper>();
+  Eigen::VectorXd x(n), atr(n);
   double r2 = 0.0;
-  for (int k = 0; k <= steps; ++k) {
-    xu = x.cwiseProduct(inv);
-    r2 = kernels::residual(a.data(), m, n, b.data(), xu.data(), r.data(), atr.data());
-    if (k < steps) x += solve(inv.cwiseProduct(atr));
+  for (int step = 0; step < 2; ++step) {
+    x = ru.solve(qtb);
+    r2 = kernels::residual(a.data(), m, n, b.data(), x.data(), atr.data());
+    if (step == 0) qtb += r.adjoint().triangularView<Eigen::Lower>().solve(atr);
   }
-  sp.beta = sp.s.cwiseProduct(v.adjoint() * x);
+
+  // The column-scaled design has the R factor R S^-1.
+  scale = r.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!(scale[j] > 0.0)) return false;
+  r *= scale.cwiseInverse().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  sp.s = svd.singularValues();
+  sp.beta = svd.matrixU().adjoint() * qtb;
   sp.outside2 = r2;
   sp.rows = static_cast<double>(m);
+  v = svd.matrixV();
+  tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
   return true;
 }
 
@@ -159,9 +172,9 @@ void qr_spectrum(Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp, Eig
     if (!(scale[j] > 0.0)) scale[j] = 1.0;  // an all-zero column: rank deficiency below
   // Scaled and factorized in place: the tall design is the large object.
   a *= scale.cwiseInverse().asDiagonal();
-  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(a);
-  const Eigen::VectorXd qtb = qr.householderQ().adjoint() * b;
-  const Eigen::MatrixXd r = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+  Eigen::VectorXd qtb = b;
+  kernels::householder_qr(a.data(), m, n, qtb.data());
+  const Eigen::MatrixXd r = a.topRows(n).triangularView<Eigen::Upper>();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
 
   sp.s = svd.singularValues();
@@ -189,7 +202,7 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
   Eigen::MatrixXd v;
   Eigen::VectorXd scale;
   double tol = 0.0;
-  if (!semi_normal_spectrum(a, b, sp, v, scale, tol)) qr_spectrum(a, b, sp, v, scale, tol);
+  if (!preconditioned_spectrum(a, b, sp, v, scale, tol)) qr_spectrum(a, b, sp, v, scale, tol);
 
   const double smax = sp.s[0];
   out.rank = 0;

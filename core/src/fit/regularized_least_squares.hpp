@@ -5,9 +5,12 @@
 // The design is column-scaled (every column to unit Euclidean norm) before it
 // is factorized, so that the condition number and the regularization
 // parameter lambda refer to a design whose columns are comparable whatever the
-// normalization of the data. The factorization is a Householder QR of the
-// tall design followed by an SVD of its small triangular factor: the normal
-// equations (which square the condition number) are never formed.
+// normalization of the data. A well-conditioned design (condition number up
+// to 1e6) is solved by corrected semi-normal equations: one pass forms A^T A
+// (whose eigenvalues are the squared singular values), and refinement steps
+// against the true residual b - A x bring the solution to the accuracy of a
+// QR factorization. Otherwise, and for rank-deficient designs, a Householder
+// QR of the tall design is followed by an SVD of its small triangular factor.
 #pragma once
 
 #include <Eigen/Dense>
