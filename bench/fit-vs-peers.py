@@ -7,8 +7,9 @@ on identical terrain-independent points of the SPOT-like sample. Not run by CI.
 Every tool fits the same control points (order 3, separate denominators, each
 tool's defaults otherwise) and is judged on the same check points. The runs
 are interleaved (rfm, rpcfit, OTB, rfm, rpcfit, OTB, ...), one process each,
-on one thread each (OPENBLAS_NUM_THREADS=1 for rpcfit's numpy). A run's time
-is the median of its repeated fits; reading the points (set-up) is reported
+on one thread each (OPENBLAS_NUM_THREADS=1 for rpcfit's numpy). Times are CPU
+times of the process (the machine may be shared: wall time would count the
+waits for a core). A run's time is the median of its repeated fits; reading the points (set-up) is reported
 apart. The ratios are peer time / rfm time of the runs of one pair: min,
 median and max over the pairs.
 
@@ -115,7 +116,7 @@ def main():
             first = next(iter(runs.values()))[0]
             print(f"\n{first['control']} control / {first['check']} check points "
                   f"({grid} x {grid} x {layers} grid)")
-            print(f"{'tool':26s} {'fit s (median)':>14s} {'set-up s':>9s} "
+            print(f"{'tool':26s} {'fit CPU s':>14s} {'set-up s':>9s} "
                   f"{'check RMS px':>13s} {'check max px':>13s}")
             for name, rs in runs.items():
                 t = statistics.median(r["time_s"] for r in rs)

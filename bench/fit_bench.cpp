@@ -5,14 +5,14 @@
 //   fit_bench points MODEL.json MIN_H MAX_H GRID LAYERS CHECK_GRID PREFIX
 //   fit_bench fit PREFIX REGULARIZATION REPEATS
 //
-// `fit` prints one JSON object: the median time of REPEATS fits (order 3,
+// `fit` prints one JSON object: the median CPU time of REPEATS fits (order 3,
 // separate denominators, the given regularization), the time of reading the
 // points (set-up), the check error and the solver's diagnostics.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -24,10 +24,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+// CPU time of the process: on a shared machine wall time would include the
+// time spent waiting for a core. Every tool of the benchmark is timed so.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 void write_csv(const std::string& path, const rfm::FitPoints& pts) {
@@ -71,16 +73,16 @@ int time_fit(char** argv) {
   rfm::FitOptions o;  // order 3, separate denominators
   o.regularization = rfm::regularization_from_string(argv[1]);
   const int repeats = std::max(1, std::atoi(argv[2]));
-  const Clock::time_point s0 = Clock::now();
+  const double s0 = cpu_seconds();
   const rfm::FitPoints control = read_csv(prefix + "_control.csv");
   const rfm::FitPoints check = read_csv(prefix + "_check.csv");
-  const double setup = seconds_since(s0);
+  const double setup = cpu_seconds() - s0;
   std::vector<double> times;
   rfm::FitResult fit;
   for (int r = 0; r < repeats; ++r) {
-    const Clock::time_point t0 = Clock::now();
+    const double t0 = cpu_seconds();
     fit = rfm::fit_rfm(control, o);
-    times.push_back(seconds_since(t0));
+    times.push_back(cpu_seconds() - t0);
   }
   std::sort(times.begin(), times.end());
   double s2 = 0.0, mx = 0.0;

@@ -4,20 +4,27 @@
 //
 //   otb_fit_peer PREFIX REPEATS
 //
-// Prints one JSON object: the median fit time of REPEATS fits, the time of
+// Prints one JSON object: the median CPU time of REPEATS fits, the time of
 // reading the points (set-up), and the check error of OTB's model evaluated
 // from its coefficients, in the same pixel coordinates as the points.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
 #include "otbRPCSolver.h"
 
 namespace {
+
+// CPU time of the process, as bench/fit_bench measures rfm.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct Point {
   double lon, lat, h, col, row;
@@ -58,7 +65,7 @@ int main(int argc, char** argv) {
   }
   const std::string prefix = argv[1];
   const int repeats = std::max(1, std::atoi(argv[2]));
-  const auto s0 = std::chrono::steady_clock::now();
+  const double s0 = cpu_seconds();
   const std::vector<Point> control = load(prefix + "_control.csv");
   const std::vector<Point> check = load(prefix + "_check.csv");
   otb::RPCSolver::GCPsContainerType gcps;
@@ -73,14 +80,14 @@ int main(int argc, char** argv) {
     gr[2] = p.h;
     gcps.emplace_back(img, gr);
   }
-  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  const double setup = cpu_seconds() - s0;
   std::vector<double> times;
   otb::Projection::RPCParam rpc;
   double rms = 0.0;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     otb::RPCSolver::Solve(gcps, rms, rpc);
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    times.push_back(cpu_seconds() - t0);
   }
   std::sort(times.begin(), times.end());
   // RPCSolver fits the image coordinates half a pixel lower (OTB's

@@ -1,5 +1,5 @@
 """rpcfit (PyPI) on the points bench/fit_bench wrote: the rpcfit side of
-bench/fit-vs-peers.py. Prints one JSON object: the median time of REPEATS
+bench/fit-vs-peers.py. Prints one JSON object: the median CPU time (of the process) of REPEATS
 fits (rpcfit's defaults: separate denominators, L-curve regularization), the
 time of reading the points (set-up) and the check error.
 
@@ -19,15 +19,15 @@ def load(path):
 
 
 def main(prefix, repeats):
-    s0 = time.perf_counter()
+    s0 = time.process_time()
     locs, target = load(prefix + "_control.csv")
     check_locs, check_target = load(prefix + "_check.csv")
-    setup = time.perf_counter() - s0
+    setup = time.process_time() - s0
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         rpc = rpc_fit.calibrate_rpc(target, locs, separate=True)
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     times.sort()
     col, row = rpc.projection(check_locs[:, 0], check_locs[:, 1], check_locs[:, 2])
     err = np.hstack([np.asarray(col).reshape(-1, 1) - check_target[:, :1],

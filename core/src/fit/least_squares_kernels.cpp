@@ -58,6 +58,10 @@ double residual(const double* a, long m, long n, const double* b, const double* 
   RFM_DISPATCH(residual(a, m, n, b, x, atr));
 }
 
+void svd(const double* r, long n, double* s, double* u, double* v) {
+  RFM_DISPATCH(svd(r, n, s, u, v));
+}
+
 const char* variant() {
   return use_v3() ? "x86-64-v3" : "baseline";
 }

@@ -70,4 +70,15 @@ inline double residual(const double* a, long m, long n, const double* b, const d
   return r2;
 }
 
+// Bidiagonalization and divide and conquer: its absolute accuracy (eps times
+// the largest singular value) is far below the smallest singular value of a
+// design that is not rank-deficient, at a tenth of two-sided Jacobi's work.
+inline void svd(const double* r, long n, double* s, double* u, double* v) {
+  const Eigen::Map<const Eigen::MatrixXd> R(r, n, n);
+  Eigen::BDCSVD<Eigen::MatrixXd> dc(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Map<Eigen::VectorXd>(s, n) = dc.singularValues();
+  Eigen::Map<Eigen::MatrixXd>(u, n, n) = dc.matrixU();
+  Eigen::Map<Eigen::MatrixXd>(v, n, n) = dc.matrixV();
+}
+
 }  // namespace rfm::detail::kernels::RFM_KERNEL_VARIANT

@@ -23,5 +23,9 @@ double residual(const double* a, long m, long n, const double* b, const double* 
   return x86_64_v3::residual(a, m, n, b, x, atr);
 }
 
+void svd(const double* r, long n, double* s, double* u, double* v) {
+  x86_64_v3::svd(r, n, s, u, v);
+}
+
 }  // namespace rfm::detail::kernels::x86_64_v3_entry
 #endif

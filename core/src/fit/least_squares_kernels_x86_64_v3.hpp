@@ -16,5 +16,6 @@ void sampled_r(const double* a, long m, long n, const long* rows, long k, double
 void preconditioned_gram(const double* a, long m, long n, const double* p, const double* b,
                          double* g, double* h);
 double residual(const double* a, long m, long n, const double* b, const double* x, double* atr);
+void svd(const double* r, long n, double* s, double* u, double* v);
 
 }  // namespace rfm::detail::kernels::x86_64_v3_entry

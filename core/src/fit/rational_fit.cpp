@@ -243,14 +243,27 @@ class System {
 // constant term is 1 at the centre, so <= 0 is a sign change).
 double min_on_grid(const Coefficients& den, int edge) {
   edge = std::max(edge, 2);
+  std::vector<double> x(static_cast<std::size_t>(edge)), pw(4 * x.size());
+  for (int a = 0; a < edge; ++a) {
+    x[a] = -1.0 + 2.0 * a / (edge - 1);
+    pw[4 * a] = 1.0;
+    for (int e = 1; e < 4; ++e) pw[4 * a + e] = pw[4 * a + e - 1] * x[a];
+  }
   double lowest = 1.0;
+  // Along each (l, p) line the denominator is a cubic in h: its four
+  // coefficients once, then Horner at every height.
   for (int a = 0; a < edge; ++a)
-    for (int b = 0; b < edge; ++b)
-      for (int c = 0; c < edge; ++c) {
-        const double l = -1.0 + 2.0 * a / (edge - 1), p = -1.0 + 2.0 * b / (edge - 1),
-                     h = -1.0 + 2.0 * c / (edge - 1);
-        lowest = std::min(lowest, dot_terms(den, rpc00b_terms(l, p, h)));
+    for (int b = 0; b < edge; ++b) {
+      double c[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int j = 0; j < kTermCount; ++j) {
+        const TermExponents e = kTermExponents[j];
+        c[e.h] += den[j] * pw[4 * a + e.l] * pw[4 * b + e.p];
       }
+      for (int k = 0; k < edge; ++k) {
+        const double h = x[k];
+        lowest = std::min(lowest, ((c[3] * h + c[2]) * h + c[1]) * h + c[0]);
+      }
+    }
   return lowest;
 }
 
@@ -285,9 +298,10 @@ RationalFitOutput fit_with(const RationalFitInput& in, const FitOptions& opt) {
   }
   if (rational) {
     const int nden = opt.denominator == Denominator::Common ? 1 : 2;
-    for (int q = 0; q < nden; ++q)
-      out.min_denominator =
-          std::min(out.min_denominator, min_on_grid(out.den[q], opt.denominator_check_grid));
+    for (int q = 0; q < nden; ++q) {
+      out.grid_minimum[q] = min_on_grid(out.den[q], opt.denominator_check_grid);
+      out.min_denominator = std::min(out.min_denominator, out.grid_minimum[q]);
+    }
   }
   return out;
 }
@@ -297,7 +311,7 @@ void warn_about_denominators(const RationalFitInput& in, const FitOptions& opt,
   if (opt.denominator == Denominator::None) return;
   const int nden = opt.denominator == Denominator::Common ? 1 : 2;
   for (int q = 0; q < nden; ++q) {
-    const double lowest = min_on_grid(out.den[q], opt.denominator_check_grid);
+    const double lowest = out.grid_minimum[q];
     const std::string who =
         opt.denominator == Denominator::Common ? "the common" : "the " + in.axis_name[q];
     if (lowest <= 0.0)

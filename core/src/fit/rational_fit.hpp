@@ -28,6 +28,7 @@ struct RationalFitOutput {
   std::vector<FitSystem> systems;
   std::vector<std::string> warnings;
   double min_denominator = 1.0;
+  std::array<double, 2> grid_minimum{1.0, 1.0};  ///< of each denominator on the check grid
 };
 
 RationalFitOutput fit_rational(const RationalFitInput& input, const FitOptions& options);

@@ -93,6 +93,17 @@ double choose_lambda_gcv(const Spectrum& sp, double tol) {
 
 namespace {
 
+// Singular values, beta = U^T q and V of the scaled triangular factor r.
+void triangular_spectrum(const Eigen::MatrixXd& r, const Eigen::VectorXd& q, Spectrum& sp,
+                         Eigen::MatrixXd& v) {
+  const Eigen::Index n = r.cols();
+  Eigen::MatrixXd u(n, n);
+  sp.s.resize(n);
+  v.resize(n, n);
+  kernels::svd(r.data(), n, sp.s.data(), u.data(), v.data());
+  sp.beta = u.adjoint() * q;
+}
+
 // Everything below this many rows per unknown is factorized directly.
 constexpr long kDirectRowsPerUnknown = 16;
 // Rows of the sample whose R factor preconditions the design, per unknown.
@@ -152,12 +163,9 @@ bool preconditioned_spectrum(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   for (Eigen::Index j = 0; j < n; ++j)
     if (!(scale[j] > 0.0)) return false;
   r *= scale.cwiseInverse().asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  sp.s = svd.singularValues();
-  sp.beta = svd.matrixU().adjoint() * qtb;
+  triangular_spectrum(r, qtb, sp, v);
   sp.outside2 = r2;
   sp.rows = static_cast<double>(m);
-  v = svd.matrixV();
   tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
   return true;
 }
@@ -175,13 +183,9 @@ void qr_spectrum(Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp, Eig
   Eigen::VectorXd qtb = b;
   kernels::householder_qr(a.data(), m, n, qtb.data());
   const Eigen::MatrixXd r = a.topRows(n).triangularView<Eigen::Upper>();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-
-  sp.s = svd.singularValues();
-  sp.beta = svd.matrixU().adjoint() * qtb.head(n);
+  triangular_spectrum(r, qtb.head(n), sp, v);
   sp.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
   sp.rows = static_cast<double>(m);
-  v = svd.matrixV();
   tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
 }
 
