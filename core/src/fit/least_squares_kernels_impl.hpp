@@ -11,6 +11,11 @@
 
 namespace rfm::detail::kernels::RFM_KERNEL_VARIANT {
 
+// Results must not depend on where the caller's arrays lie: vectorized
+// loops peel to the alignment of their operands, which changes the order of
+// the sums. Every operand is therefore copied into storage allocated here
+// (aligned to this copy's vector size) before it is used.
+
 // Rows per block of the passes: a block of a 39-column design (80 KB) stays
 // in the L2 cache between the triangular solve and the rank-k update.
 constexpr long kBlockRows = 256;
@@ -18,8 +23,12 @@ constexpr long kBlockRows = 256;
 inline void householder_qr(double* a, long m, long n, double* b) {
   Eigen::Map<Eigen::MatrixXd> A(a, m, n);
   Eigen::Map<Eigen::VectorXd> B(b, m);
-  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(A);
-  B.applyOnTheLeft(qr.householderQ().adjoint());
+  Eigen::MatrixXd work = A;
+  Eigen::VectorXd rhs = B;
+  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(work);
+  rhs.applyOnTheLeft(qr.householderQ().adjoint());
+  A = work;
+  B = rhs;
 }
 
 inline void sampled_r(const double* a, long m, long n, const long* rows, long k, double* r) {
@@ -33,40 +42,48 @@ inline void sampled_r(const double* a, long m, long n, const long* rows, long k,
 
 inline void preconditioned_gram(const double* a, long m, long n, const double* p, const double* b,
                                 double* g, double* h) {
-  const Eigen::Map<const Eigen::MatrixXd> A(a, m, n), P(p, n, n);
+  const Eigen::Map<const Eigen::MatrixXd> A(a, m, n);
   const Eigen::Map<const Eigen::VectorXd> Bv(b, m);
-  Eigen::Map<Eigen::MatrixXd> G(g, n, n);
-  Eigen::Map<Eigen::VectorXd> H(h, n);
-  G.setZero();
-  H.setZero();
+  const Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p, n, n);
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd H = Eigen::VectorXd::Zero(n);
   Eigen::MatrixXd block(kBlockRows, n);
+  Eigen::VectorXd rhs(kBlockRows);
   for (long i0 = 0; i0 < m; i0 += kBlockRows) {
     const long k = m - i0 < kBlockRows ? m - i0 : kBlockRows;
     auto blk = block.topRows(k);
+    auto bb = rhs.head(k);
     blk = A.middleRows(i0, k);
+    bb = Bv.segment(i0, k);
     P.triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(blk);
     G.selfadjointView<Eigen::Lower>().rankUpdate(blk.adjoint());
-    H.noalias() += blk.adjoint() * Bv.segment(i0, k);
+    H.noalias() += blk.adjoint() * bb;
   }
   G.triangularView<Eigen::StrictlyUpper>() = G.adjoint();
+  Eigen::Map<Eigen::MatrixXd>(g, n, n) = G;
+  Eigen::Map<Eigen::VectorXd>(h, n) = H;
 }
 
 inline double residual(const double* a, long m, long n, const double* b, const double* x,
                        double* atr) {
   const Eigen::Map<const Eigen::MatrixXd> A(a, m, n);
-  const Eigen::Map<const Eigen::VectorXd> B(b, m), X(x, n);
-  Eigen::Map<Eigen::VectorXd> Atr(atr, n);
-  Atr.setZero();
+  const Eigen::Map<const Eigen::VectorXd> B(b, m);
+  const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(x, n);
+  Eigen::VectorXd Atr = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd block(kBlockRows, n);
   Eigen::VectorXd r(kBlockRows);
   double r2 = 0.0;
   for (long i0 = 0; i0 < m; i0 += kBlockRows) {
     const long k = m - i0 < kBlockRows ? m - i0 : kBlockRows;
+    auto blk = block.topRows(k);
     auto rb = r.head(k);
+    blk = A.middleRows(i0, k);
     rb = B.segment(i0, k);
-    rb.noalias() -= A.middleRows(i0, k) * X;
-    Atr.noalias() += A.middleRows(i0, k).adjoint() * rb;
+    rb.noalias() -= blk * X;
+    Atr.noalias() += blk.adjoint() * rb;
     r2 += rb.squaredNorm();
   }
+  Eigen::Map<Eigen::VectorXd>(atr, n) = Atr;
   return r2;
 }
 
@@ -74,7 +91,7 @@ inline double residual(const double* a, long m, long n, const double* b, const d
 // the largest singular value) is far below the smallest singular value of a
 // design that is not rank-deficient, at a tenth of two-sided Jacobi's work.
 inline void svd(const double* r, long n, double* s, double* u, double* v) {
-  const Eigen::Map<const Eigen::MatrixXd> R(r, n, n);
+  const Eigen::MatrixXd R = Eigen::Map<const Eigen::MatrixXd>(r, n, n);
   Eigen::BDCSVD<Eigen::MatrixXd> dc(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Map<Eigen::VectorXd>(s, n) = dc.singularValues();
   Eigen::Map<Eigen::MatrixXd>(u, n, n) = dc.matrixU();
