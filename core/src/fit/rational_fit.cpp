@@ -125,8 +125,12 @@ class System {
       for (int k = 0; k < opt.max_refinements; ++k) {
         const Eigen::VectorXd saved_x = x_;
         build(true);
-        const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
-        update(s.x);
+        // The Gauss-Newton design has the rank the reweighting found: at
+        // full rank R^-1 Q^T b, without the SVD.
+        if (fs.rank == fs.unknowns)
+          update(solve_full_rank_least_squares(a_, b_));
+        else
+          update(solve_least_squares(a_, b_, opt.regularization).x);
         const double new_cost = true_cost();
         if (!(new_cost <= cost) || (den_.array() <= 0.0).any()) {
           update(saved_x);

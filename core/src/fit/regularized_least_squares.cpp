@@ -93,15 +93,26 @@ double choose_lambda_gcv(const Spectrum& sp, double tol) {
 
 namespace {
 
-// Singular values, beta = U^T q and V of the scaled triangular factor r.
-void triangular_spectrum(const Eigen::MatrixXd& r, const Eigen::VectorXd& q, Spectrum& sp,
-                         Eigen::MatrixXd& v) {
-  const Eigen::Index n = r.cols();
+// A = Q R of the column-scaled design A S^-1 of m rows: R, Q^T b and the
+// part of b outside the range of A.
+struct TriangularFactor {
+  Eigen::MatrixXd r;
+  Eigen::VectorXd qtb, scale;
+  double outside2 = 0.0;
+};
+
+// Singular values, beta = U^T Q^T b and V of the factor.
+void factor_spectrum(const TriangularFactor& f, Eigen::Index m, Spectrum& sp, Eigen::MatrixXd& v,
+                     double& tol) {
+  const Eigen::Index n = f.r.cols();
   Eigen::MatrixXd u(n, n);
   sp.s.resize(n);
   v.resize(n, n);
-  kernels::svd(r.data(), n, sp.s.data(), u.data(), v.data());
-  sp.beta = u.adjoint() * q;
+  kernels::svd(f.r.data(), n, sp.s.data(), u.data(), v.data());
+  sp.beta = u.adjoint() * f.qtb;
+  sp.outside2 = f.outside2;
+  sp.rows = static_cast<double>(m);
+  tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
 }
 
 // Everything below this many rows per unknown is factorized directly.
@@ -123,8 +134,8 @@ constexpr double kMaxPreconditionedGramCondition = 1e6;
 // residual of the final solution is the part of b outside the range of A.
 // Returns false (the caller then factorizes A by Householder QR) for designs
 // too small to gain from it, rank-deficient or too ill-conditioned ones.
-bool preconditioned_spectrum(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp,
-                             Eigen::MatrixXd& v, Eigen::VectorXd& scale, double& tol) {
+bool preconditioned_factor(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                           TriangularFactor& f) {
   const Eigen::Index m = a.rows(), n = a.cols();
   if (m < kDirectRowsPerUnknown * n) return false;
   const Eigen::Index k = kSampleRowsPerUnknown * n;
@@ -159,34 +170,33 @@ bool preconditioned_spectrum(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   }
 
   // The column-scaled design has the R factor R S^-1.
-  scale = r.colwise().norm().transpose();
+  f.scale = r.colwise().norm().transpose();
   for (Eigen::Index j = 0; j < n; ++j)
-    if (!(scale[j] > 0.0)) return false;
-  r *= scale.cwiseInverse().asDiagonal();
-  triangular_spectrum(r, qtb, sp, v);
-  sp.outside2 = r2;
-  sp.rows = static_cast<double>(m);
-  tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
+    if (!(f.scale[j] > 0.0)) return false;
+  f.r = r * f.scale.cwiseInverse().asDiagonal();
+  f.qtb = qtb;
+  f.outside2 = r2;
   return true;
 }
 
 // The same from a Householder QR of the column-scaled design (scaled in
-// place) followed by an SVD of its triangular factor.
-void qr_spectrum(Eigen::MatrixXd& a, const Eigen::VectorXd& b, Spectrum& sp, Eigen::MatrixXd& v,
-                 Eigen::VectorXd& scale, double& tol) {
+// place).
+void qr_factor(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f) {
   const Eigen::Index m = a.rows(), n = a.cols();
-  scale = a.colwise().norm().transpose();
+  f.scale = a.colwise().norm().transpose();
   for (Eigen::Index j = 0; j < n; ++j)
-    if (!(scale[j] > 0.0)) scale[j] = 1.0;  // an all-zero column: rank deficiency below
+    if (!(f.scale[j] > 0.0)) f.scale[j] = 1.0;  // an all-zero column: rank deficiency below
   // Scaled and factorized in place: the tall design is the large object.
-  a *= scale.cwiseInverse().asDiagonal();
+  a *= f.scale.cwiseInverse().asDiagonal();
   Eigen::VectorXd qtb = b;
   kernels::householder_qr(a.data(), m, n, qtb.data());
-  const Eigen::MatrixXd r = a.topRows(n).triangularView<Eigen::Upper>();
-  triangular_spectrum(r, qtb.head(n), sp, v);
-  sp.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
-  sp.rows = static_cast<double>(m);
-  tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
+  f.r = a.topRows(n).triangularView<Eigen::Upper>();
+  f.qtb = qtb.head(n);
+  f.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
+}
+
+void factorize(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f) {
+  if (!preconditioned_factor(a, b, f)) qr_factor(a, b, f);
 }
 
 }  // namespace
@@ -202,11 +212,13 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
                 "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
                     " unknowns");
 
+  TriangularFactor f;
+  factorize(a, b, f);
   Spectrum sp;
   Eigen::MatrixXd v;
-  Eigen::VectorXd scale;
   double tol = 0.0;
-  if (!preconditioned_spectrum(a, b, sp, v, scale, tol)) qr_spectrum(a, b, sp, v, scale, tol);
+  factor_spectrum(f, m, sp, v, tol);
+  const Eigen::VectorXd& scale = f.scale;
 
   const double smax = sp.s[0];
   out.rank = 0;
@@ -236,6 +248,18 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
   out.x = (v * coef).cwiseQuotient(scale);
   out.residual_norm2 = residual2(sp, out.lambda, tol);
   return out;
+}
+
+Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  if (n == 0) return Eigen::VectorXd();
+  if (m < n)
+    throw Error(ErrorKind::Numerical, {},
+                "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
+                    " unknowns");
+  TriangularFactor f;
+  factorize(a, b, f);
+  return f.r.triangularView<Eigen::Upper>().solve(f.qtb).cwiseQuotient(f.scale);
 }
 
 }  // namespace rfm::detail

@@ -36,4 +36,10 @@ struct LeastSquaresSolution {
 LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                          const Regularization& regularization);
 
+/// The unregularized solution R^-1 Q^T b of a design known to have full rank
+/// (as the previous solve of a nearly identical design found it): the same
+/// factorization as solve_least_squares without the SVD of R. `a` is
+/// overwritten.
+Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b);
+
 }  // namespace rfm::detail
