@@ -2,7 +2,7 @@
 """rfm's RFM fit against rpcfit (PyPI) and OTB's RPCSolver (Debian libotb-dev)
 on identical terrain-independent points of the SPOT-like sample. Not run by CI.
 
-    bench/fit-vs-peers.py [--build DIR] [--pairs N] [--sizes 500,100k,500k]
+    bench/fit-vs-peers.py [--build DIR] [--pairs N] [--sizes 500,100k,500k] [--no-otb]
 
 Every tool fits the same control points (order 3, separate denominators, each
 tool's defaults otherwise) and is judged on the same check points. The runs
@@ -82,10 +82,12 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--pairs", type=int, default=5)
     ap.add_argument("--sizes", default="500,100k,500k")
+    ap.add_argument("--no-otb", action="store_true",
+                    help="leave OTB out (its RPCSolver takes minutes at 500k points)")
     args = ap.parse_args()
     fit_bench = os.path.join(args.build, "bench", "fit_bench")
     python = rpcfit_python()
-    otb = otb_peer()
+    otb = None if args.no_otb else otb_peer()
     tmp = tempfile.mkdtemp(prefix="rfm-fit-bench-")
     try:
         lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
@@ -93,7 +95,9 @@ def main():
                     if l.startswith("Model name")), "?")
         print(f"machine: {cpu}, {os.cpu_count()} cores; every tool on 1 thread; "
               f"{args.pairs} interleaved runs per tool")
-        if otb is None:
+        if args.no_otb:
+            print("OTB: left out (--no-otb)")
+        elif otb is None:
             print("OTB: not installed (apt-get install libotb-dev): no OTB rows")
         for size in args.sizes.split(","):
             grid, layers, repeats = SIZES[size]
