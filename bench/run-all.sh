@@ -34,3 +34,5 @@ echo "|---|---|---|---|---|---|"
 "$here/dem_memory_row.sh" "$build"
 # Fit rows: rfm vs rpcfit and OTB (its own tables; OTB when libotb-dev is installed).
 "$here/fit-vs-peers.py" --build "$build" --pairs "$pairs"
+# The Python module against GDAL's Python transformer and rpcm (several lines).
+"$here/python_bench.sh" "$build"
