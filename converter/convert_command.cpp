@@ -8,6 +8,7 @@
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/image_gcps.hpp"
 #include "rfm/formats/model_io.hpp"
+#include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/model_description.hpp"
 #include "standard_input.hpp"
 
@@ -39,6 +40,7 @@ const CommandSpec& convert_spec() {
               "GCP-free version (IMAGE.aux.xml without GCPs, or IMAGE.nogcps.vrt)"),
          flag({"-overwrite", "--overwrite"},
               "replace an existing DEST or sidecar (never done otherwise)"),
+         flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          flag({"--json"},
               "print what was written as JSON: source, its format and variant, the written "
               "files and their formats (docs/cli.md)"),
@@ -85,6 +87,7 @@ int run_convert(const ParsedArgs& args) {
                                    {"variant", variant_json(model)}};
   if (attach) {
     const AttachAs kind = as ? attach_as_from_string(*as) : AttachAs::Rpb;
+    if (!args.flag("--allow-poles")) require_no_pole(model, *attach);
     AttachResult r = attach_model(model, *attach, kind, overwrite);
     std::optional<std::string> gcp_free;
     if (r.gcp_count > 0 && drop)
@@ -108,6 +111,7 @@ int run_convert(const ParsedArgs& args) {
       std::printf("Wrote the GCP-free version %s\n", gcp_free->c_str());
     return 0;
   }
+  if (!args.flag("--allow-poles")) require_no_pole(model, pos[1]);
   write_model(model, pos[1], overwrite);
   report["outputs"] = {{{"path", pos[1]}, {"format", to_string(format_for_destination(pos[1]))}}};
   if (json)

@@ -6,7 +6,9 @@ set(RFM_FIT_SOURCES
   src/fit/fit_requirements.cpp
   src/fit/fitted_model_finish.cpp
   src/fit/gcp_fit.cpp
+  src/fit/gross_error_screen.cpp
   src/fit/gcp_fit_job.cpp
+  src/fit/gcp_plot.cpp
   src/fit/gcp_source.cpp
   src/fit/least_squares_kernels.cpp
   src/fit/least_squares_kernels_x86_64_v3.cpp
@@ -22,6 +24,7 @@ set(RFM_FIT_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_FIT_PRIVATE_HEADERS
+  src/fit/gross_error_screen.hpp
   src/fit/least_squares_kernels.hpp
   src/fit/least_squares_kernels_impl.hpp
   src/fit/least_squares_kernels_x86_64_v3.hpp
@@ -41,6 +44,7 @@ set(RFM_FIT_HEADERS
   include/rfm/fit/fitted_model_finish.hpp
   include/rfm/fit/gcp_fit.hpp
   include/rfm/fit/gcp_fit_job.hpp
+  include/rfm/fit/gcp_plot.hpp
   include/rfm/fit/gcp_source.hpp
   include/rfm/fit/refine_job.hpp
   include/rfm/fit/rfm_fit.hpp

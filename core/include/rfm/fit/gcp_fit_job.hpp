@@ -22,6 +22,8 @@ struct GcpFitJobOptions {
   /// .RPB, _RPC.TXT, .json; none: the model is only returned.
   std::vector<std::string> outputs;
   std::optional<std::string> report_path;
+  /// The residual picture (gcp_plot.hpp) as an SVG file.
+  std::optional<std::string> plot_path;
   bool overwrite = false;
 };
 
