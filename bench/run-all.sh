@@ -33,6 +33,9 @@ echo "|---|---|---|---|---|---|"
 "$here/inverse_row.sh" 1000000 "$build" "$pairs"
 "$here/dem_memory_row.sh" "$build"
 "$build/bench/image_correction_bench" "$here/../../shared/data/rpc/shareloc/wv3_20.NTF" 1000000 scanlines | sed -n 's/^ground -> image \(.*\)$/| ground -> image with image correction: \1 |/p'
-# Fit rows: one line per script, like the rows above.
+# Fit rows: rfm vs rpcfit and OTB (its own tables; OTB when libotb-dev is installed).
+"$here/fit-vs-peers.py" --build "$build" --pairs "$pairs"
 # The Python module against GDAL's Python transformer and rpcm (several lines).
 "$here/python_bench.sh" "$build"
+# GCP fits with defaults against rpcfit on the same simulated GCP sets (accuracy only).
+"$here/gcp_accuracy.sh" "$build" "$venv/bin/python"

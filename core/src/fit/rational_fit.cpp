@@ -125,8 +125,12 @@ class System {
       for (int k = 0; k < opt.max_refinements; ++k) {
         const Eigen::VectorXd saved_x = x_;
         build(true);
-        const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
-        update(s.x);
+        // The Gauss-Newton design has the rank the reweighting found: at
+        // full rank R^-1 Q^T b, without the SVD.
+        if (fs.rank == fs.unknowns)
+          update(solve_full_rank_least_squares(a_, b_));
+        else
+          update(solve_least_squares(a_, b_, opt.regularization).x);
         const double new_cost = true_cost();
         if (!(new_cost <= cost) || (den_.array() <= 0.0).any()) {
           update(saved_x);
@@ -167,21 +171,29 @@ class System {
   void build(bool gauss_newton) {
     const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
     const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
-    a_.setZero(equations(), cols_);
+    // Column by column (the design is column-major); with one axis every
+    // element is written, with two the off-diagonal blocks are 0.
+    if (na > 1)
+      a_.setZero(equations(), cols_);
+    else
+      a_.resize(equations(), cols_);
     b_.resize(equations());
     for (Eigen::Index q = 0; q < na; ++q) {
       const int ax = axes_[q];
       const Eigen::VectorXd& y = in_.target[ax];
       const Eigen::VectorXd& w = in_.weight[ax];
-      for (Eigen::Index i = 0; i < n_; ++i) {
-        const Eigen::Index row = q * n_ + i;
-        const double wd = w[i] / den_[i];
-        for (Eigen::Index j = 0; j < k; ++j) a_(row, q * k + j) = wd * in_.terms(i, num_terms_[j]);
-        const double yd = gauss_newton ? model_[q][i] : y[i];
-        for (std::size_t j = 0; j < den_terms_.size(); ++j)
-          a_(row, na * k + static_cast<Eigen::Index>(j)) = -wd * yd * in_.terms(i, den_terms_[j]);
-        b_[row] = gauss_newton ? w[i] * (y[i] - model_[q][i] + model_[q][i] / den_[i]) : wd * y[i];
-      }
+      const Eigen::VectorXd& yd = gauss_newton ? model_[q] : y;
+      wd_ = w.cwiseQuotient(den_);
+      for (Eigen::Index j = 0; j < k; ++j)
+        a_.col(q * k + j).segment(q * n_, n_) = wd_.cwiseProduct(in_.terms.col(num_terms_[j]));
+      wyd_ = -wd_.cwiseProduct(yd);
+      for (std::size_t j = 0; j < den_terms_.size(); ++j)
+        a_.col(na * k + static_cast<Eigen::Index>(j)).segment(q * n_, n_) =
+            wyd_.cwiseProduct(in_.terms.col(den_terms_[j]));
+      if (gauss_newton)
+        b_.segment(q * n_, n_) = w.cwiseProduct(y - model_[q] + model_[q].cwiseQuotient(den_));
+      else
+        b_.segment(q * n_, n_) = wd_.cwiseProduct(y);
     }
   }
 
@@ -227,6 +239,7 @@ class System {
   Eigen::Index n_ = 0, cols_ = 0;
   Eigen::MatrixXd a_;
   Eigen::VectorXd b_, x_, den_;
+  Eigen::VectorXd wd_, wyd_;  // per point w / B and -w y / B of the axis being built
   std::vector<Eigen::VectorXd> model_;
 };
 
@@ -234,14 +247,27 @@ class System {
 // constant term is 1 at the centre, so <= 0 is a sign change).
 double min_on_grid(const Coefficients& den, int edge) {
   edge = std::max(edge, 2);
+  std::vector<double> x(static_cast<std::size_t>(edge)), pw(4 * x.size());
+  for (int a = 0; a < edge; ++a) {
+    x[a] = -1.0 + 2.0 * a / (edge - 1);
+    pw[4 * a] = 1.0;
+    for (int e = 1; e < 4; ++e) pw[4 * a + e] = pw[4 * a + e - 1] * x[a];
+  }
   double lowest = 1.0;
+  // Along each (l, p) line the denominator is a cubic in h: its four
+  // coefficients once, then Horner at every height.
   for (int a = 0; a < edge; ++a)
-    for (int b = 0; b < edge; ++b)
-      for (int c = 0; c < edge; ++c) {
-        const double l = -1.0 + 2.0 * a / (edge - 1), p = -1.0 + 2.0 * b / (edge - 1),
-                     h = -1.0 + 2.0 * c / (edge - 1);
-        lowest = std::min(lowest, dot_terms(den, rpc00b_terms(l, p, h)));
+    for (int b = 0; b < edge; ++b) {
+      double c[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int j = 0; j < kTermCount; ++j) {
+        const TermExponents e = kTermExponents[j];
+        c[e.h] += den[j] * pw[4 * a + e.l] * pw[4 * b + e.p];
       }
+      for (int k = 0; k < edge; ++k) {
+        const double h = x[k];
+        lowest = std::min(lowest, ((c[3] * h + c[2]) * h + c[1]) * h + c[0]);
+      }
+    }
   return lowest;
 }
 
@@ -276,9 +302,10 @@ RationalFitOutput fit_with(const RationalFitInput& in, const FitOptions& opt) {
   }
   if (rational) {
     const int nden = opt.denominator == Denominator::Common ? 1 : 2;
-    for (int q = 0; q < nden; ++q)
-      out.min_denominator =
-          std::min(out.min_denominator, min_on_grid(out.den[q], opt.denominator_check_grid));
+    for (int q = 0; q < nden; ++q) {
+      out.grid_minimum[q] = min_on_grid(out.den[q], opt.denominator_check_grid);
+      out.min_denominator = std::min(out.min_denominator, out.grid_minimum[q]);
+    }
   }
   return out;
 }
@@ -288,7 +315,7 @@ void warn_about_denominators(const RationalFitInput& in, const FitOptions& opt,
   if (opt.denominator == Denominator::None) return;
   const int nden = opt.denominator == Denominator::Common ? 1 : 2;
   for (int q = 0; q < nden; ++q) {
-    const double lowest = min_on_grid(out.den[q], opt.denominator_check_grid);
+    const double lowest = out.grid_minimum[q];
     const std::string who =
         opt.denominator == Denominator::Common ? "the common" : "the " + in.axis_name[q];
     if (lowest <= 0.0)

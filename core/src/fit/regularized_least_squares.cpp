@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "fit/least_squares_kernels.hpp"
 #include "rfm/util/error.hpp"
 
 namespace rfm::detail {
@@ -89,6 +91,116 @@ double choose_lambda_gcv(const Spectrum& sp, double tol) {
 
 }  // namespace
 
+namespace {
+
+// A = Q R of the column-scaled design A S^-1 of m rows: R, Q^T b and the
+// part of b outside the range of A.
+struct TriangularFactor {
+  Eigen::MatrixXd r;
+  Eigen::VectorXd qtb, scale;
+  double outside2 = 0.0;
+};
+
+// Singular values, beta = U^T Q^T b and V of the factor.
+void factor_spectrum(const TriangularFactor& f, Eigen::Index m, Spectrum& sp, Eigen::MatrixXd& v,
+                     double& tol) {
+  const Eigen::Index n = f.r.cols();
+  Eigen::MatrixXd u(n, n);
+  sp.s.resize(n);
+  v.resize(n, n);
+  kernels::svd(f.r.data(), n, sp.s.data(), u.data(), v.data());
+  sp.beta = u.adjoint() * f.qtb;
+  sp.outside2 = f.outside2;
+  sp.rows = static_cast<double>(m);
+  tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
+}
+
+// Everything below this many rows per unknown is factorized directly.
+constexpr long kDirectRowsPerUnknown = 16;
+// Rows of the sample whose R factor preconditions the design, per unknown.
+constexpr long kSampleRowsPerUnknown = 8;
+// The preconditioned design B = A R_s^-1 is used when the condition number
+// of its Gram matrix (estimated from its Cholesky factor) stays below this:
+// then B^T B loses nothing of what a QR factorization of A would keep.
+constexpr double kMaxPreconditionedGramCondition = 1e6;
+
+// The R factor and Q^T b of the tall design A (column-scaled afterwards)
+// without factorizing A by Householder reflections: a Householder QR of a
+// sample of rows gives R_s; B = A R_s^-1 is then well-conditioned, and the
+// Cholesky factor R_B of B^T B (one triangular solve and rank-k update per
+// block of rows) gives A = Q R with R = R_B R_s, Q^T b = R_B^-T B^T b
+// (preconditioned Cholesky QR). One step of corrected semi-normal equations
+// (q += R^-T A^T (b - A R^-1 q)) removes what the Gram matrix lost, and the
+// residual of the final solution is the part of b outside the range of A.
+// Returns false (the caller then factorizes A by Householder QR) for designs
+// too small to gain from it, rank-deficient or too ill-conditioned ones.
+bool preconditioned_factor(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                           TriangularFactor& f) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  if (m < kDirectRowsPerUnknown * n) return false;
+  const Eigen::Index k = kSampleRowsPerUnknown * n;
+  std::vector<long> rows(static_cast<std::size_t>(k));
+  for (Eigen::Index i = 0; i < k; ++i)  // evenly spread over the rows
+    rows[static_cast<std::size_t>(i)] = static_cast<long>((2 * i + 1) * m / (2 * k));
+  Eigen::MatrixXd rs(n, n);
+  kernels::sampled_r(a.data(), m, n, rows.data(), k, rs.data());
+  const Eigen::VectorXd rs_diag = rs.diagonal().cwiseAbs();
+  if (!(rs_diag.minCoeff() > 1e-12 * rs_diag.maxCoeff())) return false;
+
+  Eigen::MatrixXd g(n, n);
+  Eigen::VectorXd h(n);
+  kernels::preconditioned_gram(a.data(), m, n, rs.data(), b.data(), g.data(), h.data());
+  Eigen::LLT<Eigen::MatrixXd> llt(g);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::MatrixXd rb = llt.matrixU();
+  const Eigen::VectorXd rb_diag = rb.diagonal().cwiseAbs();
+  const double ratio = rb_diag.maxCoeff() / rb_diag.minCoeff();
+  if (!(ratio * ratio <= kMaxPreconditionedGramCondition)) return false;
+
+  Eigen::MatrixXd r = rb.triangularView<Eigen::Upper>() * rs;
+  r.triangularView<Eigen::StrictlyLower>().setZero();
+  Eigen::VectorXd qtb = rb.adjoint().triangularView<Eigen::Lower>().solve(h);
+  const auto ru = r.triangularView<Eigen::Upper>();
+  Eigen::VectorXd x(n), atr(n);
+  double r2 = 0.0;
+  for (int step = 0; step < 2; ++step) {
+    x = ru.solve(qtb);
+    r2 = kernels::residual(a.data(), m, n, b.data(), x.data(), atr.data());
+    if (step == 0) qtb += r.adjoint().triangularView<Eigen::Lower>().solve(atr);
+  }
+
+  // The column-scaled design has the R factor R S^-1.
+  f.scale = r.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!(f.scale[j] > 0.0)) return false;
+  f.r = r * f.scale.cwiseInverse().asDiagonal();
+  f.qtb = qtb;
+  f.outside2 = r2;
+  return true;
+}
+
+// The same from a Householder QR of the column-scaled design (scaled in
+// place).
+void qr_factor(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  f.scale = a.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!(f.scale[j] > 0.0)) f.scale[j] = 1.0;  // an all-zero column: rank deficiency below
+  // Scaled and factorized in place: the tall design is the large object.
+  a *= f.scale.cwiseInverse().asDiagonal();
+  Eigen::VectorXd qtb = b;
+  kernels::householder_qr(a.data(), m, n, qtb.data());
+  f.r = a.topRows(n).triangularView<Eigen::Upper>();
+  f.qtb = qtb.head(n);
+  f.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
+}
+
+void factorize(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f) {
+  if (!preconditioned_factor(a, b, f)) qr_factor(a, b, f);
+}
+
+}  // namespace
+
 LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                          const Regularization& regularization) {
   const Eigen::Index m = a.rows(), n = a.cols();
@@ -100,25 +212,15 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
                 "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
                     " unknowns");
 
-  Eigen::VectorXd scale = a.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (!(scale[j] > 0.0)) scale[j] = 1.0;  // an all-zero column: rank deficiency below
-  // Scaled and factorized in place: the tall design is the large object.
-  a *= scale.cwiseInverse().asDiagonal();
-  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(a);
-  const Eigen::VectorXd qtb = qr.householderQ().adjoint() * b;
-  const Eigen::MatrixXd r = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-
+  TriangularFactor f;
+  factorize(a, b, f);
   Spectrum sp;
-  sp.s = svd.singularValues();
-  sp.beta = svd.matrixU().adjoint() * qtb.head(n);
-  sp.outside2 = m > n ? qtb.tail(m - n).squaredNorm() : 0.0;
-  sp.rows = static_cast<double>(m);
+  Eigen::MatrixXd v;
+  double tol = 0.0;
+  factor_spectrum(f, m, sp, v, tol);
+  const Eigen::VectorXd& scale = f.scale;
 
   const double smax = sp.s[0];
-  const double tol =
-      smax * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();
   out.rank = 0;
   for (Eigen::Index i = 0; i < n; ++i)
     if (sp.s[i] > tol) ++out.rank;
@@ -143,9 +245,21 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
     const double s = sp.s[i];
     coef[i] = s > tol ? s / (s * s + l2) * sp.beta[i] : 0.0;
   }
-  out.x = (svd.matrixV() * coef).cwiseQuotient(scale);
+  out.x = (v * coef).cwiseQuotient(scale);
   out.residual_norm2 = residual2(sp, out.lambda, tol);
   return out;
+}
+
+Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  if (n == 0) return Eigen::VectorXd();
+  if (m < n)
+    throw Error(ErrorKind::Numerical, {},
+                "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
+                    " unknowns");
+  TriangularFactor f;
+  factorize(a, b, f);
+  return f.r.triangularView<Eigen::Upper>().solve(f.qtb).cwiseQuotient(f.scale);
 }
 
 }  // namespace rfm::detail
