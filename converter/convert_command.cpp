@@ -7,6 +7,7 @@
 #include "rfm/formats/attach_model.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/model_description.hpp"
+#include "rfm/util/distinct_files.hpp"
 #include "standard_input.hpp"
 
 namespace rfm::cli {
@@ -92,6 +93,7 @@ int run_convert(const ParsedArgs& args) {
                   r.driver.c_str(), attach->c_str());
     return 0;
   }
+  rfm::require_distinct_files({{source, "the source"}}, {{pos[1], "the destination"}});
   write_model(model, pos[1], overwrite);
   report["outputs"] = {{{"path", pos[1]}, {"format", to_string(format_for_destination(pos[1]))}}};
   if (json)

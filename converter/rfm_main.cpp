@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "error_output.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/temporary_files.hpp"
 #include "rfm/version.hpp"
 
 namespace {
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
     std::printf("rfm %s\n", rfm::library_version());
     return 0;
   }
+  // A SIGTERM, SIGINT or SIGHUP removes the temporary outputs of the job.
+  rfm::remove_temporary_files_on_signals();
   const std::string name = argv[1];
   std::vector<std::string> args(argv + 2, argv + argc);
   for (const rfm::cli::Command& c : rfm::cli::commands()) {

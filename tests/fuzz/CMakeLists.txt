@@ -19,7 +19,7 @@ target_compile_options(rfmcore_fuzz PRIVATE ${RFM_FUZZ_FLAGS})
 target_link_libraries(rfmcore_fuzz PUBLIC GDAL::GDAL PROJ::proj Eigen3::Eigen
                       nlohmann_json::nlohmann_json PRIVATE rfm_warnings)
 
-foreach(parser rpb rpc_txt alos_rpc json_model)
+foreach(parser rpb rpc_txt alos_rpc json_model dimap dg_xml rigorous_json gcps vrt_transformer)
   add_executable(fuzz_${parser} fuzz_${parser}.cpp)
   target_compile_options(fuzz_${parser} PRIVATE ${RFM_FUZZ_FLAGS})
   target_link_options(fuzz_${parser} PRIVATE -fsanitize=fuzzer,address,undefined)

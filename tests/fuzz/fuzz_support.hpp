@@ -38,4 +38,15 @@ void check(const std::uint8_t* data, std::size_t size, Parse parse, Write write)
   if (!same_numbers(model, back)) std::abort();
 }
 
+/// Runs f(): it may throw rfm::Error (with a message) and nothing else; any
+/// other exception leaves this function and libFuzzer reports it.
+template <typename F>
+void only_rfm_errors(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    if (std::string(e.what()).empty()) std::abort();
+  }
+}
+
 }  // namespace rfm::fuzz

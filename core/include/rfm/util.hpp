@@ -3,10 +3,12 @@
 #pragma once
 
 #include "rfm/util/atomic_file.hpp"
+#include "rfm/util/distinct_files.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/geodesy.hpp"
 #include "rfm/util/json_text.hpp"
 #include "rfm/util/metres_per_degree.hpp"
 #include "rfm/util/number_text.hpp"
+#include "rfm/util/temporary_files.hpp"
 #include "rfm/util/text.hpp"
 #include "rfm/util/vec3.hpp"

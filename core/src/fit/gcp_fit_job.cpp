@@ -12,6 +12,7 @@ GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
   if (o.outputs.empty())
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("GcpFitJobOptions.outputs"),
                 "at least one output is required");
+  detail::require_distinct_outputs({{o.gcps.path, "the GCP file"}}, o.outputs, o.report_path);
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 

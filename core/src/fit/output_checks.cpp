@@ -33,4 +33,15 @@ void require_writable_report(const std::string& path, bool overwrite) {
                 "the report exists; refusing to replace it");
 }
 
+void require_distinct_outputs(const std::vector<RoleFile>& inputs,
+                              const std::vector<std::string>& outputs,
+                              const std::optional<std::string>& report) {
+  std::vector<RoleFile> written;
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    written.push_back(
+        {outputs[i], outputs.size() == 1 ? "the output" : "output " + std::to_string(i + 1)});
+  if (report) written.push_back({*report, "the report"});
+  require_distinct_files(inputs, written);
+}
+
 }  // namespace rfm::detail

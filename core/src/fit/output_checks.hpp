@@ -2,7 +2,11 @@
 // name costs nothing and leaves no partial results. Internal header.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "rfm/util/distinct_files.hpp"
 
 namespace rfm::detail {
 
@@ -13,5 +17,11 @@ void require_writable_model_output(const std::string& path, bool overwrite);
 
 /// The same for a report (any name).
 void require_writable_report(const std::string& path, bool overwrite);
+
+/// Refuses (usage) outputs and a report of which one is an input or two are
+/// the same file (require_distinct_files), e.g. `-o m.json --report m.json`.
+void require_distinct_outputs(const std::vector<RoleFile>& inputs,
+                              const std::vector<std::string>& outputs,
+                              const std::optional<std::string>& report);
 
 }  // namespace rfm::detail

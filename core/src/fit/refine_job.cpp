@@ -11,6 +11,10 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
   if (o.outputs.empty() && !o.attach_image)
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("RefineJobOptions.outputs"),
                 "give an output and/or an image to attach the model to");
+  detail::require_distinct_outputs({{o.source_path, "the model to refine"},
+                                    {o.gcps.path, "the GCP file"},
+                                    {o.attach_image.value_or(""), "the image to attach to"}},
+                                   o.outputs, o.report_path);
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
 

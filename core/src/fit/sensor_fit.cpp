@@ -78,7 +78,12 @@ ImageFiles files_of(const SensorFitOptions& o, const std::string& name, bool bat
   return f;
 }
 
-void require_writable_files(const ImageFiles& f, bool overwrite) {
+void require_writable_files(const SensorFitOptions& o, const ImageFiles& f, bool overwrite) {
+  detail::require_distinct_outputs({{o.model_path, "the sensor model"},
+                                    {o.interior.value_or(""), "the interior orientation"},
+                                    {o.dem.value_or(""), "the DEM"},
+                                    {o.check_dem.value_or(""), "the check DEM"}},
+                                   f.outputs, f.report);
   for (const std::string& out : f.outputs) detail::require_writable_model_output(out, overwrite);
   if (f.report) detail::require_writable_report(*f.report, overwrite);
 }
@@ -198,7 +203,7 @@ SensorFitResult run_sensor_fit(const SensorFitOptions& o) {
   if (result.batch) require_name_placeholders(o, models.size());
   // Everything that can be refused is refused before the work starts.
   for (const NamedSensorModel& m : models)
-    require_writable_files(files_of(o, m.name, result.batch), o.overwrite);
+    require_writable_files(o, files_of(o, m.name, result.batch), o.overwrite);
 
   const double count = static_cast<double>(models.size());
   for (std::size_t i = 0; i < models.size(); ++i) {

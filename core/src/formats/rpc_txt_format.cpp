@@ -7,6 +7,7 @@
 // GDAL also accepts '=' as the separator.
 #include "formats/rpc_txt_format.hpp"
 
+#include <algorithm>
 #include <map>
 #include <vector>
 
@@ -53,13 +54,63 @@ int coefficient_index(const std::string& upper_key, const std::string& list) {
 
 }  // namespace
 
+namespace {
+
+// The digits before and after the exponent of a number as written
+// ("+1.234567890000000E-01" -> 16, 2): what the writer of the file used for
+// every coefficient.
+std::pair<int, int> number_shape(const std::string& v) {
+  int mantissa = 0, exponent = 0;
+  bool in_exponent = false;
+  for (char c : v) {
+    if (c == 'e' || c == 'E') in_exponent = true;
+    if (c >= '0' && c <= '9') ++(in_exponent ? exponent : mantissa);
+  }
+  return {mantissa, exponent};
+}
+
+// A file cut inside its last number (a truncated download or copy) still
+// parses: 1.2345678E-0 is a number. When the file has no final newline and
+// its last coefficient is written shorter than the way most coefficients
+// are, the file ends inside that value: refuse it.
+void require_complete_last_value(const std::string& text,
+                                 const std::map<std::string, Entry>& entries,
+                                 const ErrorLocation& where) {
+  if (text.empty() || text.back() == '\n' || text.back() == '\r') return;
+  const Entry* last = nullptr;
+  std::map<std::pair<int, int>, int> shapes;
+  int coefficients = 0;
+  for (const auto& [upper, e] : entries) {
+    if (upper.find("_COEFF_") == std::string::npos) continue;
+    ++coefficients;
+    if (!last || e.line > last->line) last = &e;
+  }
+  if (!last || coefficients < 10) return;
+  for (const auto& [upper, e] : entries)
+    if (upper.find("_COEFF_") != std::string::npos && &e != last) ++shapes[number_shape(e.value)];
+  const auto common =
+      std::max_element(shapes.begin(), shapes.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (common == shapes.end() || 2 * common->second < coefficients) return;  // no one style
+  const std::pair<int, int> shape = number_shape(last->value);
+  if (shape.first >= common->first.first && shape.second >= common->first.second) return;
+  throw Error(ErrorKind::InvalidContent, where.with_line(last->line).with_key(last->key),
+              "the file ends inside this value ('" + detail::excerpt(last->value) +
+                  "', no final newline, shorter than the other coefficients): the file is "
+                  "truncated; copy or download it again");
+}
+
+}  // namespace
+
 RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
   detail::require_text(text, where, kTxtExpected);
 
   // Every `KEY: value` line; keys upper-cased.
   std::map<std::string, Entry> entries;
   int line_no = 0;
-  std::size_t pos = 0;
+  // A UTF-8 byte order mark (editors on Windows add one), as every other
+  // reader accepts it.
+  std::size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   while (pos <= text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
@@ -87,6 +138,8 @@ RfmModel parse_rpc_txt(const std::string& text, const ErrorLocation& where) {
                   "the key appears twice (first on line " + std::to_string(it->second.line) +
                       "); expected each key once");
   }
+
+  require_complete_last_value(text, entries, where);
 
   // Coefficient keys outside 1..20 (LINE_NUM_COEFF_21, _0, _x) are mistakes,
   // not vendor extensions: say so instead of ignoring them.

@@ -7,12 +7,15 @@
 #include <gdal_alg_priv.h>
 
 #include <atomic>
+#include <cfloat>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <mutex>
 #include <vector>
 
 #include "formats/json_model_format.hpp"
+#include "gdal/transformer_xml_values.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 #include "util/gdal_handles.hpp"
@@ -64,6 +67,33 @@ void report(const std::exception& e) {
   CPLError(CE_Failure, CPLE_AppDefined, "%s", e.what());
 }
 
+// Runs the body of a GDAL callback: GDAL is C, so no exception may leave it
+// (one would reach std::terminate in gdalinfo or QGIS); any exception
+// becomes a CPLError and the callback's failure value.
+template <typename Result, typename Body>
+Result guarded(Result failure, Body&& body) noexcept {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    CPLError(CE_Failure, CPLE_OutOfMemory, "rfm transformer: out of memory");
+  } catch (const std::exception& e) {
+    report(e);
+  } catch (...) {
+    CPLError(CE_Failure, CPLE_AppDefined, "rfm transformer: unexpected exception");
+  }
+  return failure;
+}
+
+// The accepted ranges of the serialized values. Wide enough for every
+// transformer rfm writes, narrow enough that none can exhaust memory or
+// overflow a conversion.
+constexpr ValueRange kMaxErrorRange{0.0, 1e6};  // output pixels
+constexpr int kMaxKnotSpacing = 4096;           // as rfm ortho --knot-spacing
+constexpr ValueRange kHeightRange{-1e5, 1e5};   // metres: 100 km either way
+constexpr ValueRange kRatioRange{1e-6, 1e6};    // overview factors
+constexpr ValueRange kPixelToleranceRange{1e-15, 1e3};
+constexpr ValueRange kAnyFinite{-DBL_MAX, DBL_MAX};
+
 std::string number(double v) {
   return CPLSPrintf("%.17g", v);
 }
@@ -81,30 +111,18 @@ void rfm_cleanup(void* arg) {
 }
 
 CPLXMLNode* rfm_serialize(void* arg) {
-  try {
-    return serialize(*static_cast<RfmArg*>(arg)->transformer);
-  } catch (const std::exception& e) {
-    report(e);
-    return nullptr;
-  }
+  return guarded<CPLXMLNode*>(nullptr,
+                              [&] { return serialize(*static_cast<RfmArg*>(arg)->transformer); });
 }
 
 void* rfm_create_similar(void* arg, double ratio_x, double ratio_y) {
-  try {
+  return guarded<void*>(nullptr, [&] {
     return create_transformer(static_cast<RfmArg*>(arg)->transformer->similar(ratio_x, ratio_y));
-  } catch (const std::exception& e) {
-    report(e);
-    return nullptr;
-  }
+  });
 }
 
 void* rfm_deserialize(CPLXMLNode* node) {
-  try {
-    return create_transformer(deserialize(node));
-  } catch (const std::exception& e) {
-    report(e);
-    return nullptr;
-  }
+  return guarded<void*>(nullptr, [&] { return create_transformer(deserialize(node)); });
 }
 
 // ---- RFMApproxTransformer callbacks ----------------------------------------
@@ -118,19 +136,21 @@ void approx_cleanup(void* arg) {
 }
 
 CPLXMLNode* approx_serialize(void* arg) {
-  auto* a = static_cast<ApproxArg*>(arg);
-  CPLXMLNode* base = GDALSerializeTransformer(a->base, a->base_arg);
-  if (!base) return nullptr;
-  CPLXMLNode* node = CPLCreateXMLNode(nullptr, CXT_Element, kApproxElement);
-  add_value(node, "MaxError", number(a->options.max_error));
-  add_value(node, "KnotSpacing", std::to_string(a->options.knot_spacing));
-  if (a->options.terrain) add_value(node, "TerrainMode", "1");
-  CPLXMLNode* container = CPLCreateXMLNode(node, CXT_Element, "BaseTransformer");
-  CPLAddXMLChild(container, base);
-  return node;
+  return guarded<CPLXMLNode*>(nullptr, [&]() -> CPLXMLNode* {
+    auto* a = static_cast<ApproxArg*>(arg);
+    CPLXMLTreeCloser base(GDALSerializeTransformer(a->base, a->base_arg));
+    if (!base) return nullptr;
+    CPLXMLTreeCloser node(CPLCreateXMLNode(nullptr, CXT_Element, kApproxElement));
+    add_value(node.get(), "MaxError", number(a->options.max_error));
+    add_value(node.get(), "KnotSpacing", std::to_string(a->options.knot_spacing));
+    if (a->options.terrain) add_value(node.get(), "TerrainMode", "1");
+    CPLXMLNode* container = CPLCreateXMLNode(node.get(), CXT_Element, "BaseTransformer");
+    CPLAddXMLChild(container, base.release());
+    return node.release();
+  });
 }
 
-void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
+void* similar_approx(void* arg, double ratio_x, double ratio_y) {
   auto* a = static_cast<ApproxArg*>(arg);
   // GDALCreateSimilarTransformer is not exported; do what it does.
   auto* info = static_cast<GDALTransformerInfo*>(a->base_arg);
@@ -158,32 +178,13 @@ void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
   return approx;
 }
 
-// The serialized transformer `where` (an XML element of a VRT, no file of
-// its own) and its child `element`.
-ErrorLocation child_element(const char* where, const char* element) {
-  return ErrorLocation().with_item(where).with_element(element);
-}
-
-double parse_number(const CPLXMLNode* node, const char* element, const char* where) {
-  const char* text = CPLGetXMLValue(node, element, nullptr);
-  const std::optional<double> v = text ? parse_double(text) : std::nullopt;
-  if (!v)
-    throw Error(ErrorKind::InvalidContent, child_element(where, element),
-                text ? std::string("expected a finite number, found '") + text + "'"
-                     : std::string("missing"));
-  return *v;
+void* approx_create_similar(void* arg, double ratio_x, double ratio_y) {
+  return guarded<void*>(nullptr, [&] { return similar_approx(arg, ratio_x, ratio_y); });
 }
 
 void* approx_deserialize(CPLXMLNode* node) {
-  try {
-    ApproxOptions o;
-    o.max_error = parse_number(node, "MaxError", kApproxElement);
-    if (CPLGetXMLValue(node, "KnotSpacing", nullptr))
-      o.knot_spacing = static_cast<int>(parse_number(node, "KnotSpacing", kApproxElement));
-    o.terrain = CPLTestBool(CPLGetXMLValue(node, "TerrainMode", "NO"));
-    if (!(o.max_error >= 0.0) || o.knot_spacing < 1)
-      throw Error(ErrorKind::InvalidContent, ErrorLocation().with_item(kApproxElement),
-                  "MaxError must be >= 0 and KnotSpacing a positive integer");
+  return guarded<void*>(nullptr, [&]() -> void* {
+    const ApproxOptions o = deserialize_approx_options(node);
     const CPLXMLNode* container = CPLGetXMLNode(node, "BaseTransformer");
     const CPLXMLNode* child = container ? container->psChild : nullptr;
     while (child && child->eType != CXT_Element) child = child->psNext;
@@ -191,15 +192,14 @@ void* approx_deserialize(CPLXMLNode* node) {
       throw Error(ErrorKind::InvalidContent, child_element(kApproxElement, "BaseTransformer"),
                   "missing the base transformer");
     GDALTransformerFunc func = nullptr;
-    void* base = nullptr;
-    if (GDALDeserializeTransformer(const_cast<CPLXMLNode*>(child), &func, &base) != CE_None ||
-        !base)
+    void* raw = nullptr;
+    if (GDALDeserializeTransformer(const_cast<CPLXMLNode*>(child), &func, &raw) != CE_None || !raw)
       return nullptr;  // GDAL reported why
-    return create_approx_transformer(func, base, o);
-  } catch (const std::exception& e) {
-    report(e);
-    return nullptr;
-  }
+    detail::TransformerPtr base(raw);
+    void* approx = create_approx_transformer(func, base.get(), o);
+    base.release();
+    return approx;
+  });
 }
 
 // Is (x, y, z) a run of consecutive pixel centres of one row (x = x0 + i,
@@ -604,15 +604,14 @@ const RfmTransformer* transformer_of(void* arg) {
 }
 
 int transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z, int* success) {
-  try {
+  const int ok = guarded<int>(FALSE, [&] {
     static_cast<RfmArg*>(arg)->transformer->transform(
         dst_to_src != 0, static_cast<std::size_t>(n < 0 ? 0 : n), x, y, z, success);
     return TRUE;
-  } catch (const std::exception& e) {
-    report(e);
+  });
+  if (!ok)
     for (int i = 0; i < n; ++i) success[i] = 0;
-    return FALSE;
-  }
+  return ok;
 }
 
 CPLXMLNode* serialize(const RfmTransformer& t) {
@@ -645,33 +644,40 @@ std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
   RfmModel model = parse_json_model(
       json, ErrorLocation().with_item(std::string(kTransformerElement) + ".Model"));
   RfmTransformerOptions o;
-  if (CPLGetXMLValue(node, "Height", nullptr))
-    o.heights.constant = parse_number(node, "Height", kTransformerElement);
+  const char* const where = kTransformerElement;
+  o.heights.constant = xml_number(node, "Height", where, kHeightRange).value_or(0.0);
   if (const char* dem = CPLGetXMLValue(node, "DEM", nullptr)) {
+    if (!*dem)
+      throw Error(ErrorKind::InvalidContent, child_element(where, "DEM"),
+                  "empty (expected the path of the DEM)");
     o.heights.dem_path = dem;
     DemOptions& d = o.heights.dem;
-    const std::string interp = CPLGetXMLValue(node, "DEMInterpolation", "bilinear");
-    if (EQUAL(interp.c_str(), "cubic"))
+    if (xml_choice(node, "DEMInterpolation", where, {"bilinear", "cubic"}).value_or(0) == 1)
       d.interpolation = DemInterpolation::Cubic;
-    else if (!EQUAL(interp.c_str(), "bilinear"))
-      throw Error(ErrorKind::InvalidContent, child_element(kTransformerElement, "DEMInterpolation"),
-                  "expected bilinear or cubic, found '" + interp + "'");
-    if (CPLGetXMLValue(node, "DEMBand", nullptr))
-      d.band = static_cast<int>(parse_number(node, "DEMBand", kTransformerElement));
-    if (CPLGetXMLValue(node, "DEMFallbackHeight", nullptr))
-      d.fallback_height = parse_number(node, "DEMFallbackHeight", kTransformerElement);
-    if (CPLGetXMLValue(node, "DEMNoData", nullptr))
-      d.nodata = parse_number(node, "DEMNoData", kTransformerElement);
+    d.band = xml_integer(node, "DEMBand", where, 1, INT_MAX).value_or(1);
+    d.fallback_height = xml_number(node, "DEMFallbackHeight", where, kHeightRange);
+    d.nodata = xml_number(node, "DEMNoData", where, kAnyFinite);
     d.vertical_crs = CPLGetXMLValue(node, "DEMVerticalCRS", "");
-    d.assume_ellipsoidal = CPLTestBool(CPLGetXMLValue(node, "DEMAssumeEllipsoidal", "NO"));
+    d.assume_ellipsoidal = xml_bool(node, "DEMAssumeEllipsoidal", where).value_or(false);
   }
-  if (CPLGetXMLValue(node, "RatioX", nullptr))
-    o.ratio_x = parse_number(node, "RatioX", kTransformerElement);
-  if (CPLGetXMLValue(node, "RatioY", nullptr))
-    o.ratio_y = parse_number(node, "RatioY", kTransformerElement);
-  if (CPLGetXMLValue(node, "PixelTolerance", nullptr))
-    o.inverse.pixel_tolerance = parse_number(node, "PixelTolerance", kTransformerElement);
+  o.ratio_x = xml_number(node, "RatioX", where, kRatioRange).value_or(1.0);
+  o.ratio_y = xml_number(node, "RatioY", where, kRatioRange).value_or(1.0);
+  o.inverse.pixel_tolerance =
+      xml_number(node, "PixelTolerance", where, kPixelToleranceRange).value_or(1e-9);
   return std::make_unique<RfmTransformer>(std::move(model), std::move(o));
+}
+
+ApproxOptions deserialize_approx_options(const CPLXMLNode* node) {
+  const char* const where = kApproxElement;
+  ApproxOptions o;
+  const std::optional<double> max_error = xml_number(node, "MaxError", where, kMaxErrorRange);
+  if (!max_error)
+    throw Error(ErrorKind::InvalidContent, child_element(where, "MaxError"),
+                "missing (the approximation's error threshold in pixels)");
+  o.max_error = *max_error;
+  o.knot_spacing = xml_integer(node, "KnotSpacing", where, 1, kMaxKnotSpacing).value_or(16);
+  o.terrain = xml_bool(node, "TerrainMode", where).value_or(false);
+  return o;
 }
 
 void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, ApproxOptions options) {
@@ -686,8 +692,8 @@ void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, Approx
   return a;
 }
 
-int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
-                     int* success) {
+namespace {
+int approximate(void* arg, int dst_to_src, int n, double* x, double* y, double* z, int* success) {
   auto* info = static_cast<GDALTransformerInfo*>(arg);
   if (info->pszClassName != kApproxClass)  // an overview's transformer (approx_create_similar)
     return info->pfnTransform(arg, dst_to_src, n, x, y, z, success);
@@ -701,6 +707,16 @@ int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, dou
   if (a->rfm && dst_to_src && (!z || z[0] == 0.0))
     return TerrainRow(*a, row, y[0]).run(n, x, y, success);
   return LinearRow(*a, dst_to_src, row, y[0], z ? z[0] : 0.0).run(x, y, success);
+}
+}  // namespace
+
+int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
+                     int* success) {
+  const int ok =
+      guarded<int>(FALSE, [&] { return approximate(arg, dst_to_src, n, x, y, z, success); });
+  if (!ok)
+    for (int i = 0; i < n; ++i) success[i] = 0;
+  return ok;
 }
 
 ApproxCounters approx_counters() {

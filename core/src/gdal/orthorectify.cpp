@@ -4,6 +4,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
+#include <fcntl.h>
 #include <gdal_alg.h>
 #include <gdalwarper.h>
 #include <ogr_spatialref.h>
@@ -18,7 +19,9 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
+#include "rfm/util/distinct_files.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/temporary_files.hpp"
 #include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
 
@@ -180,6 +183,10 @@ void check_options(const OrthoOptions& opt) {
   if (opt.format != "GTiff" && opt.format != "VRT")
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.format"),
                 "expected GTiff or VRT, found '" + opt.format + "'");
+  require_distinct_files({{opt.image_path, "the image"},
+                          {opt.model_path, "the model"},
+                          {opt.heights.dem_path, "the DEM"}},
+                         {{opt.output_path, "the output"}});
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output exists; refusing to replace it");
@@ -524,10 +531,47 @@ GDALDatasetUniquePtr create_gtiff(const OrthoOptions& opt, const SourceImage& sr
   return created;
 }
 
+// A full disk makes GDAL 3.6's GeoTIFF close hang or fail late: refuse
+// before writing when the folder has less room than the uncompressed raster
+// (compressed outputs are usually smaller, so they are checked against a
+// tenth of it; the margin covers the header and overviews of none).
+void require_free_space(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                        const std::string& target) {
+  const fs::path p(target);
+  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  const fs::space_info space = fs::space(folder, ec);
+  if (ec) return;  // unknown: let GDAL try
+  const double bytes = static_cast<double>(grid.width) * grid.height * src.bands *
+                       GDALGetDataTypeSizeBytes(src.type);
+  bool compressed = false;
+  for (const std::string& kv : opt.creation_options)
+    compressed = compressed || STARTS_WITH_CI(kv.c_str(), "COMPRESS=");
+  const double needed = (compressed ? 0.1 * bytes : bytes) + 1024.0 * 1024.0;
+  if (static_cast<double>(space.available) < needed)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "not enough free space in " + folder.string() + ": the output needs about " +
+                    std::to_string(static_cast<long long>(needed / 1048576.0) + 1) + " MiB, " +
+                    std::to_string(space.available / 1048576) +
+                    " MiB are free; free some space or write elsewhere");
+}
+
+// The replaced output's permission bits for its replacement.
+void keep_permissions(const std::string& target, const std::string& temporary) {
+  const int fd = ::open(temporary.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  give_permissions_of(target, fd);
+  ::close(fd);
+}
+
 // Warps into a temporary GeoTIFF and renames it into place.
 void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
                         WarpSetup& warp) {
-  TemporaryOutput tmp(temporary_path(opt.output_path));
+  // Through a symlink: the link stays, the file it points to is replaced.
+  const std::string target = opt.overwrite ? replacement_target(opt.output_path) : opt.output_path;
+  require_free_space(opt, src, grid, target);
+  TemporaryOutput tmp(temporary_path(target));
+  const TemporaryFileGuard on_signal(tmp.path());
   std::error_code ec;
   fs::remove(tmp.path(), ec);
   GDALDatasetUniquePtr output = create_gtiff(opt, src, grid, tmp.path());
@@ -546,7 +590,8 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output appeared meanwhile; refusing to replace it");
-  tmp.commit(opt.output_path);
+  keep_permissions(target, tmp.path());
+  tmp.commit(target);
 }
 
 }  // namespace

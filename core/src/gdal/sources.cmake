@@ -2,9 +2,11 @@
 set(RFM_GDAL_SOURCES
   src/gdal/gdal_rfm_transformer.cpp
   src/gdal/orthorectify.cpp
+  src/gdal/transformer_xml_values.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_GDAL_PRIVATE_HEADERS
+  src/gdal/transformer_xml_values.hpp
 )
 # The public API of gdal: installed.
 set(RFM_GDAL_HEADERS

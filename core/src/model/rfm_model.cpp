@@ -4,6 +4,7 @@
 
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/number_text.hpp"
 
 namespace rfm {
 
@@ -107,6 +108,18 @@ void RfmModel::validate(const ErrorLocation& where) const {
   require_scale(where, "LAT_SCALE", norm.lat_scale);
   require_scale(where, "LONG_SCALE", norm.lon_scale);
   require_scale(where, "HEIGHT_SCALE", norm.height_scale);
+  require_plausible(*this, where);
+  if (ground_validity) {
+    const GroundBox& g = *ground_validity;
+    require_ordered(where, "ground_validity.lon", g.min_lon, g.max_lon);
+    require_ordered(where, "ground_validity.lat", g.min_lat, g.max_lat);
+    require_ordered(where, "ground_validity.height", g.min_height, g.max_height);
+  }
+  if (image_validity) {
+    const ImageBox& b = *image_validity;
+    require_ordered(where, "image_validity.col", b.min_col, b.max_col);
+    require_ordered(where, "image_validity.row", b.min_row, b.max_row);
+  }
   const std::pair<const char*, const Coefficients*> polys[] = {{"LINE_NUM_COEFF", &line_num},
                                                                {"LINE_DEN_COEFF", &line_den},
                                                                {"SAMP_NUM_COEFF", &samp_num},

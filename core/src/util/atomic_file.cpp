@@ -7,8 +7,11 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 
 #include "rfm/util/error.hpp"
+#include "rfm/util/temporary_files.hpp"
 #include "util/gdal_handles.hpp"
 
 namespace rfm {
@@ -73,14 +76,37 @@ Error already_exists(const std::string& path) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& content, bool overwrite) {
-  if (path.empty()) throw Error(ErrorKind::Usage, {}, "the output path is empty");
+std::string replacement_target(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode))
-      throw Error(ErrorKind::Io, path, "is a directory, expected a file name");
-    if (!overwrite) throw already_exists(path);
+  if (path.rfind("/vsi", 0) == 0 || ::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode))
+    return path;
+  std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : resolved.string();
+}
+
+void give_permissions_of(const std::string& existing, int fd) {
+  struct stat st {};
+  if (::stat(existing.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    ::fchmod(fd, st.st_mode & 07777);
+    return;
   }
+  // mkstemp creates 0600; new outputs get the usual permissions (umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+}
+
+void write_file_atomically(const std::string& given, const std::string& content, bool overwrite) {
+  if (given.empty()) throw Error(ErrorKind::Usage, {}, "the output path is empty");
+  struct stat st {};
+  if (::stat(given.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode))
+      throw Error(ErrorKind::Io, given, "is a directory, expected a file name");
+    if (!overwrite) throw already_exists(given);
+  }
+  // Through a symlink: the link stays, its target gets the content.
+  const std::string path = overwrite ? replacement_target(given) : given;
 
   const std::string folder = folder_of(path);
   TempFile tmp(folder + "/." + name_of(path) + ".tmp-XXXXXX");
@@ -91,10 +117,8 @@ void write_file_atomically(const std::string& path, const std::string& content, 
     throw Error(ErrorKind::Io, path,
                 "cannot create a temporary file in " + folder + ": " + system_error_text(err));
   }
-  // mkstemp creates 0600; outputs get the usual permissions (umask applies).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(tmp.fd(), 0666 & ~mask);
+  const TemporaryFileGuard on_signal(tmp.path());
+  give_permissions_of(path, tmp.fd());
 
   const char* data = content.data();
   std::size_t left = content.size();

@@ -41,7 +41,9 @@ const RfmTransformer* transformer_of(void* arg);
 
 /// The <RFMTransformer> element (caller owns it: CPLDestroyXMLNode).
 CPLXMLNode* serialize(const RfmTransformer& t);
-/// Builds the transformer back; throws rfm::Error naming the element.
+/// Builds the transformer back; throws rfm::Error naming the element. Every
+/// value is checked for type and range (a VRT may come from anywhere; see
+/// docs/plugin.md for the ranges).
 std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node);
 
 struct ApproxOptions {
@@ -65,6 +67,10 @@ struct ApproxOptions {
 /// each interval checked at its midpoint and split until it passes; any other
 /// point set is transformed exactly. Takes ownership of `base_arg`.
 void* create_approx_transformer(GDALTransformerFunc base, void* base_arg, ApproxOptions options);
+/// The options of an <RFMApproxTransformer> element, every value checked
+/// (MaxError 0..1e6, KnotSpacing 1..4096, TerrainMode a boolean); throws
+/// rfm::Error naming the element.
+ApproxOptions deserialize_approx_options(const CPLXMLNode* node);
 int approx_transform(void* arg, int dst_to_src, int n, double* x, double* y, double* z,
                      int* success);
 
