@@ -86,6 +86,9 @@ RfmModel parse_dg_xml_rpc(const std::string& text, const ErrorLocation& where) {
     throw Error(ErrorKind::NotAModel, where,
                 "no RPB.IMAGE element: this DigitalGlobe XML holds no RPC (expected "
                 "<isd><RPB><IMAGE>...)");
+  // Every element of the RPC once: which of two LINEOFFSET the writer meant
+  // is unknown.
+  detail::require_unique_elements_below(image, text, where, "RPB.IMAGE");
   KeyValues items;
   for (const KeyMap& k : kRpbElements) {
     const CPLXMLNode* e = path_nocase(image, k.element);

@@ -372,6 +372,11 @@ DimapRpc parse_dimap_rpc(const std::string& text, const ErrorLocation& where) {
   const XmlDocument doc(text, where);
   const CPLXMLNode* root = doc.root();
   const std::string name = root ? root->pszValue : "";
+  // Every element of the model once: which of two LINE_OFF the writer
+  // meant is unknown (GDAL takes the first).
+  const CPLXMLNode* rfm = doc.find("Global_RFM");
+  if (!rfm) rfm = doc.find("Rational_Function_Model");
+  if (rfm) detail::require_unique_elements_below(rfm, text, where, rfm->pszValue);
   DimapRpc out;
   if (name == "Dimap_Document")
     out = parse_v2_v3(doc, where);

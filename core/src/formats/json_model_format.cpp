@@ -13,6 +13,7 @@
 #include "formats/rpc_text_support.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/json_document.hpp"
 
 namespace rfm {
 
@@ -209,53 +210,10 @@ std::string check_ground_crs(const std::string& crs) {
   return problem;
 }
 
-/// The last object key that starts before byte `pos` of `text` ("" if
-/// none): names the key a syntax error is in, e.g. "lat_scale": NaN.
-std::string last_key_before(const std::string& text, std::size_t pos) {
-  pos = std::min(pos, text.size());
-  std::size_t colon = text.rfind(':', pos);
-  while (colon != std::string::npos) {
-    std::size_t q = colon;
-    while (q > 0 && std::isspace(static_cast<unsigned char>(text[q - 1]))) --q;
-    if (q >= 2 && text[q - 1] == '"') {
-      const std::size_t open = text.rfind('"', q - 2);
-      if (open != std::string::npos) return text.substr(open + 1, q - 2 - open);
-    }
-    if (colon == 0) break;
-    colon = text.rfind(':', colon - 1);
-  }
-  return "";
-}
-
-/// The document as JSON; a syntax error names the line and the key it is in.
+/// The document as JSON; a syntax error names the line and the key it is in,
+/// a key that appears twice both lines.
 json parse_json_document(const std::string& text, const ErrorLocation& where) {
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    // nlohmann's message says where (line, column) and what it expected; a
-    // number overflow (1e999) says neither, so find the literal.
-    std::string what = e.what();
-    const std::size_t p = what.find("] ");
-    if (p != std::string::npos) what = what.substr(p + 2);
-    std::size_t byte = std::string::npos;
-    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e)) byte = pe->byte;
-    const std::size_t quote = what.find("parsing '");
-    if (byte == std::string::npos && quote != std::string::npos) {
-      const std::string literal = what.substr(quote + 9, what.find('\'', quote + 9) - quote - 9);
-      byte = text.find(literal);
-    }
-    ErrorLocation at = where;
-    if (byte != std::string::npos && byte > 0) {
-      const std::size_t end = std::min(byte - 1, text.size());
-      at = at.with_line(1 + static_cast<long>(std::count(text.begin(), text.begin() + end, '\n')));
-    }
-    if (byte != std::string::npos) {
-      const std::string key = last_key_before(text, byte);
-      if (!key.empty()) at = at.with_key(Reader::excerpt(key));
-    }
-    throw Error(ErrorKind::InvalidContent, at,
-                "not valid JSON (expected an rfm-model JSON document): " + what);
-  }
+  return detail::parse_json_text(text, where, "an rfm-model JSON document");
 }
 
 /// A JSON object with only the keys of version 1, "format" and "version".

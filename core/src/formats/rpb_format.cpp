@@ -37,8 +37,9 @@ class KeywordReader {
  public:
   KeywordReader(const std::string& text, const ErrorLocation& where) : s_(text), where_(where) {}
 
-  /// All keywords, keyed by the upper-case group path; the last one wins
-  /// when a name repeats, as in GDAL.
+  /// All keywords, keyed by the upper-case group path. A name that repeats
+  /// is refused (GDAL lets the last one win, _RPC.TXT readers refuse it):
+  /// which one the writer meant is unknown.
   std::map<std::string, Keyword> read() {
     std::map<std::string, Keyword> out;
     std::vector<std::string> groups;
@@ -81,7 +82,11 @@ class KeywordReader {
       std::string path;
       for (const std::string& g : groups) path += g + ".";
       kw.name = path + name;
-      out[to_upper(kw.name)] = kw;
+      const auto [it, inserted] = out.emplace(to_upper(kw.name), kw);
+      if (!inserted)
+        fail_key(name_line, name,
+                 "the key appears twice (first on line " + std::to_string(it->second.line) +
+                     "); expected each key once");
     }
   }
 

@@ -11,6 +11,7 @@
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
 #include "util/gdal_handles.hpp"
+#include "util/json_document.hpp"
 #include "util/open_failure.hpp"
 #include "util/vsi_input.hpp"
 
@@ -20,12 +21,7 @@ namespace {
 
 RawGcpFile read_geojson_features(const std::string& path, const GcpReadOptions& options) {
   using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(read_text_file(path));
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorKind::InvalidContent, path, std::string("not valid JSON: ") + e.what());
-  }
+  json doc = parse_json_text(read_text_file(path), path, "a GeoJSON FeatureCollection");
   if (!doc.is_object() || !doc.contains("features") || !doc["features"].is_array())
     throw Error(ErrorKind::InvalidContent, path,
                 "expected a GeoJSON FeatureCollection with a \"features\" array");

@@ -303,8 +303,8 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
     if (!transformer.image_to_ground(px, py, 0.0, g)) {
       if (transformer.dem())
         throw Error(ErrorKind::Numerical, transformer.dem()->path(),
-                    "the DEM does not cover the image footprint: the line of sight of image "
-                    "point (" +
+                    "the DEM does not cover the image footprint or has no data there: the "
+                    "line of sight of image point (" +
                         std::to_string(px) + ", " + std::to_string(py) +
                         ") does not meet it (give a DEM that covers the scene, or a fallback "
                         "height)");
@@ -340,9 +340,18 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
   int s[3];
   for (int i = 0; i < 3; ++i) {
     GroundPoint g;
-    if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g))
+    if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g)) {
+      if (transformer.dem())
+        throw Error(ErrorKind::Numerical, transformer.dem()->path(),
+                    "the line of sight of the image centre (pixel " + std::to_string(c[i][0]) +
+                        ", " + std::to_string(c[i][1]) +
+                        ") meets no height of the DEM (no data or outside it), so the output "
+                        "resolution cannot be derived: give a fallback height for the holes, "
+                        "or the output resolution");
       throw Error(ErrorKind::Numerical, opt.image_path,
-                  "cannot map the image centre to the ground");
+                  "the model cannot map the image centre to the ground at the given height; "
+                  "give the output resolution");
+    }
     x[i] = g.lon;
     y[i] = g.lat;
   }

@@ -56,6 +56,51 @@ void require_scale(const ErrorLocation& where, const char* key, double v) {
     throw Error(ErrorKind::InvalidContent, where.with_key(key), "a scale must not be zero");
 }
 
+// The range of a value, in the words of its message: "expected a latitude
+// offset (degrees) in [-90, 90], found 200".
+void require_range(const ErrorLocation& where, const char* key, double v, double lo, double hi,
+                   const char* what) {
+  if (!(v >= lo && v <= hi))
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                std::string("expected ") + what + " in [" + format_double(lo) + ", " +
+                    format_double(hi) + "], found " + format_double(v));
+}
+
+// Offsets and scales no image on Earth has: a geographic ground (no ground
+// CRS) has latitudes within the poles and longitudes within one turn (0..360
+// as some vendors write them); heights within 100 km of the ellipsoid;
+// pixel offsets and scales within 1e9 pixels. Wide enough for every real
+// file, narrow enough that a typo (latOffset 200) or garbage (1e300) is
+// refused instead of giving a model that is wrong everywhere.
+void require_plausible(const RfmModel& m, const ErrorLocation& where) {
+  const Normalization& n = m.norm;
+  constexpr double kPixels = 1e9, kHeight = 1e5;
+  require_range(where, "LINE_OFF", n.line_off, -kPixels, kPixels, "a line offset");
+  require_range(where, "SAMP_OFF", n.samp_off, -kPixels, kPixels, "a sample offset");
+  require_range(where, "LINE_SCALE", std::fabs(n.line_scale), 0.0, kPixels,
+                "a line scale (absolute value)");
+  require_range(where, "SAMP_SCALE", std::fabs(n.samp_scale), 0.0, kPixels,
+                "a sample scale (absolute value)");
+  require_range(where, "HEIGHT_OFF", n.height_off, -kHeight, kHeight, "a height offset (metres)");
+  require_range(where, "HEIGHT_SCALE", std::fabs(n.height_scale), 0.0, kHeight,
+                "a height scale (metres, absolute value)");
+  if (!m.ground_crs.empty()) return;  // eastings and northings: no fixed range
+  require_range(where, "LAT_OFF", n.lat_off, -90.0, 90.0, "a latitude offset (degrees)");
+  require_range(where, "LONG_OFF", n.lon_off, -180.0, 360.0, "a longitude offset (degrees)");
+  require_range(where, "LAT_SCALE", std::fabs(n.lat_scale), 0.0, 90.0,
+                "a latitude scale (degrees, absolute value)");
+  require_range(where, "LONG_SCALE", std::fabs(n.lon_scale), 0.0, 360.0,
+                "a longitude scale (degrees, absolute value)");
+}
+
+// A validity box must not be the wrong way round.
+void require_ordered(const ErrorLocation& where, const char* key, double lo, double hi) {
+  if (!(lo <= hi))
+    throw Error(ErrorKind::InvalidContent, where.with_key(key),
+                "the minimum (" + format_double(lo) + ") is larger than the maximum (" +
+                    format_double(hi) + ")");
+}
+
 }  // namespace
 
 int RfmModel::order() const {

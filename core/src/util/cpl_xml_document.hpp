@@ -5,9 +5,11 @@
 
 #include <cpl_error.h>
 #include <cpl_minixml.h>
+#include <cpl_string.h>
 
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "rfm/util/error.hpp"
 
@@ -94,6 +96,61 @@ inline const char* xml_text(const CPLXMLNode* node, const char* path) {
 inline const CPLXMLNode* xml_child(const CPLXMLNode* node, const char* path) {
   if (!node) return nullptr;
   return CPLGetXMLNode(const_cast<CPLXMLNode*>(node), path);
+}
+
+/// The 1-based lines of the first two start tags <NAME ...> of `text` (0
+/// when there are fewer): where a repeated element is.
+inline std::pair<long, long> start_tag_lines(std::string_view text, const std::string& name) {
+  long found[2] = {0, 0};
+  int n = 0;
+  long line = 1;
+  std::size_t counted = 0;
+  const std::string tag = "<" + name;
+  for (std::size_t at = text.find(tag); at != std::string_view::npos && n < 2;
+       at = text.find(tag, at + 1)) {
+    const std::size_t after = at + tag.size();
+    if (after < text.size() && text[after] != '>' && text[after] != '/' && text[after] != ' ' &&
+        text[after] != '\t' && text[after] != '\r' && text[after] != '\n')
+      continue;
+    for (; counted < at; ++counted)
+      if (text[counted] == '\n') ++line;
+    found[n++] = line;
+  }
+  return {found[0], found[1]};
+}
+
+/// Refuses a child element of PARENT that appears twice (GDAL and most
+/// readers take the first, some the last: which one the writer meant is
+/// unknown), naming both lines of `text`. For elements whose children are
+/// distinct keys (an RPC's LINE_OFF, ..., LINE_NUM_COEFF_1, ...); `context`
+/// names PARENT in the message.
+inline void require_unique_children(const CPLXMLNode* parent, std::string_view text,
+                                    const ErrorLocation& where, const std::string& context) {
+  if (!parent) return;
+  for (const CPLXMLNode* a = parent->psChild; a; a = a->psNext) {
+    if (a->eType != CXT_Element) continue;
+    for (const CPLXMLNode* b = a->psNext; b; b = b->psNext) {
+      if (b->eType != CXT_Element || !EQUAL(a->pszValue, b->pszValue)) continue;
+      const auto [first, second] = start_tag_lines(text, b->pszValue);
+      ErrorLocation at = where.with_element(context + "." + b->pszValue);
+      if (second > 0) at = at.with_line(second);
+      throw Error(
+          ErrorKind::InvalidContent, at,
+          "the element appears twice" +
+              (first > 0 ? " (first on line " + std::to_string(first) + ")" : std::string()) +
+              "; expected each element once");
+    }
+  }
+}
+
+/// require_unique_children for PARENT and every element below it.
+inline void require_unique_elements_below(const CPLXMLNode* parent, std::string_view text,
+                                          const ErrorLocation& where, const std::string& context) {
+  if (!parent) return;
+  require_unique_children(parent, text, where, context);
+  for (const CPLXMLNode* c = parent->psChild; c; c = c->psNext)
+    if (c->eType == CXT_Element)
+      require_unique_elements_below(c, text, where, context + "." + c->pszValue);
 }
 
 }  // namespace rfm::detail

@@ -5,6 +5,7 @@ set(RFM_UTIL_SOURCES
   src/util/atomic_file.cpp
   src/util/distinct_files.cpp
   src/util/geodesy.cpp
+  src/util/json_document.cpp
   src/util/json_text.cpp
   src/util/metres_per_degree.cpp
   src/util/number_text.cpp
@@ -16,6 +17,7 @@ set(RFM_UTIL_SOURCES
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
   src/util/gdal_handles.hpp
+  src/util/json_document.hpp
   src/util/open_failure.hpp
   src/util/proj_handles.hpp
   src/util/utc_time.hpp

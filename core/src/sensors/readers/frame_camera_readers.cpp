@@ -12,6 +12,7 @@
 #include "rfm/util/geodesy.hpp"
 #include "rfm/util/number_text.hpp"
 #include "rfm/util/text.hpp"
+#include "util/json_document.hpp"
 #include "util/vsi_input.hpp"
 
 namespace rfm {
@@ -371,12 +372,7 @@ Interior opensfm_interior(const json& cam, const ErrorLocation& cw, int width_ov
 // reconstruction's "cameras") or cameras.json (an object of cameras);
 // orthority drops the "v2 " prefix of the ids.
 std::map<std::string, json> opensfm_cameras(const std::string& text, const ErrorLocation& where) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
-  }
+  json doc = detail::parse_json_text(text, where, "a camera JSON document");
   const json* cams = &doc;
   if (doc.is_array()) {
     if (doc.empty() || !doc[0].is_object() || !doc[0].contains("cameras"))
@@ -474,12 +470,7 @@ std::vector<NamedFrameCamera> read_geojson_exterior(const std::string& text,
                                                     const ErrorLocation& where,
                                                     const InteriorSource& interior,
                                                     const std::string& crs_in) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
-  }
+  json doc = detail::parse_json_text(text, where, "a camera JSON document");
   std::string crs_text = crs_in;
   if (crs_text.empty()) {
     if (!doc.contains("world_crs") || !doc["world_crs"].is_string())
@@ -593,12 +584,7 @@ std::vector<NamedFrameCamera> parse_opensfm_reconstruction(const std::string& te
                                                            const ErrorLocation& where,
                                                            int width_override,
                                                            int height_override) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
-  }
+  json doc = detail::parse_json_text(text, where, "a camera JSON document");
   if (!doc.is_array() || doc.empty())
     throw Error(ErrorKind::InvalidContent, where,
                 "expected a JSON array of reconstructions (OpenSfM reconstruction.json)");

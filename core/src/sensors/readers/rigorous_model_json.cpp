@@ -10,6 +10,7 @@
 #include "rfm/sensors/linear_pushbroom.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/error.hpp"
+#include "util/json_document.hpp"
 
 namespace rfm {
 
@@ -227,12 +228,7 @@ json exterior_json(const ExteriorOrientation& eo) {
 
 std::unique_ptr<SensorModel> parse_rigorous_model(const std::string& text,
                                                   const ErrorLocation& where) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorKind::InvalidContent, where, std::string("not valid JSON: ") + e.what());
-  }
+  const json root = detail::parse_json_text(text, where, "a rigorous-model JSON document");
   return build(Context{where}, root);
 }
 

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# ThreadSanitizer over the multi-threaded paths of the transformer, the
+# plugin and rfm ortho: builds the CLI and the plugin with -DRFM_TSAN=ON in
+# build-tsan/ and runs the GDAL tools directly (not through the test
+# harness, whose popen() TSAN's fork interception does not survive), each on
+# the ortho sample with 2 or 4 warp threads: rfm ortho -multi, the warped VRT
+# read by gdal_translate and gdalwarp -multi, and its overview. The GDAL
+# tools load the instrumented plugin with the TSAN runtime preloaded. Exits
+# non-zero on any TSAN report. Not part of CI (a separate build).
+#   scripts/tsan.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${RFM_TSAN_BUILD_DIR:-$root/build-tsan}
+jobs=${RFM_JOBS:-2}
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRFM_TSAN=ON \
+  -DRFM_BUILD_TESTS=OFF -DRFM_BUILD_BENCH=OFF -DRFM_WERROR=ON "$@" >/dev/null
+cmake --build "$build" --parallel "$jobs" --target rfm gdal_RFM
+work=$(mktemp -d "${TMPDIR:-/tmp}/rfm-tsan.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+s=$root/samples/ortho
+grid="-te 6.9925 44.9965 7.0075 45.0035 -tr 0.00002 0.00002"
+common="--model $s/ortho_affine.json --dem $s/ortho_dem.tif $grid -q"
+export GDAL_DRIVER_PATH=$build/gdalplugins
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:exitcode=66:second_deadlock_stack=1}
+runtime=$(gcc -print-file-name=libtsan.so)
+status=0
+step() {  # step NAME COMMAND...
+  local name=$1
+  shift
+  if "$@" >"$work/$name.log" 2>&1; then
+    echo "ok   $name"
+  else
+    status=1
+    echo "FAIL $name"
+    tail -n 40 "$work/$name.log"
+  fi
+}
+step ortho-multi "$build/converter/rfm" ortho "$s/ortho_image.tif" "$work/m.tif" $common \
+  -multi -wo NUM_THREADS=4
+step ortho-terrain-multi "$build/converter/rfm" ortho "$s/ortho_image.tif" "$work/t.tif" \
+  --dem "$s/ortho_dem.tif" $grid -q --terrain-approx -multi -wo NUM_THREADS=4
+step ortho-vrt "$build/converter/rfm" ortho "$s/ortho_image.tif" "$work/a.vrt" $common -of VRT \
+  -wo NUM_THREADS=4
+step vrt-translate env LD_PRELOAD="$runtime" gdal_translate -q "$work/a.vrt" "$work/v.tif"
+step vrt-gdalwarp-multi env LD_PRELOAD="$runtime" gdalwarp -q -multi -wo NUM_THREADS=4 $grid \
+  "$work/a.vrt" "$work/w.tif"
+step vrt-overview env LD_PRELOAD="$runtime" gdal_translate -q -outsize 50% 50% "$work/a.vrt" \
+  "$work/o.tif"
+exit $status
