@@ -22,9 +22,10 @@ using test::kCli;
 
 const std::string kGrid = " -te 6.9925 44.9965 7.0075 45.0035 -tr 0.00002 0.00002 -q";
 
-// The ortho sample's image and DEM, copied into `dir`.
+// The ortho sample's image (with its RPB) and DEM, copied into `dir`.
 void copy_ortho_inputs(const test::TempDir& dir) {
   fs::copy_file(test::sample("ortho/ortho_image.tif"), dir.file("img.tif"));
+  fs::copy_file(test::sample("ortho/ortho_image.RPB"), dir.file("img.RPB"));
   fs::copy_file(test::sample("ortho/ortho_dem.tif"), dir.file("dem.tif"));
 }
 
@@ -162,9 +163,9 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryOutput) {
     // A grid large enough that the warp is still running when the signal
     // arrives (the temporary file exists from the start of the warp).
     const std::string script =
-        "set -m; cd " + dir.path() + " && " + kCli +
+        "set -m; cd " + dir.path() + " && { " + kCli +
         " ortho img.tif o.tif --dem dem.tif -te 6.9925 44.9965 7.0075 45.0035 -tr 0.000001 "
-        "0.000001 -r cubic -q & pid=$!; "
+        "0.000001 -r cubic -q & pid=$!; }; "
         "for i in $(seq 1 2000); do ls -a | grep -q rfm-tmp && break; sleep 0.01; done; "
         "ls -a | grep -q rfm-tmp || echo NO-TEMPORARY-FILE; kill -" +
         std::string(sig) + " $pid; wait $pid; echo status=$?";

@@ -107,11 +107,11 @@ TEST(ReaderHardening, AFileCutInsideItsLastNumberIsRefused) {
   text = text.substr(0, text.find("ERR_BIAS"));
   const std::string last = "SAMP_DEN_COEFF_20: +1.929684859424581E-09";
   ASSERT_NE(text.find(last), std::string::npos);
-  const std::string cut = text.substr(0, text.find(last) + last.size() - 8);  // "+1.92968485"
+  const std::string cut = text.substr(0, text.find(last) + last.size() - 8);  // "+1.92968485942"
   std::string file;
   std::string out = convert("cut_RPC.TXT", cut, 1, &file);
   EXPECT_NE(out.find(file + ", line 90, key SAMP_DEN_COEFF_20: the file ends inside this value "
-                            "('+1.92968485'"),
+                            "('+1.92968485942'"),
             std::string::npos)
       << out;
   // Cut inside the exponent too.

@@ -637,7 +637,7 @@ CPLXMLNode* serialize(const RfmTransformer& t) {
 }
 
 std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
-  const char* json = CPLGetXMLValue(node, "Model", nullptr);
+  const char* json = xml_text(node, "Model");
   if (!json)
     throw Error(ErrorKind::InvalidContent, child_element(kTransformerElement, "Model"),
                 "missing (the model as rfm-model JSON)");
@@ -646,7 +646,7 @@ std::unique_ptr<RfmTransformer> deserialize(const CPLXMLNode* node) {
   RfmTransformerOptions o;
   const char* const where = kTransformerElement;
   o.heights.constant = xml_number(node, "Height", where, kHeightRange).value_or(0.0);
-  if (const char* dem = CPLGetXMLValue(node, "DEM", nullptr)) {
+  if (const char* dem = xml_text(node, "DEM")) {
     if (!*dem)
       throw Error(ErrorKind::InvalidContent, child_element(where, "DEM"),
                   "empty (expected the path of the DEM)");

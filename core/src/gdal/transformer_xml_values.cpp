@@ -21,7 +21,18 @@ std::string quoted(const char* text) {
   return "'" + s + "'";
 }
 
+// A range bound as people write it: 1000000, not 1e+06.
+std::string bound(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return CPLSPrintf("%.0f", v);
+  return format_double(v);
+}
+
 }  // namespace
+
+const char* xml_text(const CPLXMLNode* node, const char* element) {
+  if (!CPLGetXMLNode(const_cast<CPLXMLNode*>(node), element)) return nullptr;
+  return CPLGetXMLValue(node, element, "");  // "" for an empty element
+}
 
 ErrorLocation child_element(const char* where, const char* element) {
   return ErrorLocation().with_item(where).with_element(element);
@@ -29,19 +40,19 @@ ErrorLocation child_element(const char* where, const char* element) {
 
 std::optional<double> xml_number(const CPLXMLNode* node, const char* element, const char* where,
                                  ValueRange range) {
-  const char* text = CPLGetXMLValue(node, element, nullptr);
+  const char* text = xml_text(node, element);
   if (!text) return std::nullopt;
   const std::optional<double> v = parse_double(text);
   if (!v || !(*v >= range.min && *v <= range.max))
     throw Error(ErrorKind::InvalidContent, child_element(where, element),
-                "expected a number in [" + format_double(range.min) + ", " +
-                    format_double(range.max) + "], found " + quoted(text));
+                "expected a number in [" + bound(range.min) + ", " + bound(range.max) +
+                    "], found " + quoted(text));
   return v;
 }
 
 std::optional<int> xml_integer(const CPLXMLNode* node, const char* element, const char* where,
                                int min, int max) {
-  const char* text = CPLGetXMLValue(node, element, nullptr);
+  const char* text = xml_text(node, element);
   if (!text) return std::nullopt;
   const std::optional<double> v = parse_double(text);
   // Range first: converting a double outside int's range is undefined.
@@ -53,7 +64,7 @@ std::optional<int> xml_integer(const CPLXMLNode* node, const char* element, cons
 }
 
 std::optional<bool> xml_bool(const CPLXMLNode* node, const char* element, const char* where) {
-  const char* text = CPLGetXMLValue(node, element, nullptr);
+  const char* text = xml_text(node, element);
   if (!text) return std::nullopt;
   const std::optional<int> i =
       xml_choice(node, element, where, {"0", "no", "false", "off", "1", "yes", "true", "on"});
@@ -62,7 +73,7 @@ std::optional<bool> xml_bool(const CPLXMLNode* node, const char* element, const 
 
 std::optional<int> xml_choice(const CPLXMLNode* node, const char* element, const char* where,
                               std::initializer_list<const char*> choices) {
-  const char* text = CPLGetXMLValue(node, element, nullptr);
+  const char* text = xml_text(node, element);
   if (!text) return std::nullopt;
   int i = 0;
   std::string list;

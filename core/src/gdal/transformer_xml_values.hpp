@@ -18,6 +18,10 @@ namespace rfm::gdal {
 /// file of its own here) and its child `element`.
 ErrorLocation child_element(const char* where, const char* element);
 
+/// The text of child `element` of `node`: "" when the element is empty,
+/// nullptr when there is none (CPLGetXMLValue cannot tell these apart).
+const char* xml_text(const CPLXMLNode* node, const char* element);
+
 /// A closed interval of accepted values.
 struct ValueRange {
   double min, max;
