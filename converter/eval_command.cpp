@@ -214,7 +214,11 @@ int run_eval(const rfm::cli::ParsedArgs& args) {
     if (!inverse) {
       const rfm::ImagePoint p = rfm::ground_to_image(model, {v[0], v[1], *h});
       if (!std::isfinite(p.col) || !std::isfinite(p.row))
-        out.failed("a denominator is zero at this point");
+        out.failed(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(*h) &&
+                           std::fabs(*h) < 1e6
+                       ? "a denominator is zero at this point"
+                       : "the point is out of any range the model can evaluate (check its "
+                         "longitude, latitude and height)");
       else
         out.image(p.col, p.row);
     } else {

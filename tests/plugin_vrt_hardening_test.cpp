@@ -162,6 +162,22 @@ TEST(PluginVrt, OptionalDemValuesAreValidated) {
   EXPECT_NE(out.find("element TerrainMode: expected one of"), std::string::npos) << out;
 }
 
+// The embedded model is checked like a model file: impossible offsets.
+TEST(PluginVrt, TheEmbeddedModelIsValidated) {
+  test::TempDir dir;
+  std::string xml = make_vrt(dir);
+  const std::string lat = "\"lat_off\": 45.0";
+  ASSERT_NE(xml.find(lat), std::string::npos);
+  xml.replace(xml.find(lat), lat.size(), "\"lat_off\": 200");
+  test::write_all(dir.file("m.vrt"), xml);
+  std::string out;
+  EXPECT_EQ(test::run_command(kEnv + "gdalinfo " + dir.file("m.vrt"), &out), 1) << out;
+  EXPECT_NE(out.find("RFMTransformer.Model, key LAT_OFF: expected a latitude offset (degrees) in "
+                     "[-90, 90], found 200"),
+            std::string::npos)
+      << out;
+}
+
 // A DEM that is the VRT itself: GDAL's recursion guard refuses it, no
 // endless recursion.
 TEST(PluginVrt, ADemThatIsTheVrtItselfFails) {

@@ -430,11 +430,24 @@ TEST(RigorousModelJson, ErrorsNameTheFileTheKeyAndWhatWasExpected) {
       replaced(replaced(j, "\"frame\"", "\"linear_pushbroom\""), "\"convention\"",
                "\"position_rate\": [1, 2, 3], \"angles_rate_deg\": [0, 0, 0], \"convention\""),
       "interior.distortion", "only supported for \"type\": \"frame\"");
-  expect_error(replaced(replaced(j, "\"frame\"", "\"linear_pushbroom\""),
+  // (The principal point moves to the distortion's place: one key once.)
+  expect_error(replaced(replaced(replaced(j, "\"frame\"", "\"linear_pushbroom\""),
+                                 "\"principal_point_mm\": [0.01, -0.02],", ""),
                         "\"distortion\": {\"k1\": -1e-3}", "\"principal_point_mm\": [0, 0]"),
                "exterior.position_rate", "missing");
+  // A key twice: refused with both lines.
+  const std::string m = message_of([&] {
+    parse_rigorous_model(replaced(j, "\"pixel_size_mm\": 0.025,",
+                                  "\"pixel_size_mm\": 0.025, \"pixel_size_mm\": 0.02,"),
+                         "bad.json");
+  });
+  EXPECT_NE(
+      m.find("bad.json, line 5, key pixel_size_mm: the key appears twice in one object (first "
+             "on line 5)"),
+      std::string::npos)
+      << m;
   const std::string not_json = message_of([] { parse_rigorous_model("{", "bad.json"); });
-  EXPECT_NE(not_json.find("bad.json: not valid JSON"), std::string::npos) << not_json;
+  EXPECT_NE(not_json.find("bad.json, line 1: not valid JSON"), std::string::npos) << not_json;
   const std::string no_file = message_of([] { read_rigorous_model("/nonexistent/m.json"); });
   EXPECT_NE(no_file.find("/nonexistent/m.json"), std::string::npos) << no_file;
 }
