@@ -185,3 +185,60 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+// A 3 MiB tmpfs, mounted for the test (root with CAP_SYS_ADMIN); unmounted
+// by the destructor. ok() is false where mounting is not allowed.
+class SmallDisk {
+ public:
+  SmallDisk() : path_(dir_.file("disk")) {
+    fs::create_directory(path_);
+    ok_ = test::run_command("mount -t tmpfs -o size=3m tmpfs " + path_) == 0;
+  }
+  ~SmallDisk() {
+    if (ok_) test::run_command("umount " + path_);
+  }
+  bool ok() const { return ok_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  // Leaves about `free_kib` KiB free.
+  void fill_to(int free_kib) const {
+    test::run_command("dd if=/dev/zero of=" + file("filler") +
+                      " bs=1k count=" + std::to_string(3072 - free_kib) + " 2>/dev/null");
+  }
+
+ private:
+  test::TempDir dir_;
+  std::string path_;
+  bool ok_ = false;
+};
+
+// A full disk: refused before the warp when the folder has less room than
+// the raster, and when the disk fills up during the warp (GDAL 3.6 reports
+// it only through CPLError) no truncated output is renamed into place.
+TEST(OutputSafety, AFullDiskIsAClearErrorAndLeavesNoOutput) {
+  const SmallDisk disk;
+  if (!disk.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root with CAP_SYS_ADMIN)";
+  test::TempDir dir;
+  copy_ortho_inputs(dir);
+  const std::string ortho = kCli + " ortho " + dir.file("img.tif") + " " + disk.file("o.tif") +
+                            " --dem " + dir.file("dem.tif") +
+                            " -te 6.9925 44.9965 7.0075 45.0035 -q";
+  disk.fill_to(1100);
+  std::string out;
+  // 1500 x 700 bytes need 2.0 MiB with the margin: refused at once.
+  EXPECT_EQ(test::run_command(ortho + " -tr 0.00001 0.00001", &out), 1) << out;
+  EXPECT_NE(out.find(disk.file("o.tif") + ": not enough free space in "), std::string::npos) << out;
+  EXPECT_NE(out.find("MiB are free"), std::string::npos) << out;
+  // A creation option COMPRESS= lowers the estimate below what the
+  // uncompressed 3000 x 1400 raster needs: the disk fills during the warp.
+  disk.fill_to(1500);
+  EXPECT_EQ(test::run_command(ortho + " -tr 0.000005 0.000005 -co COMPRESS=NONE", &out), 1) << out;
+  EXPECT_NE(out.find(disk.file("o.tif") + ": GDAL could not write the output ("), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("is the disk full?"), std::string::npos) << out;
+  for (const auto& e : fs::directory_iterator(fs::path(disk.file("filler")).parent_path()))
+    EXPECT_EQ(e.path().filename().string(), "filler") << e.path();
+}
+
+}  // namespace

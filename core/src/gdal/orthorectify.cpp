@@ -560,8 +560,8 @@ void require_free_space(const OrthoOptions& opt, const SourceImage& src, const O
   if (static_cast<double>(space.available) < needed)
     throw Error(ErrorKind::Io, opt.output_path,
                 "not enough free space in " + folder.string() + ": the output needs about " +
-                    std::to_string(static_cast<long long>(needed / 1048576.0) + 1) + " MiB, " +
-                    std::to_string(space.available / 1048576) +
+                    CPLSPrintf("%.1f", needed / 1048576.0) + " MiB, " +
+                    CPLSPrintf("%.1f", static_cast<double>(space.available) / 1048576.0) +
                     " MiB are free; free some space or write elsewhere");
 }
 
@@ -587,15 +587,37 @@ void write_warped_gtiff(const OrthoOptions& opt, const SourceImage& src, const O
   const GDALDatasetH dst = detail::handle_of(output);
   warp.options()->hDstDS = dst;
   CPLErr err = CE_Failure;
+  CPLErrorReset();  // a failure from here on is this output's
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
     err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
                     : GDALChunkAndWarpImage(op.get(), 0, 0, grid.width, grid.height);
   }
   const std::string warp_error = last_gdal_error();
+  const bool warp_reported_failure = CPLGetLastErrorType() == CE_Failure;
   warp.destroy();
+  // A GeoTIFF whose strips cannot be written (disk full) is reported while
+  // flushing and closing, which return nothing in GDAL 3.6: the output
+  // must not be renamed into place then.
+  // Blocks the cache writes during the warp fail the same way.
+  bool write_failed = err == CE_None && warp_reported_failure;
+  std::string write_error = write_failed ? warp_error : "";
+  CPLErrorReset();
   GDALFlushCache(dst);
+  if (!write_failed && CPLGetLastErrorType() == CE_Failure) {
+    write_failed = true;
+    write_error = last_gdal_error();
+  }
+  CPLErrorReset();
   output.reset();
+  if (!write_failed && CPLGetLastErrorType() == CE_Failure) {
+    write_failed = true;
+    write_error = last_gdal_error();
+  }
   if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
+  if (write_failed)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL could not write the output (" + write_error +
+                    "); nothing was written: is the disk full?");
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output appeared meanwhile; refusing to replace it");
