@@ -8,9 +8,10 @@
 #include "sensors/readers/spot_dimap_sensor_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  rfm::fuzz::check(
+  rfm::fuzz::check_via(
       data, size, [](const std::string& t) { return rfm::parse_dimap_rpc(t, "fuzz.XML").model; },
-      rfm::format_json_model);
+      rfm::format_json_model,
+      [](const std::string& j) { return rfm::parse_json_model(j, "fuzz.json"); });
   const std::string text(reinterpret_cast<const char*>(data), size);
   rfm::fuzz::only_rfm_errors([&] { rfm::parse_spot5_dimap_sensor_data(text, "fuzz.XML"); });
   rfm::fuzz::only_rfm_errors([&] { rfm::parse_phr_dimap_sensor_data(text, "fuzz.XML"); });

@@ -38,6 +38,24 @@ void check(const std::uint8_t* data, std::size_t size, Parse parse, Write write)
   if (!same_numbers(model, back)) std::abort();
 }
 
+/// For readers without a writer of their own format: parse(text) may throw
+/// rfm::Error only; a model it gives is written as rfm-model JSON (`write`)
+/// and read back (`reparse`) to the same numbers.
+template <typename Parse, typename Write, typename Reparse>
+void check_via(const std::uint8_t* data, std::size_t size, Parse parse, Write write,
+               Reparse reparse) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  RfmModel model;
+  try {
+    model = parse(text);
+  } catch (const Error& e) {
+    if (std::string(e.what()).empty()) std::abort();
+    return;
+  }
+  const RfmModel back = reparse(write(model));  // must not throw
+  if (!same_numbers(model, back)) std::abort();
+}
+
 /// Runs f(): it may throw rfm::Error (with a message) and nothing else; any
 /// other exception leaves this function and libFuzzer reports it.
 template <typename F>

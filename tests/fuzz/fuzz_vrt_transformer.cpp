@@ -1,17 +1,32 @@
 // The plugin's deserializers: any XML a warped VRT can hold, handed to GDAL's
 // transformer deserialization as a VRT would be. Every value is validated
 // and no exception leaves a GDAL callback: the only outcomes are a
-// transformer or a failure (with a CPLError).
+// transformer or a failure (with a CPLError). The first <RFMTransformer> and
+// <RFMApproxTransformer> are also read directly (rfm::Error only), outside
+// GDAL: GDAL 3.6's GenImgProj deserializer leaks its half-built handle when
+// its source transformer fails (tests/fuzz/lsan.supp), which would hide our
+// own leaks on that path.
 #include <cpl_error.h>
 #include <cpl_minixml.h>
 #include <gdal.h>
 #include <gdal_alg.h>
+
+#include <cstring>
 
 #include "fuzz_support.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 
 namespace {
 void quiet(CPLErr, CPLErrorNum, const char*) {}
+
+const CPLXMLNode* find_element(const CPLXMLNode* n, const char* name) {
+  for (; n; n = n->psNext) {
+    if (n->eType != CXT_Element) continue;
+    if (std::strcmp(n->pszValue, name) == 0) return n;
+    if (const CPLXMLNode* c = find_element(n->psChild, name)) return c;
+  }
+  return nullptr;
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -29,6 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // transformer GDAL knows that nests them (GenImgProjTransformer).
   CPLXMLNode* node = tree;
   while (node && node->eType != CXT_Element) node = node->psNext;
+  if (const CPLXMLNode* r = find_element(tree, rfm::gdal::kTransformerElement))
+    rfm::fuzz::only_rfm_errors([&] { rfm::gdal::deserialize(r); });
+  if (const CPLXMLNode* a = find_element(tree, rfm::gdal::kApproxElement))
+    rfm::fuzz::only_rfm_errors([&] { rfm::gdal::deserialize_approx_options(a); });
   if (node) {
     GDALTransformerFunc func = nullptr;
     void* arg = nullptr;
