@@ -66,18 +66,15 @@ declare -A dicts=([fuzz_rpb]=rpb.dict [fuzz_rpc_txt]=rpc_txt.dict [fuzz_json_mod
                   [fuzz_rigorous_json]=json_model.dict)
 # Metadata XML files are larger than model files.
 declare -A max_len=([fuzz_dimap]=131072 [fuzz_dg_xml]=131072)
-# Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings; GDAL
-# has no frame pointers, so the VRT target needs the slow unwinder for the
-# suppression to see the GDAL frames.
+# Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings.
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}
-declare -A asan=([fuzz_vrt_transformer]=fast_unwind_on_malloc=0)
 status=0
 for t in "${targets[@]}"; do
   echo "== $t: $(ls "$work/$t" | wc -l) seeds, ${seconds} s"
   dict=()
   [ -n "${dicts[$t]:-}" ] && dict=(-dict="$root/tests/fuzz/${dicts[$t]}")
   # From the root: seeds name committed samples by relative paths.
-  if ! (cd "$root" && ASAN_OPTIONS="${asan[$t]:-}" "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len="${max_len[$t]:-16384}" -print_final_stats=1 \
       -artifact_prefix="$build/artifacts/$t-" >"$work/$t.log" 2>&1); then
     status=1

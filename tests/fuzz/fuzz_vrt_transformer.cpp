@@ -2,10 +2,10 @@
 // transformer deserialization as a VRT would be. Every value is validated
 // and no exception leaves a GDAL callback: the only outcomes are a
 // transformer or a failure (with a CPLError). The first <RFMTransformer> and
-// <RFMApproxTransformer> are also read directly (rfm::Error only), outside
-// GDAL: GDAL 3.6's GenImgProj deserializer leaks its half-built handle when
-// its source transformer fails (tests/fuzz/lsan.supp), which would hide our
-// own leaks on that path.
+// <RFMApproxTransformer> are read directly (rfm::Error only), outside GDAL,
+// and the whole tree goes through GDAL when the <RFMTransformer> is valid:
+// GDAL 3.6.2's GenImgProj deserializer leaks its half-built handle when its
+// source transformer fails (tests/fuzz/lsan.supp).
 #include <cpl_error.h>
 #include <cpl_minixml.h>
 #include <gdal.h>
@@ -44,11 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // transformer GDAL knows that nests them (GenImgProjTransformer).
   CPLXMLNode* node = tree;
   while (node && node->eType != CXT_Element) node = node->psNext;
+  bool rfm_valid = true;
   if (const CPLXMLNode* r = find_element(tree, rfm::gdal::kTransformerElement))
-    rfm::fuzz::only_rfm_errors([&] { rfm::gdal::deserialize(r); });
+    rfm::fuzz::only_rfm_errors([&] {
+      rfm_valid = false;
+      rfm::gdal::deserialize(r);
+      rfm_valid = true;
+    });
   if (const CPLXMLNode* a = find_element(tree, rfm::gdal::kApproxElement))
     rfm::fuzz::only_rfm_errors([&] { rfm::gdal::deserialize_approx_options(a); });
-  if (node) {
+  // Through GDAL only when rfm's element is valid: GDAL 3.6.2's GenImgProj
+  // deserializer leaks its handle when the nested source transformer fails.
+  if (node && rfm_valid) {
     GDALTransformerFunc func = nullptr;
     void* arg = nullptr;
     if (GDALDeserializeTransformer(node, &func, &arg) == CE_None && arg) {
