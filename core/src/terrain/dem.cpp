@@ -199,7 +199,7 @@ bool read_window(GDALRasterBandH band, const Dem::Raster& r, int x0, int y0, int
                  int stride) {
   constexpr GDALDataType type = sizeof(T) == 4 ? GDT_Float32 : GDT_Float64;
   if (GDALRasterIO(band, GF_Read, x0, y0, w, h, out, w, h, type, 0,
-                   static_cast<GSpacing>(stride) * static_cast<GSpacing>(sizeof(T))) != CE_None)
+                   stride * static_cast<int>(sizeof(T))) != CE_None)  // GDALRasterIO takes int
     return false;
   for (int j = 0; j < h; ++j) {
     T* row = out + static_cast<std::size_t>(j) * stride;
