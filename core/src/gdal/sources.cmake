@@ -2,6 +2,7 @@
 set(RFM_GDAL_SOURCES
   src/gdal/gdal_rfm_transformer.cpp
   src/gdal/gdal_rpc_warp.cpp
+  src/gdal/ortho_report.cpp
   src/gdal/orthorectify.cpp
   src/gdal/transformer_xml_values.cpp
   src/gdal/warp_settings.cpp
@@ -16,5 +17,6 @@ set(RFM_GDAL_PRIVATE_HEADERS
 set(RFM_GDAL_HEADERS
   include/rfm/gdal.hpp
   include/rfm/gdal/gdal_rfm_transformer.hpp
+  include/rfm/gdal/ortho_report.hpp
   include/rfm/gdal/orthorectify.hpp
 )
