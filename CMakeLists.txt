@@ -15,6 +15,7 @@ option(RFM_BUILD_PLUGIN "Build the GDAL plugin gdal_RFM.so" ON)
 option(RFM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(RFM_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(RFM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RFM_TSAN "Build with ThreadSanitizer (scripts/tsan.sh)" OFF)
 option(RFM_WERROR "Treat warnings as errors" OFF)
 # The Python module (python/): on when pybind11, Python's headers and numpy
 # are installed. Debian's pybind11-dev, python3-numpy and python3-gdal belong
@@ -51,6 +52,13 @@ if(RFM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(RFM_TSAN)
+  if(RFM_SANITIZE)
+    message(FATAL_ERROR "RFM_TSAN and RFM_SANITIZE exclude each other")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 add_subdirectory(core)

@@ -10,6 +10,7 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/model/denominator_poles.hpp"
 #include "rfm/model/model_description.hpp"
+#include "rfm/util/distinct_files.hpp"
 #include "standard_input.hpp"
 
 namespace rfm::cli {
@@ -111,6 +112,7 @@ int run_convert(const ParsedArgs& args) {
       std::printf("Wrote the GCP-free version %s\n", gcp_free->c_str());
     return 0;
   }
+  rfm::require_distinct_files({{source, "the source"}}, {{pos[1], "the destination"}});
   if (!args.flag("--allow-poles")) require_no_pole(model, pos[1]);
   write_model(model, pos[1], overwrite);
   report["outputs"] = {{{"path", pos[1]}, {"format", to_string(format_for_destination(pos[1]))}}};

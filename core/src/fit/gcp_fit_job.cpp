@@ -48,6 +48,7 @@ GcpPlot fit_plot(const GcpFitJobResult& r, const std::string& title) {
 }  // namespace
 
 GcpFitJobResult run_gcp_fit_job(const GcpFitJobOptions& o) {
+  detail::require_distinct_outputs({{o.gcps.path, "the GCP file"}}, o.outputs, o.report_path);
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
   if (o.plot_path) detail::require_writable_report(*o.plot_path, o.overwrite);

@@ -45,6 +45,10 @@ GcpPlot refine_plot(const RefineJobResult& r, const RfmModel& source, const std:
 }  // namespace
 
 RefineJobResult run_refine_job(const RefineJobOptions& o) {
+  detail::require_distinct_outputs({{o.source_path, "the model to refine"},
+                                    {o.gcps.path, "the GCP file"},
+                                    {o.attach_image.value_or(""), "the image to attach to"}},
+                                   o.outputs, o.report_path);
   for (const std::string& out : o.outputs) detail::require_writable_model_output(out, o.overwrite);
   if (o.report_path) detail::require_writable_report(*o.report_path, o.overwrite);
   if (o.plot_path) detail::require_writable_report(*o.plot_path, o.overwrite);

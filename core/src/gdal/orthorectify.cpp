@@ -4,6 +4,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
+#include <fcntl.h>
 #include <gdal_alg.h>
 #include <gdalwarper.h>
 #include <ogr_spatialref.h>
@@ -20,7 +21,9 @@
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/util/atomic_file.hpp"
+#include "rfm/util/distinct_files.hpp"
 #include "rfm/util/error.hpp"
+#include "rfm/util/temporary_files.hpp"
 #include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
 
@@ -212,6 +215,10 @@ void check_options(const OrthoOptions& opt) {
     throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.target_aligned"),
                 "aligning the extent to the pixel size needs the resolution (-tap needs -tr)");
   if (opt.warp_memory != 0.0) gdal::warp_memory_bytes(opt.warp_memory);
+  require_distinct_files({{opt.image_path, "the image"},
+                          {opt.model_path, "the model"},
+                          {opt.heights.dem_path, "the DEM"}},
+                         {{opt.output_path, "the output"}});
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output exists; refusing to replace it");
@@ -335,8 +342,8 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
     if (!transformer.image_to_ground(px, py, 0.0, g)) {
       if (transformer.dem())
         throw Error(ErrorKind::Numerical, transformer.dem()->path(),
-                    "the DEM does not cover the image footprint: the line of sight of image "
-                    "point (" +
+                    "the DEM does not cover the image footprint or has no data there: the "
+                    "line of sight of image point (" +
                         std::to_string(px) + ", " + std::to_string(py) +
                         ") does not meet it (give a DEM that covers the scene, or a fallback "
                         "height)");
@@ -372,9 +379,18 @@ std::array<double, 2> output_pixel_size(const OrthoOptions& opt, const SourceIma
   int s[3];
   for (int i = 0; i < 3; ++i) {
     GroundPoint g;
-    if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g))
+    if (!transformer.image_to_ground(c[i][0], c[i][1], 0.0, g)) {
+      if (transformer.dem())
+        throw Error(ErrorKind::Numerical, transformer.dem()->path(),
+                    "the line of sight of the image centre (pixel " + std::to_string(c[i][0]) +
+                        ", " + std::to_string(c[i][1]) +
+                        ") meets no height of the DEM (no data or outside it), so the output "
+                        "resolution cannot be derived: give a fallback height for the holes, "
+                        "or the output resolution");
       throw Error(ErrorKind::Numerical, opt.image_path,
-                  "cannot map the image centre to the ground");
+                  "the model cannot map the image centre to the ground at the given height; "
+                  "give the output resolution");
+    }
     x[i] = g.lon;
     y[i] = g.lat;
   }
@@ -709,20 +725,77 @@ GDALDatasetUniquePtr create_output(GDALDriverH driver, const OrthoOptions& opt,
   return created;
 }
 
+// A full disk makes GDAL 3.6's GeoTIFF close hang or fail late: refuse
+// before writing when the folder has less room than the uncompressed raster
+// (compressed outputs are usually smaller, so they are checked against a
+// tenth of it; the margin covers the header and overviews of none).
+void require_free_space(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+                        const std::string& target) {
+  const fs::path p(target);
+  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  const fs::space_info space = fs::space(folder, ec);
+  if (ec) return;  // unknown: let GDAL try
+  const GDALDataType type =
+      opt.output_type.empty() ? src.type : gdal::data_type_named(opt.output_type);
+  const double bytes =
+      static_cast<double>(grid.width) * grid.height * src.bands * GDALGetDataTypeSizeBytes(type);
+  bool compressed = false;
+  for (const std::string& kv : opt.creation_options)
+    compressed = compressed || STARTS_WITH_CI(kv.c_str(), "COMPRESS=");
+  const double needed = (compressed ? 0.1 * bytes : bytes) + 1024.0 * 1024.0;
+  if (static_cast<double>(space.available) < needed)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "not enough free space in " + folder.string() + ": the output needs about " +
+                    CPLSPrintf("%.1f", needed / 1048576.0) + " MiB, " +
+                    CPLSPrintf("%.1f", static_cast<double>(space.available) / 1048576.0) +
+                    " MiB are free; free some space or write elsewhere");
+}
+
+// The replaced output's permission bits for its replacement.
+void keep_permissions(const std::string& target, const std::string& temporary) {
+  const int fd = ::open(temporary.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  give_permissions_of(target, fd);
+  ::close(fd);
+}
+
 // Warps into `dst` (closed afterwards); rfm::Error when the warp fails.
 void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoResult& grid,
                WarpSetup& warp) {
   warp.options()->hDstDS = detail::handle_of(dst);
   CPLErr err = CE_Failure;
+  CPLErrorReset();  // a failure from here on is this output's
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
     err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
                     : GDALChunkAndWarpImage(op.get(), 0, 0, grid.width, grid.height);
   }
   const std::string warp_error = last_gdal_error();
+  const bool warp_reported_failure = CPLGetLastErrorType() == CE_Failure;
   warp.destroy();
+  // A GeoTIFF whose strips cannot be written (disk full) is reported while
+  // flushing and closing, which return nothing in GDAL 3.6: the output
+  // must not be renamed into place then.
+  // Blocks that the cache writes during the warp fail the same way.
+  bool write_failed = err == CE_None && warp_reported_failure;
+  std::string write_error = write_failed ? warp_error : "";
+  CPLErrorReset();
   GDALFlushCache(detail::handle_of(dst));
+  if (!write_failed && CPLGetLastErrorType() == CE_Failure) {
+    write_failed = true;
+    write_error = last_gdal_error();
+  }
+  CPLErrorReset();
   dst.reset();
+  if (!write_failed && CPLGetLastErrorType() == CE_Failure) {
+    write_failed = true;
+    write_error = last_gdal_error();
+  }
   if (err != CE_None) throw Error(ErrorKind::Io, opt.output_path, "the warp failed: " + warp_error);
+  if (write_failed)
+    throw Error(ErrorKind::Io, opt.output_path,
+                "GDAL could not write the output (" + write_error +
+                    "); nothing was written: is the disk full?");
 }
 
 // Warps into a temporary file of the output format and renames it into
@@ -735,13 +808,18 @@ void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const 
   const bool direct = gdal::driver_can_create(driver);
   CPLStringList co;
   for (const std::string& kv : opt.creation_options) co.AddString(kv.c_str());
-  TemporaryOutput tmp(temporary_path(opt.output_path), !gtiff);
+  // Through a symlink: the link stays, the file it points to is replaced.
+  const std::string target = opt.overwrite ? replacement_target(opt.output_path) : opt.output_path;
+  require_free_space(opt, src, grid, target);
+  TemporaryOutput tmp(temporary_path(target), !gtiff);
+  const TemporaryFileGuard on_signal(tmp.path());
   std::error_code ec;
   fs::remove(tmp.path(), ec);
   if (direct) {
     warp_into(create_output(driver, opt, src, grid, nodata, tmp.path(), co), opt, grid, warp);
   } else {
-    TemporaryOutput stage(temporary_path(opt.output_path + ".tif"));
+    TemporaryOutput stage(temporary_path(target + ".tif"));
+    const TemporaryFileGuard stage_on_signal(stage.path());
     fs::remove(stage.path(), ec);
     const char* const tiled[] = {"TILED=YES", "BIGTIFF=IF_SAFER", nullptr};
     warp_into(create_output(GDALGetDriverByName("GTiff"), opt, src, grid, nodata, stage.path(),
@@ -749,6 +827,7 @@ void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const 
               opt, grid, warp);
     GDALDatasetUniquePtr staged = detail::own_dataset(GDALOpen(stage.path().c_str(), GA_ReadOnly));
     GDALDatasetUniquePtr copy;
+    CPLErrorReset();
     if (staged)
       copy =
           detail::own_dataset(GDALCreateCopy(driver, tmp.path().c_str(), detail::handle_of(staged),
@@ -757,11 +836,16 @@ void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const 
       throw Error(ErrorKind::Io, opt.output_path,
                   "GDAL's " + opt.format + " driver cannot write the output: " + last_gdal_error());
     copy.reset();
+    if (CPLGetLastErrorType() == CE_Failure)
+      throw Error(ErrorKind::Io, opt.output_path,
+                  "GDAL could not write the output (" + last_gdal_error() +
+                      "); nothing was written: is the disk full?");
   }
   if (fs::exists(opt.output_path) && !opt.overwrite)
     throw Error(ErrorKind::Io, ErrorLocation(opt.output_path).with_remedy("overwrite"),
                 "the output appeared meanwhile; refusing to replace it");
-  tmp.commit(opt.output_path);
+  keep_permissions(target, tmp.path());
+  tmp.commit(target);
 }
 
 }  // namespace

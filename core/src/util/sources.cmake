@@ -3,10 +3,13 @@ set(RFM_UTIL_SOURCES
   src/util/error.cpp
   src/util/version.cpp
   src/util/atomic_file.cpp
+  src/util/distinct_files.cpp
   src/util/geodesy.cpp
+  src/util/json_document.cpp
   src/util/json_text.cpp
   src/util/metres_per_degree.cpp
   src/util/number_text.cpp
+  src/util/temporary_files.cpp
   src/util/utc_time.cpp
   src/util/vsi_input.cpp
 )
@@ -14,6 +17,7 @@ set(RFM_UTIL_SOURCES
 set(RFM_UTIL_PRIVATE_HEADERS
   src/util/cpl_xml_document.hpp
   src/util/gdal_handles.hpp
+  src/util/json_document.hpp
   src/util/open_failure.hpp
   src/util/proj_handles.hpp
   src/util/utc_time.hpp
@@ -23,11 +27,13 @@ set(RFM_UTIL_PRIVATE_HEADERS
 set(RFM_UTIL_HEADERS
   include/rfm/util.hpp
   include/rfm/util/atomic_file.hpp
+  include/rfm/util/distinct_files.hpp
   include/rfm/util/error.hpp
   include/rfm/util/geodesy.hpp
   include/rfm/util/json_text.hpp
   include/rfm/util/metres_per_degree.hpp
   include/rfm/util/number_text.hpp
+  include/rfm/util/temporary_files.hpp
   include/rfm/util/text.hpp
   include/rfm/util/vec3.hpp
 )
