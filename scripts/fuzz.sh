@@ -66,8 +66,11 @@ declare -A dicts=([fuzz_rpb]=rpb.dict [fuzz_rpc_txt]=rpc_txt.dict [fuzz_json_mod
                   [fuzz_rigorous_json]=json_model.dict)
 # Metadata XML files are larger than model files.
 declare -A max_len=([fuzz_dimap]=131072 [fuzz_dg_xml]=131072)
-# Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings.
+# Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings. The
+# suppressions match GDAL's function names, which only the slow unwinder sees:
+# libgdal has no frame pointers, so the fast one stops at CPLMalloc.
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-fast_unwind_on_malloc=0}
 status=0
 for t in "${targets[@]}"; do
   echo "== $t: $(ls "$work/$t" | wc -l) seeds, ${seconds} s"
