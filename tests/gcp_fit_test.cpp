@@ -15,59 +15,24 @@
 #include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/error.hpp"
+#include "support/gcp_simulation.hpp"
 
 namespace {
 
 using namespace rfm;
 
 const SensorModel& spot() {
-  static const std::unique_ptr<SensorModel> m =
-      read_rigorous_model(std::string(RFM_SOURCE_DIR) + "/samples/spot_pushbroom.json");
-  return *m;
+  return test::sample_sensor("spot_pushbroom.json");
 }
 
-// GCPs at random image positions (fixed seed) on the given heights (or
-// uniformly in [heights.front(), heights.back()] when `uniform`), image
-// positions perturbed by Gaussian noise of `sigma` px.
+// GCPs from the SPOT-like sample (tests/support/gcp_simulation.hpp).
 FitPoints simulate(std::size_t n, const std::vector<double>& heights, double sigma, unsigned seed,
                    bool uniform = false) {
-  const SensorModel& s = spot();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.02, 0.98);
-  std::normal_distribution<double> noise(0.0, sigma);
-  std::vector<CartesianPoint> ground;
-  FitPoints pts;
-  for (std::size_t i = 0; i < n; ++i) {
-    FitPoint p;
-    p.col = u(rng) * s.width();
-    p.row = u(rng) * s.height();
-    p.height = uniform
-                   ? heights.front() + (heights.back() - heights.front()) * (u(rng) - 0.02) / 0.96
-                   : heights[i % heights.size()];
-    ground.push_back(s.image_to_ground(ImagePoint{p.col, p.row}, p.height));
-    p.id = "g" + std::to_string(i);
-    pts.push_back(p);
-  }
-  const std::vector<GroundPoint> geo = to_wgs84_geographic(s.crs(), ground);
-  for (std::size_t i = 0; i < n; ++i) {
-    pts[i].lon = geo[i].lon;
-    pts[i].lat = geo[i].lat;
-    if (sigma > 0.0) {
-      pts[i].col += noise(rng);
-      pts[i].row += noise(rng);
-    }
-  }
-  return pts;
+  return test::simulate_gcps(spot(), n, heights, sigma, seed, uniform);
 }
 
-// RMS per axis of model - truth at exact points.
 double rms(const RfmModel& m, const FitPoints& truth) {
-  double s2 = 0.0;
-  for (const FitPoint& p : truth) {
-    const ImagePoint q = ground_to_image(m, GroundPoint{p.lon, p.lat, p.height});
-    s2 += (q.col - p.col) * (q.col - p.col) + (q.row - p.row) * (q.row - p.row);
-  }
-  return std::sqrt(s2 / (2.0 * static_cast<double>(truth.size())));
+  return test::rms_against(m, truth);
 }
 
 // The given variant, not chosen.
