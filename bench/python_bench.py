@@ -101,8 +101,14 @@ def main(path, n, pairs):
     interleaved("rfm Model.localize", lambda: model.localize(col, row, h=h),
                 "GDAL TransformPoints (inverse)", lambda: ti.TransformPoints(0, img), pairs)
 
-    print("\ntwo threads, each projecting one half, against one thread on all points")
-    half = n // 2
+    # Four times the points: a 1e6-point call lasts ~10 ms, about what
+    # starting threads and the machine's jitter cost.
+    m = 4 * n
+    print(f"\ntwo threads, each projecting one half, against one thread on all {m} points")
+    lon = rng.uniform(d[0], d[3], m)
+    lat = rng.uniform(d[1], d[4], m)
+    h = rng.uniform(d[2], d[5], m)
+    n, half = m, m // 2
 
     def two_threads():
         ts = [threading.Thread(target=model.project, args=(lon[s], lat[s], h[s]))
@@ -112,8 +118,11 @@ def main(path, n, pairs):
         for th in ts:
             th.join()
 
+    # A warm-up of each: the first calls fault in the output pages.
+    model.project(lon, lat, h)
+    two_threads()
     one, two = [], []
-    for _ in range(pairs):
+    for _ in range(max(pairs, 9)):
         one.append(timed(lambda: model.project(lon, lat, h), time.perf_counter)[0])
         two.append(timed(two_threads, time.perf_counter)[0])
     s = [a / b for a, b in zip(one, two)]
