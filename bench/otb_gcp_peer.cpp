@@ -1,0 +1,136 @@
+// OTB 8.1's RPCSolver on the GCP sets that bench/gcp_accuracy_bench wrote: the
+// OTB column of bench/gcp_accuracy.sh, which compiles it against Debian's
+// libotb-dev (not part of the CMake build: OTB is optional).
+//
+//   otb_gcp_peer PREFIX CASE...
+//
+// For each case, fits otb::RPCSolver::Solve with its defaults on
+// PREFIX_CASE_control.csv and evaluates OTB's model from its coefficients at
+// PREFIX_CASE_check.csv (lon,lat,h,col,row). Prints one JSON object per case:
+// check RMS (per axis) and max (Euclidean) px, as bench/gcp_accuracy_rpcfit.py
+// judges rpcfit, or result = the error.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "otbRPCSolver.h"
+
+namespace {
+
+struct Point {
+  double lon, lat, h, col, row;
+};
+
+std::vector<Point> load(const std::string& path) {
+  std::vector<Point> pts;
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) throw std::runtime_error("cannot read " + path);
+  char header[256];
+  if (!std::fgets(header, sizeof header, f)) {
+    std::fclose(f);
+    throw std::runtime_error("empty " + path);
+  }
+  Point p;
+  while (std::fscanf(f, "%lf,%lf,%lf,%lf,%lf", &p.lon, &p.lat, &p.h, &p.col, &p.row) == 5)
+    pts.push_back(p);
+  std::fclose(f);
+  return pts;
+}
+
+// RPC00B term order (OTB's RPCParam documents the same order).
+double poly(const double* c, double x, double y, double z) {
+  const double t[20] = {1,         x,         y,         z,         x * y,     x * z,     y * z,
+                        x * x,     y * y,     z * z,     x * y * z, x * x * x, x * y * y, x * z * z,
+                        x * x * y, y * y * y, y * z * z, x * x * z, y * y * z, z * z * z};
+  double s = 0.0;
+  for (int i = 0; i < 20; ++i) s += c[i] * t[i];
+  return s;
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string json_safe(std::string s) {
+  for (char& c : s)
+    if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) c = '\'';
+  return s;
+}
+
+// Fits OTB on the case's GCPs; returns (per-axis RMS, Euclidean max) px.
+void fit_case(const std::string& base, double& rms, double& worst) {
+  const std::vector<Point> control = load(base + "_control.csv");
+  const std::vector<Point> check = load(base + "_check.csv");
+  if (check.empty()) throw std::runtime_error("no check points");
+  otb::RPCSolver::GCPsContainerType gcps;
+  gcps.reserve(control.size());
+  for (const Point& p : control) {
+    otb::RPCSolver::Point2DType img;
+    img[0] = p.col;
+    img[1] = p.row;
+    otb::RPCSolver::Point3DType gr;
+    gr[0] = p.lon;
+    gr[1] = p.lat;
+    gr[2] = p.h;
+    gcps.emplace_back(img, gr);
+  }
+  otb::Projection::RPCParam rpc;
+  double otb_rms = 0.0;
+  otb::RPCSolver::Solve(gcps, otb_rms, rpc);
+  // RPCSolver fits the image coordinates half a pixel lower (OTB's
+  // pixel-centre convention; GCPs here are GDAL corner-based): its model is
+  // judged after adding the half pixel back, as in bench/otb_fit_peer.cpp.
+  constexpr double kOtbShift = 0.5;
+  double s2 = 0.0;
+  worst = 0.0;
+  for (const Point& p : check) {
+    const double x = (p.lon - rpc.LonOffset) / rpc.LonScale;
+    const double y = (p.lat - rpc.LatOffset) / rpc.LatScale;
+    const double z = (p.h - rpc.HeightOffset) / rpc.HeightScale;
+    const double row =
+        rpc.LineOffset + rpc.LineScale * poly(rpc.LineNum, x, y, z) / poly(rpc.LineDen, x, y, z);
+    const double col = rpc.SampleOffset + rpc.SampleScale * poly(rpc.SampleNum, x, y, z) /
+                                              poly(rpc.SampleDen, x, y, z);
+    const double dr = row + kOtbShift - p.row, dc = col + kOtbShift - p.col;
+    s2 += dr * dr + dc * dc;
+    worst = std::max(worst, std::hypot(dc, dr));
+  }
+  rms = std::sqrt(s2 / (2.0 * static_cast<double>(check.size())));
+  if (!std::isfinite(rms) || !std::isfinite(worst))
+    throw std::runtime_error("non-finite model at the check points");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: otb_gcp_peer PREFIX CASE...\n");
+    return 2;
+  }
+  const std::string prefix = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string name = argv[i];
+    double rms = NAN, worst = NAN;
+    std::string result = "fitted";
+    try {
+      fit_case(prefix + "_" + name, rms, worst);
+    } catch (const std::exception& e) {  // a peer failure is a row, not the end of the table
+      rms = worst = NAN;
+      result = std::string("failed: ") + e.what();
+    }
+    std::printf(
+        "{\"case\": \"%s\", \"tool\": \"otb\", \"check_rms_px\": %s, \"check_max_px\": %s, "
+        "\"result\": \"%s\"}\n",
+        json_safe(name).c_str(), json_number(rms).c_str(), json_number(worst).c_str(),
+        json_safe(result.substr(0, 60)).c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
