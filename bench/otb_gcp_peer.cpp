@@ -13,10 +13,13 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "itkStdStreamLogOutput.h"
+#include "otbLogger.h"
 #include "otbRPCSolver.h"
 
 namespace {
@@ -114,6 +117,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: otb_gcp_peer PREFIX CASE...\n");
     return 2;
   }
+  // OTB logs its warnings (e.g. no elevation support under 40 GCPs) to
+  // stdout: send them to stderr, so that stdout is only the JSON lines.
+  otb::Logger::Instance()->ResetOutputs();
+  const itk::StdStreamLogOutput::Pointer to_stderr = itk::StdStreamLogOutput::New();
+  to_stderr->SetStream(std::cerr);
+  otb::Logger::Instance()->AddLogOutput(to_stderr);
   const std::string prefix = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string name = argv[i];
