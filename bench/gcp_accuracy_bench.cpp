@@ -10,67 +10,18 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "rfm/fit/gcp_fit.hpp"
-#include "rfm/fit/terrain_independent_points.hpp"
-#include "rfm/model/ground_to_image.hpp"
 #include "rfm/sensors/readers/rigorous_model_json.hpp"
 #include "rfm/util/error.hpp"
+#include "support/gcp_simulation.hpp"
 
 using namespace rfm;
 
 namespace {
-
-FitPoints simulate(const SensorModel& s, std::size_t n, const std::vector<double>& heights,
-                   double sigma, unsigned seed, bool uniform) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.02, 0.98);
-  std::normal_distribution<double> noise(0.0, sigma > 0.0 ? sigma : 1.0);
-  std::vector<CartesianPoint> ground;
-  FitPoints pts;
-  for (std::size_t i = 0; i < n; ++i) {
-    FitPoint p;
-    p.col = u(rng) * s.width();
-    p.row = u(rng) * s.height();
-    p.height = uniform
-                   ? heights.front() + (heights.back() - heights.front()) * (u(rng) - 0.02) / 0.96
-                   : heights[i % heights.size()];
-    ground.push_back(s.image_to_ground(ImagePoint{p.col, p.row}, p.height));
-    p.id = "g" + std::to_string(i);
-    pts.push_back(p);
-  }
-  const std::vector<GroundPoint> geo = to_wgs84_geographic(s.crs(), ground);
-  for (std::size_t i = 0; i < n; ++i) {
-    pts[i].lon = geo[i].lon;
-    pts[i].lat = geo[i].lat;
-    if (sigma > 0.0) {
-      pts[i].col += noise(rng);
-      pts[i].row += noise(rng);
-    }
-  }
-  return pts;
-}
-
-std::set<std::string> blunders(FitPoints& pts, std::size_t count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::vector<std::size_t> order(pts.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::shuffle(order.begin(), order.end(), rng);
-  std::uniform_real_distribution<double> size(20.0, 50.0), angle(0.0, 2.0 * M_PI);
-  std::set<std::string> ids;
-  for (std::size_t k = 0; k < count; ++k) {
-    FitPoint& p = pts[order[k]];
-    const double s = size(rng), a = angle(rng);
-    p.col += s * std::cos(a);
-    p.row += s * std::sin(a);
-    ids.insert(p.id);
-  }
-  return ids;
-}
 
 void write_csv(const std::string& path, const FitPoints& pts) {
   std::ofstream out(path);
@@ -125,9 +76,9 @@ int main(int argc, char** argv) {
   unsigned seed = 1000;
   for (const Case& c : cases) {
     const std::unique_ptr<SensorModel> s = read_rigorous_model(samples + "/" + c.sample);
-    FitPoints gcps = simulate(*s, c.n, c.heights, c.sigma, ++seed, false);
-    const std::set<std::string> planted = blunders(gcps, c.blunders, ++seed);
-    const FitPoints check = simulate(*s, 1000, c.heights, 0.0, ++seed, true);
+    FitPoints gcps = test::simulate_gcps(*s, c.n, c.heights, c.sigma, ++seed, false);
+    const std::set<std::string> planted = test::add_blunders(gcps, c.blunders, ++seed);
+    const FitPoints check = test::simulate_gcps(*s, 1000, c.heights, 0.0, ++seed, true);
     const std::string base = prefix + "_" + c.name;
     write_csv(base + "_control.csv", gcps);
     write_csv(base + "_check.csv", check);
@@ -137,14 +88,8 @@ int main(int argc, char** argv) {
     try {
       const GcpFitResult r = fit_rfm_to_gcps(gcps, {}, GcpFitOptions{});
       variant = "order " + std::to_string(r.report.order) + " " + to_string(r.report.denominator);
-      double s2 = 0.0;
-      worst = 0.0;
-      for (const FitPoint& p : check) {
-        const ImagePoint q = ground_to_image(r.model, {p.lon, p.lat, p.height});
-        s2 += (q.col - p.col) * (q.col - p.col) + (q.row - p.row) * (q.row - p.row);
-        worst = std::max(worst, std::hypot(q.col - p.col, q.row - p.row));
-      }
-      rms = std::sqrt(s2 / (2.0 * static_cast<double>(check.size())));
+      rms = test::rms_against(r.model, check);
+      worst = test::max_against(r.model, check);
       for (const GcpOutlier& o : r.outliers) (planted.count(o.id) ? found : good_removed)++;
     } catch (const Error& e) {
       result = std::string("refused: ") + e.what();
