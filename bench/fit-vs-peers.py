@@ -58,7 +58,9 @@ def otb_peer():
         return None
     src = os.path.join(HERE, "otb_fit_peer.cpp")
     exe = os.path.join(CACHE, "otb_fit_peer")
-    if not os.path.exists(exe) or os.path.getmtime(exe) < os.path.getmtime(src):
+    header = os.path.join(HERE, "otb_peer_points.hpp")
+    if not os.path.exists(exe) or os.path.getmtime(exe) < max(os.path.getmtime(src),
+                                                              os.path.getmtime(header)):
         log("compiling the OTB peer")
         os.makedirs(CACHE, exist_ok=True)
         subprocess.run(["g++", "-O2", "-std=c++17", "-I" + OTB_INCLUDE, "-I" + ITK_INCLUDE, src,

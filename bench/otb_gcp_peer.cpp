@@ -20,39 +20,9 @@
 
 #include "itkStdStreamLogOutput.h"
 #include "otbLogger.h"
-#include "otbRPCSolver.h"
+#include "otb_peer_points.hpp"
 
 namespace {
-
-struct Point {
-  double lon, lat, h, col, row;
-};
-
-std::vector<Point> load(const std::string& path) {
-  std::vector<Point> pts;
-  FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) throw std::runtime_error("cannot read " + path);
-  char header[256];
-  if (!std::fgets(header, sizeof header, f)) {
-    std::fclose(f);
-    throw std::runtime_error("empty " + path);
-  }
-  Point p;
-  while (std::fscanf(f, "%lf,%lf,%lf,%lf,%lf", &p.lon, &p.lat, &p.h, &p.col, &p.row) == 5)
-    pts.push_back(p);
-  std::fclose(f);
-  return pts;
-}
-
-// RPC00B term order (OTB's RPCParam documents the same order).
-double poly(const double* c, double x, double y, double z) {
-  const double t[20] = {1,         x,         y,         z,         x * y,     x * z,     y * z,
-                        x * x,     y * y,     z * z,     x * y * z, x * x * x, x * y * y, x * z * z,
-                        x * x * y, y * y * y, y * z * z, x * x * z, y * y * z, z * z * z};
-  double s = 0.0;
-  for (int i = 0; i < 20; ++i) s += c[i] * t[i];
-  return s;
-}
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -69,39 +39,19 @@ std::string json_safe(std::string s) {
 
 // Fits OTB on the case's GCPs; returns (per-axis RMS, Euclidean max) px.
 void fit_case(const std::string& base, double& rms, double& worst) {
-  const std::vector<Point> control = load(base + "_control.csv");
-  const std::vector<Point> check = load(base + "_check.csv");
+  const std::vector<otb_peer::Point> control = otb_peer::load(base + "_control.csv");
+  const std::vector<otb_peer::Point> check = otb_peer::load(base + "_check.csv");
   if (check.empty()) throw std::runtime_error("no check points");
-  otb::RPCSolver::GCPsContainerType gcps;
-  gcps.reserve(control.size());
-  for (const Point& p : control) {
-    otb::RPCSolver::Point2DType img;
-    img[0] = p.col;
-    img[1] = p.row;
-    otb::RPCSolver::Point3DType gr;
-    gr[0] = p.lon;
-    gr[1] = p.lat;
-    gr[2] = p.h;
-    gcps.emplace_back(img, gr);
-  }
+  otb::RPCSolver::GCPsContainerType gcps = otb_peer::to_gcps(control);
   otb::Projection::RPCParam rpc;
   double otb_rms = 0.0;
   otb::RPCSolver::Solve(gcps, otb_rms, rpc);
-  // RPCSolver fits the image coordinates half a pixel lower (OTB's
-  // pixel-centre convention; GCPs here are GDAL corner-based): its model is
-  // judged after adding the half pixel back, as in bench/otb_fit_peer.cpp.
-  constexpr double kOtbShift = 0.5;
   double s2 = 0.0;
   worst = 0.0;
-  for (const Point& p : check) {
-    const double x = (p.lon - rpc.LonOffset) / rpc.LonScale;
-    const double y = (p.lat - rpc.LatOffset) / rpc.LatScale;
-    const double z = (p.h - rpc.HeightOffset) / rpc.HeightScale;
-    const double row =
-        rpc.LineOffset + rpc.LineScale * poly(rpc.LineNum, x, y, z) / poly(rpc.LineDen, x, y, z);
-    const double col = rpc.SampleOffset + rpc.SampleScale * poly(rpc.SampleNum, x, y, z) /
-                                              poly(rpc.SampleDen, x, y, z);
-    const double dr = row + kOtbShift - p.row, dc = col + kOtbShift - p.col;
+  for (const otb_peer::Point& p : check) {
+    double col = 0.0, row = 0.0;
+    otb_peer::image_point(rpc, p, col, row);
+    const double dr = row - p.row, dc = col - p.col;
     s2 += dr * dr + dc * dc;
     worst = std::max(worst, std::hypot(dc, dr));
   }
