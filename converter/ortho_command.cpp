@@ -95,12 +95,16 @@ const CommandSpec& ortho_spec() {
          number({"-et"}, "PX",
                 "geometric tolerance, source pixels (default 0.01; 0 = exact mapping for every "
                 "pixel)"),
-         number({"--knot-spacing"}, "N",
-                "exact points at least every N output pixels of a row (default 16 with a DEM, 64 "
-                "with a constant height)"),
+         number(
+             {"--knot-spacing"}, "N",
+             "exact points at least every N output pixels of a row, then bisection (default 256; "
+             "16 with --no-terrain-approx)"),
          flag({"--terrain-approx"},
-              "interpolate the RFM and its height derivative, heights from the DEM per pixel "
-              "(closer to exact, slower)"),
+              "with a DEM: interpolate the RFM and its height derivative, heights from the DEM "
+              "per pixel (the default)"),
+         flag({"--no-terrain-approx"},
+              "with a DEM: interpolate the image position itself (exact points where the DEM "
+              "bends it; its error can exceed -et at DEM cell edges)"),
          flag({"-overwrite", "--overwrite"}, "replace an existing OUT"),
          flag({"-q", "--quiet"}, "no progress bar"),
          flag({"--json"}, "print the output grid as JSON (and no progress bar)")}}},
@@ -159,7 +163,9 @@ int run_ortho(const ParsedArgs& args) {
   o.multi = args.flag("-multi");
   o.overwrite = args.flag("-overwrite");
   if (const auto et = args.number("-et")) o.max_error = *et;
-  o.terrain_approx = args.flag("--terrain-approx");
+  if (args.flag("--terrain-approx") && args.flag("--no-terrain-approx"))
+    throw UsageError("give --terrain-approx or --no-terrain-approx, not both");
+  o.terrain_approx = !args.flag("--no-terrain-approx");
   if (const auto k = args.number("--knot-spacing")) {
     if (!(*k >= 1 && *k <= 4096 && *k == std::floor(*k)))
       throw UsageError("--knot-spacing expects an integer 1..4096");

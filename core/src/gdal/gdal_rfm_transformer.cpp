@@ -403,6 +403,7 @@ class TerrainRow {
   // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
   struct Scratch {
     std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy;
+    std::vector<double> qx, qy, qh;  // write(): interpolated DEM positions, heights
     std::vector<int> ok;
     std::vector<char> known;
     BisectionScratch bisection;
@@ -478,17 +479,50 @@ class TerrainRow {
       y[out] = sc_.ok[o] ? sc_.fy[o] : HUGE_VAL;
       success[out] = sc_.ok[o];
     }
+    // The inside of the accepted intervals: DEM positions interpolated, their
+    // heights in one batch, then F + F_h * dh (approximate(), by columns).
+    auto& qx = sc_.qx;
+    auto& qy = sc_.qy;
+    auto& qh = sc_.qh;
+    qx.clear(), qy.clear();
     for (const auto& [lo, hi] : sc_.bisection.accepted) {
       const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+      const auto l = static_cast<std::size_t>(lo), u = static_cast<std::size_t>(hi);
+      const double inv = 1.0 / static_cast<double>(hi - lo);
+      const double x0 = sc_.dpx[l], dx = sc_.dpx[u] - x0, y0 = sc_.dpy[l], dy = sc_.dpy[u] - y0;
+      for (long long c = from; c <= to; ++c) {
+        if (sc_.known[static_cast<std::size_t>(c)]) continue;
+        const double s = static_cast<double>(c - lo) * inv;
+        qx.push_back(x0 + s * dx);
+        qy.push_back(y0 + s * dy);
+      }
+    }
+    qh.resize(qx.size());
+    if (dem_)
+      dem_->sample_pixels(qx.size(), qx.data(), qy.data(), qh.data(), nullptr);
+    else
+      std::fill(qh.begin(), qh.end(), constant_);
+    const double* hk = qh.data();
+    for (const auto& [lo, hi] : sc_.bisection.accepted) {
+      const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+      if (from > to) continue;
+      const auto l = static_cast<std::size_t>(lo), u = static_cast<std::size_t>(hi);
+      const double inv = 1.0 / static_cast<double>(hi - lo);
+      // Each value as v[l] + s * (v[u] - v[l]), s = (c - lo) / (hi - lo).
+      const double hh0 = sc_.hh[l], dhh = sc_.hh[u] - hh0;
+      const double fx0 = sc_.fx[l], dfx = sc_.fx[u] - fx0, fy0 = sc_.fy[l], dfy = sc_.fy[u] - fy0;
+      const double gx0 = sc_.fhx[l], dgx = sc_.fhx[u] - gx0, gy0 = sc_.fhy[l],
+                   dgy = sc_.fhy[u] - gy0;
       for (long long c = from; c <= to; ++c) {
         const auto o = static_cast<std::size_t>(c);
         if (sc_.known[o]) continue;
         const auto out = static_cast<std::size_t>(ka + c - j0);
-        double px = 0, py = 0;
-        const bool good =
-            approximate(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), o, px, py);
-        x[out] = good ? px : HUGE_VAL;
-        y[out] = good ? py : HUGE_VAL;
+        const double s = static_cast<double>(c - lo) * inv;
+        const double h = *hk++;
+        const bool good = !std::isnan(h);
+        const double dh = h - (hh0 + s * dhh);
+        x[out] = good ? (fx0 + s * dfx) + (gx0 + s * dgx) * dh : HUGE_VAL;
+        y[out] = good ? (fy0 + s * dfy) + (gy0 + s * dgy) * dh : HUGE_VAL;
         success[out] = good;
       }
     }

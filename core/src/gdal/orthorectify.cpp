@@ -185,7 +185,8 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
     gdal::ApproxOptions o;
     o.max_error = max_error;
     o.knot_spacing = knot_spacing;
-    o.terrain = terrain_approx;
+    o.terrain =
+        terrain_approx && transformer.dem() != nullptr;  // nothing to gain at a constant height
     arg = gdal::create_approx_transformer(func, arg, o);
     func = gdal::approx_transform;
   }
@@ -525,8 +526,10 @@ class WarpSetup {
 
 int default_knot_spacing(const OrthoOptions& opt, const HeightSource& heights) {
   if (opt.knot_spacing > 0) return opt.knot_spacing;
-  // A DEM's cell edges bend the mapping.
-  return heights.dem_path.empty() ? 64 : 16;
+  // The bisection adapts from intervals of 256 pixels; without the terrain
+  // mode a DEM's cell edges bend the mapping between the checked midpoints,
+  // so exact points are forced every 16 pixels.
+  return heights.dem_path.empty() || opt.terrain_approx ? 256 : 16;
 }
 
 // The bands and nodata values of the warp, as gdalwarp sets them: the

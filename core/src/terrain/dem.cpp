@@ -640,7 +640,39 @@ DemSample interpolate(const Cells& at, int width, int height, bool use_cubic, do
   return s;
 }
 
+// Bilinear heights of a whole-read DEM at many pixel positions: the values
+// of interpolate() (bilinear) and of the fallback height, in one loop without
+// a call or a branch on the storage per point (the warp asks for rows).
+template <typename T>
+void bilinear_points(const T* v, int width, int height, std::size_t n, const double* x,
+                     const double* y, double fallback, double* out) {
+  const ResidentCells<T> at{v, width};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double px = x[i], py = y[i];
+    double h = kNaN;
+    if (px >= 0.0 && px <= width && py >= 0.0 && py <= height)  // false for NaN
+      h = bilinear(at, width, height, px - 0.5, py - 0.5);
+    out[i] = std::isfinite(h) ? h : fallback;
+  }
+}
+
 }  // namespace
+
+// Whole-read, bilinear, no vertical conversion, no status wanted: the batch
+// samplers' fast path (no lock is needed, nothing shared is written).
+bool Dem::batch_bilinear(std::size_t n, const double* x, const double* y, double* height,
+                         const DemStatus* status) const {
+  const Raster& r = *raster_;
+  if (status || converts_vertical_ || options_.interpolation != DemInterpolation::Bilinear ||
+      !r.resident())
+    return false;
+  const double fallback = options_.fallback_height ? *options_.fallback_height : kNaN;
+  if (!r.f.empty())
+    bilinear_points(r.f.data(), r.width, r.height, n, x, y, fallback, height);
+  else
+    bilinear_points(r.d.data(), r.width, r.height, n, x, y, fallback, height);
+  return true;
+}
 
 DemSample Dem::sample_raw(double x, double y) const {
   const Raster& r = *raster_;
@@ -698,6 +730,7 @@ DemSample Dem::sample(double lon, double lat) const {
 
 void Dem::sample_pixels(std::size_t n, const double* x, const double* y, double* height,
                         DemStatus* status) const {
+  if (batch_bilinear(n, x, y, height, status)) return;
   const auto lock = guard(state_->mutex, locks_);
   for (std::size_t i = 0; i < n; ++i) {
     const DemSample s = sample_pixel_unlocked(x[i], y[i]);
@@ -708,6 +741,10 @@ void Dem::sample_pixels(std::size_t n, const double* x, const double* y, double*
 
 void Dem::sample(std::size_t n, const double* lon, const double* lat, double* height,
                  DemStatus* status) const {
+  // The lock guards PROJ and the tile cache; the fast path reads neither
+  // but the PROJ objects.
+  const bool fast = !status && !converts_vertical_ &&
+                    options_.interpolation == DemInterpolation::Bilinear && raster_->resident();
   const auto lock = guard(state_->mutex, locks_);
   // Chunks on the stack: PROJ transforms each with one proj_trans_generic.
   constexpr std::size_t kChunk = 256;
@@ -723,6 +760,12 @@ void Dem::sample(std::size_t n, const double* lon, const double* lat, double* he
     if (projects_)
       proj_trans_generic(state_->horizontal.get(), PJ_FWD, mx, sizeof(double), m, my,
                          sizeof(double), m, nullptr, 0, 0, nullptr, 0, 0);
+    if (fast) {
+      for (std::size_t k = 0; k < m; ++k)
+        if (!map_to_pixel(mx[k], my[k], mx[k], my[k])) mx[k] = my[k] = kNaN;
+      batch_bilinear(m, mx, my, height + start, status);
+      continue;
+    }
     for (std::size_t k = 0; k < m; ++k) {
       double x = kNaN, y = kNaN;
       if (!map_to_pixel(mx[k], my[k], x, y)) x = y = kNaN;

@@ -87,11 +87,15 @@ struct OrthoOptions {
   bool overwrite = false;
   /// Geometric tolerance (source pixels) of the approximation; 0 = exact.
   double max_error = 0.01;
-  /// Exact points at least every this many output pixels of a row; 0 = 16
-  /// with a DEM (its cell edges bend the mapping), 64 with a constant height.
+  /// Exact points at least every this many output pixels of a row, the
+  /// bisection's first intervals; 0 = 256 (16 with a DEM without the terrain
+  /// mode: its cell edges bend the mapping).
   int knot_spacing = 0;
-  /// The approximation's terrain mode (gdal_rfm_transformer.hpp).
-  bool terrain_approx = false;
+  /// The approximation's terrain mode with a DEM (gdal_rfm_transformer.hpp):
+  /// the image position of every pixel from its own DEM height, so that DEM
+  /// cell edges cannot break the error bound; false interpolates the image
+  /// position (max_error is then only checked at interval midpoints).
+  bool terrain_approx = true;
   GDALProgressFunc progress = nullptr;
   void* progress_arg = nullptr;
 };

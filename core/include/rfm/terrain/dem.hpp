@@ -135,6 +135,8 @@ class Dem {
   bool to_pixel_unlocked(double lon, double lat, double& x, double& y) const;
   DemSample sample_pixel_unlocked(double x, double y) const;
   DemSample sample_raw(double x, double y) const;
+  bool batch_bilinear(std::size_t n, const double* x, const double* y, double* height,
+                      const DemStatus* status) const;
 
   std::string path_;
   DemOptions options_;
