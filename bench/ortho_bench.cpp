@@ -23,11 +23,14 @@
 #include <string>
 #include <vector>
 
+#include "ortho_scene.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/orthorectify.hpp"
 
 namespace fs = std::filesystem;
 using namespace rfm;
+using bench::max_deviation;
+using bench::wgs84_wkt;
 
 namespace {
 
@@ -60,39 +63,6 @@ Timing time_command(const std::string& cmd, int runs = 3) {
   return best;
 }
 
-std::string wgs84_wkt() {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(s, "EPSG:4326");
-  char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w;
-  CPLFree(w);
-  OSRDestroySpatialReference(s);
-  return r;
-}
-
-// Largest |approx - exact| over every output pixel centre, rows of the full
-// width (how GDAL's warp kernel calls a transformer for a one-chunk warp).
-double max_deviation(GDALTransformerFunc fa, void* a, GDALTransformerFunc fe, void* e, int w,
-                     int h) {
-  std::vector<double> ax(w), ay(w), az(w), ex(w), ey(w), ez(w);
-  std::vector<int> as(w), es(w);
-  double worst = 0;
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      ax[c] = ex[c] = c + 0.5;
-      ay[c] = ey[c] = r + 0.5;
-      az[c] = ez[c] = 0;
-    }
-    fa(a, TRUE, w, ax.data(), ay.data(), az.data(), as.data());
-    fe(e, TRUE, w, ex.data(), ey.data(), ez.data(), es.data());
-    for (int c = 0; c < w; ++c)
-      if (as[c] && es[c] && ex[c] >= 0 && ey[c] >= 0)
-        worst = std::max(worst, std::hypot(ax[c] - ex[c], ay[c] - ey[c]));
-  }
-  return worst;
-}
-
 struct Scene {
   std::string name, image, dem, te, tr;
   std::array<double, 6> gt;
@@ -111,7 +81,7 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   const Timing t_gw_m = time_command(gw + mt + " " + work + "/gw_m.tif");
   const Timing t_ro = time_command(ro + work + "/ro.tif --dem " + s.dem + grid);
   const Timing t_ro_m = time_command(ro + work + "/ro_m.tif --dem " + s.dem + grid + mt);
-  const Timing t_rt = time_command(ro + work + "/rt.tif --terrain-approx --dem " + s.dem + grid);
+  const Timing t_rt = time_command(ro + work + "/rt.tif --no-terrain-approx --dem " + s.dem + grid);
 
   // gdalwarp's own approximation: does its default differ from -et 0?
   std::string cmp = "gdalcompare.py " + work + "/gw.tif " + work + "/gw_et0.tif";
@@ -131,10 +101,10 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   const RfmTransformer t(read_model(s.image), o);
   GDALTransformerFunc fe = nullptr, fa = nullptr;
   void* r_exact = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.0, 16, &fe);
-  void* r_approx = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 16, &fa);
+  void* r_approx = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 256, &fa, true);
   const double dev_ro = max_deviation(fa, r_approx, fe, r_exact, s.w, s.h);
   GDALTransformerFunc ft = nullptr;
-  void* r_terrain = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 16, &ft, true);
+  void* r_terrain = create_ortho_transformer(t, wgs84_wkt(), s.gt, 0.01, 16, &ft, false);
   const double dev_rt = max_deviation(ft, r_terrain, fe, r_exact, s.w, s.h);
   GDALDestroyTransformer(r_terrain);
   const double dev_gw_approx =
@@ -160,7 +130,7 @@ void run_scene(const Scene& s, const std::string& rfm, const std::string& work) 
   row("gdalwarp -rpc -to RPC_DEM (default)", t_gw, &t_gw_m, gw_exact ? 0.0 : dev_gw_approx);
   row("gdalwarp ... -et 0", t_gw_et0, nullptr, 0.0);
   row("rfm ortho --dem (default -et 0.01)", t_ro, &t_ro_m, dev_ro);
-  row("rfm ortho --dem --terrain-approx", t_rt, nullptr, dev_rt);
+  row("rfm ortho --dem --no-terrain-approx", t_rt, nullptr, dev_rt);
   std::printf(
       "speed-up rfm / gdalwarp: wall %.2fx single, %.2fx -multi; cpu %.2fx single, "
       "%.2fx -multi\n",
@@ -199,17 +169,8 @@ int main(int argc, char** argv) {
     std::printf("\n(no %s: QuickBird scene skipped)\n", qb.c_str());
     return 0;
   }
-  RfmTransformerOptions o;
-  o.heights.constant = 703;
-  const RfmTransformer t(read_model(qb), o);
-  double lo0 = 1e9, lo1 = -1e9, la0 = 1e9, la1 = -1e9;
-  for (double px : {0.0, 850.0})
-    for (double ln : {0.0, 1450.0}) {
-      GroundPoint g;
-      t.image_to_ground(px, ln, 0.0, g);
-      lo0 = std::min(lo0, g.lon), lo1 = std::max(lo1, g.lon);
-      la0 = std::min(la0, g.lat), la1 = std::max(la1, g.lat);
-    }
+  const bench::LonLatBox box = bench::qb2_footprint(qb);
+  const double lo0 = box.lon0, lo1 = box.lon1, la0 = box.lat0, la1 = box.lat1;
   // The same hills (wavelengths of about 1 km, slopes up to about 40
   // degrees) sampled with 1" (30 m, SRTM1-like) and 3" (90 m) posts; output
   // grids 2x and 4x finer than the image's sampling along each axis (the
@@ -221,26 +182,8 @@ int main(int argc, char** argv) {
     std::snprintf(te, sizeof te, "-te %.10f %.10f %.10f %.10f", lo0, la1 - hh * res, lo0 + w * res,
                   la1);
     std::snprintf(tr, sizeof tr, "-tr %.10g %.10g", res, res);
-    const double d = arcsec / 3600.0, m = 0.01;
-    const int nx = static_cast<int>((lo1 - lo0 + 2 * m) / d) + 1,
-              ny = static_cast<int>((la1 - la0 + 2 * m) / d) + 1;
-    std::vector<float> h(static_cast<std::size_t>(nx) * ny);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const double e = i * arcsec, n = j * arcsec;  // in 1" steps
-        h[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
-            703 + 120 * std::sin(e * 0.21) * std::cos(n * 0.17) + 60 * std::sin(0.05 * (e + n)));
-      }
     const std::string dem = work + "/qb_dem_" + std::to_string(arcsec) + "s.tif";
-    GDALDatasetH ds =
-        GDALCreate(GDALGetDriverByName("GTiff"), dem.c_str(), nx, ny, 1, GDT_Float32, nullptr);
-    double dgt[6] = {lo0 - m, d, 0, la1 + m, 0, -d};
-    GDALSetGeoTransform(ds, dgt);
-    GDALSetProjection(ds, wgs84_wkt().c_str());
-    if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny,
-                     GDT_Float32, 0, 0) != CE_None)
-      return 1;
-    GDALClose(ds);
+    if (!bench::write_hills_dem(dem, box, arcsec)) return 1;
     Scene b{"QuickBird-2 crop (850 x 1450), synthetic DEM with " + std::to_string(arcsec * 30) +
                 " m posts, " + std::to_string(oversampling) + "x finer grid",
             qb,

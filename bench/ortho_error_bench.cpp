@@ -24,44 +24,16 @@
 #include <string>
 #include <vector>
 
+#include "ortho_scene.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/orthorectify.hpp"
 
 namespace fs = std::filesystem;
 using namespace rfm;
+using bench::max_deviation;
+using bench::wgs84_wkt;
 
 namespace {
-
-std::string wgs84_wkt() {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(s, "EPSG:4326");
-  char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w;
-  CPLFree(w);
-  OSRDestroySpatialReference(s);
-  return r;
-}
-
-double max_deviation(GDALTransformerFunc fa, void* a, GDALTransformerFunc fe, void* e, int w,
-                     int h) {
-  std::vector<double> ax(w), ay(w), az(w), ex(w), ey(w), ez(w);
-  std::vector<int> as(w), es(w);
-  double worst = 0;
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      ax[c] = ex[c] = c + 0.5;
-      ay[c] = ey[c] = r + 0.5;
-      az[c] = ez[c] = 0;
-    }
-    fa(a, TRUE, w, ax.data(), ay.data(), az.data(), as.data());
-    fe(e, TRUE, w, ex.data(), ey.data(), ez.data(), es.data());
-    for (int c = 0; c < w; ++c)
-      if (as[c] && es[c] && ex[c] >= 0 && ey[c] >= 0)
-        worst = std::max(worst, std::hypot(ax[c] - ex[c], ay[c] - ey[c]));
-  }
-  return worst;
-}
 
 int scene(const std::string& work, int n, const std::string& qb) {
   if (!fs::exists(qb)) {
@@ -69,39 +41,11 @@ int scene(const std::string& work, int n, const std::string& qb) {
     return 1;
   }
   fs::create_directories(work);
-  RfmTransformerOptions o;
-  o.heights.constant = 703;
-  const RfmTransformer t(read_model(qb), o);
-  double lo0 = 1e9, lo1 = -1e9, la0 = 1e9, la1 = -1e9;
-  for (double px : {0.0, 850.0})
-    for (double ln : {0.0, 1450.0}) {
-      GroundPoint g;
-      t.image_to_ground(px, ln, 0.0, g);
-      lo0 = std::min(lo0, g.lon), lo1 = std::max(lo1, g.lon);
-      la0 = std::min(la0, g.lat), la1 = std::max(la1, g.lat);
-    }
+  const bench::LonLatBox box = bench::qb2_footprint(qb);
+  const double lo0 = box.lon0, lo1 = box.lon1, la0 = box.lat0, la1 = box.lat1;
   // Hills of about 1 km wavelength on 1" (30 m) posts, as in ortho_bench.
-  const int arcsec = 1;
-  const double d = arcsec / 3600.0, m = 0.01;
-  const int nx = static_cast<int>((lo1 - lo0 + 2 * m) / d) + 1,
-            ny = static_cast<int>((la1 - la0 + 2 * m) / d) + 1;
-  std::vector<float> h(static_cast<std::size_t>(nx) * ny);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double e = i * arcsec, nn = j * arcsec;
-      h[static_cast<std::size_t>(j) * nx + i] = static_cast<float>(
-          703 + 120 * std::sin(e * 0.21) * std::cos(nn * 0.17) + 60 * std::sin(0.05 * (e + nn)));
-    }
   const std::string dem = work + "/dem.tif";
-  GDALDatasetH ds =
-      GDALCreate(GDALGetDriverByName("GTiff"), dem.c_str(), nx, ny, 1, GDT_Float32, nullptr);
-  double dgt[6] = {lo0 - m, d, 0, la1 + m, 0, -d};
-  GDALSetGeoTransform(ds, dgt);
-  GDALSetProjection(ds, wgs84_wkt().c_str());
-  if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny, GDT_Float32,
-                   0, 0) != CE_None)
-    return 1;
-  GDALClose(ds);
+  if (!bench::write_hills_dem(dem, box, 1)) return 1;
   // The floor: the same image with a plain north-up geotransform over the
   // footprint (GDAL then uses no sensor model).
   const std::string floor = work + "/floor.vrt";

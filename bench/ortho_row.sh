@@ -10,7 +10,9 @@
 #   floor   rfm ortho with the DEM (-et 0.01) against gdalwarp of the same
 #           image with a plain geotransform (no sensor model): the warp's cost
 #           without any geometry
-# The note gives each side's largest distance from its exact mapping.
+# The note gives each side's largest distance from its exact mapping (rfm
+# with its defaults: bisection from 256-pixel intervals, terrain mode with
+# a DEM).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 kind=$1
@@ -30,7 +32,7 @@ case $kind in
   dem)
     ours="$rfm ortho $image $work/r.tif --dem $dem -et 0.01 $grid"
     peer="gdalwarp -rpc -to RPC_DEM=$dem -et 0.01 $grid $image $work/g.tif"
-    note=$("$helper" error "$image" "$dem" 0.01 16 $te "$n")
+    note=$("$helper" error "$image" "$dem" 0.01 256 $te "$n" terrain)
     label="ortho DEM ${n}², -et 0.01";;
   exact)
     ours="$rfm ortho $image $work/r.tif --dem $dem -et 0 $grid"
@@ -40,7 +42,7 @@ case $kind in
   height)
     ours="$rfm ortho $image $work/r.tif --height 703 -et 0.01 $grid"
     peer="gdalwarp -rpc -to RPC_HEIGHT=703 -et 0.01 $grid $image $work/g.tif"
-    note=$("$helper" error "$image" height=703 0.01 64 $te "$n")
+    note=$("$helper" error "$image" height=703 0.01 256 $te "$n")
     label="ortho constant height ${n}², -et 0.01";;
   floor)
     ours="$rfm ortho $image $work/r.tif --dem $dem -et 0.01 $grid"

@@ -22,6 +22,7 @@ if command -v otbcli_ReadImageInfo >/dev/null 2>&1; then otb=yes; else otb="no (
 
 echo "Machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"\
   "$(gdal-config --version 2>/dev/null | sed 's/^/GDAL /'), load $(cut -d' ' -f1-3 /proc/loadavg); OTB: $otb"
+echo "uptime: $(uptime)"
 echo "| row | rfm (median) | peer (median) | ratio wall min/med/max | ratio CPU min/med/max | accuracy |"
 echo "|---|---|---|---|---|---|"
 "$here/ortho_row.sh" dem 1024 "$build" "$pairs"
