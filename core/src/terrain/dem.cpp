@@ -40,11 +40,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Tiled DEMs: 256 x 256 cells per tile; a whole read up to 128 MB, a tile
-// cache of 64 MB per Dem.
+// cache of 32 MB per Dem (a warp walks the DEM by rows: a few rows of tiles
+// are what it reuses; rfm ortho holds up to three Dems of one DEM).
 constexpr int kTileShift = 8;
 constexpr int kTile = 1 << kTileShift;
 constexpr std::size_t kResidentBytes = std::size_t{128} << 20;
-constexpr std::size_t kCacheBytes = std::size_t{64} << 20;
+constexpr std::size_t kCacheBytes = std::size_t{32} << 20;
 
 struct GdalInit {
   GdalInit() { GDALAllRegister(); }

@@ -20,7 +20,7 @@
 //
 // Memory: a DEM of up to 128 MB (heights as float when the band's type fits in
 // one exactly, else double) is read whole once and shared by clones; a larger
-// one is read in 256 x 256 tiles through a cache of 64 MB per Dem (clone), so
+// one is read in 256 x 256 tiles through a cache of 32 MB per Dem (clone), so
 // a continent-sized VRT works in bounded memory. Its height bounds then come
 // from the band's statistics or GDAL's approximate minimum and maximum,
 // widened by a quarter of the range on each side.
