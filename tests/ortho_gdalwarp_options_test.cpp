@@ -136,7 +136,10 @@ TEST_P(GdalwarpOption, SameOutputAsGdalwarp) {
   const std::string gdal_heights = c.heights_in_args ? "" : " -to RPC_DEM=" + dem;
   const std::string rfm_heights = c.heights_in_args ? "" : " --dem " + dem;
   std::string out;
-  ASSERT_EQ(run("gdalwarp -q -rpc -et 0.01" + gdal_heights + " " + c.args + " " + image + " " +
+  // The GeoTIFF against gdalwarp's exact mapping: rfm's approximation stays
+  // within -et of it (ortho_approx_bound_test.cpp), GDAL's ApproxTransformer
+  // only checks midpoints of the image position, which DEM cell edges bend.
+  ASSERT_EQ(run("gdalwarp -q -rpc -et 0" + gdal_heights + " " + c.args + " " + image + " " +
                     dir.file("g.tif"),
                 &out),
             0)
