@@ -290,9 +290,11 @@ double half_error_squared(const ApproxOptions& o) {
 
 // The scratch arrays of the calling thread: a warp calls the approximation
 // for every row, so they are allocated once per thread. Bound once per row
-// (a thread_local in a shared library costs a call per access).
+// (a thread_local in a shared library costs a call per access). Not inlined:
+// once the compiler sees which thread_local a reference names, it calls
+// __tls_get_addr again at every use, in the per-pixel loops too.
 template <typename Scratch>
-Scratch& thread_scratch() {
+__attribute__((noinline)) Scratch& thread_scratch() {
   thread_local Scratch s;
   return s;
 }

@@ -15,6 +15,11 @@
 #include <set>
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "model/simd.hpp"
 #include "rfm/util/error.hpp"
 #include "util/gdal_handles.hpp"
 #include "util/open_failure.hpp"
@@ -645,8 +650,8 @@ DemSample interpolate(const Cells& at, int width, int height, bool use_cubic, do
 // of interpolate() (bilinear) and of the fallback height, in one loop without
 // a call or a branch on the storage per point (the warp asks for rows).
 template <typename T>
-void bilinear_points(const T* v, int width, int height, std::size_t n, const double* x,
-                     const double* y, double fallback, double* out) {
+void bilinear_points_scalar(const T* v, int width, int height, std::size_t n, const double* x,
+                            const double* y, double fallback, double* out) {
   const ResidentCells<T> at{v, width};
   for (std::size_t i = 0; i < n; ++i) {
     const double px = x[i], py = y[i];
@@ -655,6 +660,92 @@ void bilinear_points(const T* v, int width, int height, std::size_t n, const dou
       h = bilinear(at, width, height, px - 0.5, py - 0.5);
     out[i] = std::isfinite(h) ? h : fallback;
   }
+}
+
+#if RFM_HAVE_X86_DISPATCH
+#define RFM_AVX2_NO_FMA __attribute__((target("avx2")))
+// The same on 4 points at once (AVX2 gathers). The operations and their order
+// are bilinear()'s, without FMA (target "avx2" only), so every height is
+// bit-identical to the scalar loop's. Cell indices are 32-bit: callers keep
+// larger rasters on the scalar loop.
+RFM_AVX2_NO_FMA inline __m256d gather_cells(const float* v, __m128i index) {
+  // The masked forms: GCC 12 warns that the plain ones read an undefined register.
+  const __m128 all = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  return _mm256_cvtps_pd(_mm_mask_i32gather_ps(_mm_setzero_ps(), v, index, all, 4));
+}
+RFM_AVX2_NO_FMA inline __m256d gather_cells(const double* v, __m128i index) {
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), v, index, all, 8);
+}
+
+// One axis of bilinear(): the clamped cell, its weight, the next cell.
+RFM_AVX2_NO_FMA inline void bilinear_axis(__m256d f, __m256d last, __m256d& c0, __m256d& c1,
+                                          __m256d& t) {
+  const __m256d zero = _mm256_setzero_pd();
+  c0 = _mm256_floor_pd(f);
+  t = _mm256_sub_pd(f, c0);
+  const __m256d below = _mm256_cmp_pd(c0, zero, _CMP_LT_OQ);
+  c0 = _mm256_blendv_pd(c0, zero, below);
+  t = _mm256_blendv_pd(t, zero, below);
+  const __m256d beyond = _mm256_cmp_pd(c0, last, _CMP_GE_OQ);
+  c0 = _mm256_blendv_pd(c0, last, beyond);
+  t = _mm256_blendv_pd(t, zero, beyond);
+  c1 = _mm256_blendv_pd(c0, _mm256_add_pd(c0, _mm256_set1_pd(1.0)),
+                        _mm256_cmp_pd(t, zero, _CMP_GT_OQ));
+}
+
+// Cell (i, j)'s index j * width + i, exact in double below 2^31.
+RFM_AVX2_NO_FMA inline __m128i cell_index(__m256d i, __m256d j, __m256d width) {
+  return _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(j, width), i));
+}
+
+template <typename T>
+RFM_AVX2_NO_FMA void bilinear_points_avx2(const T* v, int width, int height, std::size_t n,
+                                          const double* x, const double* y, double fallback,
+                                          double* out) {
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d w = _mm256_set1_pd(width), h = _mm256_set1_pd(height);
+  const __m256d last_i = _mm256_set1_pd(width - 1), last_j = _mm256_set1_pd(height - 1);
+  const __m256d nan = _mm256_set1_pd(kNaN), fall = _mm256_set1_pd(fallback);
+  const __m256d inf = _mm256_set1_pd(HUGE_VAL);
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    __m256d px = _mm256_loadu_pd(x + k), py = _mm256_loadu_pd(y + k);
+    // px >= 0 && px <= width && py >= 0 && py <= height (false for NaN)
+    const __m256d inside = _mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(px, zero, _CMP_GE_OQ), _mm256_cmp_pd(px, w, _CMP_LE_OQ)),
+        _mm256_and_pd(_mm256_cmp_pd(py, zero, _CMP_GE_OQ), _mm256_cmp_pd(py, h, _CMP_LE_OQ)));
+    px = _mm256_and_pd(px, inside);  // outside lanes read cell (0, 0), then NaN
+    py = _mm256_and_pd(py, inside);
+    __m256d i0, i1, tx, j0, j1, ty;
+    bilinear_axis(_mm256_sub_pd(px, half), last_i, i0, i1, tx);
+    bilinear_axis(_mm256_sub_pd(py, half), last_j, j0, j1, ty);
+    const __m256d v00 = gather_cells(v, cell_index(i0, j0, w)),
+                  v10 = gather_cells(v, cell_index(i1, j0, w));
+    const __m256d v01 = gather_cells(v, cell_index(i0, j1, w)),
+                  v11 = gather_cells(v, cell_index(i1, j1, w));
+    const __m256d sx = _mm256_sub_pd(one, tx), sy = _mm256_sub_pd(one, ty);
+    const __m256d a = _mm256_add_pd(_mm256_mul_pd(sx, v00), _mm256_mul_pd(tx, v10));
+    const __m256d b = _mm256_add_pd(_mm256_mul_pd(sx, v01), _mm256_mul_pd(tx, v11));
+    __m256d r = _mm256_add_pd(_mm256_mul_pd(sy, a), _mm256_mul_pd(ty, b));
+    r = _mm256_blendv_pd(nan, r, inside);
+    // isfinite(r): |r| < inf (false for NaN)
+    const __m256d abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), r);
+    _mm256_storeu_pd(out + k, _mm256_blendv_pd(fall, r, _mm256_cmp_pd(abs, inf, _CMP_LT_OQ)));
+  }
+  bilinear_points_scalar(v, width, height, n - k, x + k, y + k, fallback, out + k);
+}
+#endif
+
+template <typename T>
+void bilinear_points(const T* v, int width, int height, std::size_t n, const double* x,
+                     const double* y, double fallback, double* out) {
+#if RFM_HAVE_X86_DISPATCH
+  static const bool avx2 = simd::level() != simd::Level::Baseline;
+  if (avx2 && static_cast<double>(width) * height < 2147483647.0)
+    return bilinear_points_avx2(v, width, height, n, x, y, fallback, out);
+#endif
+  bilinear_points_scalar(v, width, height, n, x, y, fallback, out);
 }
 
 }  // namespace

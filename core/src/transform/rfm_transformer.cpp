@@ -19,7 +19,13 @@ namespace rfm {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <typename Scratch>
+__attribute__((noinline)) Scratch& thread_scratch() {
+  thread_local Scratch s;
+  return s;
 }
+}  // namespace
 
 struct RfmTransformer::GroundCrs {
   PJ_CONTEXT* ctx = nullptr;
@@ -269,8 +275,9 @@ void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double
       std::vector<double> lon, lat, h, col, row, dem_h;
       std::vector<std::size_t> index;
     };
-    thread_local Scratch scratch;
-    Scratch& sc = scratch;  // bound once: thread_local access is a call in a shared library
+    // Bound once through a call that is not inlined: a thread_local access is
+    // a call in a shared library, which the compiler would repeat per use.
+    Scratch& sc = thread_scratch<Scratch>();
     auto &lon = sc.lon, &lat = sc.lat, &h = sc.h, &col = sc.col, &row = sc.row;
     auto& index = sc.index;
     lon.clear(), lat.clear(), h.clear(), index.clear();
