@@ -296,7 +296,10 @@ namespace {
 
 // ---- Batch inverse: Newton in SIMD lanes --------------------------------
 // W points per block, one native SIMD register each (simd.hpp): W = 8 with
-// AVX-512, 4 with AVX2 + FMA, 2 on baseline x86-64, chosen at run time.
+// AVX-512, 4 with AVX2 + FMA, 2 on baseline x86-64, chosen at run time. Lanes
+// never branch: converged lanes are blended out of the Newton update
+// (simd::select), and only whole-block decisions (is any lane pending?) look
+// at a lane bit mask (simd::lane_bits).
 
 using simd::Mask;
 using simd::Vec;
@@ -305,49 +308,58 @@ template <int W>
 RFM_INLINE Vec<W> vabs(Vec<W> x) {
   return reinterpret_cast<Vec<W>>(reinterpret_cast<Mask<W>>(x) & 0x7fffffffffffffffLL);
 }
-template <int W>
-RFM_INLINE bool any_lane(Mask<W> m) {
-  long long r = 0;
-  for (int k = 0; k < W; ++k) r |= m[k];
-  return r != 0;
-}
 
 // At a fixed height an RPC00B cubic is a cubic in (l, p) with ten
 // coefficients; collapsing the height once per point makes each Newton
-// iteration (value and both derivatives of four polynomials) cheap.
+// iteration (values and gradients of cubics in two variables) cheap.
 template <int W>
 struct Bivariate {
-  Vec<W> c0, cl, cp, clp, cll, cpp;
-  double cllp, clpp, clll, cppp;  // the pure cubic terms do not depend on h
+  Vec<W> c0, cl, cp, clp, cll, cpp, cllp, clpp, clll, cppp;
 };
 
 template <int W>
 RFM_INLINE Bivariate<W> collapse(const Coefficients& c, Vec<W> h) {
-  const Vec<W> hh = h * h;
   Bivariate<W> b;
-  b.c0 = c[0] + c[3] * h + c[9] * hh + c[19] * hh * h;
-  b.cl = c[1] + c[5] * h + c[13] * hh;
-  b.cp = c[2] + c[6] * h + c[16] * hh;
+  b.c0 = c[0] + h * (c[3] + h * (c[9] + h * c[19]));
+  b.cl = c[1] + h * (c[5] + h * c[13]);
+  b.cp = c[2] + h * (c[6] + h * c[16]);
   b.clp = c[4] + c[10] * h;
   b.cll = c[7] + c[17] * h;
   b.cpp = c[8] + c[18] * h;
-  b.cllp = c[14];
-  b.clpp = c[12];
-  b.clll = c[11];
-  b.cppp = c[15];
+  b.cllp = c[14] + (h - h);
+  b.clpp = c[12] + (h - h);
+  b.clll = c[11] + (h - h);
+  b.cppp = c[15] + (h - h);
+  return b;
+}
+
+// num - t den, coefficient by coefficient: the cubic whose root is num/den = t.
+template <int W>
+RFM_INLINE Bivariate<W> minus_times(const Bivariate<W>& num, Vec<W> t, const Bivariate<W>& den) {
+  Bivariate<W> b;
+  b.c0 = num.c0 - t * den.c0;
+  b.cl = num.cl - t * den.cl;
+  b.cp = num.cp - t * den.cp;
+  b.clp = num.clp - t * den.clp;
+  b.cll = num.cll - t * den.cll;
+  b.cpp = num.cpp - t * den.cpp;
+  b.cllp = num.cllp - t * den.cllp;
+  b.clpp = num.clpp - t * den.clpp;
+  b.clll = num.clll - t * den.clll;
+  b.cppp = num.cppp - t * den.cppp;
   return b;
 }
 
 template <int W>
-RFM_INLINE void evaluate(const Bivariate<W>& b, Vec<W> l, Vec<W> p, Vec<W>& v, Vec<W>& dl,
-                         Vec<W>& dp) {
-  const Vec<W> lp = l * p;
-  v = b.c0 + l * (b.cl + l * (b.cll + l * b.clll)) + p * (b.cp + p * (b.cpp + p * b.cppp)) +
-      lp * (b.clp + l * b.cllp + p * b.clpp);
-  dl =
-      b.cl + l * (2.0 * b.cll + (3.0 * b.clll) * l) + p * (b.clp + (2.0 * b.cllp) * l + b.clpp * p);
-  dp =
-      b.cp + p * (2.0 * b.cpp + (3.0 * b.cppp) * p) + l * (b.clp + b.cllp * l + (2.0 * b.clpp) * p);
+RFM_INLINE Vec<W> value(const Bivariate<W>& b, Vec<W> l, Vec<W> p) {
+  return b.c0 + l * (b.cl + l * (b.cll + l * b.clll)) + p * (b.cp + p * (b.cpp + p * b.cppp)) +
+         (l * p) * (b.clp + l * b.cllp + p * b.clpp);
+}
+
+template <int W>
+RFM_INLINE void gradient(const Bivariate<W>& b, Vec<W> l, Vec<W> p, Vec<W>& dl, Vec<W>& dp) {
+  dl = b.cl + l * (2.0 * b.cll + (3.0 * l) * b.clll) + p * (b.clp + (2.0 * l) * b.cllp + p * b.clpp);
+  dp = b.cp + p * (2.0 * b.cpp + (3.0 * p) * b.cppp) + l * (b.clp + l * b.cllp + (2.0 * p) * b.clpp);
 }
 
 // Lane outcome of the fast path.
@@ -383,10 +395,15 @@ RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const doub
       nm.line_off + kRpcToGdalPixelShift;
 }
 
-// W points: Newton steps on all pending lanes until every lane meets the
-// tolerance (or max_iterations). A lane that ends unconverged, non-finite or
-// outside the domain is handed to the scalar solver, which has the damping
-// and the diagnostics; a converged lane is a root of the same equations.
+// W points: Newton on gu = samp_num - u samp_den = 0, gv = line_num - v
+// line_den = 0 (Gong & Zhang 2003, eq. 1-2 with the denominators multiplied
+// out: the same roots where the denominators do not vanish, and no division
+// per evaluation) until every lane meets the tolerance (or max_iterations).
+// The pixel residual |gu / sd| ss, |gv / ld| ls is tested as
+// (gu ss ld)^2 + (gv ls sd)^2 <= tol^2 (sd ld)^2. A lane that ends
+// unconverged, non-finite or outside the domain is handed to the scalar
+// solver, which has the damping and the diagnostics; a converged lane is a
+// root of the same equations.
 template <int W>
 RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const double* row,
                               const double* height, double* lon, double* lat, std::uint8_t* lane) {
@@ -406,54 +423,64 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
     l = simd::dot20<W>(f.fit_l, t);
     p = simd::dot20<W>(f.fit_p, t);
   }
-  const Bivariate<W> sn = collapse<W>(m.samp_num, h), sd = collapse<W>(m.samp_den, h);
-  const Bivariate<W> ln = collapse<W>(m.line_num, h), ld = collapse<W>(m.line_den, h);
+  const Bivariate<W> sd = collapse<W>(m.samp_den, h), ld = collapse<W>(m.line_den, h);
+  const Bivariate<W> gu = minus_times<W>(collapse<W>(m.samp_num, h), tu, sd);
+  const Bivariate<W> gv = minus_times<W>(collapse<W>(m.line_num, h), tv, ld);
   const double tol2 = f.tol * f.tol;
-  Vec<W> e2, bound;
+  Vec<W> fu = value<W>(gu, l, p), fv = value<W>(gv, l, p);
+  Vec<W> sdv = value<W>(sd, l, p), ldv = value<W>(ld, l, p);
+  Vec<W> gu_l, gu_p, gv_l, gv_p, e2, s2;
+  Mask<W> conv;
   for (int it = 0;; ++it) {
-    Vec<W> vsn, sn_l, sn_p, vsd, sd_l, sd_p, vln, ln_l, ln_p, vld, ld_l, ld_p;
-    evaluate<W>(sn, l, p, vsn, sn_l, sn_p);
-    evaluate<W>(sd, l, p, vsd, sd_l, sd_p);
-    evaluate<W>(ln, l, p, vln, ln_l, ln_p);
-    evaluate<W>(ld, l, p, vld, ld_l, ld_p);
-    const Vec<W> isd = 1.0 / vsd, ild = 1.0 / vld;
-    const Vec<W> u = vsn * isd, v = vln * ild;
-    // Residual and Jacobian in pixels per normalized unit (quotient rule).
-    const Vec<W> rc = (u - tu) * ss, rr = (v - tv) * ls;
-    const Vec<W> a = (sn_l - u * sd_l) * (isd * ss), b = (sn_p - u * sd_p) * (isd * ss);
-    const Vec<W> c = (ln_l - v * ld_l) * (ild * ls), d = (ln_p - v * ld_p) * (ild * ls);
-    e2 = rc * rc + rr * rr;
-    const Mask<W> pending = ~(e2 <= tol2);  // NaN stays pending
-    if (!any_lane<W>(pending) || it >= f.max_iterations) {
-      // Half an ulp of lon/lat mapped to pixels: what rounding to degrees
-      // may add to the residual.
-      bound = 0.5 * ((vabs<W>(a) + vabs<W>(c)) * f.ulp_l + (vabs<W>(b) + vabs<W>(d)) * f.ulp_p);
-      break;
+    const Vec<W> eu = fu * (ss * ldv), ev = fv * (ls * sdv), s = sdv * ldv;
+    e2 = eu * eu + ev * ev;
+    s2 = s * s;
+    conv = simd::le<W>(e2, tol2 * s2);
+    const Mask<W> pending = simd::gt<W>(e2, tol2 * s2);  // NaN is neither: the scalar path
+    // Newton's Jacobian here, and the last one for the rounding bound below.
+    if (it == 0 || (simd::lane_bits<W>(pending) != 0 && it < f.max_iterations)) {
+      gradient<W>(gu, l, p, gu_l, gu_p);
+      gradient<W>(gv, l, p, gv_l, gv_p);
     }
-    // Newton step on the pending lanes (a singular Jacobian gives non-finite
-    // values, which end in the scalar path).
-    const Vec<W> idet = 1.0 / (a * d - b * c);
-    l = simd::select<W>(pending, l + (b * rr - d * rc) * idet, l);
-    p = simd::select<W>(pending, p + (c * rc - a * rr) * idet, p);
+    if (simd::lane_bits<W>(pending) == 0 || it >= f.max_iterations) break;
+    // A singular Jacobian gives non-finite values, which end in the scalar path.
+    const Vec<W> idet = 1.0 / (gu_l * gv_p - gu_p * gv_l);
+    l = simd::select<W>(pending, l + (gu_p * fv - gv_p * fu) * idet, l);
+    p = simd::select<W>(pending, p + (gv_l * fu - gu_l * fv) * idet, p);
+    fu = value<W>(gu, l, p);
+    fv = value<W>(gv, l, p);
+    sdv = value<W>(sd, l, p);
+    ldv = value<W>(ld, l, p);
   }
   Vec<W> glon = n.lon_off + l * n.lon_scale;
-  glon = simd::select<W>(glon > 180.0, glon - 360.0, glon);
-  glon = simd::select<W>(glon < -180.0, glon + 360.0, glon);
+  glon = simd::select<W>(simd::gt<W>(glon, simd::splat<W>(180.0)), glon - 360.0, glon);
+  glon = simd::select<W>(simd::gt<W>(simd::splat<W>(-180.0), glon), glon + 360.0, glon);
   simd::store<W>(lon, glon);
   simd::store<W>(lat, n.lat_off + p * n.lat_scale);
-  // Rounding to degrees could push the residual over the tolerance: for those
-  // lanes the forward model on the rounded degrees decides, and the scalar
-  // 3x3 search runs only where it is still over.
-  const Mask<W> ok = (e2 <= tol2) & (vabs<W>(l) <= f.max_x) & (vabs<W>(p) <= f.max_x);
-  const Vec<W> room = f.tol - 1.01 * bound;
-  Mask<W> risky = ok & ((room <= 0.0) | (e2 > room * room));
-  if (any_lane<W>(risky)) {
+  // Rounding to degrees could push the residual over the tolerance. Half an
+  // ulp of lon/lat through the Jacobian (in pixels, times |sd ld| like the
+  // residual) bounds what it may add; the Jacobian is that of the previous
+  // iterate, hence the factor 2. For lanes without that margin the forward
+  // model on the rounded degrees decides, and the scalar 3x3 search runs only
+  // where it is still over.
+  const Vec<W> as = vabs<W>(ss * ldv), al = vabs<W>(ls * sdv);
+  const Vec<W> bound = (vabs<W>(gu_l) * as + vabs<W>(gv_l) * al) * f.ulp_l +
+                       (vabs<W>(gu_p) * as + vabs<W>(gv_p) * al) * f.ulp_p;
+  const Vec<W> room = f.tol * vabs<W>(sdv * ldv) - bound;
+  const Vec<W> max_x = simd::splat<W>(f.max_x);
+  const Mask<W> ok = conv & simd::le<W>(vabs<W>(l), max_x) & simd::le<W>(vabs<W>(p), max_x);
+  Mask<W> risky = ok & ~(simd::gt<W>(room, simd::splat<W>(0.0)) & simd::le<W>(e2, room * room));
+  if (simd::lane_bits<W>(risky) != 0) {
     Vec<W> fc, fr;
     forward_degrees<W>(m, lon, lat, height, fc, fr);
     const Vec<W> dc = fc - simd::load<W>(col), dr = fr - simd::load<W>(row);
-    risky &= ~(dc * dc + dr * dr <= tol2);
+    risky &= ~simd::le<W>(dc * dc + dr * dr, simd::splat<W>(tol2));
   }
-  for (int k = 0; k < W; ++k) lane[k] = !ok[k] ? kLaneScalar : risky[k] ? kLanePolish : kLaneDone;
+  const unsigned ok_bits = simd::lane_bits<W>(ok), risky_bits = simd::lane_bits<W>(risky);
+  for (int k = 0; k < W; ++k)
+    lane[k] = !((ok_bits >> k) & 1u)    ? kLaneScalar
+              : ((risky_bits >> k) & 1u) ? kLanePolish
+                                         : kLaneDone;
 }
 
 template <int W>

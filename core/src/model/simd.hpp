@@ -30,6 +30,9 @@
 #define RFM_TARGET_AVX512
 #define RFM_TARGET_AVX2
 #endif
+#if RFM_HAVE_X86_DISPATCH
+#include <immintrin.h>
+#endif
 
 namespace rfm::simd {
 
@@ -61,11 +64,64 @@ RFM_INLINE Vec<W> select(Mask<W> mask, Vec<W> yes, Vec<W> no) {
                                   (reinterpret_cast<Mask<W>>(no) & ~mask));
 }
 
+template <int W>
+RFM_INLINE Vec<W> splat(double x) {
+  return Vec<W>{} + x;
+}
+
+/// a <= b and a > b on W lanes (false where a lane is NaN). GCC 12 lowers
+/// these comparisons on 8 doubles lane by lane (vcomisd + vpinsrq); the
+/// AVX-512 versions compare into a mask register and widen it (vcmppd +
+/// vpmovm2q). Plain `inline` like lane_bits below.
+template <int W>
+RFM_INLINE Mask<W> le(Vec<W> a, Vec<W> b) {
+  return a <= b;
+}
+template <int W>
+RFM_INLINE Mask<W> gt(Vec<W> a, Vec<W> b) {
+  return a > b;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline Mask<8> le<8>(Vec<8> a, Vec<8> b) {
+  return reinterpret_cast<Mask<8>>(_mm512_movm_epi64(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)));
+}
+template <>
+RFM_TARGET_AVX512 inline Mask<8> gt<8>(Vec<8> a, Vec<8> b) {
+  return reinterpret_cast<Mask<8>>(_mm512_movm_epi64(_mm512_cmp_pd_mask(a, b, _CMP_GT_OQ)));
+}
+#endif
+
+/// Bit k set when lane k of `mask` is set (a lane is all ones or all zeros):
+/// one instruction per width instead of W lane extractions. The x86 versions
+/// are plain `inline`: they can be inlined only once the kernel around them
+/// sits in a function of their target, which GCC then does.
+template <int W>
+RFM_INLINE unsigned lane_bits(Mask<W> mask) {
+  unsigned bits = 0;
+  for (int k = 0; k < W; ++k) bits |= static_cast<unsigned>(mask[k] != 0) << k;
+  return bits;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline unsigned lane_bits<8>(Mask<8> mask) {
+  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+}
+template <>
+RFM_TARGET_AVX2 inline unsigned lane_bits<4>(Mask<4> mask) {
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(mask)));
+}
+template <>
+inline unsigned lane_bits<2>(Mask<2> mask) {
+  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(mask)));
+}
+#endif
+
 /// GDAL's longitude wrap (wrapped_longitude_difference) on W lanes.
 template <int W>
 RFM_INLINE Vec<W> wrap_difference(Vec<W> d) {
-  d = select<W>(d < -270.0, d + 360.0, d);
-  return select<W>(d > 270.0, d - 360.0, d);
+  d = select<W>(gt<W>(splat<W>(-270.0), d), d + 360.0, d);
+  return select<W>(gt<W>(d, splat<W>(270.0)), d - 360.0, d);
 }
 
 /// c[0] t[0] + ... + c[19] t[19], written out (two partial sums) so that
