@@ -358,8 +358,10 @@ RFM_INLINE Vec<W> value(const Bivariate<W>& b, Vec<W> l, Vec<W> p) {
 
 template <int W>
 RFM_INLINE void gradient(const Bivariate<W>& b, Vec<W> l, Vec<W> p, Vec<W>& dl, Vec<W>& dp) {
-  dl = b.cl + l * (2.0 * b.cll + (3.0 * l) * b.clll) + p * (b.clp + (2.0 * l) * b.cllp + p * b.clpp);
-  dp = b.cp + p * (2.0 * b.cpp + (3.0 * p) * b.cppp) + l * (b.clp + l * b.cllp + (2.0 * p) * b.clpp);
+  dl =
+      b.cl + l * (2.0 * b.cll + (3.0 * l) * b.clll) + p * (b.clp + (2.0 * l) * b.cllp + p * b.clpp);
+  dp =
+      b.cp + p * (2.0 * b.cpp + (3.0 * p) * b.cppp) + l * (b.clp + l * b.cllp + (2.0 * p) * b.clpp);
 }
 
 // Lane outcome of the fast path.
@@ -427,30 +429,39 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   const Bivariate<W> gu = minus_times<W>(collapse<W>(m.samp_num, h), tu, sd);
   const Bivariate<W> gv = minus_times<W>(collapse<W>(m.line_num, h), tv, ld);
   const double tol2 = f.tol * f.tol;
+  // Every lane takes the first Newton step: the start is tenths of a pixel
+  // off, far from any useful tolerance, so the residual at the start (which
+  // needs the denominators too) is not worth testing.
   Vec<W> fu = value<W>(gu, l, p), fv = value<W>(gv, l, p);
-  Vec<W> sdv = value<W>(sd, l, p), ldv = value<W>(ld, l, p);
-  Vec<W> gu_l, gu_p, gv_l, gv_p, e2, s2;
-  Mask<W> conv;
-  for (int it = 0;; ++it) {
-    const Vec<W> eu = fu * (ss * ldv), ev = fv * (ls * sdv), s = sdv * ldv;
-    e2 = eu * eu + ev * ev;
-    s2 = s * s;
-    conv = simd::le<W>(e2, tol2 * s2);
-    const Mask<W> pending = simd::gt<W>(e2, tol2 * s2);  // NaN is neither: the scalar path
-    // Newton's Jacobian here, and the last one for the rounding bound below.
-    if (it == 0 || (simd::lane_bits<W>(pending) != 0 && it < f.max_iterations)) {
-      gradient<W>(gu, l, p, gu_l, gu_p);
-      gradient<W>(gv, l, p, gv_l, gv_p);
-    }
-    if (simd::lane_bits<W>(pending) == 0 || it >= f.max_iterations) break;
+  Vec<W> gu_l, gu_p, gv_l, gv_p, idet, sdv, ldv, e2;
+  gradient<W>(gu, l, p, gu_l, gu_p);
+  gradient<W>(gv, l, p, gv_l, gv_p);
+  Mask<W> conv{}, pending{};
+  for (int it = 1;; ++it) {
     // A singular Jacobian gives non-finite values, which end in the scalar path.
-    const Vec<W> idet = 1.0 / (gu_l * gv_p - gu_p * gv_l);
-    l = simd::select<W>(pending, l + (gu_p * fv - gv_p * fu) * idet, l);
-    p = simd::select<W>(pending, p + (gv_l * fu - gu_l * fv) * idet, p);
+    if (it != 2) idet = 1.0 / (gu_l * gv_p - gu_p * gv_l);
+    const Vec<W> dl = (gu_p * fv - gv_p * fu) * idet, dp = (gv_l * fu - gu_l * fv) * idet;
+    l = it == 1 ? l + dl : simd::select<W>(pending, l + dl, l);
+    p = it == 1 ? p + dp : simd::select<W>(pending, p + dp, p);
     fu = value<W>(gu, l, p);
     fv = value<W>(gv, l, p);
     sdv = value<W>(sd, l, p);
     ldv = value<W>(ld, l, p);
+    const Vec<W> eu = fu * (ss * ldv), ev = fv * (ls * sdv), s = sdv * ldv;
+    e2 = eu * eu + ev * ev;
+    const Vec<W> limit2 = tol2 * (s * s);
+    conv = simd::le<W>(e2, limit2);
+    pending = simd::gt<W>(e2, limit2);  // NaN is neither: the scalar path
+    if (simd::lane_bits<W>(pending) == 0 || it >= f.max_iterations) break;
+    // The second step reuses the first Jacobian (a chord step): after one
+    // Newton step from the start the residual is ~1e-8 px, and over a step of
+    // tenths of a pixel the Jacobian changes by millionths of itself, so the
+    // chord step lands as close as Newton's would, without the gradients and
+    // the division. Later steps (rare) are Newton steps again.
+    if (it >= 2) {
+      gradient<W>(gu, l, p, gu_l, gu_p);
+      gradient<W>(gv, l, p, gv_l, gv_p);
+    }
   }
   Vec<W> glon = n.lon_off + l * n.lon_scale;
   glon = simd::select<W>(simd::gt<W>(glon, simd::splat<W>(180.0)), glon - 360.0, glon);
@@ -459,7 +470,7 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   simd::store<W>(lat, n.lat_off + p * n.lat_scale);
   // Rounding to degrees could push the residual over the tolerance. Half an
   // ulp of lon/lat through the Jacobian (in pixels, times |sd ld| like the
-  // residual) bounds what it may add; the Jacobian is that of the previous
+  // residual) bounds what it may add; the Jacobian is that of an earlier
   // iterate, hence the factor 2. For lanes without that margin the forward
   // model on the rounded degrees decides, and the scalar 3x3 search runs only
   // where it is still over.
@@ -478,7 +489,7 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   }
   const unsigned ok_bits = simd::lane_bits<W>(ok), risky_bits = simd::lane_bits<W>(risky);
   for (int k = 0; k < W; ++k)
-    lane[k] = !((ok_bits >> k) & 1u)    ? kLaneScalar
+    lane[k] = !((ok_bits >> k) & 1u)     ? kLaneScalar
               : ((risky_bits >> k) & 1u) ? kLanePolish
                                          : kLaneDone;
 }
