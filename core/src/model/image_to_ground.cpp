@@ -94,27 +94,31 @@ ImageToGround::ImageToGround(const RfmModel& model, InverseOptions options)
   // small fraction of a pixel and Newton needs one or two steps. 9 x 9 x 4
   // samples determine the 20 terms 16 times over and keep the set-up short
   // (it is paid by every transformer and every clone).
-  const int nl = 9, np = 9, nh = 4;
+  const int nl = 9, np = 9, nh = 4, grid = nl * np * nh;
   const double l0 = (dom.min_lon - n.lon_off) / n.lon_scale;
   const double l1 = (dom.max_lon - n.lon_off) / n.lon_scale;
   const double p0 = (dom.min_lat - n.lat_off) / n.lat_scale;
   const double p1 = (dom.max_lat - n.lat_off) / n.lat_scale;
   const double h0 = (dom.min_height - n.height_off) / n.height_scale;
   const double h1 = (dom.max_height - n.height_off) / n.height_scale;
-  std::vector<std::array<double, 5>> samples;  // u, v, h, l, p
-  samples.reserve(nl * np * nh);
-  for (int i = 0; i < nl; ++i)
+  // The grid in degrees, imaged by the batch forward model (SIMD).
+  std::array<double, grid> lon, lat, hgt, col, row;
+  for (int i = 0, s = 0; i < nl; ++i)
     for (int j = 0; j < np; ++j)
-      for (int k = 0; k < nh; ++k) {
-        const double l = l0 + (l1 - l0) * i / (nl - 1);
-        const double p = p0 + (p1 - p0) * j / (np - 1);
-        const double h = h0 + (h1 - h0) * k / (nh - 1);
-        const ImagePoint ip =
-            ground_to_image(model_, {n.lon_off + l * n.lon_scale, n.lat_off + p * n.lat_scale,
-                                     n.height_off + h * n.height_scale});
-        if (!std::isfinite(ip.col) || !std::isfinite(ip.row)) continue;
-        samples.push_back({norm_u(n, ip.col), norm_v(n, ip.row), h, l, p});
+      for (int k = 0; k < nh; ++k, ++s) {
+        lon[s] = n.lon_off + (l0 + (l1 - l0) * i / (nl - 1)) * n.lon_scale;
+        lat[s] = n.lat_off + (p0 + (p1 - p0) * j / (np - 1)) * n.lat_scale;
+        hgt[s] = n.height_off + (h0 + (h1 - h0) * k / (nh - 1)) * n.height_scale;
       }
+  ground_to_image(model_, grid, lon.data(), lat.data(), hgt.data(), col.data(), row.data());
+  std::vector<std::array<double, 6>> samples;  // u, v, h, l, p, grid index
+  samples.reserve(grid);
+  for (int s = 0; s < grid; ++s) {
+    if (!std::isfinite(col[s]) || !std::isfinite(row[s])) continue;
+    samples.push_back({norm_u(n, col[s]), norm_v(n, row[s]),
+                       (hgt[s] - n.height_off) / n.height_scale, (lon[s] - n.lon_off) / n.lon_scale,
+                       (lat[s] - n.lat_off) / n.lat_scale, static_cast<double>(s)});
+  }
   // Fewer samples than terms leaves the fit undetermined: fall back to the
   // domain centre (Newton still works from there for tame models).
   if (samples.size() < 2 * kTermCount) {
@@ -132,29 +136,47 @@ ImageToGround::ImageToGround(const RfmModel& model, InverseOptions options)
     bl(r) = s[3];
     bp(r) = s[4];
   }
-  // Rank-revealing QR: a degenerate grid (e.g. an image axis that does not
-  // depend on height) simply drops the unused terms.
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-  const Eigen::VectorXd cl = qr.solve(bl), cp = qr.solve(bp);
+  // Normal equations (a 20 x 20 Cholesky) when they are well conditioned: the
+  // terms are monomials of coordinates within [-1, 1], so they usually are,
+  // at a fraction of a QR's cost. Otherwise rank-revealing QR: a degenerate
+  // grid (e.g. an image axis that does not depend on height) simply drops the
+  // unused terms.
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(kTermCount, kTermCount);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(a.transpose());
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(gram);
+  Eigen::VectorXd cl, cp;
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > 1e-10) {
+    cl = ldlt.solve(a.transpose() * bl);
+    cp = ldlt.solve(a.transpose() * bp);
+  } else {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+    cl = qr.solve(bl);
+    cp = qr.solve(bp);
+  }
   for (int c = 0; c < kTermCount; ++c) {
     fit_l_[c] = std::isfinite(cl(c)) ? cl(c) : 0.0;
     fit_p_[c] = std::isfinite(cp(c)) ? cp(c) : 0.0;
   }
-  double worst = 0.0;
-  for (const auto& s : samples) {
-    const Terms t = rpc00b_terms(s[0], s[1], s[2]);
-    const double dl = dot_terms(fit_l_, t) - s[3], dp = dot_terms(fit_p_, t) - s[4];
-    // Pixels per normalized unit, through the domain-scale Jacobian estimate.
-    ImageJacobian j;
-    ground_to_image(model_,
-                    {n.lon_off + s[3] * n.lon_scale, n.lat_off + s[4] * n.lat_scale,
-                     n.height_off + s[2] * n.height_scale},
-                    j);
-    const double dc = j.dcol_dlon * dl * n.lon_scale + j.dcol_dlat * dp * n.lat_scale;
-    const double dr = j.drow_dlon * dl * n.lon_scale + j.drow_dlat * dp * n.lat_scale;
-    worst = std::max(worst, std::hypot(dc, dr));
+  // The worst residual in pixels: the forward model at the fitted start
+  // against each grid point's image.
+  const Eigen::VectorXd fl = a * Eigen::Map<const Eigen::VectorXd>(fit_l_.data(), kTermCount);
+  const Eigen::VectorXd fp = a * Eigen::Map<const Eigen::VectorXd>(fit_p_.data(), kTermCount);
+  const std::size_t m = samples.size();
+  for (std::size_t r = 0; r < m; ++r) {
+    lon[r] = n.lon_off + fl(static_cast<Eigen::Index>(r)) * n.lon_scale;
+    lat[r] = n.lat_off + fp(static_cast<Eigen::Index>(r)) * n.lat_scale;
+    hgt[r] = n.height_off + samples[r][2] * n.height_scale;
   }
-  fit_residual_px_ = worst;
+  std::array<double, grid> fcol, frow;
+  ground_to_image(model_, m, lon.data(), lat.data(), hgt.data(), fcol.data(), frow.data());
+  double worst2 = 0.0;
+  for (std::size_t r = 0; r < m; ++r) {
+    const auto s = static_cast<std::size_t>(samples[r][5]);
+    const double dc = fcol[r] - col[s], dr = frow[r] - row[s];
+    const double d2 = dc * dc + dr * dr;
+    worst2 = d2 > worst2 || !(d2 == d2) ? d2 : worst2;  // NaN wins
+  }
+  fit_residual_px_ = std::sqrt(worst2);
 }
 
 GroundPoint ImageToGround::initial_guess(const ImagePoint& image, double height) const {
