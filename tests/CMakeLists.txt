@@ -29,6 +29,15 @@ execute_process(COMMAND localedef -i de_DE -f UTF-8
 gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
 
+# The batch kernels again on the narrower instruction sets (the CPU's own
+# widest one runs above).
+foreach(level avx2 baseline)
+  add_test(NAME InverseBatchAccuracy_${level}
+           COMMAND rfm_tests --gtest_filter=*InverseBatchAccuracy*:*ImageToGround.Batch*)
+  set_tests_properties(InverseBatchAccuracy_${level} PROPERTIES ENVIRONMENT
+                       "RFM_SIMD_LEVEL=${level};GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
+endforeach()
+
 # The installed package works for a program outside the project.
 add_test(NAME InstallPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
