@@ -486,8 +486,8 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
     }
   }
   Vec<W> glon = n.lon_off + l * n.lon_scale;
-  glon = simd::select<W>(simd::gt<W>(glon, simd::splat<W>(180.0)), glon - 360.0, glon);
-  glon = simd::select<W>(simd::gt<W>(simd::splat<W>(-180.0), glon), glon + 360.0, glon);
+  glon = simd::select<W>(glon > 180.0, glon - 360.0, glon);
+  glon = simd::select<W>(glon < -180.0, glon + 360.0, glon);
   simd::store<W>(lon, glon);
   simd::store<W>(lat, n.lat_off + p * n.lat_scale);
   // Rounding to degrees could push the residual over the tolerance. Half an

@@ -69,10 +69,12 @@ RFM_INLINE Vec<W> splat(double x) {
   return Vec<W>{} + x;
 }
 
-/// a <= b and a > b on W lanes (false where a lane is NaN). GCC 12 lowers
-/// these comparisons on 8 doubles lane by lane (vcomisd + vpinsrq); the
-/// AVX-512 versions compare into a mask register and widen it (vcmppd +
-/// vpmovm2q). Plain `inline` like lane_bits below.
+/// a <= b and a > b on W lanes (false where a lane is NaN), for masks that
+/// are combined or tested. GCC 12 lowers such comparisons on 8 doubles lane
+/// by lane (vcomisd + vpinsrq); the AVX-512 versions compare into a mask
+/// register and widen it (vcmppd + vpmovm2q). A comparison that only feeds
+/// select() is best written plainly (`d < x`): GCC turns that into a compare
+/// and a masked move. Plain `inline` like lane_bits below.
 template <int W>
 RFM_INLINE Mask<W> le(Vec<W> a, Vec<W> b) {
   return a <= b;
@@ -120,8 +122,8 @@ inline unsigned lane_bits<2>(Mask<2> mask) {
 /// GDAL's longitude wrap (wrapped_longitude_difference) on W lanes.
 template <int W>
 RFM_INLINE Vec<W> wrap_difference(Vec<W> d) {
-  d = select<W>(gt<W>(splat<W>(-270.0), d), d + 360.0, d);
-  return select<W>(gt<W>(d, splat<W>(270.0)), d - 360.0, d);
+  d = select<W>(d < -270.0, d + 360.0, d);
+  return select<W>(d > 270.0, d - 360.0, d);
 }
 
 /// c[0] t[0] + ... + c[19] t[19], written out (two partial sums) so that
