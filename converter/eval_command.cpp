@@ -1,8 +1,11 @@
 // rfm eval MODEL [--inverse] [--height H | --dem DEM] [--json]: like gdaltransform.
 // Reads points on standard input, one per line, and prints one line per point.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -102,11 +105,52 @@ struct PointOutput {
   }
 };
 
+/// The next line of standard input (without its newline); false at the end.
+/// Reads through its own buffer with read(2), which returns what is there,
+/// and flushes standard output only before a read that may wait: a program
+/// that feeds points one at a time gets each answer at once, and a file of
+/// points costs a write per buffer, not one per line (std::cin, tied to
+/// std::cout, flushes at every line: 1,000 write calls for 1,000 points).
+bool read_line(std::string& line) {
+  static char buffer[1 << 16];
+  static std::size_t pos = 0, end = 0;
+  static bool at_end = false;
+  line.clear();
+  for (;;) {
+    if (pos == end) {
+      if (at_end) return !line.empty();
+      std::fflush(stdout);
+      ssize_t got;
+      do got = ::read(STDIN_FILENO, buffer, sizeof buffer);
+      while (got < 0 && errno == EINTR);
+      if (got < 0)
+        throw rfm::Error(rfm::ErrorKind::Io, rfm::ErrorLocation("standard input"),
+                         std::string("cannot read: ") + std::strerror(errno));
+      if (got == 0) {
+        at_end = true;
+        continue;
+      }
+      pos = 0;
+      end = static_cast<std::size_t>(got);
+    }
+    const char* start = buffer + pos;
+    const void* newline = std::memchr(start, '\n', end - pos);
+    if (newline) {
+      const std::size_t n = static_cast<std::size_t>(static_cast<const char*>(newline) - start);
+      line.append(start, n);
+      pos += n + 1;
+      return true;
+    }
+    line.append(start, end - pos);
+    pos = end;
+  }
+}
+
 /// Reads the next input line into `v` (2 or 3 numbers); an empty line is
 /// echoed as an empty output line and skipped. False at the end of input.
 bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
   std::string line;
-  while (std::getline(std::cin, line)) {
+  while (read_line(line)) {
     ++line_no;
     v = parse_numbers(line, line_no);
     if (v.empty()) {
