@@ -9,7 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
+#include <string_view>
 
 #include "option_table.hpp"
 #include "rfm/formats/model_io.hpp"
@@ -55,17 +55,25 @@ const CommandSpec& eval_spec() {
   return spec;
 }
 
-/// Splits a line into numbers; throws naming the line when it is not numbers.
-std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) {
-  std::istringstream in(line);
-  std::string token;
+/// Splits a line into numbers at white space (as `std::istream >> token`
+/// in the C locale); throws naming the line when it is not numbers.
+std::vector<double> parse_numbers(std::string_view line, std::size_t line_no) {
+  auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
   std::vector<double> v;
-  while (in >> token) {
+  std::size_t i = 0;
+  for (;;) {
+    while (i < line.size() && space(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !space(line[i])) ++i;
+    const std::string_view token = line.substr(start, i - start);
     const std::optional<double> d = rfm::parse_double(token);
     if (!d)
       throw rfm::Error(rfm::ErrorKind::InvalidContent,
                        rfm::ErrorLocation("standard input", static_cast<long>(line_no)),
-                       "expected numbers, found '" + token + "'");
+                       "expected numbers, found '" + std::string(token) + "'");
     v.push_back(*d);
   }
   return v;
