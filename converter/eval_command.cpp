@@ -93,18 +93,18 @@ struct PointOutput {
     else
       std::printf("%s %s\n", rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
   }
-  void ground(const rfm::GroundPoint& g) const {
+  void ground(const rfm::GroundPoint& g, std::size_t line = line_no) const {
     if (json)
-      std::printf("{\"line\": %zu, \"lon\": %s, \"lat\": %s, \"height\": %s}\n", line_no,
+      std::printf("{\"line\": %zu, \"lon\": %s, \"lat\": %s, \"height\": %s}\n", line,
                   rfm::format_double(g.lon).c_str(), rfm::format_double(g.lat).c_str(),
                   rfm::format_double(g.height).c_str());
     else
       std::printf("%s %s %s\n", rfm::format_double(g.lon).c_str(),
                   rfm::format_double(g.lat).c_str(), rfm::format_double(g.height).c_str());
   }
-  void failed(const std::string& why) const {
+  void failed(const std::string& why, std::size_t line = line_no) const {
     if (json)
-      std::printf("{\"line\": %zu, \"failed\": %s}\n", line_no, nlohmann::json(why).dump().c_str());
+      std::printf("{\"line\": %zu, \"failed\": %s}\n", line, nlohmann::json(why).dump().c_str());
     else
       std::printf("failed: %s\n", why.c_str());
   }
@@ -112,6 +112,60 @@ struct PointOutput {
     if (!json) std::printf("\n");
   }
 };
+
+/// One output line of the inverse: "lon lat h", or the failure marker.
+void print_ground(const PointOutput& out, bool ok, const char* why, const rfm::GroundPoint& g,
+                  std::size_t line = line_no) {
+  if (!ok)
+    out.failed(why, line);
+  else
+    out.ground(g, line);
+}
+
+/// Consecutive inverse points at known heights, solved together by the
+/// SIMD batch solver (ImageToGround::solve on arrays) and printed in input
+/// order: before any other output line, before a read of standard input that
+/// may wait (so that interactive use still answers each line at once), and
+/// every kMax points.
+class InverseBatch {
+ public:
+  InverseBatch(const rfm::ImageToGround& solver, const PointOutput& out)
+      : solver_(solver), out_(out) {}
+  void add(double col, double row, double h) {
+    col_.push_back(col);
+    row_.push_back(row);
+    h_.push_back(h);
+    line_.push_back(line_no);
+    if (col_.size() == kMax) flush();
+  }
+  void flush() {
+    const std::size_t n = col_.size();
+    if (n == 0) return;
+    lon_.resize(n);
+    lat_.resize(n);
+    status_.resize(n);
+    solver_.solve(n, col_.data(), row_.data(), h_.data(), lon_.data(), lat_.data(), status_.data());
+    for (std::size_t i = 0; i < n; ++i)
+      print_ground(out_, status_[i] == rfm::InverseStatus::Converged, rfm::to_string(status_[i]),
+                   {lon_[i], lat_[i], h_[i]}, line_[i]);
+    col_.clear();
+    row_.clear();
+    h_.clear();
+    line_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kMax = 4096;
+  const rfm::ImageToGround& solver_;
+  const PointOutput& out_;
+  std::vector<double> col_, row_, h_, lon_, lat_;
+  std::vector<std::size_t> line_;
+  std::vector<rfm::InverseStatus> status_;
+};
+
+/// The batch whose points are not printed yet (read_line and next_point
+/// print them before they wait or print something else).
+InverseBatch* pending_batch = nullptr;
 
 /// The next line of standard input (without its newline); false at the end.
 /// Reads through its own buffer with read(2), which returns what is there,
@@ -127,6 +181,7 @@ bool read_line(std::string& line) {
   for (;;) {
     if (pos == end) {
       if (at_end) return !line.empty();
+      if (pending_batch) pending_batch->flush();
       std::fflush(stdout);
       ssize_t got;
       do got = ::read(STDIN_FILENO, buffer, sizeof buffer);
@@ -162,6 +217,7 @@ bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
     ++line_no;
     v = parse_numbers(line, line_no);
     if (v.empty()) {
+      if (pending_batch) pending_batch->flush();
       out.blank();
       continue;
     }
@@ -173,14 +229,6 @@ bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
     return true;
   }
   return false;
-}
-
-/// One output line of the inverse: "lon lat h", or the failure marker.
-void print_ground(const PointOutput& out, bool ok, const char* why, const rfm::GroundPoint& g) {
-  if (!ok)
-    out.failed(why);
-  else
-    out.ground(g);
 }
 
 /// Models GDAL's RPC cannot hold (an affine correction, another ground CRS)
@@ -243,9 +291,22 @@ int run_eval(const rfm::cli::ParsedArgs& args) {
     if (inverse) intersector = std::make_unique<rfm::DemIntersector>(*solver, *dem);
   }
 
+  std::unique_ptr<InverseBatch> batch;
+  if (inverse) {
+    batch = std::make_unique<InverseBatch>(*solver, out);
+    pending_batch = batch.get();
+  }
+  // Lines before a bad one are printed before the error ends the command.
+  struct Finish {
+    ~Finish() {
+      if (pending_batch) pending_batch->flush();
+      pending_batch = nullptr;
+    }
+  } finish;
   std::vector<double> v;
   while (next_point(inverse, out, v)) {
     std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
+    if (batch && !h) batch->flush();  // what follows prints
     if (!h && dem && !inverse) {
       const rfm::DemSample s = dem->sample(v[0], v[1]);
       if (!s.ok()) {
@@ -274,8 +335,7 @@ int run_eval(const rfm::cli::ParsedArgs& args) {
       else
         out.image(p.col, p.row);
     } else {
-      const rfm::InverseResult r = solver->solve({v[0], v[1]}, *h);
-      print_ground(out, r.ok(), rfm::to_string(r.status), r.ground);
+      batch->add(v[0], v[1], *h);
     }
   }
   return 0;
