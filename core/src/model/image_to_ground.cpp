@@ -461,7 +461,7 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   Mask<W> conv{}, pending{};
   for (int it = 1;; ++it) {
     // A singular Jacobian gives non-finite values, which end in the scalar path.
-    if (it != 2) idet = 1.0 / (gu_l * gv_p - gu_p * gv_l);
+    if (it != 2) idet = simd::reciprocal<W>(gu_l * gv_p - gu_p * gv_l);
     const Vec<W> dl = (gu_p * fv - gv_p * fu) * idet, dp = (gv_l * fu - gu_l * fv) * idet;
     l = it == 1 ? l + dl : simd::select<W>(pending, l + dl, l);
     p = it == 1 ? p + dp : simd::select<W>(pending, p + dp, p);

@@ -94,6 +94,22 @@ RFM_TARGET_AVX512 inline Mask<8> gt<8>(Vec<8> a, Vec<8> b) {
 }
 #endif
 
+/// 1 / x on W lanes. On AVX-512 a 14-bit estimate (vrcp14pd) refined by two
+/// Newton steps (to within an ulp or two) instead of the division, whose
+/// throughput on 8 lanes is one per 16 cycles. Non-finite where 1 / x is.
+template <int W>
+RFM_INLINE Vec<W> reciprocal(Vec<W> x) {
+  return 1.0 / x;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline Vec<8> reciprocal<8>(Vec<8> x) {
+  Vec<8> r = _mm512_maskz_rcp14_pd(0xff, x);
+  r = r + r * (1.0 - x * r);
+  return r + r * (1.0 - x * r);
+}
+#endif
+
 /// Bit k set when lane k of `mask` is set (a lane is all ones or all zeros):
 /// one instruction per width instead of W lane extractions. The x86 versions
 /// are plain `inline`: they can be inlined only once the kernel around them
