@@ -14,7 +14,8 @@
 // each side reached (forward check: |ground_to_image(result) - target| in
 // pixels). GDAL's inverse runs with RPC_PIXEL_ERROR_THRESHOLD chosen as the
 // loosest value that reaches 1e-6 px on all points, i.e. at equal accuracy.
-// Times are the thread's CPU time (the machine may be shared). RFM_SIMD_LEVEL=
+// Times are the thread's CPU time (the machine may be shared);
+// RFM_BENCH_VERBOSE=1 prints every pair's times to stderr. RFM_SIMD_LEVEL=
 // avx2 or =baseline forces a narrower SIMD path. Results: bench/README.md.
 #include <cpl_string.h>
 #include <gdal.h>
@@ -91,6 +92,8 @@ Pairs interleaved(int pairs, A&& ours, B&& theirs) {
   for (int i = 0; i < pairs; ++i) {
     a.push_back(ours());
     b.push_back(theirs());
+    if (std::getenv("RFM_BENCH_VERBOSE"))
+      std::fprintf(stderr, "pair %d: %.3f ms / %.3f ms\n", i, 1e3 * a.back(), 1e3 * b.back());
     r.push_back(b.back() / a.back());
   }
   Pairs p;
