@@ -31,6 +31,7 @@ echo "|---|---|---|---|---|---|"
 "$here/ortho_row.sh" height 4096 "$build" "$pairs"
 "$here/inverse_row.sh" 1000 "$build" "$pairs"
 "$here/inverse_row.sh" 1000000 "$build" "$pairs"
+"$here/inverse_kernel_row.sh" "$build" "$pairs"
 "$here/dem_memory_row.sh" "$build"
 "$build/bench/image_correction_bench" "$here/../../shared/data/rpc/shareloc/wv3_20.NTF" 1000000 scanlines | sed -n 's/^ground -> image \(.*\)$/| ground -> image with image correction: \1 |/p'
 # Fit rows: rfm vs rpcfit and OTB (its own tables; OTB when libotb-dev is installed).
