@@ -1,12 +1,15 @@
 // rfm eval MODEL [--inverse] [--height H | --dem DEM] [--json]: like gdaltransform.
 // Reads points on standard input, one per line, and prints one line per point.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
+#include <string_view>
 
 #include "option_table.hpp"
 #include "rfm/formats/model_io.hpp"
@@ -52,17 +55,25 @@ const CommandSpec& eval_spec() {
   return spec;
 }
 
-/// Splits a line into numbers; throws naming the line when it is not numbers.
-std::vector<double> parse_numbers(const std::string& line, std::size_t line_no) {
-  std::istringstream in(line);
-  std::string token;
+/// Splits a line into numbers at white space (as `std::istream >> token`
+/// in the C locale); throws naming the line when it is not numbers.
+std::vector<double> parse_numbers(std::string_view line, std::size_t line_no) {
+  auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
   std::vector<double> v;
-  while (in >> token) {
+  std::size_t i = 0;
+  for (;;) {
+    while (i < line.size() && space(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !space(line[i])) ++i;
+    const std::string_view token = line.substr(start, i - start);
     const std::optional<double> d = rfm::parse_double(token);
     if (!d)
       throw rfm::Error(rfm::ErrorKind::InvalidContent,
                        rfm::ErrorLocation("standard input", static_cast<long>(line_no)),
-                       "expected numbers, found '" + token + "'");
+                       "expected numbers, found '" + std::string(token) + "'");
     v.push_back(*d);
   }
   return v;
@@ -82,18 +93,18 @@ struct PointOutput {
     else
       std::printf("%s %s\n", rfm::format_double(col).c_str(), rfm::format_double(row).c_str());
   }
-  void ground(const rfm::GroundPoint& g) const {
+  void ground(const rfm::GroundPoint& g, std::size_t line = line_no) const {
     if (json)
-      std::printf("{\"line\": %zu, \"lon\": %s, \"lat\": %s, \"height\": %s}\n", line_no,
+      std::printf("{\"line\": %zu, \"lon\": %s, \"lat\": %s, \"height\": %s}\n", line,
                   rfm::format_double(g.lon).c_str(), rfm::format_double(g.lat).c_str(),
                   rfm::format_double(g.height).c_str());
     else
       std::printf("%s %s %s\n", rfm::format_double(g.lon).c_str(),
                   rfm::format_double(g.lat).c_str(), rfm::format_double(g.height).c_str());
   }
-  void failed(const std::string& why) const {
+  void failed(const std::string& why, std::size_t line = line_no) const {
     if (json)
-      std::printf("{\"line\": %zu, \"failed\": %s}\n", line_no, nlohmann::json(why).dump().c_str());
+      std::printf("{\"line\": %zu, \"failed\": %s}\n", line, nlohmann::json(why).dump().c_str());
     else
       std::printf("failed: %s\n", why.c_str());
   }
@@ -102,14 +113,111 @@ struct PointOutput {
   }
 };
 
+/// One output line of the inverse: "lon lat h", or the failure marker.
+void print_ground(const PointOutput& out, bool ok, const char* why, const rfm::GroundPoint& g,
+                  std::size_t line = line_no) {
+  if (!ok)
+    out.failed(why, line);
+  else
+    out.ground(g, line);
+}
+
+/// Consecutive inverse points at known heights, solved together by the
+/// SIMD batch solver (ImageToGround::solve on arrays) and printed in input
+/// order: before any other output line, before a read of standard input that
+/// may wait (so that interactive use still answers each line at once), and
+/// every kMax points.
+class InverseBatch {
+ public:
+  InverseBatch(const rfm::ImageToGround& solver, const PointOutput& out)
+      : solver_(solver), out_(out) {}
+  void add(double col, double row, double h) {
+    col_.push_back(col);
+    row_.push_back(row);
+    h_.push_back(h);
+    line_.push_back(line_no);
+    if (col_.size() == kMax) flush();
+  }
+  void flush() {
+    const std::size_t n = col_.size();
+    if (n == 0) return;
+    lon_.resize(n);
+    lat_.resize(n);
+    status_.resize(n);
+    solver_.solve(n, col_.data(), row_.data(), h_.data(), lon_.data(), lat_.data(), status_.data());
+    for (std::size_t i = 0; i < n; ++i)
+      print_ground(out_, status_[i] == rfm::InverseStatus::Converged, rfm::to_string(status_[i]),
+                   {lon_[i], lat_[i], h_[i]}, line_[i]);
+    col_.clear();
+    row_.clear();
+    h_.clear();
+    line_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kMax = 4096;
+  const rfm::ImageToGround& solver_;
+  const PointOutput& out_;
+  std::vector<double> col_, row_, h_, lon_, lat_;
+  std::vector<std::size_t> line_;
+  std::vector<rfm::InverseStatus> status_;
+};
+
+/// The batch whose points are not printed yet (read_line and next_point
+/// print them before they wait or print something else).
+InverseBatch* pending_batch = nullptr;
+
+/// The next line of standard input (without its newline); false at the end.
+/// Reads through its own buffer with read(2), which returns what is there,
+/// and flushes standard output only before a read that may wait: a program
+/// that feeds points one at a time gets each answer at once, and a file of
+/// points costs a write per buffer, not one per line (std::cin, tied to
+/// std::cout, flushes at every line: 1,000 write calls for 1,000 points).
+bool read_line(std::string& line) {
+  static char buffer[1 << 16];
+  static std::size_t pos = 0, end = 0;
+  static bool at_end = false;
+  line.clear();
+  for (;;) {
+    if (pos == end) {
+      if (at_end) return !line.empty();
+      if (pending_batch) pending_batch->flush();
+      std::fflush(stdout);
+      ssize_t got;
+      do got = ::read(STDIN_FILENO, buffer, sizeof buffer);
+      while (got < 0 && errno == EINTR);
+      if (got < 0)
+        throw rfm::Error(rfm::ErrorKind::Io, rfm::ErrorLocation("standard input"),
+                         std::string("cannot read: ") + std::strerror(errno));
+      if (got == 0) {
+        at_end = true;
+        continue;
+      }
+      pos = 0;
+      end = static_cast<std::size_t>(got);
+    }
+    const char* start = buffer + pos;
+    const void* newline = std::memchr(start, '\n', end - pos);
+    if (newline) {
+      const std::size_t n = static_cast<std::size_t>(static_cast<const char*>(newline) - start);
+      line.append(start, n);
+      pos += n + 1;
+      return true;
+    }
+    line.append(start, end - pos);
+    pos = end;
+  }
+}
+
 /// Reads the next input line into `v` (2 or 3 numbers); an empty line is
 /// echoed as an empty output line and skipped. False at the end of input.
 bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
   std::string line;
-  while (std::getline(std::cin, line)) {
+  while (read_line(line)) {
     ++line_no;
     v = parse_numbers(line, line_no);
     if (v.empty()) {
+      if (pending_batch) pending_batch->flush();
       out.blank();
       continue;
     }
@@ -121,14 +229,6 @@ bool next_point(bool inverse, const PointOutput& out, std::vector<double>& v) {
     return true;
   }
   return false;
-}
-
-/// One output line of the inverse: "lon lat h", or the failure marker.
-void print_ground(const PointOutput& out, bool ok, const char* why, const rfm::GroundPoint& g) {
-  if (!ok)
-    out.failed(why);
-  else
-    out.ground(g);
 }
 
 /// Models GDAL's RPC cannot hold (an affine correction, another ground CRS)
@@ -191,9 +291,22 @@ int run_eval(const rfm::cli::ParsedArgs& args) {
     if (inverse) intersector = std::make_unique<rfm::DemIntersector>(*solver, *dem);
   }
 
+  std::unique_ptr<InverseBatch> batch;
+  if (inverse) {
+    batch = std::make_unique<InverseBatch>(*solver, out);
+    pending_batch = batch.get();
+  }
+  // Lines before a bad one are printed before the error ends the command.
+  struct Finish {
+    ~Finish() {
+      if (pending_batch) pending_batch->flush();
+      pending_batch = nullptr;
+    }
+  } finish;
   std::vector<double> v;
   while (next_point(inverse, out, v)) {
     std::optional<double> h = v.size() == 3 ? std::optional<double>(v[2]) : height;
+    if (batch && !h) batch->flush();  // what follows prints
     if (!h && dem && !inverse) {
       const rfm::DemSample s = dem->sample(v[0], v[1]);
       if (!s.ok()) {
@@ -222,8 +335,7 @@ int run_eval(const rfm::cli::ParsedArgs& args) {
       else
         out.image(p.col, p.row);
     } else {
-      const rfm::InverseResult r = solver->solve({v[0], v[1]}, *h);
-      print_ground(out, r.ok(), rfm::to_string(r.status), r.ground);
+      batch->add(v[0], v[1], *h);
     }
   }
   return 0;
