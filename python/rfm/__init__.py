@@ -71,6 +71,24 @@ def _shaped(shape, scalar, *arrays):
     return tuple(a.reshape(shape) for a in arrays)
 
 
+def _outputs_of(out, shape):
+    """The two arrays of ``out=``, checked: float64, C-contiguous, writable,
+    of the broadcast shape (a reshape of them is then a view)."""
+    try:
+        a, b = out
+    except (TypeError, ValueError):
+        raise UsageError("out must be a pair of arrays (col, row)", kind="usage",
+                         key="out") from None
+    for o in (a, b):
+        if not (isinstance(o, np.ndarray) and o.dtype == np.float64 and o.shape == shape
+                and o.flags.c_contiguous and o.flags.writeable):
+            raise UsageError(f"out: expected writable C-contiguous float64 arrays of shape "
+                             f"{shape}", kind="usage", key="out")
+    if np.shares_memory(a, b):
+        raise UsageError("out: col and row must not share memory", kind="usage", key="out")
+    return a, b
+
+
 class Model:
     """A Rational Function Model (RPC00B, or an rfm JSON model with an affine
     correction, ground CRS or fitted inverse).
@@ -169,7 +187,8 @@ class Model:
         return json.loads(self._m.footprint_geojson(heights))
 
     # -- evaluation ----------------------------------------------------------
-    def project(self, lon: ArrayLike, lat: ArrayLike, h: ArrayLike, return_status: bool = False):
+    def project(self, lon: ArrayLike, lat: ArrayLike, h: ArrayLike, return_status: bool = False,
+                out: Optional[Tuple[np.ndarray, np.ndarray]] = None):
         """Ground -> image: ``(col, row)`` in GDAL's pixel convention ((0,0) =
         top-left corner of the image), the numbers of ``rfm eval`` and
         ``gdaltransform -rpc -i``.
@@ -179,10 +198,22 @@ class Model:
         point where a denominator is zero is NaN; with ``return_status`` a
         third array says 0 (computed) or 1 (failed).
 
+        ``out=(col, row)``: two C-contiguous float64 arrays of the broadcast
+        shape that receive the results (and are returned), as numpy's
+        ``out=``; calls in a loop then allocate nothing.
+
         >>> col, row = m.project(lon_grid, lat_grid, 95.0)
+        >>> m.project(lon, lat, h, out=(col, row))
         """
         shape, scalar, (x, y, z) = _arrays(lon, lat, h)
-        col, row, status = self._m.project(x, y, z, return_status)
+        if out is None:
+            col, row, status = self._m.project(x, y, z, return_status)
+        else:
+            oc, orow = _outputs_of(out, shape)
+            _, _, status = self._m.project(x, y, z, return_status, oc.reshape(-1),
+                                           orow.reshape(-1))
+            return (out[0], out[1], status.reshape(shape)) if return_status else \
+                (out[0], out[1])
         out = _shaped(shape, scalar, col, row, status) if return_status else \
             _shaped(shape, scalar, col, row)
         return out

@@ -6,11 +6,16 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
+#include <mutex>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,21 +92,128 @@ std::size_t common_size(std::initializer_list<const Array*> arrays) {
   return n;
 }
 
+/// Buffers of freed output arrays, kept for the next call: a 1e6-point call
+/// would otherwise spend as long faulting in and zeroing fresh pages (glibc
+/// hands arrays this big back to the system on free) as computing. Buffers
+/// of 1 MiB and more, sizes rounded up to 2 MiB (huge pages where the system
+/// allows them), at most kCachedBytes kept; thread-safe, and never
+/// destroyed, so that arrays outliving the module can still return theirs.
+class OutputCache {
+ public:
+  static OutputCache& instance() {
+    static OutputCache* cache = new OutputCache;
+    return *cache;
+  }
+
+  /// A new array of n doubles.
+  Array array(std::size_t n) {
+    const std::size_t bytes = n * sizeof(double);
+    if (bytes < kMinBytes) return Array(static_cast<py::ssize_t>(n));
+    const std::size_t size = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = take(size);
+    if (!p) {
+      if (posix_memalign(&p, kHugePage, size) != 0) throw std::bad_alloc();
+      madvise(p, size, MADV_HUGEPAGE);
+    }
+    auto* block = new Block{p, size};
+    py::capsule owner(block, [](void* b) {
+      auto* blk = static_cast<Block*>(b);
+      OutputCache::instance().give(blk->data, blk->size);
+      delete blk;
+    });
+    return Array(static_cast<py::ssize_t>(n), static_cast<double*>(p), owner);
+  }
+
+ private:
+  struct Block {
+    void* data;
+    std::size_t size;
+  };
+  static constexpr std::size_t kMinBytes = std::size_t{1} << 20;
+  static constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  static constexpr std::size_t kCachedBytes = std::size_t{128} << 20;
+
+  void* take(std::size_t size) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = free_.begin(); it != free_.end(); ++it)
+      if (it->size == size) {
+        void* p = it->data;
+        cached_ -= size;
+        free_.erase(it);
+        return p;
+      }
+    return nullptr;
+  }
+  void give(void* p, std::size_t size) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      // The newest buffers are kept: the next call most likely wants their size.
+      while (!free_.empty() && cached_ + size > kCachedBytes) {
+        std::free(free_.front().data);
+        cached_ -= free_.front().size;
+        free_.erase(free_.begin());
+      }
+      if (cached_ + size <= kCachedBytes) {
+        free_.push_back({p, size});
+        cached_ += size;
+        return;
+      }
+    }
+    std::free(p);
+  }
+
+  std::mutex mutex_;
+  std::vector<Block> free_;
+  std::size_t cached_ = 0;
+};
+
 Array new_array(std::size_t n) {
-  return Array(static_cast<py::ssize_t>(n));
+  return OutputCache::instance().array(n);
 }
 
-/// Points per batch call: the NaN pass then reads what the kernel has just
-/// written while it is still in cache.
+/// Points per batch call: the failure pass then reads what the kernel has
+/// just written while it is still in cache.
 constexpr std::size_t kChunk = 4096;
+
+/// Whether any of the n values in c or r is not finite, without a branch per
+/// point (the common case has none): adding one to the exponent field of a
+/// double carries into the sign bit only when the field is all ones (inf,
+/// NaN), and an integer OR has a latency of one cycle.
+bool any_non_finite(std::size_t n, const double* c, const double* r) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL, kOne = 0x0010000000000000ULL;
+  std::uint64_t acc = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t a, b;
+    std::memcpy(&a, c + i, sizeof a);
+    std::memcpy(&b, r + i, sizeof b);
+    acc |= ((a & kExponent) + kOne) | ((b & kExponent) + kOne);
+  }
+  return (acc >> 63) != 0;
+}
+
+/// The output array of n doubles: `out` when given (1-D, contiguous,
+/// writable float64 of n elements; the Python layer checks the shape), else
+/// a new one.
+Array output(const py::object& out, std::size_t n, const char* name) {
+  if (out.is_none()) return new_array(n);
+  auto a = py::reinterpret_borrow<py::array>(out);
+  if (!py::isinstance<py::array_t<double>>(out) || a.ndim() != 1 ||
+      static_cast<std::size_t>(a.size()) != n || !a.writeable() ||
+      !(a.flags() & py::array::c_style))
+    throw rfm::Error(
+        rfm::ErrorKind::Usage, rfm::ErrorLocation().with_option(name),
+        "expected a writable C-contiguous float64 array of " + std::to_string(n) + " elements");
+  return py::reinterpret_borrow<Array>(out);
+}
 
 /// (col, row, status): status 0 where the point was computed, 1 where a
 /// denominator is zero or the transformer failed (NaN there); status is None
-/// unless asked for.
-py::tuple project(Model& self, const Array& lon, const Array& lat, const Array& h,
-                  bool want_status) {
+/// unless asked for. col and row are written into out_col / out_row when
+/// given.
+py::tuple project(Model& self, const Array& lon, const Array& lat, const Array& h, bool want_status,
+                  const py::object& out_col, const py::object& out_row) {
   const std::size_t n = common_size({&lon, &lat, &h});
-  Array col = new_array(n), row = new_array(n);
+  Array col = output(out_col, n, "out"), row = output(out_row, n, "out");
   py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(want_status ? n : 0));
   const double *x = lon.data(), *y = lat.data(), *z = h.data();
   double *c = col.mutable_data(), *r = row.mutable_data();
@@ -111,11 +223,16 @@ py::tuple project(Model& self, const Array& lon, const Array& lat, const Array& 
     py::gil_scoped_release release;
     for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
       const std::size_t len = std::min(kChunk, n - i0);
-      rfm::ground_to_image(m, len, x + i0, y + i0, z + i0, c + i0, r + i0);
-      for (std::size_t i = i0; i < i0 + len; ++i) {
-        const bool ok = std::isfinite(c[i]) && std::isfinite(r[i]);
-        if (s) s[i] = ok ? 0 : 1;
-        if (!ok) c[i] = r[i] = NAN;
+      double *cc = c + i0, *rr = r + i0;
+      rfm::ground_to_image(m, len, x + i0, y + i0, z + i0, cc, rr);
+      if (!any_non_finite(len, cc, rr)) {
+        if (s) std::fill(s + i0, s + i0 + len, std::uint8_t{0});
+        continue;
+      }
+      for (std::size_t i = 0; i < len; ++i) {
+        const bool ok = std::isfinite(cc[i]) && std::isfinite(rr[i]);
+        if (s) s[i0 + i] = ok ? 0 : 1;
+        if (!ok) cc[i] = rr[i] = NAN;
       }
     }
   } else {
@@ -637,7 +754,9 @@ PYBIND11_MODULE(_rfm, m) {
                 model.source_path, model.ground_crs);
           },
           py::arg("heights") = py::none())
-      .def("project", &project)
+      .def("project", &project, py::arg("lon"), py::arg("lat"), py::arg("h"),
+           py::arg("want_status") = false, py::arg("out_col") = py::none(),
+           py::arg("out_row") = py::none())
       .def("localize", &localize)
       .def("localize_on_dem", &localize_on_dem)
       .def_property_readonly("is_plain_rpc00b", &Model::plain)
