@@ -173,6 +173,67 @@ def test_affine_corrected_model_goes_through_the_rfm_transformer():
     np.testing.assert_allclose(got[2], want[:, 2], atol=1e-4)
 
 
+def test_out_arrays_receive_the_results(dg):
+    lon, lat, h = (a.reshape(7, 7, 3)[:3, :4, 0].copy() for a in ground_grid(dg))
+    want = dg.project(lon, lat, h)
+    col, row = np.full((3, 4), -1.0), np.full((3, 4), -1.0)
+    got = dg.project(lon, lat, h, out=(col, row))
+    assert got[0] is col and got[1] is row
+    np.testing.assert_array_equal(col, want[0])
+    np.testing.assert_array_equal(row, want[1])
+    c, r, status = dg.project(lon, lat, h, return_status=True, out=(col, row))
+    assert c is col and status.shape == (3, 4) and not status.any()
+    # In place: the outputs may be the inputs.
+    x, y = lon.copy(), lat.copy()
+    dg.project(x, y, h, out=(x, y))
+    np.testing.assert_array_equal(x, want[0])
+    np.testing.assert_array_equal(y, want[1])
+    readonly = np.zeros((3, 4))
+    readonly.flags.writeable = False
+    bad = [(np.zeros((3, 4), np.float32), row), (np.zeros(12), row),
+           (np.zeros((4, 3)).T, row), (readonly, row), (col, col), (col,)]
+    for out in bad:
+        with pytest.raises(rfm.UsageError):
+            dg.project(lon, lat, h, out=out)
+
+
+def test_large_outputs_are_distinct_and_failures_found_in_every_chunk(dg):
+    """Outputs of 1 MiB and more come from a cache of freed buffers: a result
+    still alive is never handed out again, and a reused buffer holds the new
+    numbers. Failures anywhere in the 4096-point chunks become NaN."""
+    rng = np.random.default_rng(3)
+    d = dg.ground_domain
+    n = 300_000
+    lon = rng.uniform(d[0], d[3], n)
+    lat = rng.uniform(d[1], d[4], n)
+    h = rng.uniform(d[2], d[5], n)
+    first = dg.project(lon, lat, h)
+    kept = [a.copy() for a in first]
+    second = dg.project(lon[::-1].copy(), lat, h)
+    for a in first:
+        for b in second:
+            assert not np.shares_memory(a, b)
+    np.testing.assert_array_equal(first[0], kept[0])
+    np.testing.assert_array_equal(first[1], kept[1])
+    del first, second
+    again = dg.project(lon, lat, h)
+    np.testing.assert_array_equal(again[0], kept[0])
+    np.testing.assert_array_equal(again[1], kept[1])
+    # Non-finite inputs at a chunk's first, middle and last point and the
+    # array's last one.
+    bad = [0, 4095, 4096, 10_000, 150_001, n - 1]
+    lon2 = lon.copy()
+    lon2[bad[:3]] = np.nan
+    lon2[bad[3:]] = np.inf
+    col, row, status = dg.project(lon2, lat, h, return_status=True)
+    assert sorted(np.flatnonzero(status)) == bad
+    assert np.isnan(col[bad]).all() and np.isnan(row[bad]).all()
+    good = np.ones(n, bool)
+    good[bad] = False
+    np.testing.assert_array_equal(col[good], kept[0][good])
+    np.testing.assert_array_equal(row[good], kept[1][good])
+
+
 def test_threads_give_the_results_of_one_call(dg):
     from concurrent.futures import ThreadPoolExecutor
     rng = np.random.default_rng(1)
