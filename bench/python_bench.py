@@ -58,7 +58,9 @@ def main(path, n, pairs):
     lat = rng.uniform(d[1], d[4], n)
     h = rng.uniform(d[2], d[5], n)
     pts = np.column_stack([lon, lat, h])
-    print(f"model {path}, {n} points, {pairs} interleaved pairs, one thread")
+    with open("/proc/loadavg") as f:
+        load = f.read().split()[0]
+    print(f"model {path}, {n} points, {pairs} interleaved pairs, one thread; load average {load}")
 
     print("\nground -> image (numpy arrays in, numpy arrays out)")
     col, row = model.project(lon, lat, h)
@@ -108,11 +110,18 @@ def main(path, n, pairs):
     lon = rng.uniform(d[0], d[3], m)
     lat = rng.uniform(d[1], d[4], m)
     h = rng.uniform(d[2], d[5], m)
-    n, half = m, m // 2
+    n, half_n = m, m // 2
+
+    cpu = [0.0, 0.0]
+
+    def one_half(k, s):
+        t0 = time.thread_time()
+        model.project(lon[s], lat[s], h[s])
+        cpu[k] = time.thread_time() - t0
 
     def two_threads():
-        ts = [threading.Thread(target=model.project, args=(lon[s], lat[s], h[s]))
-              for s in (slice(0, half), slice(half, n))]
+        ts = [threading.Thread(target=one_half, args=(k, s))
+              for k, s in enumerate((slice(0, half_n), slice(half_n, n)))]
         for th in ts:
             th.start()
         for th in ts:
@@ -121,14 +130,30 @@ def main(path, n, pairs):
     # A warm-up of each: the first calls fault in the output pages.
     model.project(lon, lat, h)
     two_threads()
-    one, two = [], []
+    one, two, one_cpu, two_cpu, two_sum = [], [], [], [], []
     for _ in range(max(pairs, 9)):
-        one.append(timed(lambda: model.project(lon, lat, h), time.perf_counter)[0])
+        t0, c0 = time.perf_counter(), time.thread_time()
+        model.project(lon, lat, h)
+        one.append(time.perf_counter() - t0)
+        one_cpu.append(time.thread_time() - c0)
         two.append(timed(two_threads, time.perf_counter)[0])
+        two_cpu.append(max(cpu))
+        two_sum.append(sum(cpu))
     s = [a / b for a, b in zip(one, two)]
     print(f"  speed-up one / two threads: min {min(s):.3g}x  median {statistics.median(s):.3g}x"
           f"  max {max(s):.3g}x (wall time; needs two idle cores)")
-
+    # The same runs in CPU time: the one-thread call against the slower of
+    # the two halves (what two idle cores would give), and the CPU time both
+    # halves took together against the one call (1 = no contention between
+    # the threads: no lock, no allocation under the GIL, no shared page faults).
+    s = [a / b for a, b in zip(one_cpu, two_cpu)]
+    w = [b / a for a, b in zip(one_cpu, two_sum)]
+    print(f"  speed-up one / slower half (CPU time): min {min(s):.3g}x  median "
+          f"{statistics.median(s):.3g}x  max {max(s):.3g}x")
+    print(f"  work of two halves / one call (CPU time): min {min(w):.3g}  median "
+          f"{statistics.median(w):.3g}  max {max(w):.3g}")
+    with open("/proc/loadavg") as f:
+        print(f"  load average during the run: {f.read().split()[0]}")
 
 if __name__ == "__main__":
     default = f"{__file__.rsplit('/', 2)[0]}/../shared/data/rpc/shareloc/wv3_20.NTF"
