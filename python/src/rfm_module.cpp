@@ -178,17 +178,26 @@ constexpr std::size_t kChunk = 4096;
 /// Whether any of the n values in c or r is not finite, without a branch per
 /// point (the common case has none): adding one to the exponent field of a
 /// double carries into the sign bit only when the field is all ones (inf,
-/// NaN), and an integer OR has a latency of one cycle.
+/// NaN). Two lanes at a time (vector extensions; SSE2 on every x86-64).
 bool any_non_finite(std::size_t n, const double* c, const double* r) {
+  typedef std::uint64_t Lanes __attribute__((vector_size(16)));
   constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL, kOne = 0x0010000000000000ULL;
-  std::uint64_t acc = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t a, b;
+  Lanes acc = {0, 0};
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) {
+    Lanes a, b;
     std::memcpy(&a, c + i, sizeof a);
     std::memcpy(&b, r + i, sizeof b);
     acc |= ((a & kExponent) + kOne) | ((b & kExponent) + kOne);
   }
-  return (acc >> 63) != 0;
+  std::uint64_t tail = acc[0] | acc[1];
+  for (; i < n; ++i) {
+    std::uint64_t a, b;
+    std::memcpy(&a, c + i, sizeof a);
+    std::memcpy(&b, r + i, sizeof b);
+    tail |= ((a & kExponent) + kOne) | ((b & kExponent) + kOne);
+  }
+  return (tail >> 63) != 0;
 }
 
 /// The output array of n doubles: `out` when given (1-D, contiguous,
