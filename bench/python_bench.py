@@ -83,6 +83,22 @@ def main(path, n, pairs):
         interleaved("rfm Model.project", lambda: model.project(lon, lat, h),
                     "rpcm RPCModel.projection", lambda: peer.projection(lon, lat, h), pairs)
 
+    # Output buffers of a size seen before come from the module's cache of
+    # freed ones; a size it does not hold yet pays fresh pages (page faults,
+    # zeroing). Sizes 2 MiB apart are each new once.
+    cold = []
+    for m_k in (n - k * 262144 for k in range(1, 4)):
+        if m_k < 131072:  # below 1 MiB: numpy's own allocation
+            break
+        cold.append(timed(lambda: model.project(lon[:m_k], lat[:m_k], h[:m_k]))[0] / m_k)
+    warm = [timed(lambda: model.project(lon, lat, h))[0] / n for _ in range(5)]
+    oc, orow = np.empty(n), np.empty(n)
+    into = [timed(lambda: model.project(lon, lat, h, out=(oc, orow)))[0] / n for _ in range(5)]
+    print(f"  rfm Model.project per point, median of 5: {1e9 * statistics.median(warm):.2f} ns;"
+          f" out= arrays {1e9 * statistics.median(into):.2f} ns;"
+          f" first call of a size (fresh output pages) "
+          + (f"{1e9 * statistics.median(cold):.2f} ns" if cold else "-"))
+
     print("\nimage + height -> ground at equal accuracy (forward residual, px)")
     img = np.column_stack([col, row, h])
     x, y, _ = model.localize(col, row, h=h)
