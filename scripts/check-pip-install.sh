@@ -7,24 +7,34 @@
 # numbers of `rfm eval` for the documented one-liner. Needs PyPI, so CI does
 # not run it.
 #   scripts/check-pip-install.sh [VENV_DIR] [RFM_CLI]
+#   scripts/check-pip-install.sh --installed VENV_DIR [RFM_CLI]
 # VENV_DIR (default: a new directory under /tmp) must not exist yet; RFM_CLI
 # (default build/converter/rfm) gives the numbers to compare with.
+# --installed only checks a venv into which `pip install ./python` has
+# already installed rfm.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+installed=false
+if [ "${1:-}" = --installed ]; then
+  installed=true
+  shift
+  [ -x "${1:-}/bin/python" ] || { echo "check-pip-install: --installed needs a venv" >&2; exit 2; }
+fi
 venv=${1:-$(mktemp -u /tmp/rfm-pip-venv.XXXXXX)}
 cli=${2:-$root/build/converter/rfm}
 dg=$(cd "$root/.." && pwd)/shared/data/rpc/gdal_autotest/md_dg.RPB
 [ -f "$dg" ] || dg=$root/samples/md_dg.RPB
-if [ -e "$venv" ]; then
-  echo "check-pip-install: $venv exists; give a new directory" >&2
-  exit 2
+if ! $installed; then
+  if [ -e "$venv" ]; then
+    echo "check-pip-install: $venv exists; give a new directory" >&2
+    exit 2
+  fi
+  /usr/bin/python3 -m venv "$venv"
+  start=$(date +%s)
+  CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
+    "$venv/bin/pip" install "$root/python"
+  echo "check-pip-install: pip install took $(( $(date +%s) - start )) s"
 fi
-
-/usr/bin/python3 -m venv "$venv"
-start=$(date +%s)
-CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
-  "$venv/bin/pip" install "$root/python"
-echo "check-pip-install: pip install took $(( $(date +%s) - start )) s"
 
 # From a directory without a package rfm in it, so that the import is the
 # installed one.
