@@ -58,6 +58,22 @@ double residual(const double* a, long m, long n, const double* b, const double* 
   RFM_DISPATCH(residual(a, m, n, b, x, atr));
 }
 
+void design_rows(const RationalDesign& d, long r0, long k, double* blk, long ld, double* b) {
+  RFM_DISPATCH(design_rows(d, r0, k, blk, ld, b));
+}
+
+void sampled_r(const RationalDesign& d, const long* rows, long k, double* r) {
+  RFM_DISPATCH(sampled_r(d, rows, k, r));
+}
+
+void preconditioned_gram(const RationalDesign& d, const double* p, double* g, double* h) {
+  RFM_DISPATCH(preconditioned_gram(d, p, g, h));
+}
+
+double residual(const RationalDesign& d, const double* x, double* atr) {
+  RFM_DISPATCH(residual(d, x, atr));
+}
+
 void svd(const double* r, long n, double* s, double* u, double* v) {
   RFM_DISPATCH(svd(r, n, s, u, v));
 }

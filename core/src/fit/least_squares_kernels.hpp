@@ -15,6 +15,36 @@
 
 namespace rfm::detail::kernels {
 
+/// The weighted design of one system of a rational fit, described by its
+/// factors instead of stored: row r = q * points + i (axis q, point i) holds
+/// row_weight[q][i] * terms(i, num_terms[j]) in the numerator columns of axis
+/// q (0 in the other axis' ones) and den_weight[q][i] * terms(i, den_terms[j])
+/// in the denominator columns; its right-hand side is rhs[q][i]. The passes
+/// below build it block by block, so that a tall design never exists whole.
+struct RationalDesign {
+  long points = 0;
+  int axes = 1;                   ///< 1, or 2 with a common denominator
+  const double* terms = nullptr;  ///< points x 20 RPC00B terms, column-major
+  const int* num_terms = nullptr;
+  int num_count = 0;
+  const int* den_terms = nullptr;
+  int den_count = 0;
+  const double* row_weight[2] = {nullptr, nullptr};
+  const double* den_weight[2] = {nullptr, nullptr};
+  const double* rhs[2] = {nullptr, nullptr};
+  long rows() const { return points * axes; }
+  long cols() const { return static_cast<long>(num_count) * axes + den_count; }
+};
+
+/// Rows r0 .. r0 + k - 1 of the design into blk (column-major, leading
+/// dimension ld) and their right-hand side into b.
+void design_rows(const RationalDesign& d, long r0, long k, double* blk, long ld, double* b);
+
+/// sampled_r, preconditioned_gram and residual of the design d.
+void sampled_r(const RationalDesign& d, const long* rows, long k, double* r);
+void preconditioned_gram(const RationalDesign& d, const double* p, double* g, double* h);
+double residual(const RationalDesign& d, const double* x, double* atr);
+
 /// Householder QR of the m x n matrix a (m >= n), in place (Eigen's
 /// HouseholderQR layout: R in the upper triangle); b (m) becomes Q^T b.
 void householder_qr(double* a, long m, long n, double* b);

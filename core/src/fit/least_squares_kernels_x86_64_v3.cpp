@@ -23,6 +23,19 @@ double residual(const double* a, long m, long n, const double* b, const double* 
   return x86_64_v3::residual(a, m, n, b, x, atr);
 }
 
+void design_rows(const RationalDesign& d, long r0, long k, double* blk, long ld, double* b) {
+  x86_64_v3::design_rows(d, r0, k, blk, ld, b);
+}
+void sampled_r(const RationalDesign& d, const long* rows, long k, double* r) {
+  x86_64_v3::sampled_r(d, rows, k, r);
+}
+void preconditioned_gram(const RationalDesign& d, const double* p, double* g, double* h) {
+  x86_64_v3::preconditioned_gram(d, p, g, h);
+}
+double residual(const RationalDesign& d, const double* x, double* atr) {
+  return x86_64_v3::residual(d, x, atr);
+}
+
 void svd(const double* r, long n, double* s, double* u, double* v) {
   x86_64_v3::svd(r, n, s, u, v);
 }

@@ -74,8 +74,7 @@ class System {
     FitSystem best_fs;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int it = 0; it < max_it; ++it) {
-      build(false);
-      const LeastSquaresSolution s = solve_least_squares(a_, b_, opt.regularization);
+      const LeastSquaresSolution s = solve_least_squares(design(false), opt.regularization);
       fs.rank = s.rank;
       fs.condition_number = s.condition_number;
       fs.lambda = s.lambda;
@@ -124,13 +123,13 @@ class System {
       double cost = true_cost();
       for (int k = 0; k < opt.max_refinements; ++k) {
         const Eigen::VectorXd saved_x = x_;
-        build(true);
+        const kernels::RationalDesign gn = design(true);
         // The Gauss-Newton design has the rank the reweighting found: at
         // full rank R^-1 Q^T b, without the SVD.
         if (fs.rank == fs.unknowns)
-          update(solve_full_rank_least_squares(a_, b_));
+          update(solve_full_rank_least_squares(gn));
         else
-          update(solve_least_squares(a_, b_, opt.regularization).x);
+          update(solve_least_squares(gn, opt.regularization).x);
         const double new_cost = true_cost();
         if (!(new_cost <= cost) || (den_.array() <= 0.0).any()) {
           update(saved_x);
@@ -167,34 +166,33 @@ class System {
   // y / B, linear in the numerator and denominator coefficients (the
   // denominator's constant term is 1). Gauss-Newton: the Jacobian of N / D at
   // the current model r0 = N0 / B (the same rows with r0 in place of y) and
-  // the target y - r0 + r0 / B.
-  void build(bool gauss_newton) {
-    const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
-    const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
-    // Column by column (the design is column-major); with one axis every
-    // element is written, with two the off-diagonal blocks are 0.
-    if (na > 1)
-      a_.setZero(equations(), cols_);
-    else
-      a_.resize(equations(), cols_);
-    b_.resize(equations());
-    for (Eigen::Index q = 0; q < na; ++q) {
+  // the target y - r0 + r0 / B. Only the per-point factors are computed: the
+  // solver builds the rows from them and the terms block by block.
+  kernels::RationalDesign design(bool gauss_newton) {
+    kernels::RationalDesign d;
+    d.points = n_;
+    d.axes = static_cast<int>(axes_.size());
+    d.terms = in_.terms.data();
+    d.num_terms = num_terms_.data();
+    d.num_count = static_cast<int>(num_terms_.size());
+    d.den_terms = den_terms_.data();
+    d.den_count = static_cast<int>(den_terms_.size());
+    for (std::size_t q = 0; q < axes_.size(); ++q) {
       const int ax = axes_[q];
       const Eigen::VectorXd& y = in_.target[ax];
       const Eigen::VectorXd& w = in_.weight[ax];
       const Eigen::VectorXd& yd = gauss_newton ? model_[q] : y;
-      wd_ = w.cwiseQuotient(den_);
-      for (Eigen::Index j = 0; j < k; ++j)
-        a_.col(q * k + j).segment(q * n_, n_) = wd_.cwiseProduct(in_.terms.col(num_terms_[j]));
-      wyd_ = -wd_.cwiseProduct(yd);
-      for (std::size_t j = 0; j < den_terms_.size(); ++j)
-        a_.col(na * k + static_cast<Eigen::Index>(j)).segment(q * n_, n_) =
-            wyd_.cwiseProduct(in_.terms.col(den_terms_[j]));
+      wd_[q] = w.cwiseQuotient(den_);
+      wyd_[q] = -wd_[q].cwiseProduct(yd);
       if (gauss_newton)
-        b_.segment(q * n_, n_) = w.cwiseProduct(y - model_[q] + model_[q].cwiseQuotient(den_));
+        rhs_[q] = w.cwiseProduct(y - model_[q] + model_[q].cwiseQuotient(den_));
       else
-        b_.segment(q * n_, n_) = wd_.cwiseProduct(y);
+        rhs_[q] = wd_[q].cwiseProduct(y);
+      d.row_weight[q] = wd_[q].data();
+      d.den_weight[q] = wyd_[q].data();
+      d.rhs[q] = rhs_[q].data();
     }
+    return d;
   }
 
   // Takes new unknowns; returns the largest change of a prediction (in
@@ -237,9 +235,9 @@ class System {
   bool rational_;
   std::vector<int> num_terms_, den_terms_;
   Eigen::Index n_ = 0, cols_ = 0;
-  Eigen::MatrixXd a_;
-  Eigen::VectorXd b_, x_, den_;
-  Eigen::VectorXd wd_, wyd_;  // per point w / B and -w y / B of the axis being built
+  Eigen::VectorXd x_, den_;
+  // Per axis and point: w / B, -w y / B and the right-hand side of the rows.
+  std::array<Eigen::VectorXd, 2> wd_, wyd_, rhs_;
   std::vector<Eigen::VectorXd> model_;
 };
 

@@ -124,6 +124,35 @@ constexpr long kSampleRowsPerUnknown = 8;
 // then B^T B loses nothing of what a QR factorization of A would keep.
 constexpr double kMaxPreconditionedGramCondition = 1e6;
 
+// The passes over a stored design and its right-hand side.
+struct StoredRows {
+  const Eigen::MatrixXd& a;
+  const Eigen::VectorXd& b;
+  Eigen::Index rows() const { return a.rows(); }
+  Eigen::Index cols() const { return a.cols(); }
+  void sampled_r(const long* r, long k, double* out) const {
+    kernels::sampled_r(a.data(), a.rows(), a.cols(), r, k, out);
+  }
+  void preconditioned_gram(const double* p, double* g, double* h) const {
+    kernels::preconditioned_gram(a.data(), a.rows(), a.cols(), p, b.data(), g, h);
+  }
+  double residual(const double* x, double* atr) const {
+    return kernels::residual(a.data(), a.rows(), a.cols(), b.data(), x, atr);
+  }
+};
+
+// The same passes over a design built block by block from its factors.
+struct GeneratedRows {
+  const kernels::RationalDesign& d;
+  Eigen::Index rows() const { return d.rows(); }
+  Eigen::Index cols() const { return d.cols(); }
+  void sampled_r(const long* r, long k, double* out) const { kernels::sampled_r(d, r, k, out); }
+  void preconditioned_gram(const double* p, double* g, double* h) const {
+    kernels::preconditioned_gram(d, p, g, h);
+  }
+  double residual(const double* x, double* atr) const { return kernels::residual(d, x, atr); }
+};
+
 // The R factor and Q^T b of the tall design A (column-scaled afterwards)
 // without factorizing A by Householder reflections: a Householder QR of a
 // sample of rows gives R_s; B = A R_s^-1 is then well-conditioned, and the
@@ -134,8 +163,8 @@ constexpr double kMaxPreconditionedGramCondition = 1e6;
 // residual of the final solution is the part of b outside the range of A.
 // Returns false (the caller then factorizes A by Householder QR) for designs
 // too small to gain from it, rank-deficient or too ill-conditioned ones.
-bool preconditioned_factor(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                           TriangularFactor& f) {
+template <class Rows>
+bool preconditioned_factor(const Rows& a, TriangularFactor& f) {
   const Eigen::Index m = a.rows(), n = a.cols();
   if (m < kDirectRowsPerUnknown * n) return false;
   const Eigen::Index k = kSampleRowsPerUnknown * n;
@@ -143,13 +172,13 @@ bool preconditioned_factor(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   for (Eigen::Index i = 0; i < k; ++i)  // evenly spread over the rows
     rows[static_cast<std::size_t>(i)] = static_cast<long>((2 * i + 1) * m / (2 * k));
   Eigen::MatrixXd rs(n, n);
-  kernels::sampled_r(a.data(), m, n, rows.data(), k, rs.data());
+  a.sampled_r(rows.data(), k, rs.data());
   const Eigen::VectorXd rs_diag = rs.diagonal().cwiseAbs();
   if (!(rs_diag.minCoeff() > 1e-12 * rs_diag.maxCoeff())) return false;
 
   Eigen::MatrixXd g(n, n);
   Eigen::VectorXd h(n);
-  kernels::preconditioned_gram(a.data(), m, n, rs.data(), b.data(), g.data(), h.data());
+  a.preconditioned_gram(rs.data(), g.data(), h.data());
   Eigen::LLT<Eigen::MatrixXd> llt(g);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::MatrixXd rb = llt.matrixU();
@@ -165,7 +194,7 @@ bool preconditioned_factor(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   double r2 = 0.0;
   for (int step = 0; step < 2; ++step) {
     x = ru.solve(qtb);
-    r2 = kernels::residual(a.data(), m, n, b.data(), x.data(), atr.data());
+    r2 = a.residual(x.data(), atr.data());
     if (step == 0) qtb += r.adjoint().triangularView<Eigen::Lower>().solve(atr);
   }
 
@@ -196,24 +225,33 @@ void qr_factor(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f
 }
 
 void factorize(Eigen::MatrixXd& a, const Eigen::VectorXd& b, TriangularFactor& f) {
-  if (!preconditioned_factor(a, b, f)) qr_factor(a, b, f);
+  if (!preconditioned_factor(StoredRows{a, b}, f)) qr_factor(a, b, f);
 }
 
-}  // namespace
+// The design is stored only when the Householder QR needs it.
+void factorize(const kernels::RationalDesign& d, TriangularFactor& f) {
+  if (preconditioned_factor(GeneratedRows{d}, f)) return;
+  Eigen::MatrixXd a(d.rows(), d.cols());
+  Eigen::VectorXd b(d.rows());
+  kernels::design_rows(d, 0, d.rows(), a.data(), d.rows(), b.data());
+  qr_factor(a, b, f);
+}
 
-LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                                         const Regularization& regularization) {
-  const Eigen::Index m = a.rows(), n = a.cols();
-  LeastSquaresSolution out;
-  out.x = Eigen::VectorXd::Zero(n);
-  if (n == 0) return out;
+void check_shape(Eigen::Index m, Eigen::Index n) {
   if (m < n)
     throw Error(ErrorKind::Numerical, {},
                 "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
                     " unknowns");
+}
 
-  TriangularFactor f;
-  factorize(a, b, f);
+}  // namespace
+
+namespace {
+
+LeastSquaresSolution solve_factored(const TriangularFactor& f, Eigen::Index m,
+                                    const Regularization& regularization) {
+  const Eigen::Index n = f.r.cols();
+  LeastSquaresSolution out;
   Spectrum sp;
   Eigen::MatrixXd v;
   double tol = 0.0;
@@ -250,15 +288,41 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
   return out;
 }
 
-Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+}  // namespace
+
+LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                         const Regularization& regularization) {
   const Eigen::Index m = a.rows(), n = a.cols();
-  if (n == 0) return Eigen::VectorXd();
-  if (m < n)
-    throw Error(ErrorKind::Numerical, {},
-                "least squares: " + std::to_string(m) + " equations for " + std::to_string(n) +
-                    " unknowns");
+  if (n == 0) return LeastSquaresSolution{Eigen::VectorXd::Zero(0)};
+  check_shape(m, n);
   TriangularFactor f;
   factorize(a, b, f);
+  return solve_factored(f, m, regularization);
+}
+
+LeastSquaresSolution solve_least_squares(const kernels::RationalDesign& d,
+                                         const Regularization& regularization) {
+  const Eigen::Index m = d.rows(), n = d.cols();
+  if (n == 0) return LeastSquaresSolution{Eigen::VectorXd::Zero(0)};
+  check_shape(m, n);
+  TriangularFactor f;
+  factorize(d, f);
+  return solve_factored(f, m, regularization);
+}
+
+Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+  if (a.cols() == 0) return Eigen::VectorXd();
+  check_shape(a.rows(), a.cols());
+  TriangularFactor f;
+  factorize(a, b, f);
+  return f.r.triangularView<Eigen::Upper>().solve(f.qtb).cwiseQuotient(f.scale);
+}
+
+Eigen::VectorXd solve_full_rank_least_squares(const kernels::RationalDesign& d) {
+  if (d.cols() == 0) return Eigen::VectorXd();
+  check_shape(d.rows(), d.cols());
+  TriangularFactor f;
+  factorize(d, f);
   return f.r.triangularView<Eigen::Upper>().solve(f.qtb).cwiseQuotient(f.scale);
 }
 

@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 
+#include "fit/least_squares_kernels.hpp"
 #include "rfm/fit/rfm_fit.hpp"
 
 namespace rfm::detail {
@@ -41,5 +42,12 @@ LeastSquaresSolution solve_least_squares(Eigen::MatrixXd& a, const Eigen::Vector
 /// factorization as solve_least_squares without the SVD of R. `a` is
 /// overwritten.
 Eigen::VectorXd solve_full_rank_least_squares(Eigen::MatrixXd& a, const Eigen::VectorXd& b);
+
+/// The same two for the design of a rational fit described by its factors:
+/// tall designs are factorized block by block without being stored, the
+/// others are stored and factorized as above (same results).
+LeastSquaresSolution solve_least_squares(const kernels::RationalDesign& design,
+                                         const Regularization& regularization);
+Eigen::VectorXd solve_full_rank_least_squares(const kernels::RationalDesign& design);
 
 }  // namespace rfm::detail
