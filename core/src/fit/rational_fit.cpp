@@ -201,17 +201,30 @@ class System {
     x_ = x;
     const Eigen::Index k = static_cast<Eigen::Index>(num_terms_.size());
     const Eigen::Index na = static_cast<Eigen::Index>(axes_.size());
-    den_.setOnes();
-    for (std::size_t j = 0; j < den_terms_.size(); ++j)
-      den_ += x_[na * k + static_cast<Eigen::Index>(j)] * in_.terms.col(den_terms_[j]);
+    // Block by block of points, so that the terms are read from memory once
+    // (the sums run in the same order as column by column).
+    constexpr Eigen::Index kBlock = 1024;
     double change = 0.0;
-    for (Eigen::Index q = 0; q < na; ++q) {
-      Eigen::VectorXd num = Eigen::VectorXd::Zero(n_);
-      for (Eigen::Index j = 0; j < k; ++j) num += x_[q * k + j] * in_.terms.col(num_terms_[j]);
-      const Eigen::VectorXd m = num.cwiseQuotient(den_);
-      const double c = (m - model_[q]).cwiseAbs().maxCoeff() * in_.unit[axes_[q]];
-      change = std::max(change, std::isfinite(c) ? c : 1e300);
-      model_[q] = m;
+    Eigen::VectorXd num(kBlock), m(kBlock);
+    for (Eigen::Index i0 = 0; i0 < n_; i0 += kBlock) {
+      const Eigen::Index b = std::min(kBlock, n_ - i0);
+      auto den = den_.segment(i0, b);
+      den.setOnes();
+      for (std::size_t j = 0; j < den_terms_.size(); ++j)
+        den +=
+            x_[na * k + static_cast<Eigen::Index>(j)] * in_.terms.col(den_terms_[j]).segment(i0, b);
+      for (Eigen::Index q = 0; q < na; ++q) {
+        auto nb = num.head(b);
+        auto mb = m.head(b);
+        nb.setZero();
+        for (Eigen::Index j = 0; j < k; ++j)
+          nb += x_[q * k + j] * in_.terms.col(num_terms_[j]).segment(i0, b);
+        mb = nb.cwiseQuotient(den);
+        auto model = model_[q].segment(i0, b);
+        const double c = (mb - model).cwiseAbs().maxCoeff() * in_.unit[axes_[q]];
+        change = std::max(change, std::isfinite(c) ? c : 1e300);
+        model = mb;
+      }
     }
     return change;
   }
