@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -99,6 +100,59 @@ TEST(RegularizedLeastSquares, RankDeficientTallDesignGivesTheMinimumNormSolution
   const auto s = solve_least_squares(a, b, Regularization::none());
   EXPECT_EQ(s.rank, 7);
   EXPECT_LT((s.x - expected).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The design of a rational fit given by its factors (terms, per-point
+// weights) against the same design stored: built row for row alike, both
+// routes give the same numbers, for a tall design (block by block, blocks
+// crossing from one axis to the other) and a short one (Householder).
+TEST(RegularizedLeastSquares, GeneratedRationalDesignMatchesTheStoredOne) {
+  for (const long points : {3001L, 300L}) {
+    const Eigen::MatrixXd terms = random_matrix(points, 20, 23);
+    std::vector<int> num(20), den(19);
+    for (int j = 0; j < 20; ++j) num[j] = j;
+    for (int j = 0; j < 19; ++j) den[j] = j + 1;
+    std::array<Eigen::VectorXd, 2> w, wy, rhs;
+    rfm::detail::kernels::RationalDesign d;
+    d.points = points;
+    d.axes = 2;
+    d.terms = terms.data();
+    d.num_terms = num.data();
+    d.num_count = 20;
+    d.den_terms = den.data();
+    d.den_count = 19;
+    for (int q = 0; q < 2; ++q) {
+      w[q] = random_matrix(points, 1, 29 + q).array().abs() + 0.5;
+      wy[q] = random_matrix(points, 1, 31 + q);
+      rhs[q] = random_matrix(points, 1, 37 + q);
+      d.row_weight[q] = w[q].data();
+      d.den_weight[q] = wy[q].data();
+      d.rhs[q] = rhs[q].data();
+    }
+    // The stored design, written out from its definition.
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * points, 59);
+    Eigen::VectorXd b(2 * points);
+    for (int q = 0; q < 2; ++q)
+      for (long i = 0; i < points; ++i) {
+        for (int j = 0; j < 20; ++j) a(q * points + i, q * 20 + j) = w[q][i] * terms(i, num[j]);
+        for (int j = 0; j < 19; ++j) a(q * points + i, 40 + j) = wy[q][i] * terms(i, den[j]);
+        b[q * points + i] = rhs[q][i];
+      }
+    Eigen::MatrixXd built(2 * points, 59);
+    Eigen::VectorXd built_b(2 * points);
+    rfm::detail::kernels::design_rows(d, 0, 2 * points, built.data(), 2 * points, built_b.data());
+    EXPECT_EQ(built, a);
+    EXPECT_EQ(built_b, b);
+    Eigen::MatrixXd stored = a;
+    const auto s1 = solve_least_squares(stored, b, Regularization::automatic());
+    const auto s2 = solve_least_squares(d, Regularization::automatic());
+    EXPECT_EQ(s1.x, s2.x) << points << " points";
+    EXPECT_EQ(s1.lambda, s2.lambda);
+    EXPECT_EQ(s1.rank, s2.rank);
+    stored = a;
+    EXPECT_EQ(rfm::detail::solve_full_rank_least_squares(stored, b),
+              rfm::detail::solve_full_rank_least_squares(d));
+  }
 }
 
 TEST(LeastSquaresKernels, ResultsDoNotDependOnTheAlignmentOfTheArrays) {
