@@ -5,7 +5,9 @@
 # tests/fuzz/seeds. Exits non-zero when any target finds a crash, hang, leak
 # or sanitizer report; the reproducer is kept in build-fuzz/artifacts/.
 # RFM_FUZZ_TARGETS="fuzz_gcps fuzz_dimap" runs only those; RFM_FUZZ_NICE=10
-# runs them under nice (a shared machine).
+# runs them under nice (a shared machine); RFM_FUZZ_LOG_DIR=/tmp/fuzz-logs
+# keeps each target's libFuzzer log there (default: deleted with the
+# temporary seed folder).
 #   scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 seconds=${1:-60}
@@ -26,6 +28,8 @@ cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/rfm-fuzz.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+logs=${RFM_FUZZ_LOG_DIR:-$work}
+mkdir -p "$logs"
 seed() {  # seed TARGET FILE...
   mkdir -p "$work/$1"
   local target=$1
@@ -79,13 +83,13 @@ for t in "${targets[@]}"; do
   # From the root: seeds name committed samples by relative paths.
   if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len="${max_len[$t]:-16384}" -print_final_stats=1 \
-      -artifact_prefix="$build/artifacts/$t-" >"$work/$t.log" 2>&1); then
+      -artifact_prefix="$build/artifacts/$t-" >"$logs/$t.log" 2>&1); then
     status=1
     echo "!! $t FAILED; reproducer under $build/artifacts/"
-    tail -n 60 "$work/$t.log"
+    tail -n 60 "$logs/$t.log"
   fi
   # The last status line (executions, coverage, features) and final stats.
-  grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$work/$t.log" | tail -n 1 || true
-  grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$work/$t.log" || true
+  grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$logs/$t.log" | tail -n 1 || true
+  grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$logs/$t.log" || true
 done
 exit $status
