@@ -7,9 +7,12 @@
 #include <cpl_minixml.h>
 #include <cpl_string.h>
 
+#include <algorithm>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "rfm/util/error.hpp"
 
@@ -48,11 +51,21 @@ inline std::string xml_root_element(std::string_view text) {
   }
 }
 
+class XmlDocument;
+
+/// The documents alive on this thread, newest last: an element's line is
+/// looked up in the text of the document that holds it (CPL minixml keeps
+/// no line numbers), so that the readers' helpers need no extra argument.
+inline std::vector<const XmlDocument*>& live_xml_documents() {
+  thread_local std::vector<const XmlDocument*> documents;
+  return documents;
+}
+
 /// A parsed document. CPLParseXMLString reports syntax errors through
 /// CPLError; they are captured (not printed) and rethrown as rfm::Error.
 class XmlDocument {
  public:
-  XmlDocument(const std::string& text, const ErrorLocation& where) {
+  XmlDocument(const std::string& text, const ErrorLocation& where) : text_(text) {
     CPLErrorReset();
     {
       CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
@@ -63,6 +76,11 @@ class XmlDocument {
       throw Error(ErrorKind::InvalidContent, where,
                   "not well-formed XML" + (msg.empty() ? std::string() : ": " + msg));
     }
+    live_xml_documents().push_back(this);
+  }
+  ~XmlDocument() {
+    auto& live = live_xml_documents();
+    live.erase(std::remove(live.begin(), live.end(), this), live.end());
   }
   XmlDocument(const XmlDocument&) = delete;
   XmlDocument& operator=(const XmlDocument&) = delete;
@@ -82,9 +100,117 @@ class XmlDocument {
     return CPLSearchXMLNode(const_cast<CPLXMLNode*>(r), pattern.c_str());
   }
 
+  /// The 1-based line of NODE's start tag, 0 when NODE is not in this
+  /// document. The k-th element named N in document order is the k-th
+  /// start tag <N in the text, comments and CDATA sections skipped.
+  long line_of(const CPLXMLNode* node) const {
+    long index = 0;
+    if (!node || node->eType != CXT_Element || !count_before(tree_.get(), node, index)) return 0;
+    return start_tag_line(node->pszValue, index);
+  }
+
  private:
+  // Counts the elements named like TARGET before it (preorder); true when found.
+  static bool count_before(const CPLXMLNode* n, const CPLXMLNode* target, long& index) {
+    for (; n; n = n->psNext) {
+      if (n == target) return true;
+      if (n->eType != CXT_Element) continue;
+      if (std::strcmp(n->pszValue, target->pszValue) == 0) ++index;
+      if (count_before(n->psChild, target, index)) return true;
+    }
+    return false;
+  }
+
+  long start_tag_line(const char* name, long index) const {
+    const std::string_view text(text_);
+    const std::size_t length = std::strlen(name);
+    long line = 1;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        continue;
+      }
+      if (text[i] != '<') continue;
+      const std::string_view rest = text.substr(i);
+      const char* close = rest.substr(0, 4) == "<!--"        ? "-->"
+                          : rest.substr(0, 9) == "<![CDATA[" ? "]]>"
+                                                             : nullptr;
+      if (close) {  // skip, counting its lines
+        const std::size_t e = text.find(close, i);
+        const std::size_t stop = e == std::string_view::npos ? text.size() : e;
+        line += static_cast<long>(std::count(text.begin() + static_cast<long>(i),
+                                             text.begin() + static_cast<long>(stop), '\n'));
+        i = stop;
+        continue;
+      }
+      if (rest.substr(1, length) != name) continue;
+      const char after = rest.size() > length + 1 ? rest[length + 1] : '\0';
+      if (after != '>' && after != '/' && after != ' ' && after != '\t' && after != '\r' &&
+          after != '\n')
+        continue;
+      if (index-- == 0) return line;
+    }
+    return 0;
+  }
+
+  std::string text_;
   CPLXMLTreeCloser tree_{nullptr};
 };
+
+/// The line of NODE's start tag in the live document that holds it, 0 when
+/// unknown.
+inline long xml_line_of(const CPLXMLNode* node) {
+  const auto& live = live_xml_documents();
+  for (auto d = live.rbegin(); d != live.rend(); ++d)
+    if (const long line = (*d)->line_of(node)) return line;
+  return 0;
+}
+
+/// The single child element of NODE at the dotted PATH ("A.B.C"), nullptr
+/// when absent. An element of the path that appears twice among its
+/// siblings is refused naming both lines (which one the writer meant is
+/// unknown: GDAL takes the first), except the items of a list (a parent
+/// named "..._List" or "...List"), whose repetition is the list; `label`
+/// is the full path the user is shown.
+inline const CPLXMLNode* unique_xml_child(const CPLXMLNode* node, std::string_view path,
+                                          const ErrorLocation& where, const std::string& label) {
+  const CPLXMLNode* at = node;
+  while (at && !path.empty()) {
+    const std::size_t dot = path.find('.');
+    const std::string name(path.substr(0, dot));
+    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+    const std::string_view parent(at->pszValue);
+    const bool list = parent.size() >= 4 && parent.substr(parent.size() - 4) == "List";
+    const CPLXMLNode* found = nullptr;
+    for (const CPLXMLNode* c = at->psChild; c; c = c->psNext) {
+      if (c->eType != CXT_Element || !EQUAL(name.c_str(), c->pszValue)) continue;
+      if (!found) {
+        found = c;
+        if (list) break;
+        continue;
+      }
+      const long first = xml_line_of(found), second = xml_line_of(c);
+      ErrorLocation here = where.with_element(label);
+      if (second > 0) here = here.with_line(second);
+      throw Error(
+          ErrorKind::InvalidContent, here,
+          "<" + name + "> appears twice" +
+              (first > 0 ? " (first on line " + std::to_string(first) + ")" : std::string()) +
+              "; expected it once");
+    }
+    at = found;
+  }
+  return at;
+}
+
+/// The text of unique_xml_child(NODE, PATH) as CPLGetXMLValue reads it:
+/// nullptr when absent or when the element holds anything but one text.
+inline const char* unique_xml_text(const CPLXMLNode* node, std::string_view path,
+                                   const ErrorLocation& where, const std::string& label) {
+  const CPLXMLNode* n = unique_xml_child(node, path, where, label);
+  if (!n) return nullptr;
+  return CPLGetXMLValue(const_cast<CPLXMLNode*>(n), "", nullptr);
+}
 
 /// The text of the element at PATH ("A.B.C") below NODE, nullptr when absent.
 inline const char* xml_text(const CPLXMLNode* node, const char* path) {

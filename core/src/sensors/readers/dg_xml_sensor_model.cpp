@@ -88,10 +88,11 @@ void read_line_times(const CPLXMLNode* image, const UtcTime& epoch, const std::s
                      OrbitalPushbroomData& d) {
   const double line_rate = detail::required_positive_number(image, "AVGLINERATE", where,
                                                             "IMD.IMAGE.AVGLINERATE", "line rate");
-  if (const char* tlc_time = detail::xml_text(image, "TLCTIME")) {
+  if (const char* tlc_time = detail::optional_text(image, "TLCTIME", where, "IMD.IMAGE.TLCTIME")) {
     const double t0 =
         seconds_between(epoch, parse_utc_time(tlc_time, element_where(where, "IMD.IMAGE.TLCTIME")));
-    const auto entries = children_named(detail::xml_child(image, "TLCLISTList"), "TLCLIST");
+    const auto entries = children_named(
+        detail::optional_node(image, "TLCLISTList", where, "IMD.IMAGE.TLCLISTList"), "TLCLIST");
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const std::string label = "IMD.IMAGE.TLCLISTList.TLCLIST[" + std::to_string(i + 1) + "]";
       const auto v = parse_numbers(node_text(entries[i]), where, label);
@@ -114,13 +115,15 @@ void read_line_times(const CPLXMLNode* image, const UtcTime& epoch, const std::s
 
 // Only a distortion-free camera is modelled: every coefficient must be zero.
 void check_no_optical_distortion(const CPLXMLNode* geo, const std::string& where) {
-  const CPLXMLNode* dist = detail::xml_child(geo, "OPTICAL_DISTORTION");
+  const CPLXMLNode* dist =
+      detail::optional_node(geo, "OPTICAL_DISTORTION", where, "GEO.OPTICAL_DISTORTION");
   if (!dist) return;
   const double order =
       detail::optional_number(dist, "POLYORDER", -1.0, where, "GEO.OPTICAL_DISTORTION.POLYORDER");
   if (!(order > 0.0)) return;
   for (const char* list : {"ALISTList", "BLISTList", "ALIST", "BLIST"}) {
-    const CPLXMLNode* l = detail::xml_child(dist, list);
+    const CPLXMLNode* l =
+        detail::optional_node(dist, list, where, std::string("GEO.OPTICAL_DISTORTION.") + list);
     for (const CPLXMLNode* c = l ? l->psChild : nullptr; c; c = c->psNext) {
       if (c->eType != CXT_Element && c->eType != CXT_Text) continue;
       const std::string t = c->eType == CXT_Text ? c->pszValue : node_text(c);
@@ -144,7 +147,8 @@ CartesianPoint perspective_centre(const CPLXMLNode* geo, const std::string& wher
 // CAMERA_ATTITUDE (q4 the scalar), identity when absent.
 Matrix3 camera_to_body(const CPLXMLNode* geo, const std::string& where) {
   Quaternion qcs{1, 0, 0, 0};
-  if (const CPLXMLNode* ca = detail::xml_child(geo, "CAMERA_ATTITUDE"))
+  if (const CPLXMLNode* ca =
+          detail::optional_node(geo, "CAMERA_ATTITUDE", where, "GEO.CAMERA_ATTITUDE"))
     qcs = {required_number(ca, "QCS4", where, "GEO.CAMERA_ATTITUDE.QCS4"),
            required_number(ca, "QCS1", where, "GEO.CAMERA_ATTITUDE.QCS1"),
            required_number(ca, "QCS2", where, "GEO.CAMERA_ATTITUDE.QCS2"),

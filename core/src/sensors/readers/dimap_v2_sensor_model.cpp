@@ -24,7 +24,7 @@ std::vector<double> coefficients(const CPLXMLNode* node, const std::string& pref
   std::vector<double> c;
   for (int i = 0;; ++i) {
     const std::string key = prefix + std::to_string(i);
-    const char* v = detail::xml_text(node, key.c_str());
+    const char* v = detail::optional_text(node, key.c_str(), where, label + "." + key);
     if (!v) break;
     c.push_back(detail::parse_number(v, where, label + "." + key));
   }
@@ -67,7 +67,8 @@ void read_look_directions(const CPLXMLNode* model, const std::string& where,
   const std::string cal = d.look_element + ".Instrument_Calibration";
   const CPLXMLNode* ic =
       required_node(model, "Geometric_Calibration.Instrument_Calibration", where, cal);
-  if (const CPLXMLNode* biases = detail::xml_child(ic, "Instrument_Biases"))
+  if (const CPLXMLNode* biases =
+          detail::optional_node(ic, "Instrument_Biases", where, cal + ".Instrument_Biases"))
     for (const char* k : {"YAW", "PITCH", "ROLL"})
       if (detail::optional_number(biases, k, 0.0, where, cal + ".Instrument_Biases." + k) != 0.0)
         throw Error(ErrorKind::InvalidContent,

@@ -11,14 +11,14 @@ namespace rfm::detail {
 
 const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path,
                                 const ErrorLocation& where, const std::string& label) {
-  const CPLXMLNode* n = xml_child(node, path);
+  const CPLXMLNode* n = unique_xml_child(node, path, where, label);
   if (!n) throw Error(ErrorKind::InvalidContent, element_where(where, label), "missing");
   return n;
 }
 
 std::string required_text(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
                           const std::string& label) {
-  const char* v = xml_text(node, path);
+  const char* v = unique_xml_text(node, path, where, label);
   if (!v) throw Error(ErrorKind::InvalidContent, element_where(where, label), "missing");
   std::string s(v);
   if (s.find_first_not_of(" \t\r\n") == std::string::npos)
@@ -52,7 +52,7 @@ UtcTime required_utc_time(const CPLXMLNode* node, const char* path, const ErrorL
 
 double optional_number(const CPLXMLNode* node, const char* path, double fallback,
                        const ErrorLocation& where, const std::string& label) {
-  const char* v = xml_text(node, path);
+  const char* v = unique_xml_text(node, path, where, label);
   if (!v) return fallback;
   return parse_number(v, where, label);
 }
@@ -82,6 +82,16 @@ std::vector<const CPLXMLNode*> children_named(const CPLXMLNode* node, const char
   for (const CPLXMLNode* c = node->psChild; c; c = c->psNext)
     if (c->eType == CXT_Element && std::strcmp(c->pszValue, name) == 0) out.push_back(c);
   return out;
+}
+
+const CPLXMLNode* optional_node(const CPLXMLNode* node, const char* path,
+                                const ErrorLocation& where, const std::string& label) {
+  return unique_xml_child(node, path, where, label);
+}
+
+const char* optional_text(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
+                          const std::string& label) {
+  return unique_xml_text(node, path, where, label);
 }
 
 std::string node_text(const CPLXMLNode* node) {

@@ -18,6 +18,9 @@ inline ErrorLocation element_where(const ErrorLocation& where, const std::string
   return where.with_element(path);
 }
 
+// Every lookup by PATH refuses an element of the path that appears twice
+// (naming both lines), except the items of a "...List" element.
+
 /// The child element at PATH (dotted) below NODE; throws naming `label`
 /// (the full path shown to the user) when absent.
 const CPLXMLNode* required_node(const CPLXMLNode* node, const char* path,
@@ -53,6 +56,14 @@ std::vector<double> parse_numbers(const std::string& text, const ErrorLocation& 
 
 /// The element children of NODE named NAME, in order.
 std::vector<const CPLXMLNode*> children_named(const CPLXMLNode* node, const char* name);
+
+/// The child element at PATH below NODE, nullptr when absent.
+const CPLXMLNode* optional_node(const CPLXMLNode* node, const char* path,
+                                const ErrorLocation& where, const std::string& label);
+
+/// The text at PATH below NODE, nullptr when absent.
+const char* optional_text(const CPLXMLNode* node, const char* path, const ErrorLocation& where,
+                          const std::string& label);
 
 /// The direct text of an element (its first text child), "" when none.
 std::string node_text(const CPLXMLNode* node);
