@@ -184,6 +184,41 @@ void require_enough_points(CorrectionKind kind, std::size_t points) {
                     std::to_string(points) + (points >= 1 ? "; use the shift correction" : ""));
 }
 
+// Why the control points cannot determine a correction of this kind ("" when
+// they can): on one straight line of the image the affine correction is
+// singular (nothing says how the image shears across the line), on one image
+// row the drift along rows is; a fit would give no model at all. "One line"
+// is within 1/1000 of the points' extent along it: the correction across the
+// line would be extrapolated a thousandfold.
+std::string undetermined_correction(const std::vector<Obs>& obs, CorrectionKind kind) {
+  if (kind == CorrectionKind::Shift || obs.size() < 2) return "";
+  const double n = static_cast<double>(obs.size());
+  double mr = 0.0, mc = 0.0;
+  for (const Obs& o : obs) mr += o.r / n, mc += o.c / n;
+  double srr = 0.0, scc = 0.0, src = 0.0;
+  for (const Obs& o : obs) {
+    srr += (o.r - mr) * (o.r - mr) / n;
+    scc += (o.c - mc) * (o.c - mc) / n;
+    src += (o.r - mr) * (o.c - mc) / n;
+  }
+  // The spreads (RMS, px) along and across the points' principal line.
+  const double half = 0.5 * (srr + scc),
+               d = std::sqrt(0.25 * (srr - scc) * (srr - scc) + src * src);
+  const double along = std::sqrt(half + d), across = std::sqrt(std::max(half - d, 0.0));
+  const double rows = std::sqrt(srr), limit = 1e-3 * std::max(along, 1.0);
+  const std::string points = "the " + std::to_string(obs.size()) + " control points";
+  auto px = [](double v) { return format_double(std::round(v * 1000) / 1000); };
+  if (kind == CorrectionKind::ShiftDrift && rows <= limit)
+    return points + " lie on one image row (rows spread " + px(rows) + " px RMS, columns " +
+           px(along) + " px), so the drift along rows is undetermined";
+  if (kind == CorrectionKind::Affine && across <= limit)
+    return points + " are collinear: they lie on one straight line of the image (" + px(across) +
+           " px RMS across it, " + px(along) +
+           " px along it), so the affine correction is "
+           "undetermined";
+  return "";
+}
+
 // Corrected - measured (Euclidean px) of every observation.
 std::vector<double> residual_norms(const AffineCorrection& a, const std::vector<Obs>& obs) {
   std::vector<double> r(obs.size());
@@ -587,6 +622,10 @@ RefineResult refine_rpc(const RfmModel& source, const FitPoints& control, const 
     kinds = {CorrectionKind::Shift, CorrectionKind::ShiftDrift, CorrectionKind::Affine};
   } else {
     require_enough_points(opt.kind, control.size());
+    const std::string why = undetermined_correction(obs, opt.kind);
+    if (!why.empty())
+      throw Error(ErrorKind::InvalidContent, ErrorLocation().with_remedy("RefineOptions.kind"),
+                  "GCPs: " + why + "; add GCPs off that line, or use the shift correction");
   }
   // Each correction with its own outliers and leave-one-out score; the
   // simplest within the parsimony margin of the best wins.
@@ -597,13 +636,16 @@ RefineResult refine_rpc(const RfmModel& source, const FitPoints& control, const 
     sc.kind = k;
     AffineCorrection a;
     std::vector<bool> mask(obs.size(), false);
-    if (static_cast<int>(control.size()) >= correction_minimum_points(k)) {
+    const std::string undetermined = undetermined_correction(obs, k);
+    if (!undetermined.empty()) {
+      sc.error = undetermined;
+    } else if (static_cast<int>(control.size()) >= correction_minimum_points(k)) {
       mask = estimate_without_outliers(obs, k, opt, a);
       sc.loo_rms_px = leave_one_out_rms(obs, mask, k);
       for (bool o : mask) sc.outliers += o ? 1 : 0;
       sc.scored = std::isfinite(sc.loo_rms_px);
     }
-    if (!sc.scored) sc.error = "too few points for a leave-one-out score";
+    if (!sc.scored && sc.error.empty()) sc.error = "too few points for a leave-one-out score";
     res.scores.push_back(sc);
     masks.push_back(mask);
     fits.push_back(a);
