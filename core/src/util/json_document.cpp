@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <map>
+#include <system_error>
 #include <vector>
 
 namespace rfm::detail {
@@ -37,6 +39,36 @@ std::string short_text(const std::string& s) {
 long line_at(std::string_view text, std::size_t byte) {
   const std::size_t end = std::min(byte, text.size());
   return 1 + static_cast<long>(std::count(text.begin(), text.begin() + end, '\n'));
+}
+
+// A number literal of valid JSON at `text[i]`: its length.
+std::size_t number_length(std::string_view text, std::size_t i) {
+  std::size_t e = i;
+  while (e < text.size() && (std::isdigit(static_cast<unsigned char>(text[e])) || text[e] == '-' ||
+                             text[e] == '+' || text[e] == '.' || text[e] == 'e' || text[e] == 'E'))
+    ++e;
+  return e - i;
+}
+
+// Refuses a number that underflows a double (1e-400): nlohmann reads it as 0
+// and says nothing, so a positive value would be reported as "found 0".
+void require_no_underflow(std::string_view literal, std::string_view text, std::size_t at,
+                          const ErrorLocation& where) {
+  const std::size_t exponent = literal.find_first_of("eE");
+  const std::string_view mantissa = literal.substr(0, exponent);
+  if (exponent == std::string_view::npos ||
+      mantissa.find_first_of("123456789") == std::string_view::npos)
+    return;  // without an exponent, or zero
+  double v = 0.0;
+  const auto r = std::from_chars(literal.data(), literal.data() + literal.size(), v);
+  if (r.ec != std::errc::result_out_of_range && v != 0.0) return;
+  ErrorLocation here = where.with_line(line_at(text, at));
+  const std::string key = last_key_before(std::string(text.substr(0, at)), at);
+  if (!key.empty()) here = here.with_key(short_text(key));
+  throw Error(ErrorKind::InvalidContent, here,
+              "the number " + short_text(std::string(literal)) +
+                  " underflows a double (its magnitude is below about 2.2e-308, which a double "
+                  "holds only as 0 or with lost digits); write 0 if zero is meant");
 }
 
 }  // namespace
@@ -79,7 +111,8 @@ nlohmann::json parse_json_text(const std::string& text, const ErrorLocation& whe
 
 void require_unique_json_keys(std::string_view text, const ErrorLocation& where) {
   // A scan of the (valid) text: strings, and the objects and arrays they
-  // are in; a string followed by ':' inside an object is a key.
+  // are in; a string followed by ':' inside an object is a key. Numbers
+  // that underflow are refused on the way.
   struct Scope {
     bool object;
     std::map<std::string_view, long> keys;  // raw key text -> line
@@ -94,6 +127,10 @@ void require_unique_json_keys(std::string_view text, const ErrorLocation& where)
       scopes.push_back({c == '{', {}});
     } else if (c == '}' || c == ']') {
       if (!scopes.empty()) scopes.pop_back();
+    } else if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
+      const std::size_t n = number_length(text, i);
+      require_no_underflow(text.substr(i, n), text, i, where);
+      i += n - 1;
     } else if (c == '"') {
       const std::size_t open = i;
       for (++i; i < text.size() && text[i] != '"'; ++i)
