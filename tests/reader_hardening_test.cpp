@@ -121,6 +121,54 @@ TEST(ReaderHardening, AFileCutInsideItsLastNumberIsRefused) {
   convert("whole_RPC.TXT", text.substr(0, text.find(last) + last.size()), 0);
 }
 
+// Writers of variable width (Python's repr in Planet's and SkySat's
+// _RPC.TXT: "6.569141681446624e-08", "-0.00567730287981499") give the
+// coefficients no common shape, but every exponent two digits and every
+// non-zero coefficient about 15 significant digits: a cut shows there.
+TEST(ReaderHardening, AVariableWidthFileCutInsideItsLastNumberIsRefused) {
+  for (const std::string name :
+       {"rpc/rpcm/rpc_PLANET_L1A.txt",
+        "rpc/rpcm/20191015_073816_ssc1d3_0011_basic_l1a_panchromatic_dn_RPC.TXT"}) {
+    std::string text = test::read_all(test::shared_data(name));
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const std::size_t last_line = text.rfind('\n') + 1;
+    ASSERT_EQ(text.compare(last_line, 18, "SAMP_DEN_COEFF_20:"), 0) << name;
+    const long line = line_of(text, "SAMP_DEN_COEFF_20:");
+    const std::string value = text.substr(text.find(' ', last_line) + 1);  // -5.0...e-0N
+    ASSERT_EQ(value.substr(value.size() - 4, 2), "e-") << name;
+    std::string file;
+    // Inside the exponent: one digit where the others have two.
+    std::string out = convert("a_RPC.TXT", text.substr(0, text.size() - 1), 1, &file);
+    EXPECT_NE(out.find(file + ", line " + std::to_string(line) +
+                       ", key SAMP_DEN_COEFF_20: the file ends inside this value ('" +
+                       value.substr(0, value.size() - 1) +
+                       "', no final newline, 1 exponent digit where every other coefficient "
+                       "has 2)"),
+              std::string::npos)
+        << name << "\n"
+        << out;
+    // Inside the mantissa: 8 significant digits.
+    const std::size_t point = value.find('.');
+    const std::string short_value = value.substr(0, point + 8);
+    out = convert("b_RPC.TXT", text.substr(0, last_line) + "SAMP_DEN_COEFF_20: " + short_value, 1,
+                  &file);
+    EXPECT_NE(out.find(file + ", line " + std::to_string(line) +
+                       ", key SAMP_DEN_COEFF_20: the file ends inside this value ('" + short_value +
+                       "', no final newline, 8 significant digits where nine in "
+                       "ten coefficients have "),
+              std::string::npos)
+        << name << "\n"
+        << out;
+    EXPECT_NE(out.find("if the value is complete, end the file with a newline"), std::string::npos)
+        << out;
+    // Complete without the final newline, and a short value with one: read.
+    convert("c_RPC.TXT", text, 0);
+    const std::string exponent = value.substr(value.find('e'));
+    convert("d_RPC.TXT",
+            text.substr(0, last_line) + "SAMP_DEN_COEFF_20: " + short_value + exponent + "\n", 0);
+  }
+}
+
 TEST(ReaderHardening, AByteOrderMarkIsAcceptedByEveryReader) {
   const std::string bom = "\xEF\xBB\xBF";
   convert("a_RPC.TXT", bom + test::read_all(kIkonos), 0);

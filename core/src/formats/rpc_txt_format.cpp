@@ -69,10 +69,40 @@ std::pair<int, int> number_shape(const std::string& v) {
   return {mantissa, exponent};
 }
 
+// How a coefficient is written: significant digits of the mantissa (leading
+// zeros not counted), whether it has an exponent and how many digits that has.
+struct NumberDigits {
+  int significant = 0;
+  bool has_exponent = false;
+  int exponent = 0;
+};
+
+NumberDigits number_digits(const std::string& v) {
+  NumberDigits d;
+  bool leading = true;
+  for (char c : v) {
+    if (c == 'e' || c == 'E') {
+      d.has_exponent = true;
+    } else if (c >= '0' && c <= '9') {
+      if (d.has_exponent) {
+        ++d.exponent;
+      } else if (c != '0' || !leading) {
+        leading = false;
+        ++d.significant;
+      }
+    }
+  }
+  return d;
+}
+
 // A file cut inside its last number (a truncated download or copy) still
 // parses: 1.2345678E-0 is a number. When the file has no final newline and
-// its last coefficient is written shorter than the way most coefficients
-// are, the file ends inside that value: refuse it.
+// ends in a coefficient that is written shorter than the way the other
+// coefficients show their writer writes numbers, the file ends inside that
+// value: refuse it. Fixed-width writers (%+.15E) give every coefficient one
+// shape; variable-width ones (shortest round trip, %.15g) still give every
+// exponent the same number of digits, and every non-zero coefficient at
+// least 15 significant digits or so.
 void require_complete_last_value(const std::string& text,
                                  const std::map<std::string, Entry>& entries,
                                  const ErrorLocation& where) {
@@ -86,18 +116,57 @@ void require_complete_last_value(const std::string& text,
     if (!last || e.line > last->line) last = &e;
   }
   if (!last || coefficients < 10) return;
+  // Only a coefficient on the last line is where the file ends.
+  for (const auto& [upper, e] : entries)
+    if (e.line > last->line) return;
+  const auto cut = [&](const std::string& why) {
+    throw Error(ErrorKind::InvalidContent, where.with_line(last->line).with_key(last->key),
+                "the file ends inside this value ('" + detail::excerpt(last->value) +
+                    "', no final newline, " + why +
+                    "): the file is truncated; copy or download it again");
+  };
   for (const auto& [upper, e] : entries)
     if (upper.find("_COEFF_") != std::string::npos && &e != last) ++shapes[number_shape(e.value)];
   const auto common =
       std::max_element(shapes.begin(), shapes.end(),
                        [](const auto& a, const auto& b) { return a.second < b.second; });
-  if (common == shapes.end() || 2 * common->second < coefficients) return;  // no one style
-  const std::pair<int, int> shape = number_shape(last->value);
-  if (shape.first >= common->first.first && shape.second >= common->first.second) return;
-  throw Error(ErrorKind::InvalidContent, where.with_line(last->line).with_key(last->key),
-              "the file ends inside this value ('" + detail::excerpt(last->value) +
-                  "', no final newline, shorter than the other coefficients): the file is "
-                  "truncated; copy or download it again");
+  // One style: nine in ten share it (a shortest-round-trip writer may give
+  // half its numbers 16 digits and the rest 15 or 17).
+  if (common != shapes.end() && 10 * common->second >= 9 * (coefficients - 1)) {
+    const std::pair<int, int> shape = number_shape(last->value);
+    if (shape.first < common->first.first || shape.second < common->first.second)
+      cut("shorter than the other coefficients");
+    return;
+  }
+
+  // Variable width: the exponents, then the significant digits.
+  const NumberDigits end = number_digits(last->value);
+  int with_exponent = 0, others = 0, min_exponent = 1 << 20;
+  std::vector<int> significant;
+  for (const auto& [upper, e] : entries) {
+    if (upper.find("_COEFF_") == std::string::npos || &e == last) continue;
+    ++others;
+    const NumberDigits d = number_digits(e.value);
+    if (d.has_exponent) {
+      ++with_exponent;
+      min_exponent = std::min(min_exponent, d.exponent);
+    }
+    if (d.significant > 0) significant.push_back(d.significant);
+  }
+  if (with_exponent == others && !end.has_exponent)
+    cut("without the exponent every other coefficient has");
+  if (with_exponent >= 10 && end.has_exponent && end.exponent < min_exponent)
+    cut(std::to_string(end.exponent) + " exponent digit" + (end.exponent == 1 ? "" : "s") +
+        " where every other coefficient has " + std::to_string(min_exponent));
+  // Nine in ten non-zero coefficients with >= 12 significant digits: a
+  // writer of full precision; a shorter non-zero last value is cut.
+  if (end.significant == 0 || significant.size() < 10) return;
+  std::sort(significant.begin(), significant.end());
+  const int typical = significant[significant.size() / 10];
+  if (typical >= 12 && end.significant < typical)
+    cut(std::to_string(end.significant) + " significant digits where nine in ten coefficients " +
+        "have " + std::to_string(typical) + " or more; if the value is complete, end the file " +
+        "with a newline");
 }
 
 }  // namespace
