@@ -2,8 +2,9 @@
 // a misleading one: a number in a model JSON that underflows a double
 // (1e-400 was read as 0: "expected a positive number, found 0.0"), and GCPs
 // on one straight line of the image in `rfm refine` (the affine correction
-// was singular: "no points given"). Each case checks the exit status, the
-// message and that the folder is left as it was.
+// was singular: "no points given"), a DEM too large for the memory left (a
+// bare "out of memory"). Each case checks the exit status, the message and
+// that the folder is left as it was.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -157,6 +158,50 @@ TEST(MessageHardening, RefiningWithCollinearGcpsSaysSoAndWhatToDo) {
   const GroundPoint g{m.norm.lon_off, m.norm.lat_off, m.norm.height_off};
   EXPECT_NEAR(ground_to_image(refined, g).col, ground_to_image(m, g).col, 0.01);
   EXPECT_NEAR(ground_to_image(refined, g).row, ground_to_image(m, g).row, 0.01);
+}
+
+// A 5000 x 5000 Float32 DEM (100 MB, read whole) under an address-space
+// limit a little above what the program needs to start: the limit is found
+// by raising it 10 MB at a time from where the shared libraries do not load.
+// Not under AddressSanitizer, whose shadow memory needs terabytes of
+// address space.
+#if defined(__SANITIZE_ADDRESS__)
+#define RFM_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RFM_TEST_ASAN 1
+#endif
+#endif
+TEST(MessageHardening, ADemTooLargeForMemoryNamesTheFileAndTheBytesNeeded) {
+#ifdef RFM_TEST_ASAN
+  GTEST_SKIP() << "an address-space limit cannot be set under AddressSanitizer";
+#endif
+  test::TempDir dir;
+  const std::string dem = dir.file("big.vrt");
+  test::write_all(dem,
+                  "<VRTDataset rasterXSize=\"5000\" rasterYSize=\"5000\">\n"
+                  "  <SRS>EPSG:32650</SRS>\n"
+                  "  <GeoTransform>397000, 1, 0, 3273000, 0, -1</GeoTransform>\n"
+                  "  <VRTRasterBand dataType=\"Float32\" band=\"1\"/>\n"
+                  "</VRTDataset>\n");
+  const test::FolderSnapshot before(dir.path());
+  const std::string command = kCli + " fit --model " + test::sample("aerial_frame.json") +
+                              " --dem " + dem + " -q -o " + dir.file("o.RPB");
+  std::string out, seen;
+  int rc = 0;
+  for (int mb = 150; mb <= 400; mb += 10) {
+    rc = test::run_command("ulimit -v " + std::to_string(mb * 1024) + "; " + command, &out);
+    if (out.find("while loading shared libraries") != std::string::npos) continue;
+    seen += std::to_string(mb) + " MB: " + out + "\n";
+    if (out.find("out of memory") != std::string::npos) break;
+  }
+  EXPECT_EQ(rc, 1) << seen;
+  EXPECT_NE(out.find(dem + ": out of memory while reading the DEM whole: 5000 x 5000 pixels of 4 "
+                           "bytes need 100000000 bytes (96 MiB); free that much memory, or cut the "
+                           "DEM to the area needed"),
+            std::string::npos)
+      << seen;
+  EXPECT_EQ(before.differences(), "");
 }
 
 }  // namespace

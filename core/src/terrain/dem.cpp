@@ -328,8 +328,13 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
       }
     } catch (const std::bad_alloc&) {
       throw Error(ErrorKind::Io, path,
-                  "out of memory while reading the DEM (" + std::to_string(raster->width) + " x " +
-                      std::to_string(raster->height) + " pixels)");
+                  "out of memory while reading the DEM whole: " + std::to_string(raster->width) +
+                      " x " + std::to_string(raster->height) + " pixels of " +
+                      std::to_string(raster->single ? sizeof(float) : sizeof(double)) +
+                      " bytes need " + std::to_string(bytes) + " bytes (" +
+                      std::to_string((bytes + (1u << 20) - 1) >> 20) +
+                      " MiB); free that much memory, or cut the DEM to the area needed "
+                      "(gdal_translate -projwin)");
     }
     if (!read)
       throw Error(
