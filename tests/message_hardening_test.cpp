@@ -3,8 +3,10 @@
 // (1e-400 was read as 0: "expected a positive number, found 0.0"), and GCPs
 // on one straight line of the image in `rfm refine` (the affine correction
 // was singular: "no points given"), a DEM too large for the memory left (a
-// bare "out of memory"). Each case checks the exit status, the message and
-// that the folder is left as it was.
+// bare "out of memory"); and the messages of the same pass that had no test:
+// a height of 1e300 in `rfm eval`, a DEM with no data under the image centre
+// or nowhere any data in `rfm ortho`. Each case checks the exit status, the
+// message and that the folder is left as it was.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -158,6 +160,63 @@ TEST(MessageHardening, RefiningWithCollinearGcpsSaysSoAndWhatToDo) {
   const GroundPoint g{m.norm.lon_off, m.norm.lat_off, m.norm.height_off};
   EXPECT_NEAR(ground_to_image(refined, g).col, ground_to_image(m, g).col, 0.01);
   EXPECT_NEAR(ground_to_image(refined, g).row, ground_to_image(m, g).row, 0.01);
+}
+
+TEST(MessageHardening, AHeightOutOfAnyRangeSaysSo) {
+  const std::string ikonos = test::shared_data("rpc/rpcm/rpc_IKONOS.txt");
+  std::string out;
+  EXPECT_EQ(test::run_command("echo '-56.1 -34.8 1e300' | " + kCli + " eval " + ikonos, &out), 0)
+      << out;
+  EXPECT_NE(out.find("failed: the point is out of any range the model can evaluate (check its "
+                     "longitude, latitude and height)"),
+            std::string::npos)
+      << out;
+}
+
+// The ortho sample's DEM with a hole (no data) around the image centre, and
+// with no data anywhere: rfm ortho names the DEM and what to give.
+TEST(MessageHardening, OrthoOnADemWithoutDataNamesTheDemAndTheRemedy) {
+  const std::string s = test::sample("ortho/");
+  test::TempDir dir;
+  const std::string hole = dir.file("hole.tif"), none = dir.file("none.tif");
+  std::string out;
+  ASSERT_EQ(
+      test::run_command("gdal_translate -q -a_nodata -9999 " + s + "ortho_dem.tif " + hole, &out),
+      0)
+      << out;
+  test::write_all(
+      dir.file("hole.geojson"),
+      "{\"type\":\"FeatureCollection\",\"features\":[{\"type\":\"Feature\","
+      "\"properties\":{},\"geometry\":{\"type\":\"Polygon\",\"coordinates\":"
+      "[[[6.995,44.997],[7.005,44.997],[7.005,45.003],[6.995,45.003],[6.995,44.997]]]}}]}");
+  ASSERT_EQ(test::run_command(
+                "gdal_rasterize -q -burn -9999 " + dir.file("hole.geojson") + " " + hole, &out),
+            0)
+      << out;
+  ASSERT_EQ(test::run_command("gdal_translate -q -a_nodata -9999 -scale 0 10000 -9999 -9999 " + s +
+                                  "ortho_dem.tif " + none,
+                              &out),
+            0)
+      << out;
+  const test::FolderSnapshot before(dir.path());
+  const std::string ortho = kCli + " ortho " + s + "ortho_image.tif " + dir.file("o.tif") +
+                            " --model " + s + "ortho_affine.json -q --dem ";
+  EXPECT_EQ(test::run_command(ortho + hole, &out), 1) << out;
+  EXPECT_NE(out.find(hole + ": the line of sight of the image centre (pixel 300.000000, "
+                            "200.000000) meets no height of the DEM (no data or outside it)"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("give a fallback height for the holes, or the output resolution"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(test::run_command(ortho + none, &out), 1) << out;
+  EXPECT_NE(out.find(none + ": the DEM does not cover the image footprint or has no data there"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("or a fallback height"), std::string::npos) << out;
+  EXPECT_EQ(before.differences(), "");
+  // With the fallback height the hole is filled.
+  EXPECT_EQ(test::run_command(ortho + hole + " --fallback-height 500", &out), 0) << out;
 }
 
 // A 5000 x 5000 Float32 DEM (100 MB, read whole) under an address-space
