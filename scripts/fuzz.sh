@@ -70,10 +70,12 @@ declare -A dicts=([fuzz_rpb]=rpb.dict [fuzz_rpc_txt]=rpc_txt.dict [fuzz_json_mod
                   [fuzz_rigorous_json]=json_model.dict)
 # Metadata XML files are larger than model files.
 declare -A max_len=([fuzz_dimap]=131072 [fuzz_dg_xml]=131072)
-# A VRT's model may name any CRS: PROJ's search for its operations from
-# EPSG:4979 takes seconds under the slow unwinder below (EPSG:9055: 4.6 s of
-# CPU, 0.06 s without sanitizers), which is no hang.
-declare -A timeout=([fuzz_vrt_transformer]=60)
+# 60 s an input before a hang is reported: a model may name any CRS, and
+# PROJ's search for it (a CRS name is looked up in its whole database) or for
+# its operations from EPSG:4979 takes seconds under the slow unwinder below
+# (a VRT's EPSG:9055: 4.6 s of CPU, 0.06 s without sanitizers), which is no
+# hang.
+per_input_timeout=60
 # Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings. The
 # suppressions match GDAL's function names, which only the slow unwinder sees:
 # libgdal has no frame pointers, so the fast one stops at CPLMalloc.
@@ -85,7 +87,7 @@ for t in "${targets[@]}"; do
   dict=()
   [ -n "${dicts[$t]:-}" ] && dict=(-dict="$root/tests/fuzz/${dicts[$t]}")
   # From the root: seeds name committed samples by relative paths.
-  if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout="${timeout[$t]:-10}" \
+  if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=$per_input_timeout \
       -rss_limit_mb=2048 -max_len="${max_len[$t]:-16384}" -print_final_stats=1 \
       -artifact_prefix="$build/artifacts/$t-" >"$logs/$t.log" 2>&1); then
     status=1
