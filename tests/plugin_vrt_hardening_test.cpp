@@ -189,4 +189,26 @@ TEST(PluginVrt, ADemThatIsTheVrtItselfFails) {
   EXPECT_NE(out.find("self.vrt"), std::string::npos) << out;
 }
 
+// The fuzzer's slowest input: the model's ground CRS a realisation of WGS 84
+// (EPSG:9055, G1150), for which PROJ searches many operations from
+// EPSG:4979. The VRT opens, and its pixels are those of the EPSG:4979 VRT
+// (the transformation between them is a no-op in PROJ 9.1).
+TEST(PluginVrt, AModelInARealisationOfWgs84Opens) {
+  test::TempDir dir;
+  std::string xml = make_vrt(dir);
+  const std::string crs = "\"ground_crs\": \"EPSG:4979\"";
+  ASSERT_NE(xml.find(crs), std::string::npos);
+  test::write_all(dir.file("a.vrt"), xml);
+  xml.replace(xml.find(crs), crs.size(), "\"ground_crs\": \"EPSG:9055\"");
+  test::write_all(dir.file("b.vrt"), xml);
+  std::string out;
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(test::run_command(kEnv + "gdal_translate -q " + dir.file(std::string(name) + ".vrt") +
+                                    " " + dir.file(std::string(name) + ".tif"),
+                                &out),
+              0)
+        << out;
+  EXPECT_EQ(test::read_all(dir.file("a.tif")), test::read_all(dir.file("b.tif")));
+}
+
 }  // namespace
