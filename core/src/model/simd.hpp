@@ -30,6 +30,9 @@
 #define RFM_TARGET_AVX512
 #define RFM_TARGET_AVX2
 #endif
+#if RFM_HAVE_X86_DISPATCH
+#include <immintrin.h>
+#endif
 
 namespace rfm::simd {
 
@@ -60,6 +63,77 @@ RFM_INLINE Vec<W> select(Mask<W> mask, Vec<W> yes, Vec<W> no) {
   return reinterpret_cast<Vec<W>>((reinterpret_cast<Mask<W>>(yes) & mask) |
                                   (reinterpret_cast<Mask<W>>(no) & ~mask));
 }
+
+template <int W>
+RFM_INLINE Vec<W> splat(double x) {
+  return Vec<W>{} + x;
+}
+
+/// a <= b and a > b on W lanes (false where a lane is NaN), for masks that
+/// are combined or tested. GCC 12 lowers such comparisons on 8 doubles lane
+/// by lane (vcomisd + vpinsrq); the AVX-512 versions compare into a mask
+/// register and widen it (vcmppd + vpmovm2q). A comparison that only feeds
+/// select() is best written plainly (`d < x`): GCC turns that into a compare
+/// and a masked move. Plain `inline` like lane_bits below.
+template <int W>
+RFM_INLINE Mask<W> le(Vec<W> a, Vec<W> b) {
+  return a <= b;
+}
+template <int W>
+RFM_INLINE Mask<W> gt(Vec<W> a, Vec<W> b) {
+  return a > b;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline Mask<8> le<8>(Vec<8> a, Vec<8> b) {
+  return reinterpret_cast<Mask<8>>(_mm512_movm_epi64(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)));
+}
+template <>
+RFM_TARGET_AVX512 inline Mask<8> gt<8>(Vec<8> a, Vec<8> b) {
+  return reinterpret_cast<Mask<8>>(_mm512_movm_epi64(_mm512_cmp_pd_mask(a, b, _CMP_GT_OQ)));
+}
+#endif
+
+/// 1 / x on W lanes. On AVX-512 a 14-bit estimate (vrcp14pd) refined by two
+/// Newton steps (to within an ulp or two) instead of the division, whose
+/// throughput on 8 lanes is one per 16 cycles. Non-finite where 1 / x is.
+template <int W>
+RFM_INLINE Vec<W> reciprocal(Vec<W> x) {
+  return 1.0 / x;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline Vec<8> reciprocal<8>(Vec<8> x) {
+  Vec<8> r = _mm512_maskz_rcp14_pd(0xff, x);
+  r = r + r * (1.0 - x * r);
+  return r + r * (1.0 - x * r);
+}
+#endif
+
+/// Bit k set when lane k of `mask` is set (a lane is all ones or all zeros):
+/// one instruction per width instead of W lane extractions. The x86 versions
+/// are plain `inline`: they can be inlined only once the kernel around them
+/// sits in a function of their target, which GCC then does.
+template <int W>
+RFM_INLINE unsigned lane_bits(Mask<W> mask) {
+  unsigned bits = 0;
+  for (int k = 0; k < W; ++k) bits |= static_cast<unsigned>(mask[k] != 0) << k;
+  return bits;
+}
+#if RFM_HAVE_X86_DISPATCH
+template <>
+RFM_TARGET_AVX512 inline unsigned lane_bits<8>(Mask<8> mask) {
+  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+}
+template <>
+RFM_TARGET_AVX2 inline unsigned lane_bits<4>(Mask<4> mask) {
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(mask)));
+}
+template <>
+inline unsigned lane_bits<2>(Mask<2> mask) {
+  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(mask)));
+}
+#endif
 
 /// GDAL's longitude wrap (wrapped_longitude_difference) on W lanes.
 template <int W>
