@@ -5,7 +5,9 @@
 # tests/fuzz/seeds. Exits non-zero when any target finds a crash, hang, leak
 # or sanitizer report; the reproducer is kept in build-fuzz/artifacts/.
 # RFM_FUZZ_TARGETS="fuzz_gcps fuzz_dimap" runs only those; RFM_FUZZ_NICE=10
-# runs them under nice (a shared machine).
+# runs them under nice (a shared machine); RFM_FUZZ_LOG_DIR=/tmp/fuzz-logs
+# keeps each target's libFuzzer log there (default: deleted with the
+# temporary seed folder).
 #   scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 seconds=${1:-60}
@@ -26,6 +28,8 @@ cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/rfm-fuzz.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+logs=${RFM_FUZZ_LOG_DIR:-$work}
+mkdir -p "$logs"
 seed() {  # seed TARGET FILE...
   mkdir -p "$work/$1"
   local target=$1
@@ -66,6 +70,12 @@ declare -A dicts=([fuzz_rpb]=rpb.dict [fuzz_rpc_txt]=rpc_txt.dict [fuzz_json_mod
                   [fuzz_rigorous_json]=json_model.dict)
 # Metadata XML files are larger than model files.
 declare -A max_len=([fuzz_dimap]=131072 [fuzz_dg_xml]=131072)
+# 60 s an input before a hang is reported: a model may name any CRS, and
+# PROJ's search for it (a CRS name is looked up in its whole database) or for
+# its operations from EPSG:4979 takes seconds under the slow unwinder below
+# (a VRT's EPSG:9055: 4.6 s of CPU, 0.06 s without sanitizers), which is no
+# hang.
+per_input_timeout=60
 # Leaks inside GDAL itself (tests/fuzz/lsan.supp) are not findings. The
 # suppressions match GDAL's function names, which only the slow unwinder sees:
 # libgdal has no frame pointers, so the fast one stops at CPLMalloc.
@@ -77,15 +87,15 @@ for t in "${targets[@]}"; do
   dict=()
   [ -n "${dicts[$t]:-}" ] && dict=(-dict="$root/tests/fuzz/${dicts[$t]}")
   # From the root: seeds name committed samples by relative paths.
-  if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  if ! (cd "$root" && "${nice_cmd[@]}" "$build/tests/fuzz/$t" "$work/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=$per_input_timeout \
       -rss_limit_mb=2048 -max_len="${max_len[$t]:-16384}" -print_final_stats=1 \
-      -artifact_prefix="$build/artifacts/$t-" >"$work/$t.log" 2>&1); then
+      -artifact_prefix="$build/artifacts/$t-" >"$logs/$t.log" 2>&1); then
     status=1
     echo "!! $t FAILED; reproducer under $build/artifacts/"
-    tail -n 60 "$work/$t.log"
+    tail -n 60 "$logs/$t.log"
   fi
   # The last status line (executions, coverage, features) and final stats.
-  grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$work/$t.log" | tail -n 1 || true
-  grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$work/$t.log" || true
+  grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$logs/$t.log" | tail -n 1 || true
+  grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$logs/$t.log" || true
 done
 exit $status
