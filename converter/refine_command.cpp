@@ -18,26 +18,38 @@ namespace {
 const CommandSpec& refine_spec() {
   static const CommandSpec spec{
       "refine",
-      {"SOURCE --gcps GCPS [--correction auto|shift|shift-drift|affine] [--allow-poles]",
+      {"SOURCE --gcps GCPS [--correction auto|shift|shift-drift|affine|radial|radial-k2]",
+       "           [--allow-poles]",
        "           -o OUT [-o OUT2 ...] [--attach IMAGE [--as rpb|rpctxt|aux]]",
        "           [--check-fraction F] [--outlier-threshold PX]",
        "           [--report FILE.json] [--plot FILE.svg] [--json] [-overwrite]"},
       "Refines the RPC of SOURCE (any model rfm reads; '-' for standard input) with GCPs: the\n"
       "correction maps the RPC's image coordinates to the measured ones (affine-corrected RFM,\n"
       "u1*r + v1*c + w1 = p1/p2, u2*r + v2*c + w2 = p3/p4). shift: 2 parameters, >= 1 GCP;\n"
-      "shift-drift: shift plus a drift along the lines, 4, >= 2; affine: 6, >= 3; auto\n"
-      "(default): the simplest within 10% of the best leave-one-out error. Gross errors:\n"
+      "shift-drift: shift plus a drift along the lines, 4, >= 2; affine: 6, >= 3; radial:\n"
+      "affine plus a radial lens term k1 about the image centre (7, >= 10 GCPs spread over\n"
+      "the image radius: >= 3 within half the radius, >= 3 beyond it in >= 3 quadrants);\n"
+      "radial-k2: with k2 too (8, >= 15); auto (default): the simplest within 10% of the\n"
+      "best leave-one-out error, radial kinds only where the GCPs allow them. A model that\n"
+      "already has an image correction is refined on top of it (affine kinds). Gross errors:\n"
       "high-breakdown screen, then the residual test (more than 40% outliers is refused);\n"
       "GCPs far outside the RPC's domain (swapped lon/lat, wrong CRS) are refused.\n"
       "Residuals before and after at the control points, held out one at a time, and at\n"
       "check points.",
       {{"Options",
         {repeated(text({"-o", "--output"}, "FILE",
-                       ".json: the exact corrected model (\"affine_correction\"); .RPB, _RPC.TXT: "
+                       ".json: the exact corrected model (\"affine_correction\", and "
+                       "\"distortion\" for the radial kinds); .RPB, _RPC.TXT: "
                        "a standard RPC with the correction folded into the coefficients (exact "
                        "for a shift, or when line and sample share the denominator; otherwise "
                        "refitted, the approximation error is reported). Repeatable.")),
-         choice({"--correction"}, "", {"auto", "shift", {"shift-drift", {"shift_drift"}}, "affine"},
+         choice({"--correction"}, "",
+                {"auto",
+                 "shift",
+                 {"shift-drift", {"shift_drift"}},
+                 "affine",
+                 "radial",
+                 {"radial-k2", {"radial_k2"}}},
                 "the correction (default auto: by leave-one-out error)"),
          flag({"--allow-poles"}, "write a model whose denominator reaches zero in its domain"),
          text({"--plot"}, "FILE.svg", "draw the GCP residual vectors before and after"),
@@ -112,7 +124,8 @@ int run_refine(const ParsedArgs& a) {
 
 }  // namespace
 
-RFM_REGISTER_COMMAND(refine, "refine", "refine an RPC with GCPs (shift, shift-drift, affine)",
+RFM_REGISTER_COMMAND(refine, "refine",
+                     "refine an RPC with GCPs (shift, shift-drift, affine, radial)",
                      {&refine_spec, &run_refine});
 
 }  // namespace rfm::cli

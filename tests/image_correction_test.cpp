@@ -564,5 +564,68 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
   EXPECT_LT(b, 0.02);
 }
 
+// A one-band Byte image with a texture of values 1..247 (0 is left for the
+// ortho's area outside the image).
+void write_texture_image(const std::string& path, int w, int h) {
+  GDALDriverH gtiff = GDALGetDriverByName("GTiff");
+  GDALDatasetH ds = GDALCreate(gtiff, path.c_str(), w, h, 1, GDT_Byte, nullptr);
+  ASSERT_NE(ds, nullptr);
+  std::vector<unsigned char> v(static_cast<std::size_t>(w) * h);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      v[static_cast<std::size_t>(r) * w + c] =
+          static_cast<unsigned char>(124.0 + 123.0 * std::sin(c / 17.0) * std::cos(r / 11.0));
+  ASSERT_EQ(
+      GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Byte, 0, 0),
+      CE_None);
+  GDALClose(ds);
+}
+
+// QGIS (headless) renders the warped VRT of a lens-corrected model through
+// the plugin: with the gray renderer and no contrast stretch each rendered
+// pixel's gray level is the value QGIS read, compared with gdal_translate of
+// the same VRT (GDAL's own read of it) at every pixel of the image.
+TEST(ImageCorrectionCli, QgisRendersTheCorrectedVrt) {
+  if (test::run_command("QT_QPA_PLATFORM=offscreen /usr/bin/python3 -c 'import qgis.core'") != 0)
+    GTEST_SKIP() << "python3-qgis is not installed (apt-get install python3-qgis); not rendering";
+  GDALAllRegister();
+  test::TempDir dir;
+  const auto cams = read_sensor_models(kOdm);
+  const HeightRange range = odm_heights(cams);
+  SensorFitOptions o;
+  o.model_path = kOdm;
+  o.height_range = range;
+  o.outputs = {dir.file("{name}.json")};
+  run_sensor_fit(o);
+  const std::string model = dir.file(cams[0].name + ".json");
+  ASSERT_TRUE(read_model(model).distortion.has_value());
+  const std::string image = dir.file("texture.tif");
+  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
+  char h[64];
+  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  std::string out;
+  ASSERT_EQ(
+      test::run_command(test::kCli + " ortho '" + image + "' --model '" + model + "' --height " +
+                            h + " -r bilinear -q -of VRT '" + dir.file("o.vrt") + "'",
+                        &out),
+      0)
+      << out;
+  const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
+  ASSERT_EQ(
+      test::run_command(
+          env + "gdal_translate -q '" + dir.file("o.vrt") + "' '" + dir.file("t.tif") + "'", &out),
+      0)
+      << out;
+  ASSERT_EQ(test::run_command(env + "QT_QPA_PLATFORM=offscreen /usr/bin/python3 '" +
+                                  std::string(RFM_SOURCE_DIR) + "/tests/qgis_render.py' --gray '" +
+                                  dir.file("o.vrt") + "' '" + dir.file("o.png") + "' '" +
+                                  dir.file("t.tif") + "'",
+                              &out),
+            0)
+      << out;
+  std::printf("%s", out.c_str());
+  EXPECT_NE(out.find("rendered gray levels equal"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace rfm

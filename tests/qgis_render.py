@@ -2,13 +2,16 @@
 """Opens a warped VRT of `rfm ortho -of VRT` in QGIS (headless) and renders it.
 
     QT_QPA_PLATFORM=offscreen GDAL_DRIVER_PATH=build/gdalplugins \\
-        python3 tests/qgis_render.py ORTHO.vrt OUT.png [REFERENCE.tif]
+        python3 tests/qgis_render.py [--gray] ORTHO.vrt OUT.png [REFERENCE.tif]
 
 QGIS reads the VRT through GDAL, which needs the plugin gdal_RFM.so for the
 RFMTransformer. The script fails (exit 1) when the layer is not valid, when
 the rendering is blank, or, given REFERENCE (the same ortho as a GeoTIFF),
-when the pixel values QGIS reads differ from it. Prints "rendered ..." on
-success.
+when the pixel values QGIS reads differ from it. With --gray (a Byte band 1)
+the layer is drawn with QGIS's single-band gray renderer without contrast
+enhancement, so a rendered pixel's gray level is the band value, and every
+rendered pixel where REFERENCE is not 0 is compared with REFERENCE. Prints
+"rendered ..." on success.
 """
 import os
 import sys
@@ -16,13 +19,40 @@ import sys
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 from qgis.core import (QgsApplication, QgsMapRendererParallelJob, QgsMapSettings,  # noqa: E402
-                       QgsRasterLayer)
+                       QgsRasterLayer, QgsSingleBandGrayRenderer)
 from qgis.PyQt.QtCore import QSize  # noqa: E402
 from qgis.PyQt.QtGui import QColor  # noqa: E402
 
 
+def compare_rendered_gray(image, reference_path):
+    """Rendered gray levels against band 1 of REFERENCE where it is not 0.
+    Returns (compared, differing, largest difference)."""
+    from osgeo import gdal
+    ref_ds = gdal.Open(reference_path)
+    ref = ref_ds.GetRasterBand(1).ReadAsArray()
+    compared = differ = largest = 0
+    for y in range(image.height()):
+        for x in range(image.width()):
+            v = int(ref[y, x])
+            if v == 0:
+                continue
+            c = image.pixelColor(x, y)
+            if c.alpha() != 255 or not (c.red() == c.green() == c.blue()):
+                differ += 1  # not drawn, or not gray: background shows through
+                largest = max(largest, 255)
+                continue
+            compared += 1
+            d = abs(c.red() - v)
+            if d:
+                differ += 1
+                largest = max(largest, d)
+    return compared, differ, largest
+
+
 def main(argv):
-    if len(argv) not in (3, 4):
+    gray = "--gray" in argv
+    argv = [a for a in argv if a != "--gray"]
+    if len(argv) not in (3, 4) or (gray and len(argv) != 4):
         print(__doc__, file=sys.stderr)
         return 2
     vrt, png = argv[1], argv[2]
@@ -35,6 +65,9 @@ def main(argv):
             print(f"{vrt}: QGIS cannot open it: {layer.error().summary()}", file=sys.stderr)
             return 1
         w, h = layer.width(), layer.height()
+        if gray:
+            # No contrast enhancement: gray level = band value (Byte).
+            layer.setRenderer(QgsSingleBandGrayRenderer(layer.dataProvider(), 1))
         settings = QgsMapSettings()
         settings.setLayers([layer])
         settings.setDestinationCrs(layer.crs())
@@ -59,6 +92,13 @@ def main(argv):
             print(f"{png}: the rendering is blank ({painted} of {total} samples painted)",
                   file=sys.stderr)
             return 1
+        if gray:
+            compared, differ, largest = compare_rendered_gray(image, argv[3])
+            if differ or compared < (w * h) // 10:
+                print(f"{png}: {differ} rendered pixels differ from {argv[3]} (largest "
+                      f"{largest} gray levels) of {compared} compared", file=sys.stderr)
+                return 1
+            print(f"rendered gray levels equal {argv[3]} at {compared} pixels")
         if len(argv) == 4:
             from osgeo import gdal
             ref_ds = gdal.Open(argv[3])  # kept alive while its band is read

@@ -54,12 +54,9 @@ RefineJobResult run_refine_job(const RefineJobOptions& o) {
   if (o.plot_path) detail::require_writable_report(*o.plot_path, o.overwrite);
 
   const RfmModel source = o.source ? *o.source : read_model(o.source_path);
-  // The refinement works on the plain RFM's output; a lens distortion or a
-  // correction grid lies between it and the image (image_correction.hpp).
-  if (source.distortion || source.correction_grid)
-    throw Error(ErrorKind::Unsupported, source.source_path,
-                "refining a model with a lens distortion or a correction grid is not supported; "
-                "fit it again from its rigorous model");
+  // A model with an image correction (lens distortion, grid, affine) is
+  // refined on top of it: refine_rpc composes the new affine correction
+  // with the model's (rpc_refinement.hpp).
   GcpSource gcps = o.gcps;
   if (!gcps.read.image_box) gcps.read.image_box = source.image_domain();
   RefineJobResult r;
