@@ -374,6 +374,32 @@ double ortho_vs_rigorous(const std::string& ortho, const SensorModel& cam, doubl
   return worst;
 }
 
+// Pixels (any band) whose values differ between two rasters of one size.
+std::size_t different_values(const std::string& a, const std::string& b) {
+  GDALDatasetH da = GDALOpen(a.c_str(), GA_ReadOnly), db = GDALOpen(b.c_str(), GA_ReadOnly);
+  EXPECT_TRUE(da && db);
+  if (!da || !db) return ~std::size_t{0};
+  const int w = GDALGetRasterXSize(da), h = GDALGetRasterYSize(da), n = GDALGetRasterCount(da);
+  EXPECT_EQ(w, GDALGetRasterXSize(db));
+  EXPECT_EQ(h, GDALGetRasterYSize(db));
+  EXPECT_EQ(n, GDALGetRasterCount(db));
+  std::size_t differ = 0;
+  std::vector<double> va(static_cast<std::size_t>(w) * h), vb(va.size());
+  for (int band = 1; band <= n && w == GDALGetRasterXSize(db) && h == GDALGetRasterYSize(db);
+       ++band) {
+    EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(da, band), GF_Read, 0, 0, w, h, va.data(), w, h,
+                           GDT_Float64, 0, 0),
+              CE_None);
+    EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(db, band), GF_Read, 0, 0, w, h, vb.data(), w, h,
+                           GDT_Float64, 0, 0),
+              CE_None);
+    for (std::size_t k = 0; k < va.size(); ++k) differ += va[k] != vb[k] ? 1 : 0;
+  }
+  GDALClose(da);
+  GDALClose(db);
+  return differ;
+}
+
 TEST(ImageCorrectionFit, OpenSfmOrthoEqualsTheRigorousOrtho) {
   GDALAllRegister();
   const auto cams = read_sensor_models(kOdm);
@@ -530,14 +556,9 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
   const std::string ortho = test::kCli + " ortho '" + image + "' --model '" + model +
                             "' --height " + h + " -r bilinear -q ";
   ASSERT_EQ(test::run_command(ortho + "'" + dir.file("o.tif") + "'", &out), 0) << out;
-  // XSCALE/YSCALE = 1: GDAL's warper estimates the scale per block of a
-  // warped VRT and widens the bilinear kernel where the lens compresses the
-  // image (corners), which smooths the values there; the GeoTIFF's one chunk
-  // averages to scale 1. Fixed, both sample the same positions.
-  ASSERT_EQ(test::run_command(
-                ortho + "-wo XSCALE=1 -wo YSCALE=1 -of VRT '" + dir.file("o.vrt") + "'", &out),
-            0)
-      << out;
+  // The defaults: the VRT's blocks sample with the whole output's kernel
+  // scale (warp_kernel_scale.hpp), as the GeoTIFF's one chunk.
+  ASSERT_EQ(test::run_command(ortho + "-of VRT '" + dir.file("o.vrt") + "'", &out), 0) << out;
   const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
   ASSERT_EQ(test::run_command(env + "gdalinfo -checksum '" + dir.file("o.vrt") + "'", &out), 0)
       << out;
@@ -552,6 +573,8 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
                               &out),
             0)
       << out;
+  // The translated VRT is the GeoTIFF ortho, value for value.
+  EXPECT_EQ(different_values(dir.file("o.tif"), dir.file("t.tif")), 0u);
   // The translated VRT and the GeoTIFF ortho: the same source positions.
   std::size_t n1 = 0, n2 = 0;
   const double h_m = std::atof(h);
@@ -625,6 +648,49 @@ TEST(ImageCorrectionCli, QgisRendersTheCorrectedVrt) {
       << out;
   std::printf("%s", out.c_str());
   EXPECT_NE(out.find("rendered gray levels equal"), std::string::npos) << out;
+}
+
+// Coarser than the image (the warper widens the kernel): the warped VRT's
+// blocks used to measure their own scale, which the lens changes from block
+// to block (24% of the pixels of this ortho differed from the GeoTIFF's, by
+// up to 3 DN); with the whole output's scale they equal the GeoTIFF, and the
+// kernel is still widened (XSCALE < 1 in the VRT).
+TEST(ImageCorrectionCli, CoarseVrtEqualsTheGeoTiff) {
+  GDALAllRegister();
+  test::TempDir dir;
+  const auto cams = read_sensor_models(kOdm);
+  const HeightRange range = odm_heights(cams);
+  SensorFitOptions o;
+  o.model_path = kOdm;
+  o.height_range = range;
+  o.outputs = {dir.file("{name}.json")};
+  run_sensor_fit(o);
+  const std::string model = dir.file(cams[0].name + ".json");
+  const std::string image = dir.file("texture.tif");
+  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
+  char h[64];
+  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
+  std::string out;
+  for (const char* r : {"bilinear", "cubic"}) {
+    const std::string ortho = test::kCli + " ortho '" + image + "' --model '" + model +
+                              "' --height " + h + " -tr 0.0000063 0.0000063 -r " + r +
+                              " -q --overwrite ";
+    ASSERT_EQ(test::run_command(ortho + "'" + dir.file("o.tif") + "'", &out), 0) << out;
+    ASSERT_EQ(test::run_command(ortho + "-of VRT '" + dir.file("o.vrt") + "'", &out), 0) << out;
+    ASSERT_EQ(test::run_command(
+                  env + "gdal_translate -q '" + dir.file("o.vrt") + "' '" + dir.file("t.tif") + "'",
+                  &out),
+              0)
+        << out;
+    EXPECT_EQ(different_values(dir.file("o.tif"), dir.file("t.tif")), 0u) << r;
+    const std::string vrt = test::read_all(dir.file("o.vrt"));
+    const std::size_t at = vrt.find("name=\"XSCALE\">");
+    ASSERT_NE(at, std::string::npos) << vrt;
+    const double xscale = std::atof(vrt.c_str() + at + 14);
+    EXPECT_GT(xscale, 0.3) << r;
+    EXPECT_LT(xscale, 0.8) << r;
+  }
 }
 
 }  // namespace

@@ -10,7 +10,9 @@ the rendering is blank, or, given REFERENCE (the same ortho as a GeoTIFF),
 when the pixel values QGIS reads differ from it. With --gray (a Byte band 1)
 the layer is drawn with QGIS's single-band gray renderer without contrast
 enhancement, so a rendered pixel's gray level is the band value, and every
-rendered pixel where REFERENCE is not 0 is compared with REFERENCE. Prints
+rendered pixel where REFERENCE is not 0 is compared with REFERENCE (the
+VRT's pixels must be square, as QGIS draws them, for a one-for-one
+rendering). Prints
 "rendered ..." on success.
 """
 import os
@@ -27,26 +29,27 @@ from qgis.PyQt.QtGui import QColor  # noqa: E402
 def compare_rendered_gray(image, reference_path):
     """Rendered gray levels against band 1 of REFERENCE where it is not 0.
     Returns (compared, differing, largest difference)."""
+    import numpy as np
     from osgeo import gdal
+    from qgis.PyQt.QtGui import QImage
     ref_ds = gdal.Open(reference_path)
-    ref = ref_ds.GetRasterBand(1).ReadAsArray()
-    compared = differ = largest = 0
-    for y in range(image.height()):
-        for x in range(image.width()):
-            v = int(ref[y, x])
-            if v == 0:
-                continue
-            c = image.pixelColor(x, y)
-            if c.alpha() != 255 or not (c.red() == c.green() == c.blue()):
-                differ += 1  # not drawn, or not gray: background shows through
-                largest = max(largest, 255)
-                continue
-            compared += 1
-            d = abs(c.red() - v)
-            if d:
-                differ += 1
-                largest = max(largest, d)
-    return compared, differ, largest
+    ref = ref_ds.GetRasterBand(1).ReadAsArray().astype(np.int32)
+    argb = image.convertToFormat(QImage.Format_ARGB32)
+    w, h = argb.width(), argb.height()
+    bits = argb.constBits()
+    bits.setsize(argb.sizeInBytes())
+    # Format_ARGB32 is 0xAARRGGBB per pixel: B, G, R, A in memory (little endian).
+    px = np.frombuffer(bits, np.uint8).reshape(h, argb.bytesPerLine())[:, :4 * w]
+    px = px.reshape(h, w, 4).astype(np.int32)
+    b, g, r, a = px[..., 0], px[..., 1], px[..., 2], px[..., 3]
+    valid = ref[:h, :w] != 0
+    # Not drawn (transparent) or not gray: the background shows through.
+    undrawn = valid & ((a != 255) | (r != g) | (g != b))
+    drawn = valid & ~undrawn
+    diff = np.abs(r - ref[:h, :w])
+    differ = int(undrawn.sum() + (drawn & (diff != 0)).sum())
+    largest = 255 if undrawn.any() else int(diff[drawn].max(initial=0))
+    return int(drawn.sum()), differ, largest
 
 
 def main(argv):
@@ -93,6 +96,13 @@ def main(argv):
                   file=sys.stderr)
             return 1
         if gray:
+            # QgsMapSettings draws square pixels: only then is the rendering
+            # the layer's pixels one for one.
+            px, py = layer.rasterUnitsPerPixelX(), layer.rasterUnitsPerPixelY()
+            if abs(px - py) > 1e-9 * max(px, py):
+                print(f"{vrt}: pixels are not square ({px} x {py}); --gray compares a rendering "
+                      "one for one only with square pixels", file=sys.stderr)
+                return 1
             compared, differ, largest = compare_rendered_gray(image, argv[3])
             if differ or compared < (w * h) // 10:
                 print(f"{png}: {differ} rendered pixels differ from {argv[3]} (largest "

@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "gdal/gdal_rpc_warp.hpp"
+#include "gdal/warp_kernel_scale.hpp"
 #include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
@@ -682,6 +683,8 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
                 "GDAL cannot create the warped VRT: " + last_gdal_error());
   describe_output(vrt, src, grid, nodata, opt.copy_metadata);
   warp.options()->hDstDS = vrt;
+  // The VRT's blocks sample with the whole output's kernel, as the GeoTIFF.
+  gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
   const CPLErr err = GDALInitializeWarpedVRT(vrt, warp.options());
   // The warped VRT owns the transformer from here on.
   warp.transformer_taken();
@@ -764,6 +767,7 @@ void keep_permissions(const std::string& target, const std::string& temporary) {
 void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoResult& grid,
                WarpSetup& warp) {
   warp.options()->hDstDS = detail::handle_of(dst);
+  gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
   CPLErr err = CE_Failure;
   CPLErrorReset();  // a failure from here on is this output's
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {

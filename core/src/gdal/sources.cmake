@@ -5,12 +5,14 @@ set(RFM_GDAL_SOURCES
   src/gdal/ortho_report.cpp
   src/gdal/orthorectify.cpp
   src/gdal/transformer_xml_values.cpp
+  src/gdal/warp_kernel_scale.cpp
   src/gdal/warp_settings.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_GDAL_PRIVATE_HEADERS
   src/gdal/gdal_rpc_warp.hpp
   src/gdal/transformer_xml_values.hpp
+  src/gdal/warp_kernel_scale.hpp
   src/gdal/warp_settings.hpp
 )
 # The public API of gdal: installed.
