@@ -142,6 +142,24 @@ TEST(CorrectionGrid, ReproducesALinearFieldAndInverts) {
     }
   std::printf("distortion + grid + affine: inverse within %.1e px\n", worst);
   EXPECT_LT(worst, 1e-9);
+  // The prepared kernel of RfmTransformer gives the same, and refuses the
+  // same points beyond the fold.
+  const ImageCorrectionKernel kernel(m);
+  ASSERT_TRUE(kernel.active());
+  double kernel_worst = 0.0;
+  for (int i = -5; i <= 25; ++i)
+    for (int j = -5; j <= 25; ++j) {
+      const double row = 912.0 * i / 20.0, col = 1368.0 * j / 20.0;
+      double r = 0, c = 0, kr = 0, kc = 0;
+      const bool ok = image_from_rfm_pixel(m, row, col, r, c);
+      ASSERT_EQ(kernel.image_from_rfm(row, col, kr, kc), ok) << row << " " << col;
+      if (ok) kernel_worst = std::max(kernel_worst, std::hypot(kr - r, kc - c));
+    }
+  EXPECT_LT(kernel_worst, 1e-9);
+  double fr = 0, fc = 0;
+  EXPECT_FALSE(kernel.image_from_rfm(m.distortion->principal_row,
+                                     m.distortion->principal_col + 3.0 * m.distortion->scale_col,
+                                     fr, fc));
 }
 
 RfmModel corrected_sample_model() {

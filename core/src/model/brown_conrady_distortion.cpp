@@ -60,6 +60,23 @@ void BrownConradyDistortion::distort(double row, double col, double& drow, doubl
   drow = principal_row + scale_row * n.yd;
 }
 
+double BrownConradyDistortion::fold_radius2() const {
+  // radial_unfolded(u) holds exactly for u below the first positive root of
+  // its derivative: bracket it, then bisect to the last double.
+  double hi = 1.0;
+  while (radial_unfolded(*this, hi)) {
+    hi *= 2.0;
+    if (hi > 1e300) return INFINITY;
+  }
+  double lo = 0.0;
+  for (int i = 0; i < 2000 && lo < hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (radial_unfolded(*this, mid) ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 bool distortion_unfolded(const BrownConradyDistortion& d, double row, double col) {
   double drow = 0.0, dcol = 0.0;
   return distort_unfolded(d, row, col, drow, dcol);

@@ -37,9 +37,15 @@ void CorrectionGrid::axis_weights(double s, int n, int index[4], double weight[4
 }
 
 void CorrectionGrid::displacement(double row, double col, double& drow, double& dcol) const {
+  displacement_at_lattice((row - row_origin) / row_spacing, (col - col_origin) / col_spacing, drow,
+                          dcol);
+}
+
+void CorrectionGrid::displacement_at_lattice(double s_row, double s_col, double& drow,
+                                             double& dcol) const {
   double rw[4], cw[4];
-  const int i = cell_weights((row - row_origin) / row_spacing, rows, rw);
-  const int j = cell_weights((col - col_origin) / col_spacing, cols, cw);
+  const int i = cell_weights(s_row, rows, rw);
+  const int j = cell_weights(s_col, cols, cw);
   const double* pr = d_row.data();
   const double* pc = d_col.data();
   if (i >= 1 && i + 2 < rows && j >= 1 && j + 2 < cols) {

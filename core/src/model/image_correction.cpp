@@ -34,6 +34,55 @@ bool image_from_rfm_pixel(const RfmModel& m, double rfm_row, double rfm_col, dou
   return std::isfinite(row) && std::isfinite(col);
 }
 
+ImageCorrectionKernel::ImageCorrectionKernel(const RfmModel& m) : active_(has_image_correction(m)) {
+  if (m.distortion) {
+    distortion_ = &*m.distortion;
+    inv_scale_col_ = 1.0 / distortion_->scale_col;
+    inv_scale_row_ = 1.0 / distortion_->scale_row;
+    fold_r2_ = distortion_->fold_radius2();
+  }
+  if (m.correction_grid) {
+    grid_ = &*m.correction_grid;
+    inv_row_spacing_ = 1.0 / grid_->row_spacing;
+    inv_col_spacing_ = 1.0 / grid_->col_spacing;
+  }
+  if (m.affine_correction) affine_ = &*m.affine_correction;
+}
+
+bool ImageCorrectionKernel::image_from_rfm(double rfm_row, double rfm_col, double& row,
+                                           double& col) const {
+  double r = rfm_row, c = rfm_col;
+  if (distortion_) {
+    // distort_unfolded: the Brown-Conrady formula, a positive Jacobian and
+    // the radius inside the fold.
+    const BrownConradyDistortion& d = *distortion_;
+    const double x = (c - d.principal_col) * inv_scale_col_;
+    const double y = (r - d.principal_row) * inv_scale_row_;
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+    const double dradial = d.k1 + r2 * (2.0 * d.k2 + 3.0 * d.k3 * r2);
+    const double xd = x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x);
+    const double yd = y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y;
+    const double jxx = radial + 2.0 * x * x * dradial + 2.0 * d.p1 * y + 6.0 * d.p2 * x;
+    const double jxy = 2.0 * x * y * dradial + 2.0 * d.p1 * x + 2.0 * d.p2 * y;
+    const double jyy = radial + 2.0 * y * y * dradial + 6.0 * d.p1 * y + 2.0 * d.p2 * x;
+    if (!(jxx * jyy - jxy * jxy > 0.0) || !(r2 < fold_r2_)) return false;
+    c = d.principal_col + d.scale_col * xd;
+    r = d.principal_row + d.scale_row * yd;
+  }
+  if (grid_) {
+    double dr = 0.0, dc = 0.0;
+    grid_->displacement_at_lattice((r - grid_->row_origin) * inv_row_spacing_,
+                                   (c - grid_->col_origin) * inv_col_spacing_, dr, dc);
+    r += dr;
+    c += dc;
+  }
+  if (affine_ && !affine_->to_image(r, c, r, c)) return false;
+  row = r;
+  col = c;
+  return std::isfinite(row) && std::isfinite(col);
+}
+
 bool rfm_from_image_pixel(const RfmModel& m, double row, double col, double& rfm_row,
                           double& rfm_col) {
   double r = row, c = col;

@@ -147,6 +147,7 @@ RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
                 ErrorLocation().with_option("RfmTransformerOptions.heights.constant"),
                 "the constant height must be finite");
   model_ = std::make_shared<const RfmModel>(std::move(model));
+  correction_ = ImageCorrectionKernel(*model_);
   set_up_ground_crs();
   inverse_ = std::make_shared<const ImageToGround>(eval(), options_.inverse);
   if (!options_.heights.dem_path.empty()) {
@@ -157,7 +158,10 @@ RfmTransformer::RfmTransformer(RfmModel model, RfmTransformerOptions options)
 }
 
 RfmTransformer::RfmTransformer(const RfmTransformer& from, double ratio_x, double ratio_y)
-    : model_(from.model_), options_(from.options_), inverse_(from.inverse_) {
+    : model_(from.model_),
+      correction_(from.correction_),
+      options_(from.options_),
+      inverse_(from.inverse_) {
   options_.ratio_x *= ratio_x;
   options_.ratio_y *= ratio_y;
   set_up_ground_crs();
@@ -197,10 +201,9 @@ bool RfmTransformer::to_rfm_pixel(double pixel, double line, double& col, double
 }
 
 bool RfmTransformer::from_rfm_pixel(double col, double row, double& pixel, double& line) const {
-  if (has_image_correction(*model_)) {
+  if (correction_.active()) {
     double r = 0, c = 0;
-    if (!image_from_rfm_pixel(*model_, row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r,
-                              c))
+    if (!correction_.image_from_rfm(row - kRpcToGdalPixelShift, col - kRpcToGdalPixelShift, r, c))
       return false;
     row = r + kRpcToGdalPixelShift;
     col = c + kRpcToGdalPixelShift;

@@ -30,6 +30,11 @@ struct BrownConradyDistortion {
   /// point; false where it does not converge (a distortion folding over).
   bool undistort(double drow, double dcol, double& row, double& col) const;
 
+  /// The squared normalized radius x^2 + y^2 up to which the radial part
+  /// r (1 + k1 r^2 + k2 r^4 + k3 r^6) still grows (beyond it the distortion
+  /// folds over); infinity when it grows everywhere.
+  double fold_radius2() const;
+
   /// Throws rfm::Error (invalid content at `where`, key "distortion...")
   /// unless every value is finite and the scales are positive.
   void validate(const ErrorLocation& where) const;

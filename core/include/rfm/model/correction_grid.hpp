@@ -29,6 +29,9 @@ struct CorrectionGrid {
 
   /// The displacement (pixels) at (row, col).
   void displacement(double row, double col, double& drow, double& dcol) const;
+  /// The same at lattice position s_row = (row - row_origin) / row_spacing,
+  /// s_col likewise (a caller with many points keeps the reciprocals).
+  void displacement_at_lattice(double s_row, double s_col, double& drow, double& dcol) const;
 
   /// A bound on the sum of the absolute partial derivatives of either
   /// component: below 1 the inverse of q -> q + d(q) is a contraction.

@@ -42,6 +42,27 @@ RfmModel without_image_correction(RfmModel model);
 bool image_from_rfm_pixel(const RfmModel& model, double rfm_row, double rfm_col, double& row,
                           double& col);
 
+/// image_from_rfm_pixel prepared for many points of one model: the
+/// reciprocal scales and spacings and the distortion's fold radius computed
+/// once (the results agree with image_from_rfm_pixel to rounding). Keeps a
+/// pointer to the model's grid: the model must outlive it.
+class ImageCorrectionKernel {
+ public:
+  ImageCorrectionKernel() = default;
+  explicit ImageCorrectionKernel(const RfmModel& model);
+  /// Whether the model has any part of C.
+  bool active() const { return active_; }
+  bool image_from_rfm(double rfm_row, double rfm_col, double& row, double& col) const;
+
+ private:
+  bool active_ = false;
+  const BrownConradyDistortion* distortion_ = nullptr;
+  double inv_scale_col_ = 1.0, inv_scale_row_ = 1.0, fold_r2_ = 0.0;
+  const CorrectionGrid* grid_ = nullptr;
+  double inv_row_spacing_ = 1.0, inv_col_spacing_ = 1.0;
+  const AffineCorrection* affine_ = nullptr;
+};
+
 /// Image (row, col) -> RFM output (row, col): the inverse of C, the grid by
 /// fixed-point iteration and the distortion by Newton's method, each to
 /// 1e-10 px. False where it does not converge.

@@ -32,6 +32,7 @@
 #include <optional>
 #include <string>
 
+#include "rfm/model/image_correction.hpp"
 #include "rfm/model/image_to_ground.hpp"
 #include "rfm/model/points.hpp"
 #include "rfm/model/rfm_model.hpp"
@@ -112,6 +113,7 @@ class RfmTransformer {
   const RfmModel& eval() const { return ground_ ? eval_ : *model_; }
 
   std::shared_ptr<const RfmModel> model_;
+  ImageCorrectionKernel correction_;  ///< C of *model_, for ground -> image
   // With a ground CRS: PROJ objects of this instance, and the model with its
   // x offset taken out (x' = (x - x_off) / x_div) so that the longitude
   // wrap of the evaluators never applies to eastings.
