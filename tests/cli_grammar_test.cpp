@@ -264,7 +264,7 @@ TEST(CliGrammar, EveryUsageErrorExitsTwo) {
       {"fit --gcps g.csv --model m.json" + o, "--model does not go with --gcps"},
       {"fit --model m.json --folds 3" + o, "--folds goes with --gcps"},
       {"refine " + kDgRpb + " --gcps g.csv --correction x" + o,
-       "--correction: expected auto, shift, shift-drift or affine, found 'x'"},
+       "--correction: expected auto, shift, shift-drift, affine, radial or radial-k2, found 'x'"},
       {"convert " + kDgRpb + " --attach " + image + " --as tiff",
        "--as: expected rpb, rpctxt or aux, found 'tiff'"},
       {"convert " + kDgRpb + " " + dir.file("a.RPB") + " --overwrite=yes", "takes no value"},

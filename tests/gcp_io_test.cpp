@@ -302,7 +302,9 @@ TEST(GcpCommands, BadGcpFilesExitWithTheMessage) {
                        " --correction rotation -o " + d.file("o.RPB")),
                    &out);
   EXPECT_EQ(rc, 2) << out;
-  EXPECT_NE(out.find("expected auto, shift, shift-drift or affine, found 'rotation'"), std::string::npos)
+  EXPECT_NE(
+      out.find("expected auto, shift, shift-drift, affine, radial or radial-k2, found 'rotation'"),
+      std::string::npos)
       << out;
 }
 

@@ -686,8 +686,11 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
                 "GDAL cannot create the warped VRT: " + last_gdal_error());
   describe_output(vrt, src, grid, nodata, opt.copy_metadata);
   warp.options()->hDstDS = vrt;
-  // The VRT's blocks sample with the whole output's kernel, as the GeoTIFF.
-  gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
+  // Through the plugin's transformer, the VRT's blocks sample with the whole
+  // output's kernel, as the GeoTIFF; with GDAL's own RPC transformer the VRT
+  // stays what gdalwarp -of VRT writes.
+  if (!grid.vrt_plugin_reason.empty())
+    gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
   const CPLErr err = GDALInitializeWarpedVRT(vrt, warp.options());
   // The warped VRT owns the transformer from here on.
   warp.transformer_taken();
@@ -770,7 +773,6 @@ void keep_permissions(const std::string& target, const std::string& temporary) {
 void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoResult& grid,
                WarpSetup& warp) {
   warp.options()->hDstDS = detail::handle_of(dst);
-  gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
   CPLErr err = CE_Failure;
   CPLErrorReset();  // a failure from here on is this output's
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
