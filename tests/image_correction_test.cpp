@@ -142,6 +142,24 @@ TEST(CorrectionGrid, ReproducesALinearFieldAndInverts) {
     }
   std::printf("distortion + grid + affine: inverse within %.1e px\n", worst);
   EXPECT_LT(worst, 1e-9);
+  // The prepared kernel of RfmTransformer gives the same, and refuses the
+  // same points beyond the fold.
+  const ImageCorrectionKernel kernel(m);
+  ASSERT_TRUE(kernel.active());
+  double kernel_worst = 0.0;
+  for (int i = -5; i <= 25; ++i)
+    for (int j = -5; j <= 25; ++j) {
+      const double row = 912.0 * i / 20.0, col = 1368.0 * j / 20.0;
+      double r = 0, c = 0, kr = 0, kc = 0;
+      const bool ok = image_from_rfm_pixel(m, row, col, r, c);
+      ASSERT_EQ(kernel.image_from_rfm(row, col, kr, kc), ok) << row << " " << col;
+      if (ok) kernel_worst = std::max(kernel_worst, std::hypot(kr - r, kc - c));
+    }
+  EXPECT_LT(kernel_worst, 1e-9);
+  double fr = 0, fc = 0;
+  EXPECT_FALSE(kernel.image_from_rfm(m.distortion->principal_row,
+                                     m.distortion->principal_col + 3.0 * m.distortion->scale_col,
+                                     fr, fc));
 }
 
 RfmModel corrected_sample_model() {
@@ -374,6 +392,32 @@ double ortho_vs_rigorous(const std::string& ortho, const SensorModel& cam, doubl
   return worst;
 }
 
+// Pixels (any band) whose values differ between two rasters of one size.
+std::size_t different_values(const std::string& a, const std::string& b) {
+  GDALDatasetH da = GDALOpen(a.c_str(), GA_ReadOnly), db = GDALOpen(b.c_str(), GA_ReadOnly);
+  EXPECT_TRUE(da && db);
+  if (!da || !db) return ~std::size_t{0};
+  const int w = GDALGetRasterXSize(da), h = GDALGetRasterYSize(da), n = GDALGetRasterCount(da);
+  EXPECT_EQ(w, GDALGetRasterXSize(db));
+  EXPECT_EQ(h, GDALGetRasterYSize(db));
+  EXPECT_EQ(n, GDALGetRasterCount(db));
+  std::size_t differ = 0;
+  std::vector<double> va(static_cast<std::size_t>(w) * h), vb(va.size());
+  for (int band = 1; band <= n && w == GDALGetRasterXSize(db) && h == GDALGetRasterYSize(db);
+       ++band) {
+    EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(da, band), GF_Read, 0, 0, w, h, va.data(), w, h,
+                           GDT_Float64, 0, 0),
+              CE_None);
+    EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(db, band), GF_Read, 0, 0, w, h, vb.data(), w, h,
+                           GDT_Float64, 0, 0),
+              CE_None);
+    for (std::size_t k = 0; k < va.size(); ++k) differ += va[k] != vb[k] ? 1 : 0;
+  }
+  GDALClose(da);
+  GDALClose(db);
+  return differ;
+}
+
 TEST(ImageCorrectionFit, OpenSfmOrthoEqualsTheRigorousOrtho) {
   GDALAllRegister();
   const auto cams = read_sensor_models(kOdm);
@@ -530,14 +574,9 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
   const std::string ortho = test::kCli + " ortho '" + image + "' --model '" + model +
                             "' --height " + h + " -r bilinear -q ";
   ASSERT_EQ(test::run_command(ortho + "'" + dir.file("o.tif") + "'", &out), 0) << out;
-  // XSCALE/YSCALE = 1: GDAL's warper estimates the scale per block of a
-  // warped VRT and widens the bilinear kernel where the lens compresses the
-  // image (corners), which smooths the values there; the GeoTIFF's one chunk
-  // averages to scale 1. Fixed, both sample the same positions.
-  ASSERT_EQ(test::run_command(
-                ortho + "-wo XSCALE=1 -wo YSCALE=1 -of VRT '" + dir.file("o.vrt") + "'", &out),
-            0)
-      << out;
+  // The defaults: the VRT's blocks sample with the whole output's kernel
+  // scale (warp_kernel_scale.hpp), as the GeoTIFF's one chunk.
+  ASSERT_EQ(test::run_command(ortho + "-of VRT '" + dir.file("o.vrt") + "'", &out), 0) << out;
   const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
   ASSERT_EQ(test::run_command(env + "gdalinfo -checksum '" + dir.file("o.vrt") + "'", &out), 0)
       << out;
@@ -552,6 +591,8 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
                               &out),
             0)
       << out;
+  // The translated VRT is the GeoTIFF ortho, value for value.
+  EXPECT_EQ(different_values(dir.file("o.tif"), dir.file("t.tif")), 0u);
   // The translated VRT and the GeoTIFF ortho: the same source positions.
   std::size_t n1 = 0, n2 = 0;
   const double h_m = std::atof(h);
@@ -562,6 +603,112 @@ TEST(ImageCorrectionCli, FitOrthoVrtAndInfo) {
   EXPECT_GT(n2, 100000u);
   EXPECT_LT(a, 0.02);  // with the default approximation (0.01 px)
   EXPECT_LT(b, 0.02);
+}
+
+// A one-band Byte image with a texture of values 1..247 (0 is left for the
+// ortho's area outside the image).
+void write_texture_image(const std::string& path, int w, int h) {
+  GDALDriverH gtiff = GDALGetDriverByName("GTiff");
+  GDALDatasetH ds = GDALCreate(gtiff, path.c_str(), w, h, 1, GDT_Byte, nullptr);
+  ASSERT_NE(ds, nullptr);
+  std::vector<unsigned char> v(static_cast<std::size_t>(w) * h);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      v[static_cast<std::size_t>(r) * w + c] =
+          static_cast<unsigned char>(124.0 + 123.0 * std::sin(c / 17.0) * std::cos(r / 11.0));
+  ASSERT_EQ(
+      GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Byte, 0, 0),
+      CE_None);
+  GDALClose(ds);
+}
+
+// QGIS (headless) renders the warped VRT of a lens-corrected model through
+// the plugin: with the gray renderer and no contrast stretch each rendered
+// pixel's gray level is the value QGIS read, compared with gdal_translate of
+// the same VRT (GDAL's own read of it) at every pixel of the image.
+TEST(ImageCorrectionCli, QgisRendersTheCorrectedVrt) {
+  if (test::run_command("QT_QPA_PLATFORM=offscreen /usr/bin/python3 -c 'import qgis.core'") != 0)
+    GTEST_SKIP() << "python3-qgis is not installed (apt-get install python3-qgis); not rendering";
+  GDALAllRegister();
+  test::TempDir dir;
+  const auto cams = read_sensor_models(kOdm);
+  const HeightRange range = odm_heights(cams);
+  SensorFitOptions o;
+  o.model_path = kOdm;
+  o.height_range = range;
+  o.outputs = {dir.file("{name}.json")};
+  run_sensor_fit(o);
+  const std::string model = dir.file(cams[0].name + ".json");
+  ASSERT_TRUE(read_model(model).distortion.has_value());
+  const std::string image = dir.file("texture.tif");
+  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
+  char h[64];
+  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  std::string out;
+  ASSERT_EQ(
+      test::run_command(test::kCli + " ortho '" + image + "' --model '" + model + "' --height " +
+                            h + " -r bilinear -q -of VRT '" + dir.file("o.vrt") + "'",
+                        &out),
+      0)
+      << out;
+  const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
+  ASSERT_EQ(
+      test::run_command(
+          env + "gdal_translate -q '" + dir.file("o.vrt") + "' '" + dir.file("t.tif") + "'", &out),
+      0)
+      << out;
+  ASSERT_EQ(test::run_command(env + "QT_QPA_PLATFORM=offscreen /usr/bin/python3 '" +
+                                  std::string(RFM_SOURCE_DIR) + "/tests/qgis_render.py' --gray '" +
+                                  dir.file("o.vrt") + "' '" + dir.file("o.png") + "' '" +
+                                  dir.file("t.tif") + "'",
+                              &out),
+            0)
+      << out;
+  std::printf("%s", out.c_str());
+  EXPECT_NE(out.find("rendered gray levels equal"), std::string::npos) << out;
+}
+
+// Coarser than the image (the warper widens the kernel): the warped VRT's
+// blocks used to measure their own scale, which the lens changes from block
+// to block (24% of the pixels of this ortho differed from the GeoTIFF's, by
+// up to 3 DN); with the whole output's scale they equal the GeoTIFF, and the
+// kernel is still widened (XSCALE < 1 in the VRT).
+TEST(ImageCorrectionCli, CoarseVrtEqualsTheGeoTiff) {
+  GDALAllRegister();
+  test::TempDir dir;
+  const auto cams = read_sensor_models(kOdm);
+  const HeightRange range = odm_heights(cams);
+  SensorFitOptions o;
+  o.model_path = kOdm;
+  o.height_range = range;
+  o.outputs = {dir.file("{name}.json")};
+  run_sensor_fit(o);
+  const std::string model = dir.file(cams[0].name + ".json");
+  const std::string image = dir.file("texture.tif");
+  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
+  char h[64];
+  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
+  std::string out;
+  for (const char* r : {"bilinear", "cubic"}) {
+    const std::string ortho = test::kCli + " ortho '" + image + "' --model '" + model +
+                              "' --height " + h + " -tr 0.0000063 0.0000063 -r " + r +
+                              " -q --overwrite ";
+    ASSERT_EQ(test::run_command(ortho + "'" + dir.file("o.tif") + "'", &out), 0) << out;
+    ASSERT_EQ(test::run_command(ortho + "-of VRT '" + dir.file("o.vrt") + "'", &out), 0) << out;
+    ASSERT_EQ(test::run_command(
+                  env + "gdal_translate -q '" + dir.file("o.vrt") + "' '" + dir.file("t.tif") + "'",
+                  &out),
+              0)
+        << out;
+    EXPECT_EQ(different_values(dir.file("o.tif"), dir.file("t.tif")), 0u) << r;
+    const std::string vrt = test::read_all(dir.file("o.vrt"));
+    const std::size_t at = vrt.find("name=\"XSCALE\">");
+    ASSERT_NE(at, std::string::npos) << vrt;
+    const double xscale = std::atof(vrt.c_str() + at + 14);
+    EXPECT_GT(xscale, 0.3) << r;
+    EXPECT_LT(xscale, 0.8) << r;
+  }
 }
 
 }  // namespace

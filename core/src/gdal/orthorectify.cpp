@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "gdal/gdal_rpc_warp.hpp"
+#include "gdal/warp_kernel_scale.hpp"
 #include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
@@ -685,6 +686,11 @@ void write_warped_vrt(const OrthoOptions& opt, const SourceImage& src, const Ort
                 "GDAL cannot create the warped VRT: " + last_gdal_error());
   describe_output(vrt, src, grid, nodata, opt.copy_metadata);
   warp.options()->hDstDS = vrt;
+  // Through the plugin's transformer, the VRT's blocks sample with the whole
+  // output's kernel, as the GeoTIFF; with GDAL's own RPC transformer the VRT
+  // stays what gdalwarp -of VRT writes.
+  if (!grid.vrt_plugin_reason.empty())
+    gdal::fix_kernel_scale(warp.options(), grid.width, grid.height);
   const CPLErr err = GDALInitializeWarpedVRT(vrt, warp.options());
   // The warped VRT owns the transformer from here on.
   warp.transformer_taken();
