@@ -18,29 +18,15 @@
 #include "support/cli_runner.hpp"
 #include "support/file_snapshot.hpp"
 #include "support/test_data.hpp"
+#include "support/text_edit.hpp"
 
 namespace {
 
+using rfm::test::line_of;
+using rfm::test::replaced;
+
 using namespace rfm;
 using test::kCli;
-
-// The 1-based line of the first occurrence of `what` in `text`.
-long line_of(const std::string& text, const std::string& what) {
-  const std::size_t at = text.find(what);
-  EXPECT_NE(at, std::string::npos) << what;
-  long line = 1;
-  for (std::size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n';
-  return line;
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  if (at == std::string::npos) {
-    ADD_FAILURE() << "no '" << from << "'";
-    return text;
-  }
-  return text.replace(at, from.size(), to);
-}
 
 TEST(MessageHardening, ANumberThatUnderflowsIsRefusedNamingTheLineAndKey) {
   const std::string frame = test::read_all(test::sample("aerial_frame.json"));

@@ -16,9 +16,12 @@
 #include "rfm/sensors/sensor_model.hpp"
 #include "rfm/util/error.hpp"
 #include "support/error_message.hpp"
+#include "support/text_edit.hpp"
 
 namespace rfm {
 namespace {
+
+using rfm::test::replaced;
 
 using test::message_of;
 
@@ -398,12 +401,6 @@ void expect_error(const std::string& json, const std::string& key, const std::st
   const std::string m = message_of([&] { parse_rigorous_model(json, "bad.json"); });
   EXPECT_NE(m.find("bad.json, key " + key), std::string::npos) << m;
   EXPECT_NE(m.find(what), std::string::npos) << m;
-}
-
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
 }
 
 TEST(RigorousModelJson, ErrorsNameTheFileTheKeyAndWhatWasExpected) {

@@ -20,6 +20,7 @@
 #include "support/error_message.hpp"
 #include "support/gdal_oracle.hpp"
 #include "support/test_data.hpp"
+#include "support/text_edit.hpp"
 
 namespace fs = std::filesystem;
 using rfm::test::shared_data;
@@ -27,14 +28,9 @@ using rfm::test::TempDir;
 
 namespace {
 
-using rfm::test::message_of;
+using rfm::test::replaced;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t p = text.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) text.replace(p, from.size(), to);
-  return text;
-}
+using rfm::test::message_of;
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
