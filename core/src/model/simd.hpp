@@ -33,6 +33,15 @@
 #if RFM_HAVE_X86_DISPATCH
 #include <immintrin.h>
 #endif
+// Intrinsic specializations of the lane helpers below (le, gt, reciprocal,
+// lane_bits). GCC checks their target only once they are inlined into a
+// kernel of that target; clang checks it in the always_inline kernel template
+// itself and refuses, so clang (the fuzz build) uses the generic lane code.
+#if RFM_HAVE_X86_DISPATCH && !defined(__clang__)
+#define RFM_HAVE_TARGET_SPECIALIZATIONS 1
+#else
+#define RFM_HAVE_TARGET_SPECIALIZATIONS 0
+#endif
 
 namespace rfm::simd {
 
@@ -83,7 +92,7 @@ template <int W>
 RFM_INLINE Mask<W> gt(Vec<W> a, Vec<W> b) {
   return a > b;
 }
-#if RFM_HAVE_X86_DISPATCH
+#if RFM_HAVE_TARGET_SPECIALIZATIONS
 template <>
 RFM_TARGET_AVX512 inline Mask<8> le<8>(Vec<8> a, Vec<8> b) {
   return reinterpret_cast<Mask<8>>(_mm512_movm_epi64(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)));
@@ -101,7 +110,7 @@ template <int W>
 RFM_INLINE Vec<W> reciprocal(Vec<W> x) {
   return 1.0 / x;
 }
-#if RFM_HAVE_X86_DISPATCH
+#if RFM_HAVE_TARGET_SPECIALIZATIONS
 template <>
 RFM_TARGET_AVX512 inline Vec<8> reciprocal<8>(Vec<8> x) {
   Vec<8> r = _mm512_maskz_rcp14_pd(0xff, x);
@@ -120,7 +129,7 @@ RFM_INLINE unsigned lane_bits(Mask<W> mask) {
   for (int k = 0; k < W; ++k) bits |= static_cast<unsigned>(mask[k] != 0) << k;
   return bits;
 }
-#if RFM_HAVE_X86_DISPATCH
+#if RFM_HAVE_TARGET_SPECIALIZATIONS
 template <>
 RFM_TARGET_AVX512 inline unsigned lane_bits<8>(Mask<8> mask) {
   return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
