@@ -88,8 +88,9 @@ for variant in refined gcpfit; do
 done
 "$rfm" ortho "$o/ortho_image.tif" "$out/rfm_ortho_refined.tif" --model "$out/ortho_refined.json" \
   --dem "$o/ortho_dem.tif" "${grid[@]}" -r near -overwrite -q
+# The reference maps every pixel exactly (-et 0); the other outputs keep their defaults.
 "$rfm" ortho "$o/ortho_image.tif" "$out/rfm_ortho_truth.tif" --model "$o/ortho_affine.json" \
-  --dem "$o/ortho_dem.tif" "${grid[@]}" -r near -overwrite -q
+  --dem "$o/ortho_dem.tif" "${grid[@]}" -r near -et 0 -overwrite -q
 for name in gdalwarp_refined gdalwarp_gcpfit rfm_ortho_refined rfm_ortho_truth; do
   gdal_translate -q -of PNG "$out/$name.tif" "$out/$name.png"
 done
