@@ -622,6 +622,29 @@ void write_texture_image(const std::string& path, int w, int h) {
   GDALClose(ds);
 }
 
+// The first ODM camera fitted with its lens carried over, a texture image of
+// its size and the middle of its height range (as --height text), in `dir`.
+struct OdmOrthoCase {
+  std::string model, image, height;
+};
+OdmOrthoCase fit_first_odm_camera(const test::TempDir& dir) {
+  const auto cams = read_sensor_models(kOdm);
+  const HeightRange range = odm_heights(cams);
+  SensorFitOptions o;
+  o.model_path = kOdm;
+  o.height_range = range;
+  o.outputs = {dir.file("{name}.json")};
+  run_sensor_fit(o);
+  OdmOrthoCase c;
+  c.model = dir.file(cams[0].name + ".json");
+  c.image = dir.file("texture.tif");
+  write_texture_image(c.image, cams[0].model->width(), cams[0].model->height());
+  char h[64];
+  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  c.height = h;
+  return c;
+}
+
 // QGIS (headless) renders the warped VRT of a lens-corrected model through
 // the plugin: with the gray renderer and no contrast stretch each rendered
 // pixel's gray level is the value QGIS read, compared with gdal_translate of
@@ -631,19 +654,9 @@ TEST(ImageCorrectionCli, QgisRendersTheCorrectedVrt) {
     GTEST_SKIP() << "python3-qgis is not installed (apt-get install python3-qgis); not rendering";
   GDALAllRegister();
   test::TempDir dir;
-  const auto cams = read_sensor_models(kOdm);
-  const HeightRange range = odm_heights(cams);
-  SensorFitOptions o;
-  o.model_path = kOdm;
-  o.height_range = range;
-  o.outputs = {dir.file("{name}.json")};
-  run_sensor_fit(o);
-  const std::string model = dir.file(cams[0].name + ".json");
+  const OdmOrthoCase c = fit_first_odm_camera(dir);
+  const std::string &model = c.model, &image = c.image, &h = c.height;
   ASSERT_TRUE(read_model(model).distortion.has_value());
-  const std::string image = dir.file("texture.tif");
-  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
-  char h[64];
-  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
   std::string out;
   ASSERT_EQ(
       test::run_command(test::kCli + " ortho '" + image + "' --model '" + model + "' --height " +
@@ -676,18 +689,8 @@ TEST(ImageCorrectionCli, QgisRendersTheCorrectedVrt) {
 TEST(ImageCorrectionCli, CoarseVrtEqualsTheGeoTiff) {
   GDALAllRegister();
   test::TempDir dir;
-  const auto cams = read_sensor_models(kOdm);
-  const HeightRange range = odm_heights(cams);
-  SensorFitOptions o;
-  o.model_path = kOdm;
-  o.height_range = range;
-  o.outputs = {dir.file("{name}.json")};
-  run_sensor_fit(o);
-  const std::string model = dir.file(cams[0].name + ".json");
-  const std::string image = dir.file("texture.tif");
-  write_texture_image(image, cams[0].model->width(), cams[0].model->height());
-  char h[64];
-  std::snprintf(h, sizeof h, "%.3f", 0.5 * (range.min + range.max));
+  const OdmOrthoCase c = fit_first_odm_camera(dir);
+  const std::string &model = c.model, &image = c.image, &h = c.height;
   const std::string env = "GDAL_DRIVER_PATH='" + std::string(RFM_PLUGIN_DIR) + "' ";
   std::string out;
   for (const char* r : {"bilinear", "cubic"}) {
