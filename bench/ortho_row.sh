@@ -7,6 +7,8 @@
 #   dem     DEM heights (synthetic 1" DEM), -et 0.01 on both sides
 #   exact   DEM heights, -et 0 on both sides (exact mapping per pixel)
 #   height  a constant height (703 m), -et 0.01 on both sides
+#   bilinear  as dem with -r bilinear on both sides: rfm warps through
+#           GDAL's warp kernel there (its own kernel does nearest only)
 #   floor   rfm ortho with the DEM (-et 0.01) against gdalwarp of the same
 #           image with a plain geotransform (no sensor model): the warp's cost
 #           without any geometry
@@ -34,6 +36,12 @@ case $kind in
     peer="gdalwarp -rpc -to RPC_DEM=$dem -et 0.01 $grid $image $work/g.tif"
     note=$("$helper" error "$image" "$dem" 0.01 256 $te "$n" terrain)
     label="ortho DEM ${n}², -et 0.01";;
+  bilinear)
+    bgrid=$(echo "$grid" | sed 's/-r near/-r bilinear/')
+    ours="$rfm ortho $image $work/r.tif --dem $dem -et 0.01 $bgrid"
+    peer="gdalwarp -rpc -to RPC_DEM=$dem -et 0.01 $bgrid $image $work/g.tif"
+    note="bilinear: GDAL's warp kernel on both sides"
+    label="ortho DEM ${n}², -et 0.01, bilinear";;
   exact)
     ours="$rfm ortho $image $work/r.tif --dem $dem -et 0 $grid"
     peer="gdalwarp -rpc -to RPC_DEM=$dem -et 0 $grid $image $work/g.tif"

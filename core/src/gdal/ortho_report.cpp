@@ -15,6 +15,10 @@ std::string ortho_result_json(const OrthoResult& r, const std::string& output_pa
          ", \"exact_points\": " + std::to_string(r.exact_points) +
          (r.vrt_transformer.empty() ? ""
                                     : ", \"vrt_transformer\": " + json_quoted(r.vrt_transformer)) +
+         (r.warp_kernel.empty() ? "" : ", \"warp_kernel\": " + json_quoted(r.warp_kernel)) +
+         (r.warp_kernel_reason.empty()
+              ? ""
+              : ", \"warp_kernel_reason\": " + json_quoted(r.warp_kernel_reason)) +
          "}";
 }
 

@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "gdal/gdal_rpc_warp.hpp"
+#include "gdal/nearest_warp.hpp"
 #include "gdal/warp_kernel_scale.hpp"
 #include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
@@ -571,6 +572,29 @@ NodataPlan plan_nodata(const OrthoOptions& opt, const SourceImage& src) {
   return p;
 }
 
+// -wo RFM_WARP_KERNEL=GDAL sends a warp that rfm's own nearest-neighbour
+// kernel could do through GDAL's warper (AUTO, the default: rfm's where it
+// can).
+constexpr const char* kWarpKernelOption = "RFM_WARP_KERNEL";
+
+bool gdal_kernel_asked(const OrthoOptions& opt) {
+  bool gdal = false;
+  for (const std::string& kv : opt.warp_options) {
+    char* key = nullptr;
+    const char* value = CPLParseNameValue(kv.c_str(), &key);
+    const detail::CplCharPtr owned_key(key);
+    if (!key || !value || !EQUAL(key, kWarpKernelOption)) continue;
+    if (EQUAL(value, "GDAL"))
+      gdal = true;
+    else if (EQUAL(value, "AUTO"))
+      gdal = false;
+    else
+      throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.warp_options"),
+                  std::string(kWarpKernelOption) + " is GDAL or AUTO, not '" + value + "'");
+  }
+  return gdal;
+}
+
 double* copy_of(const std::vector<double>& v) {
   if (v.empty()) return nullptr;
   auto* out = static_cast<double*>(CPLMalloc(sizeof(double) * v.size()));
@@ -609,6 +633,7 @@ void fill_warp_options(GDALWarpOptions* wo, const OrthoOptions& opt, GDALResampl
     if (!key || !value)
       throw Error(ErrorKind::Usage, ErrorLocation().with_option("OrthoOptions.warp_options"),
                   "expected KEY=VALUE, found '" + kv + "'");
+    if (EQUAL(key, kWarpKernelOption)) continue;  // rfm's, not GDAL's
     wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, key, value);
   }
   wo->pfnProgress = opt.progress ? opt.progress : GDALDummyProgress;
@@ -769,15 +794,31 @@ void keep_permissions(const std::string& target, const std::string& temporary) {
   ::close(fd);
 }
 
-// Warps into `dst` (closed afterwards); rfm::Error when the warp fails.
+// The threads of rfm's kernel with -multi (GDAL's -multi overlaps I/O and
+// warping on two).
+int kernel_threads(bool multi) {
+  return multi ? std::clamp(CPLGetNumCPUs(), 2, 16) : 1;
+}
+
+// Warps into `dst` (closed afterwards) with rfm's nearest-neighbour kernel
+// where it gives GDAL's pixels, else with GDAL's warper; says which in
+// `kernel` and why in `reason`. rfm::Error when the warp fails.
 void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoResult& grid,
-               WarpSetup& warp) {
+               WarpSetup& warp, std::string& kernel, std::string& reason) {
   warp.options()->hDstDS = detail::handle_of(dst);
   CPLErr err = CE_Failure;
   CPLErrorReset();  // a failure from here on is this output's
   if (const detail::WarpOperationPtr op{GDALCreateWarpOperation(warp.options())}) {
-    err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
-                    : GDALChunkAndWarpImage(op.get(), 0, 0, grid.width, grid.height);
+    reason = gdal_kernel_asked(opt) ? std::string("asked for (-wo RFM_WARP_KERNEL=GDAL)")
+                                    : gdal::nearest_warp_limitation(op.get());
+    kernel = reason.empty() ? "rfm-nearest" : "gdal";
+    CPLDebug("RFM", "ortho warp kernel: %s%s%s", kernel.c_str(), reason.empty() ? "" : ", ",
+             reason.c_str());
+    if (reason.empty())
+      err = gdal::nearest_warp(op.get(), grid.width, grid.height, kernel_threads(opt.multi));
+    else
+      err = opt.multi ? GDALChunkAndWarpMulti(op.get(), 0, 0, grid.width, grid.height)
+                      : GDALChunkAndWarpImage(op.get(), 0, 0, grid.width, grid.height);
   }
   const std::string warp_error = last_gdal_error();
   const bool warp_reported_failure = CPLGetLastErrorType() == CE_Failure;
@@ -810,7 +851,7 @@ void warp_into(GDALDatasetUniquePtr dst, const OrthoOptions& opt, const OrthoRes
 // Warps into a temporary file of the output format and renames it into
 // place. A format that can only CreateCopy (COG, PNG, JPEG, ...) is warped
 // into a temporary GeoTIFF first and copied, as gdalwarp does.
-void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const OrthoResult& grid,
+void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, OrthoResult& grid,
                          const NodataPlan& nodata, WarpSetup& warp) {
   GDALDriverH driver = gdal::output_driver(opt.format);
   const bool gtiff = EQUAL(opt.format.c_str(), "GTiff");
@@ -825,7 +866,8 @@ void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const 
   std::error_code ec;
   fs::remove(tmp.path(), ec);
   if (direct) {
-    warp_into(create_output(driver, opt, src, grid, nodata, tmp.path(), co), opt, grid, warp);
+    warp_into(create_output(driver, opt, src, grid, nodata, tmp.path(), co), opt, grid, warp,
+              grid.warp_kernel, grid.warp_kernel_reason);
   } else {
     TemporaryOutput stage(temporary_path(target + ".tif"));
     const TemporaryFileGuard stage_on_signal(stage.path());
@@ -833,7 +875,7 @@ void write_warped_raster(const OrthoOptions& opt, const SourceImage& src, const 
     const char* const tiled[] = {"TILED=YES", "BIGTIFF=IF_SAFER", nullptr};
     warp_into(create_output(GDALGetDriverByName("GTiff"), opt, src, grid, nodata, stage.path(),
                             CPLStringList(CSLDuplicate(const_cast<char**>(tiled)))),
-              opt, grid, warp);
+              opt, grid, warp, grid.warp_kernel, grid.warp_kernel_reason);
     GDALDatasetUniquePtr staged = detail::own_dataset(GDALOpen(stage.path().c_str(), GA_ReadOnly));
     GDALDatasetUniquePtr copy;
     CPLErrorReset();
@@ -863,6 +905,7 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
   GDALAllRegister();
   check_options(opt);
   const GDALResampleAlg alg = resample_alg(opt.resampling);
+  gdal_kernel_asked(opt);  // a bad RFM_WARP_KERNEL fails before any work
   HeightSource heights = opt.heights;
   gdal::apply_transformer_options(opt.transformer_options, heights);
   const SourceImage src(opt.image_path);

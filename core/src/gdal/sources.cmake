@@ -2,6 +2,7 @@
 set(RFM_GDAL_SOURCES
   src/gdal/gdal_rfm_transformer.cpp
   src/gdal/gdal_rpc_warp.cpp
+  src/gdal/nearest_warp.cpp
   src/gdal/ortho_report.cpp
   src/gdal/orthorectify.cpp
   src/gdal/transformer_xml_values.cpp
@@ -11,6 +12,7 @@ set(RFM_GDAL_SOURCES
 # Headers of the library's own use: not installed.
 set(RFM_GDAL_PRIVATE_HEADERS
   src/gdal/gdal_rpc_warp.hpp
+  src/gdal/nearest_warp.hpp
   src/gdal/transformer_xml_values.hpp
   src/gdal/warp_kernel_scale.hpp
   src/gdal/warp_settings.hpp

@@ -109,6 +109,10 @@ struct OrthoResult {
   /// The transformer a warped VRT stores: "RPC" (GDAL's own) or "RFM" (the
   /// plugin's); with "RFM", why GDAL's RPC transformer could not be used.
   std::string vrt_transformer, vrt_plugin_reason;
+  /// The warp of a raster output: "rfm-nearest" (rfm's own kernel, GDAL's
+  /// pixels bit for bit, docs/ortho-kernel.md) or "gdal" (GDAL's warper),
+  /// with why rfm's could not be used; empty for a warped VRT.
+  std::string warp_kernel, warp_kernel_reason;
 };
 
 /// Runs it. Throws rfm::Error naming the file at fault: unreadable image,
