@@ -178,6 +178,7 @@ void warp_rows(ChunkBuffers& b, GDALTransformerFunc func, void* arg, int r0, int
   std::vector<int> ok(x.size());
   std::vector<std::ptrdiff_t> offsets(x.size());
   const RowContext rc{func, arg, &c};
+  const double x_lo = c.sx, y_lo = c.sy, x_hi = c.sx + c.ssx, y_hi = c.sy + c.ssy;
   const std::size_t src_plane = static_cast<std::size_t>(c.ssx) * c.ssy;
   const std::size_t dst_plane = static_cast<std::size_t>(c.dsx) * c.dsy;
   const T* src = reinterpret_cast<const T*>(b.src.data());
@@ -191,9 +192,22 @@ void warp_rows(ChunkBuffers& b, GDALTransformerFunc func, void* arg, int r0, int
       z[static_cast<std::size_t>(i)] = 0.0;
     }
     func(arg, TRUE, w, x.data(), y.data(), z.data(), ok.data());
+    // Most pixels fall well inside the window: their offsets without a
+    // branch (the loop vectorizes); the others (-2) through GDAL's full rule.
+    for (int i = 0; i < w; ++i) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      const double px = x[u] + 1e-10, py = y[u] + 1e-10;
+      const bool in = (ok[u] != 0) & (x[u] >= x_lo) & (y[u] >= y_lo) & (px <= x_hi) & (py <= y_hi);
+      // Truncation is floor here (x >= 0); x + 1e-10 at the far edge
+      // belongs to the last pixel.
+      const int sx = std::min(static_cast<int>(in ? px : x_lo) - c.sx, c.ssx - 1);
+      const int sy = std::min(static_cast<int>(in ? py : y_lo) - c.sy, c.ssy - 1);
+      offsets[u] = in ? sx + static_cast<std::ptrdiff_t>(sy) * c.ssx : -2;
+    }
     for (int i = 0; i < w; ++i)
-      offsets[static_cast<std::size_t>(i)] =
-          source_offset(rc, i, row, x.data(), y.data(), ok.data());
+      if (offsets[static_cast<std::size_t>(i)] == -2)
+        offsets[static_cast<std::size_t>(i)] =
+            source_offset(rc, i, row, x.data(), y.data(), ok.data());
     const std::size_t line = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
     for (int band = 0; band < b.bands; ++band) {
       const T* s = src + band * src_plane;
@@ -342,7 +356,7 @@ CPLErr nearest_warp(GDALWarpOperationH operation, int width, int height, int thr
   for (const WarpChunk36& c : chunks) {
     b.chunk = &c;
     const std::size_t dst_plane = static_cast<std::size_t>(c.dsx) * c.dsy;
-    b.dst.resize(dst_plane * b.bands * word);
+    if (b.dst.size() < dst_plane * b.bands * word) b.dst.resize(dst_plane * b.bands * word);
     for (int band = 0; band < b.bands; ++band) {
       const double v = init_value(o, band);
       GDALCopyWords64(&v, GDT_Float64, 0, b.dst.data() + band * dst_plane * word, wt, word,
@@ -351,7 +365,7 @@ CPLErr nearest_warp(GDALWarpOperationH operation, int width, int height, int thr
     b.valid.assign(static_cast<std::size_t>(b.bands), {});
     if (c.ssx > 0 && c.ssy > 0) {
       const std::size_t src_plane = static_cast<std::size_t>(c.ssx) * c.ssy;
-      b.src.resize(src_plane * b.bands * word);
+      if (b.src.size() < src_plane * b.bands * word) b.src.resize(src_plane * b.bands * word);
       if (GDALDatasetRasterIO(o->hSrcDS, GF_Read, c.sx, c.sy, c.ssx, c.ssy, b.src.data(), c.ssx,
                               c.ssy, wt, b.bands, o->panSrcBands, 0, 0, 0) != CE_None)
         return CE_Failure;
