@@ -38,6 +38,12 @@ foreach(level avx2 baseline)
                        "RFM_SIMD_LEVEL=${level};GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
 endforeach()
 
+# rfm ortho's nearest kernel on its scalar loop too (AVX2 above, where the
+# CPU has it).
+add_test(NAME OrthoKernel_baseline COMMAND rfm_tests --gtest_filter=OrthoKernel.*)
+set_tests_properties(OrthoKernel_baseline PROPERTIES ENVIRONMENT
+                     "RFM_SIMD_LEVEL=baseline;GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
+
 # The installed package works for a program outside the project.
 add_test(NAME InstallPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}

@@ -11,9 +11,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 #include <vector>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 namespace rfm::gdal {
 namespace {
@@ -164,6 +169,77 @@ inline std::ptrdiff_t source_offset(const RowContext& rc, int i, int row, double
   return -1;
 }
 
+// The offsets of pixels 0..n-1 whose coordinates pass every check of GDAL's
+// rule at the first try (-2 for the others): truncation is floor there
+// (x >= 0), and x + 1e-10 at the window's far edge belongs to its last pixel.
+inline void inside_offsets_scalar(const double* x, const double* y, const int* ok, int i0, int n,
+                                  const WarpChunk36& c, std::ptrdiff_t* out) {
+  const double x_lo = c.sx, y_lo = c.sy, x_hi = c.sx + c.ssx, y_hi = c.sy + c.ssy;
+  for (int i = i0; i < n; ++i) {
+    const double px = x[i] + 1e-10, py = y[i] + 1e-10;
+    const bool in = (ok[i] != 0) & (x[i] >= x_lo) & (y[i] >= y_lo) & (px <= x_hi) & (py <= y_hi);
+    const int sx = std::min(static_cast<int>(in ? px : x_lo) - c.sx, c.ssx - 1);
+    const int sy = std::min(static_cast<int>(in ? py : y_lo) - c.sy, c.ssy - 1);
+    out[i] = in ? sx + static_cast<std::ptrdiff_t>(sy) * c.ssx : -2;
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// The same, four pixels at a time: ordered comparisons (false for NaN) as
+// the scalar ones, cvttpd2dq truncating as static_cast<int>.
+__attribute__((target("avx2"))) void inside_offsets_avx2(const double* x, const double* y,
+                                                         const int* ok, int n, const WarpChunk36& c,
+                                                         std::ptrdiff_t* out) {
+  const __m256d x_lo = _mm256_set1_pd(c.sx), y_lo = _mm256_set1_pd(c.sy);
+  const __m256d x_hi = _mm256_set1_pd(static_cast<double>(c.sx) + c.ssx);
+  const __m256d y_hi = _mm256_set1_pd(static_cast<double>(c.sy) + c.ssy);
+  const __m256d eps = _mm256_set1_pd(1e-10);
+  const __m128i x0 = _mm_set1_epi32(c.sx), y0 = _mm_set1_epi32(c.sy);
+  const __m128i x_last = _mm_set1_epi32(c.ssx - 1), y_last = _mm_set1_epi32(c.ssy - 1);
+  const __m256i stride = _mm256_set1_epi64x(c.ssx), other = _mm256_set1_epi64x(-2);
+  const __m256i zero = _mm256_setzero_si256();
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d px = _mm256_loadu_pd(x + i), py = _mm256_loadu_pd(y + i);
+    const __m256d qx = _mm256_add_pd(px, eps), qy = _mm256_add_pd(py, eps);
+    __m256d in =
+        _mm256_and_pd(_mm256_cmp_pd(px, x_lo, _CMP_GE_OQ), _mm256_cmp_pd(py, y_lo, _CMP_GE_OQ));
+    in = _mm256_and_pd(in, _mm256_cmp_pd(qx, x_hi, _CMP_LE_OQ));
+    in = _mm256_and_pd(in, _mm256_cmp_pd(qy, y_hi, _CMP_LE_OQ));
+    const __m256i ok64 =
+        _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ok + i)));
+    const __m256i good =
+        _mm256_andnot_si256(_mm256_cmpeq_epi64(ok64, zero), _mm256_castpd_si256(in));
+    const __m128i ix = _mm_min_epi32(
+        _mm_sub_epi32(_mm256_cvttpd_epi32(_mm256_blendv_pd(x_lo, qx, in)), x0), x_last);
+    const __m128i iy = _mm_min_epi32(
+        _mm_sub_epi32(_mm256_cvttpd_epi32(_mm256_blendv_pd(y_lo, qy, in)), y0), y_last);
+    const __m256i offset = _mm256_add_epi64(_mm256_cvtepi32_epi64(ix),
+                                            _mm256_mul_epi32(_mm256_cvtepi32_epi64(iy), stride));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i),
+                        _mm256_blendv_epi8(other, offset, good));
+  }
+  inside_offsets_scalar(x, y, ok, i, n, c, out);
+}
+
+// RFM_SIMD_LEVEL=baseline (as for the batch kernels) keeps the scalar loop,
+// so that the tests check both on one machine.
+bool have_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2") != 0 &&
+                          !(std::getenv("RFM_SIMD_LEVEL") &&
+                            std::strcmp(std::getenv("RFM_SIMD_LEVEL"), "baseline") == 0);
+  return yes;
+}
+#endif
+
+void inside_offsets(const double* x, const double* y, const int* ok, int n, const WarpChunk36& c,
+                    std::ptrdiff_t* out) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (have_avx2()) return inside_offsets_avx2(x, y, ok, n, c, out);
+#endif
+  inside_offsets_scalar(x, y, ok, 0, n, c, out);
+}
+
 inline bool is_valid(const std::vector<GUInt32>& mask, std::ptrdiff_t k) {
   return mask.empty() || (mask[static_cast<std::size_t>(k >> 5)] & (1U << (k & 31))) != 0;
 }
@@ -177,8 +253,9 @@ void warp_rows(ChunkBuffers& b, GDALTransformerFunc func, void* arg, int r0, int
   std::vector<double> x(static_cast<std::size_t>(w)), y(x.size()), z(x.size());
   std::vector<int> ok(x.size());
   std::vector<std::ptrdiff_t> offsets(x.size());
+  std::vector<double> x_centres(x.size());
+  for (int i = 0; i < w; ++i) x_centres[static_cast<std::size_t>(i)] = i + 0.5 + c.dx;
   const RowContext rc{func, arg, &c};
-  const double x_lo = c.sx, y_lo = c.sy, x_hi = c.sx + c.ssx, y_hi = c.sy + c.ssy;
   const std::size_t src_plane = static_cast<std::size_t>(c.ssx) * c.ssy;
   const std::size_t dst_plane = static_cast<std::size_t>(c.dsx) * c.dsy;
   const T* src = reinterpret_cast<const T*>(b.src.data());
@@ -186,24 +263,13 @@ void warp_rows(ChunkBuffers& b, GDALTransformerFunc func, void* arg, int r0, int
   bool any_mask = false;
   for (const auto& m : b.valid) any_mask = any_mask || !m.empty();
   for (int row = r0; row < r1 && !stop.load(std::memory_order_relaxed); ++row) {
-    for (int i = 0; i < w; ++i) {
-      x[static_cast<std::size_t>(i)] = i + 0.5 + c.dx;
-      y[static_cast<std::size_t>(i)] = row + 0.5 + c.dy;
-      z[static_cast<std::size_t>(i)] = 0.0;
-    }
+    std::copy(x_centres.begin(), x_centres.end(), x.begin());
+    std::fill(y.begin(), y.end(), row + 0.5 + c.dy);
+    std::fill(z.begin(), z.end(), 0.0);
     func(arg, TRUE, w, x.data(), y.data(), z.data(), ok.data());
     // Most pixels fall well inside the window: their offsets without a
-    // branch (the loop vectorizes); the others (-2) through GDAL's full rule.
-    for (int i = 0; i < w; ++i) {
-      const std::size_t u = static_cast<std::size_t>(i);
-      const double px = x[u] + 1e-10, py = y[u] + 1e-10;
-      const bool in = (ok[u] != 0) & (x[u] >= x_lo) & (y[u] >= y_lo) & (px <= x_hi) & (py <= y_hi);
-      // Truncation is floor here (x >= 0); x + 1e-10 at the far edge
-      // belongs to the last pixel.
-      const int sx = std::min(static_cast<int>(in ? px : x_lo) - c.sx, c.ssx - 1);
-      const int sy = std::min(static_cast<int>(in ? py : y_lo) - c.sy, c.ssy - 1);
-      offsets[u] = in ? sx + static_cast<std::ptrdiff_t>(sy) * c.ssx : -2;
-    }
+    // branch; the others (-2) through GDAL's full rule.
+    inside_offsets(x.data(), y.data(), ok.data(), w, c, offsets.data());
     for (int i = 0; i < w; ++i)
       if (offsets[static_cast<std::size_t>(i)] == -2)
         offsets[static_cast<std::size_t>(i)] =
