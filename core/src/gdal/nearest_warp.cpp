@@ -323,6 +323,7 @@ class TransformerCopies {
     for (void* a : args_) GDALDestroyTransformer(a);
   }
   bool make(GDALTransformerFunc func, void* arg, int count) {
+    if (!arg) return false;  // not one of GDAL's serializable transformers
     CPLXMLNode* tree = GDALSerializeTransformer(func, arg);
     if (!tree) return false;
     bool good = true;
