@@ -97,14 +97,11 @@ TEST(SensorReaderHardening, DimapV2ElementGivenTwiceIsRefusedNamingBothLines) {
   const std::string crafted =
       replaced(xml, "<NCOLS>25669</NCOLS>", "<NCOLS>25669</NCOLS>\n      <NCOLS>100</NCOLS>");
   const std::string out = refused_fit("DIM_SPOT6.XML", crafted, &file);
-  EXPECT_NE(out.find(", line " + std::to_string(line_of(crafted, "<NCOLS>100")) + ", element "),
-            std::string::npos)
+  EXPECT_NE(
+      out.find(twice(file, line_of(crafted, "<NCOLS>100"), "Raster_Data.Raster_Dimensions.NCOLS",
+                     "NCOLS", line_of(crafted, "<NCOLS>"))),
+      std::string::npos)
       << out;
-  EXPECT_NE(out.find("NCOLS: <NCOLS> appears twice (first on line " +
-                     std::to_string(line_of(crafted, "<NCOLS>")) + "); expected it once"),
-            std::string::npos)
-      << out;
-  EXPECT_NE(out.find(file), std::string::npos) << out;
 }
 
 TEST(SensorReaderHardening, PhrDimapElementGivenTwiceIsRefusedNamingBothLines) {
@@ -114,12 +111,8 @@ TEST(SensorReaderHardening, PhrDimapElementGivenTwiceIsRefusedNamingBothLines) {
   const std::string crafted =
       replaced(xml, "<NCOLS>40000</NCOLS>", "<NCOLS>40000</NCOLS>\n    <NCOLS>100</NCOLS>");
   const std::string out = refused_fit("PHRDIMAP.XML", crafted, &file);
-  EXPECT_NE(
-      out.find(file + ", line " + std::to_string(line_of(crafted, "<NCOLS>100")) + ", element "),
-      std::string::npos)
-      << out;
-  EXPECT_NE(out.find("NCOLS: <NCOLS> appears twice (first on line " +
-                     std::to_string(line_of(crafted, "<NCOLS>")) + "); expected it once"),
+  EXPECT_NE(out.find(twice(file, line_of(crafted, "<NCOLS>100"), "Raster_Dimensions.NCOLS", "NCOLS",
+                           line_of(crafted, "<NCOLS>"))),
             std::string::npos)
       << out;
 }
