@@ -3,10 +3,8 @@
 // distance of a mapping from its exact mapping over an output grid.
 #pragma once
 
-#include <cpl_conv.h>
 #include <gdal.h>
 #include <gdal_alg.h>
-#include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,20 +12,12 @@
 #include <vector>
 
 #include "rfm/formats/model_io.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "rfm/transform/rfm_transformer.hpp"
 
 namespace rfm::bench {
 
-inline std::string wgs84_wkt() {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(s, "EPSG:4326");
-  char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w;
-  CPLFree(w);
-  OSRDestroySpatialReference(s);
-  return r;
-}
+using gdal::wgs84_wkt;
 
 // Largest |approx - exact| (source pixels) over every output pixel centre,
 // rows of the full width (how GDAL's warp kernel calls a transformer for a

@@ -2,11 +2,9 @@
 // defaults of rfm ortho: bisection from 256-pixel intervals, terrain mode
 // with a DEM) measured against the exact mapping at every output pixel
 // centre, on a DEM rough enough that its cell edges bend the mapping.
-#include <cpl_conv.h>
 #include <gdal.h>
 #include <gdal_alg.h>
 #include <gtest/gtest.h>
-#include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <array>
@@ -17,6 +15,7 @@
 
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/orthorectify.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "support/test_data.hpp"
 
 namespace {
@@ -30,17 +29,6 @@ std::string sample(const std::string& name) {
 // The sample scene's output grid (EPSG:4326), 750 x 350 pixels of 2e-5 deg.
 constexpr std::array<double, 6> kGt = {6.9925, 2e-5, 0.0, 45.0035, 0.0, -2e-5};
 constexpr int kW = 750, kH = 350;
-
-std::string wgs84_wkt() {
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  OSRSetFromUserInput(s, "EPSG:4326");
-  char* w = nullptr;
-  OSRExportToWkt(s, &w);
-  std::string r = w;
-  CPLFree(w);
-  OSRDestroySpatialReference(s);
-  return r;
-}
 
 // The sample DEM's grid (112 x 84 cells of about 12 output pixels) with
 // pseudo-random heights 500 +- 60 m: every cell edge is a kink.
@@ -56,7 +44,7 @@ std::string write_rough_dem(const std::string& path) {
       GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), nx, ny, 1, GDT_Float32, nullptr);
   double gt[6] = {6.986, 0.00025, 0, 45.0075, 0, -0.00018};
   GDALSetGeoTransform(ds, gt);
-  GDALSetProjection(ds, wgs84_wkt().c_str());
+  GDALSetProjection(ds, gdal::wgs84_wkt().c_str());
   const CPLErr err = GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx,
                                   ny, GDT_Float32, 0, 0);
   GDALClose(ds);
@@ -72,7 +60,7 @@ struct Deviation {
 };
 
 Deviation deviation(const RfmTransformer& t, double max_error, bool terrain) {
-  const std::string wkt = wgs84_wkt();
+  const std::string wkt = gdal::wgs84_wkt();
   GDALTransformerFunc fe = nullptr, fa = nullptr;
   void* exact = create_ortho_transformer(t, wkt, kGt, 0.0, 256, &fe);
   void* approx = create_ortho_transformer(t, wkt, kGt, max_error, 256, &fa, terrain);

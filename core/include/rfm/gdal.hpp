@@ -5,3 +5,4 @@
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
 #include "rfm/gdal/ortho_report.hpp"
 #include "rfm/gdal/orthorectify.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"

@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "rfm/formats/rpc_metadata.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "rfm/util/error.hpp"
 #include "rfm/util/number_text.hpp"
 #include "util/gdal_handles.hpp"
@@ -20,15 +21,6 @@ namespace {
 std::string last_gdal_error() {
   const char* m = CPLGetLastErrorMsg();
   return (m && *m) ? m : "no message from GDAL";
-}
-
-std::string wgs84_wkt() {
-  OGRSpatialReference s;
-  s.importFromEPSG(4326);
-  char* w = nullptr;
-  s.exportToWkt(&w);
-  const detail::CplCharPtr owned(w);
-  return w ? std::string(w) : std::string();
 }
 
 // GDAL's RPC transformer options for the heights, then the caller's.

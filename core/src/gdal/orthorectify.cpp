@@ -21,6 +21,7 @@
 #include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/distinct_files.hpp"
 #include "rfm/util/error.hpp"
@@ -148,8 +149,7 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
   // transformer as <Src...>, which is also how the warped VRT stores it.
-  const OGRSpatialReference wgs84 = make_srs("EPSG:4326", {});
-  const std::string src_wkt = wkt_of(wgs84);
+  const std::string src_wkt = gdal::wgs84_wkt();
   double identity[6] = {0, 1, 0, 0, 0, 1};
   double gt[6];
   std::copy(geotransform.begin(), geotransform.end(), gt);

@@ -7,6 +7,7 @@ set(RFM_GDAL_SOURCES
   src/gdal/transformer_xml_values.cpp
   src/gdal/warp_kernel_scale.cpp
   src/gdal/warp_settings.cpp
+  src/gdal/wgs84_wkt.cpp
 )
 # Headers of the library's own use: not installed.
 set(RFM_GDAL_PRIVATE_HEADERS
@@ -21,4 +22,5 @@ set(RFM_GDAL_HEADERS
   include/rfm/gdal/gdal_rfm_transformer.hpp
   include/rfm/gdal/ortho_report.hpp
   include/rfm/gdal/orthorectify.hpp
+  include/rfm/gdal/wgs84_wkt.hpp
 )
