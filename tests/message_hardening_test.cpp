@@ -196,10 +196,15 @@ TEST(MessageHardening, OrthoOnADemWithoutDataNamesTheDemAndTheRemedy) {
             std::string::npos)
       << out;
   EXPECT_EQ(test::run_command(ortho + none, &out), 1) << out;
-  EXPECT_NE(out.find(none + ": the DEM does not cover the image footprint or has no data there"),
+  // Every valid height is gone: the message says so, not that the DEM is
+  // too small, and names the ground point of the image corner it tried.
+  EXPECT_NE(out.find(none + ": the DEM has no data under the image: the line of sight of image "
+                            "point (0.000000, 0.000000) meets no height of it (at lon 6.99"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("or a fallback height"), std::string::npos) << out;
+  EXPECT_NE(out.find("it has no data; give a DEM with heights there, or a fallback height"),
+            std::string::npos)
+      << out;
   EXPECT_EQ(before.differences(), "");
   // With the fallback height the hole is filled.
   EXPECT_EQ(test::run_command(ortho + hole + " --fallback-height 500", &out), 0) << out;

@@ -389,7 +389,8 @@ TEST(Ortho, BadInputsAreClearErrorsAndLeaveNothingBehind) {
       << out;
   expect_failure_leaves_nothing(
       image + " " + dir.file("o.tif") + " --dem " + dir.file("small_dem.tif") + " -q", dir.path(),
-      {"small_dem.tif", "does not cover"});
+      {"small_dem.tif", "the DEM does not cover the image footprint",
+       "passes outside it (near lon"});
   // An output area far from the model's domain.
   expect_failure_leaves_nothing(
       image + " " + dir.file("o.tif") + " --height 500 -te 10 10 10.01 10.01 -tr 0.0001 0.0001 -q",

@@ -335,6 +335,38 @@ void for_each_border_point(double x0, double y0, double x1, double y1, Visit vis
   }
 }
 
+// Why the line of sight of image point (px, py) meets no DEM height: where it
+// crosses a height inside the DEM's range (the model's height offset when
+// the DEM has no valid height at all), the DEM has no data, or that point is
+// outside it.
+Error dem_miss_error(const RfmTransformer& transformer, const RfmModel& model, double px,
+                     double py) {
+  const Dem& dem = *transformer.dem();
+  const double mid = 0.5 * (dem.min_height() + dem.max_height());
+  RfmTransformerOptions at_height = transformer.options();
+  at_height.heights.dem_path.clear();
+  at_height.heights.constant = std::isfinite(mid) ? mid : model.norm.height_off;
+  const RfmTransformer constant(model, at_height);
+  GroundPoint g;
+  const std::string point = "image point (" + std::to_string(px) + ", " + std::to_string(py) + ")";
+  if (constant.image_to_ground(px, py, 0.0, g)) {
+    const std::string where = CPLSPrintf("lon %.6f, lat %.6f", g.lon, g.lat);
+    if (dem.sample(g.lon, g.lat).status == DemStatus::NoData)
+      return Error(ErrorKind::Numerical, dem.path(),
+                   "the DEM has no data under the image: the line of sight of " + point +
+                       " meets no height of it (at " + where +
+                       " it has no data; give a DEM with heights there, or a fallback height)");
+    return Error(ErrorKind::Numerical, dem.path(),
+                 "the DEM does not cover the image footprint: the line of sight of " + point +
+                     " passes outside it (near " + where +
+                     "; give a DEM that covers the scene, or a fallback height)");
+  }
+  return Error(ErrorKind::Numerical, dem.path(),
+               "the line of sight of " + point +
+                   " meets no height of the DEM (give a DEM that covers the scene, or a "
+                   "fallback height)");
+}
+
 // The image border on the heights (21 points a side), in the output CRS.
 Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer,
                        const RfmModel& model, const TargetCrs& crs, const std::string& target_srs) {
@@ -342,13 +374,7 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
   for_each_border_point(0.0, 0.0, 1.0 * src.width, 1.0 * src.height, [&](double px, double py) {
     GroundPoint g;
     if (!transformer.image_to_ground(px, py, 0.0, g)) {
-      if (transformer.dem())
-        throw Error(ErrorKind::Numerical, transformer.dem()->path(),
-                    "the DEM does not cover the image footprint or has no data there: the "
-                    "line of sight of image point (" +
-                        std::to_string(px) + ", " + std::to_string(py) +
-                        ") does not meet it (give a DEM that covers the scene, or a fallback "
-                        "height)");
+      if (transformer.dem()) throw dem_miss_error(transformer, model, px, py);
       throw Error(ErrorKind::Numerical, model.source_path,
                   "the model cannot map image point (" + std::to_string(px) + ", " +
                       std::to_string(py) + ") to the ground");
