@@ -94,7 +94,7 @@ const CommandSpec& ortho_spec() {
          flag({"-multi", "--multi"}, "overlap reading and warping (GDALChunkAndWarpMulti)"),
          number({"-et"}, "PX",
                 "geometric tolerance, source pixels (default 0.01; 0 = exact mapping for every "
-                "pixel)"),
+                "pixel; a plain-RPC -of VRT over a DEM is always exact)"),
          number(
              {"--knot-spacing"}, "N",
              "exact points at least every N output pixels of a row, then bisection (default 256; "

@@ -144,8 +144,12 @@ TEST_P(GdalwarpOption, SameOutputAsGdalwarp) {
                 &out),
             0)
       << out;
-  ASSERT_EQ(run("gdalwarp -q -rpc -et 0.01 -of VRT" + gdal_heights + " " + c.args + " " + image +
-                    " " + dir.file("g.vrt"),
+  // rfm's VRT holds GDAL's transformer, exact over a DEM (GDAL's
+  // ApproxTransformer would miss -et there), approximated at -et 0.01 at a
+  // constant height.
+  const bool over_dem = c.args.find("RPC_HEIGHT=") == std::string::npos;
+  ASSERT_EQ(run("gdalwarp -q -rpc -of VRT -et " + std::string(over_dem ? "0" : "0.01") +
+                    gdal_heights + " " + c.args + " " + image + " " + dir.file("g.vrt"),
                 &out),
             0)
       << out;
@@ -241,8 +245,11 @@ TEST(OrthoVrt, PlainRpcOpensWithoutThePlugin) {
   const std::string vrt((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(vrt.find("<RPCTransformer>"), std::string::npos);
   EXPECT_EQ(vrt.find("RFM"), std::string::npos);
-  ASSERT_EQ(run("gdalwarp -q -rpc -et 0.01 -of VRT -to RPC_DEM=" + dem + " " + kGrid + " " + image +
-                    " " + dir.file("g.vrt"),
+  // Over a DEM the VRT maps exactly, as gdalwarp's own VRT with RPC_DEM and
+  // no -et: GDAL's ApproxTransformer is pixels off there.
+  EXPECT_EQ(vrt.find("ApproxTransformer"), std::string::npos);
+  ASSERT_EQ(run("gdalwarp -q -rpc -of VRT -to RPC_DEM=" + dem + " " + kGrid + " " + image + " " +
+                    dir.file("g.vrt"),
                 &out),
             0)
       << out;
@@ -475,7 +482,7 @@ TEST(OrthoAlpha, SourceAlphaAsGdalwarp) {
   for (const std::string args : {"", "-dstalpha", "-nosrcalpha", "-nosrcalpha -dstalpha"}) {
     const std::string n = std::to_string(i++);
     ASSERT_EQ(run("gdalwarp -q -rpc -et 0.01 -to RPC_DEM=" + dem + " " + kGrid + " " + args + " " +
-                      img + " " + dir.file(n + "g.tif") + " && gdalwarp -q -of VRT -rpc -et 0.01 " +
+                      img + " " + dir.file(n + "g.tif") + " && gdalwarp -q -of VRT -rpc -et 0 " +
                       "-to RPC_DEM=" + dem + " " + kGrid + " " + args + " " + img + " " +
                       dir.file(n + "g.vrt"),
                   &out),

@@ -914,9 +914,13 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
             : gdal::gdal_rpc_limitation(model, transformer.options().heights);
     if (result.vrt_plugin_reason.empty()) {
       result.vrt_transformer = "RPC";
-      targ =
-          gdal::create_gdal_rpc_ortho_transformer(model, transformer.options().heights, {}, crs.wkt,
-                                                  result.geotransform, opt.max_error, &func);
+      // GDAL's ApproxTransformer interpolates the image position between
+      // checked points, which a DEM's cell edges bend: over a DEM it misses
+      // -et by pixels, so the VRT maps exactly, as gdalwarp's does with
+      // RPC_DEM (at a constant height it holds -et).
+      const double max_error = heights.dem_path.empty() ? opt.max_error : 0.0;
+      targ = gdal::create_gdal_rpc_ortho_transformer(
+          model, transformer.options().heights, {}, crs.wkt, result.geotransform, max_error, &func);
     } else {
       result.vrt_transformer = "RFM";
     }
