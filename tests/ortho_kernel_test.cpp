@@ -18,6 +18,7 @@
 
 #include "rfm/gdal/ortho_report.hpp"
 #include "rfm/gdal/orthorectify.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "rfm/util/error.hpp"
 #include "support/test_data.hpp"
 
@@ -28,12 +29,6 @@ using namespace rfm;
 const std::string kQb = test::shared_data("rpc/orthority/qb2_basic1b.tif");
 // The scene: the image's footprint at about 703 m.
 constexpr double kLon0 = 24.3597, kLat0 = -33.7346, kLon1 = 24.4202, kLat1 = -33.6484;
-
-const char* wgs84() {
-  return "GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,298.257223563]],"
-         "PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433],AUTHORITY[\"EPSG\",\"4326\"]"
-         "]";
-}
 
 // Hills on 1" posts over the scene and a margin, Float32 GeoTIFF.
 void write_dem(const std::string& path) {
@@ -50,7 +45,7 @@ void write_dem(const std::string& path) {
   ASSERT_NE(ds, nullptr);
   double gt[6] = {kLon0 - m, d, 0, kLat1 + m, 0, -d};
   GDALSetGeoTransform(ds, gt);
-  GDALSetProjection(ds, wgs84());
+  GDALSetProjection(ds, gdal::wgs84_wkt().c_str());
   ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, 0, nx, ny, h.data(), nx, ny,
                          GDT_Float32, 0, 0),
             CE_None);
