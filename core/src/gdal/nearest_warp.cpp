@@ -16,7 +16,8 @@
 #include <thread>
 #include <vector>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(RFM_NO_MULTIVERSION)
 #include <immintrin.h>
 #endif
 
@@ -184,7 +185,8 @@ inline void inside_offsets_scalar(const double* x, const double* y, const int* o
   }
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(RFM_NO_MULTIVERSION)
 // The same, four pixels at a time: ordered comparisons (false for NaN) as
 // the scalar ones, cvttpd2dq truncating as static_cast<int>.
 __attribute__((target("avx2"))) void inside_offsets_avx2(const double* x, const double* y,
@@ -234,7 +236,8 @@ bool have_avx2() {
 
 void inside_offsets(const double* x, const double* y, const int* ok, int n, const WarpChunk36& c,
                     std::ptrdiff_t* out) {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(RFM_NO_MULTIVERSION)
   if (have_avx2()) return inside_offsets_avx2(x, y, ok, n, c, out);
 #endif
   inside_offsets_scalar(x, y, ok, 0, n, c, out);
