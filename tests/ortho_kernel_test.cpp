@@ -244,6 +244,11 @@ TEST_F(OrthoKernel, Float32WithNodataAndMultiSameAsGdal) {
   o.dst_nodata = "nan";
   o.output_path = file("f32_nan.tif");
   expect_same_as_gdal(o);
+  // -srcnodata None: the nodata values are warped as data.
+  o.src_nodata = "None";
+  o.dst_nodata.clear();
+  o.output_path = file("f32_none.tif");
+  expect_same_as_gdal(o);
 }
 
 // A source value equal to the output's nodata is copied as it is, as GDAL's
