@@ -73,24 +73,20 @@ namespace {
 
 using simd::Vec;
 
-// One block of W points (one SIMD register): per point 20 terms and 80
-// multiply-adds shared by the four polynomials. Same wrap rule as the
+// One block of W points (one SIMD register): per point four cubics nested in
+// l, p and h (simd::cubic20, 76 multiply-adds). Same wrap rule as the
 // single-point version (and GDAL); the normalization multiplies by the
 // reciprocal scales instead of dividing (divisions dominate the cost), which
 // moves the result by an ulp of the normalized coordinate, ~1e-12 px.
 template <int W>
-RFM_INLINE void forward_block(const Normalization& nm, const double (&c)[4][kTermCount],
+RFM_INLINE void forward_block(const Normalization& nm, const Vec<W> (&c)[4][kTermCount],
                               const double* lon, const double* lat, const double* height,
                               double* col, double* row) {
   const Vec<W> l = simd::wrap_difference<W>(simd::load<W>(lon) - nm.lon_off) * (1.0 / nm.lon_scale);
   const Vec<W> p = (simd::load<W>(lat) - nm.lat_off) * (1.0 / nm.lat_scale);
   const Vec<W> h = (simd::load<W>(height) - nm.height_off) * (1.0 / nm.height_scale);
-  const Vec<W> lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
-  const Vec<W> t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
-                                ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
-                                ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
   Vec<W> acc[4];
-  for (int q = 0; q < 4; ++q) acc[q] = simd::dot20<W>(c[q], t);
+  for (int q = 0; q < 4; ++q) acc[q] = simd::cubic20<W, Vec<W>>(c[q], l, p, h);
   simd::store<W>(col, acc[2] / acc[3] * nm.samp_scale + nm.samp_off + kRpcToGdalPixelShift);
   simd::store<W>(row, acc[0] / acc[1] * nm.line_scale + nm.line_off + kRpcToGdalPixelShift);
 }
@@ -99,12 +95,12 @@ template <int W>
 RFM_INLINE void forward_loop(const RfmModel& m, std::size_t n, const double* lon, const double* lat,
                              const double* height, double* col, double* row) {
   const Normalization nm = m.norm;
-  double c[4][kTermCount];
+  Vec<W> c[4][kTermCount];
   for (int j = 0; j < kTermCount; ++j) {
-    c[0][j] = m.line_num[j];
-    c[1][j] = m.line_den[j];
-    c[2][j] = m.samp_num[j];
-    c[3][j] = m.samp_den[j];
+    c[0][j] = simd::splat<W>(m.line_num[j]);
+    c[1][j] = simd::splat<W>(m.line_den[j]);
+    c[2][j] = simd::splat<W>(m.samp_num[j]);
+    c[3][j] = simd::splat<W>(m.samp_den[j]);
   }
   std::size_t start = 0;
   for (; start + W <= n; start += W)

@@ -407,16 +407,12 @@ RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const doub
   const Vec<W> l = simd::wrap_difference<W>(simd::load<W>(lon) - nm.lon_off) * (1.0 / nm.lon_scale);
   const Vec<W> p = (simd::load<W>(lat) - nm.lat_off) * (1.0 / nm.lat_scale);
   const Vec<W> h = (simd::load<W>(height) - nm.height_off) * (1.0 / nm.height_scale);
-  const Vec<W> lp = l * p, lh = l * h, ph = p * h, ll = l * l, pp = p * p, hh = h * h;
-  const Vec<W> t[kTermCount] = {l - l + 1.0, l,      p,      h,      lp,     lh,     ph,
-                                ll,          pp,     hh,     lp * h, ll * l, l * pp, l * hh,
-                                ll * p,      pp * p, p * hh, ll * h, pp * h, hh * h};
-  col =
-      simd::dot20<W>(m.samp_num.data(), t) / simd::dot20<W>(m.samp_den.data(), t) * nm.samp_scale +
-      nm.samp_off + kRpcToGdalPixelShift;
-  row =
-      simd::dot20<W>(m.line_num.data(), t) / simd::dot20<W>(m.line_den.data(), t) * nm.line_scale +
-      nm.line_off + kRpcToGdalPixelShift;
+  col = simd::cubic20<W, double>(m.samp_num.data(), l, p, h) /
+            simd::cubic20<W, double>(m.samp_den.data(), l, p, h) * nm.samp_scale +
+        nm.samp_off + kRpcToGdalPixelShift;
+  row = simd::cubic20<W, double>(m.line_num.data(), l, p, h) /
+            simd::cubic20<W, double>(m.line_den.data(), l, p, h) * nm.line_scale +
+        nm.line_off + kRpcToGdalPixelShift;
 }
 
 // W points: Newton on gu = samp_num - u samp_den = 0, gv = line_num - v
@@ -438,15 +434,8 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   const Vec<W> tv = (simd::load<W>(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
   const Vec<W> h = (simd::load<W>(height) - n.height_off) * (1.0 / n.height_scale);
   // Start: the fitted inverse polynomial in (u, v, h).
-  Vec<W> l, p;
-  {
-    const Vec<W> uv = tu * tv, uh = tu * h, vh = tv * h, uu = tu * tu, vv = tv * tv, hh = h * h;
-    const Vec<W> t[kTermCount] = {h - h + 1.0, tu,      tv,      h,      uv,      uh,      vh,
-                                  uu,          vv,      hh,      uv * h, uu * tu, tu * vv, tu * hh,
-                                  uu * tv,     vv * tv, tv * hh, uu * h, vv * h,  hh * h};
-    l = simd::dot20<W>(f.fit_l, t);
-    p = simd::dot20<W>(f.fit_p, t);
-  }
+  Vec<W> l = simd::cubic20<W, double>(f.fit_l, tu, tv, h),
+         p = simd::cubic20<W, double>(f.fit_p, tu, tv, h);
   const Bivariate<W> sd = collapse<W>(m.samp_den, h), ld = collapse<W>(m.line_den, h);
   const Bivariate<W> gu = minus_times<W>(collapse<W>(m.samp_num, h), tu, sd);
   const Bivariate<W> gv = minus_times<W>(collapse<W>(m.line_num, h), tv, ld);

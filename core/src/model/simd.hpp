@@ -151,15 +151,24 @@ RFM_INLINE Vec<W> wrap_difference(Vec<W> d) {
   return select<W>(d > 270.0, d - 360.0, d);
 }
 
-/// c[0] t[0] + ... + c[19] t[19], written out (two partial sums) so that
-/// every clone keeps the terms in registers.
-template <int W>
-RFM_INLINE Vec<W> dot20(const double* c, const Vec<W>* t) {
-  const Vec<W> s0 = c[0] * t[0] + c[2] * t[2] + c[4] * t[4] + c[6] * t[6] + c[8] * t[8] +
-                    c[10] * t[10] + c[12] * t[12] + c[14] * t[14] + c[16] * t[16] + c[18] * t[18];
-  const Vec<W> s1 = c[1] * t[1] + c[3] * t[3] + c[5] * t[5] + c[7] * t[7] + c[9] * t[9] +
-                    c[11] * t[11] + c[13] * t[13] + c[15] * t[15] + c[17] * t[17] + c[19] * t[19];
-  return s0 + s1;
+/// The RPC00B cubic with coefficients c (term order of rpc00b_terms) at
+/// (l, p, h), nested in l, then p, then h: 19 multiply-adds and no term
+/// products (the sum of the 20 terms needs 19 products more, and GCC 12
+/// spilled the terms to the stack). Rounds differently from the sum of
+/// terms, by ulps of the value. C is double, or Vec<W> holding each
+/// coefficient in every lane (one memory operand of a multiply-add each,
+/// instead of a broadcast and a multiply-add): the same results either way.
+template <int W, class C>
+RFM_INLINE Vec<W> cubic20(const C* c, Vec<W> l, Vec<W> p, Vec<W> h) {
+  // Terms without l: 1 p h ph pp hh ppp phh pph hhh (0 2 3 6 8 9 15 16 18 19).
+  const Vec<W> a0 = c[0] + h * (c[3] + h * (c[9] + h * c[19]));
+  const Vec<W> a1 = c[2] + h * (c[6] + h * c[16]);
+  const Vec<W> a2 = c[8] + h * c[18] + p * c[15];
+  const Vec<W> a = a0 + p * (a1 + p * a2);
+  // Times l: 1 p h ph pp hh (1 4 5 10 12 13); times l^2: 1 p h (7 14 17); l^3 (11).
+  const Vec<W> b = c[1] + h * (c[5] + h * c[13]) + p * (c[4] + h * c[10] + p * c[12]);
+  const Vec<W> d = c[7] + p * c[14] + h * c[17];
+  return a + l * (b + l * (d + l * c[11]));
 }
 
 enum class Level { Baseline = 0, Avx2 = 1, Avx512 = 2 };
