@@ -39,8 +39,11 @@ def test_project_equals_rfm_eval_and_gdal(dg):
     lon, lat, h = ground_grid(dg)
     col, row = dg.project(lon, lat, h)
     want = np.array(cli_eval(DG_RPB, zip(lon, lat, h)))
-    np.testing.assert_allclose(col, want[:, 0], rtol=1e-13, atol=0)
-    np.testing.assert_allclose(row, want[:, 1], rtol=1e-13, atol=0)
+    # The batch kernel and the CLI round differently by ulps of the image
+    # offsets (thousands of pixels: 4.5e-13 px each), which near row 0 is more
+    # than 1e-13 of the value: hence the absolute part.
+    np.testing.assert_allclose(col, want[:, 0], rtol=1e-13, atol=1e-11)
+    np.testing.assert_allclose(row, want[:, 1], rtol=1e-13, atol=1e-11)
     # GDAL's RPC transformer (ground -> image is its inverse direction).
     mem = gdal.GetDriverByName("MEM").Create("", 10, 10)
     mem.SetMetadata(dg.to_gdal_metadata(), "RPC")

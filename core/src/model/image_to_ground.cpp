@@ -339,8 +339,8 @@ struct Bivariate {
   Vec<W> c0, cl, cp, clp, cll, cpp, cllp, clpp, clll, cppp;
 };
 
-template <int W>
-RFM_INLINE Bivariate<W> collapse(const Coefficients& c, Vec<W> h) {
+template <int W, class C>
+RFM_INLINE Bivariate<W> collapse(const C* c, Vec<W> h) {
   Bivariate<W> b;
   b.c0 = c[0] + h * (c[3] + h * (c[9] + h * c[19]));
   b.cl = c[1] + h * (c[5] + h * c[13]);
@@ -424,9 +424,31 @@ RFM_INLINE void forward_degrees(const RfmModel& m, const double* lon, const doub
 // unconverged, non-finite or outside the domain is handed to the scalar
 // solver, which has the damping and the diagnostics; a converged lane is a
 // root of the same equations.
+// The six cubics of the kernel with each coefficient in every lane: a
+// multiply-add then takes its coefficient as a memory operand instead of a
+// broadcast first. Built once per call of the kernel.
 template <int W>
-RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const double* row,
-                              const double* height, double* lon, double* lat, std::uint8_t* lane) {
+struct LaneCoefficients {
+  Vec<W> samp_num[kTermCount], samp_den[kTermCount], line_num[kTermCount], line_den[kTermCount],
+      fit_l[kTermCount], fit_p[kTermCount];
+
+  explicit LaneCoefficients(const FastInverse& f) {
+    const RfmModel& m = *f.model;
+    for (int j = 0; j < kTermCount; ++j) {
+      samp_num[j] = simd::splat<W>(m.samp_num[j]);
+      samp_den[j] = simd::splat<W>(m.samp_den[j]);
+      line_num[j] = simd::splat<W>(m.line_num[j]);
+      line_den[j] = simd::splat<W>(m.line_den[j]);
+      fit_l[j] = simd::splat<W>(f.fit_l[j]);
+      fit_p[j] = simd::splat<W>(f.fit_p[j]);
+    }
+  }
+};
+
+template <int W>
+RFM_INLINE void inverse_block(const FastInverse& f, const LaneCoefficients<W>& lc,
+                              const double* col, const double* row, const double* height,
+                              double* lon, double* lat, std::uint8_t* lane) {
   const RfmModel& m = *f.model;
   const Normalization& n = m.norm;
   const double ss = n.samp_scale, ls = n.line_scale;
@@ -434,11 +456,11 @@ RFM_INLINE void inverse_block(const FastInverse& f, const double* col, const dou
   const Vec<W> tv = (simd::load<W>(row) - kRpcToGdalPixelShift - n.line_off) * (1.0 / ls);
   const Vec<W> h = (simd::load<W>(height) - n.height_off) * (1.0 / n.height_scale);
   // Start: the fitted inverse polynomial in (u, v, h).
-  Vec<W> l = simd::cubic20<W, double>(f.fit_l, tu, tv, h),
-         p = simd::cubic20<W, double>(f.fit_p, tu, tv, h);
-  const Bivariate<W> sd = collapse<W>(m.samp_den, h), ld = collapse<W>(m.line_den, h);
-  const Bivariate<W> gu = minus_times<W>(collapse<W>(m.samp_num, h), tu, sd);
-  const Bivariate<W> gv = minus_times<W>(collapse<W>(m.line_num, h), tv, ld);
+  Vec<W> l = simd::cubic20<W, Vec<W>>(lc.fit_l, tu, tv, h),
+         p = simd::cubic20<W, Vec<W>>(lc.fit_p, tu, tv, h);
+  const Bivariate<W> sd = collapse<W>(lc.samp_den, h), ld = collapse<W>(lc.line_den, h);
+  const Bivariate<W> gu = minus_times<W>(collapse<W>(lc.samp_num, h), tu, sd);
+  const Bivariate<W> gv = minus_times<W>(collapse<W>(lc.line_num, h), tv, ld);
   const double tol2 = f.tol * f.tol;
   // Every lane takes the first Newton step: the start is tenths of a pixel
   // off, far from any useful tolerance, so the residual at the start (which
@@ -509,9 +531,10 @@ template <int W>
 RFM_INLINE void inverse_loop(const FastInverse& f, std::size_t n, const double* col,
                              const double* row, const double* height, double* lon, double* lat,
                              std::uint8_t* lane) {
+  const LaneCoefficients<W> lc(f);
   std::size_t start = 0;
   for (; start + W <= n; start += W)
-    inverse_block<W>(f, col + start, row + start, height + start, lon + start, lat + start,
+    inverse_block<W>(f, lc, col + start, row + start, height + start, lon + start, lat + start,
                      lane + start);
   if (start < n) {
     double bc[W], br[W], bh[W], bl[W], bp[W];
@@ -522,7 +545,7 @@ RFM_INLINE void inverse_loop(const FastInverse& f, std::size_t n, const double* 
       br[k] = row[i];
       bh[k] = height[i];
     }
-    inverse_block<W>(f, bc, br, bh, bl, bp, bf);
+    inverse_block<W>(f, lc, bc, br, bh, bl, bp, bf);
     for (std::size_t k = 0; start + k < n; ++k) {
       lon[start + k] = bl[k];
       lat[start + k] = bp[k];
