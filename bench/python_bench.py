@@ -171,6 +171,41 @@ def main(path, n, pairs):
     with open("/proc/loadavg") as f:
         print(f"  load average during the run: {f.read().split()[0]}")
 
+    # The same split on arrays that stay in each core's cache: 2 x 8192
+    # points (320 KiB of inputs and outputs per half, within a 512 KiB L2),
+    # each thread projecting its half `reps` times into out= arrays. The
+    # 4e6-point line above streams 160 MB a call from memory; this one shows
+    # what the threads give when memory bandwidth is not the limit.
+    k = 8192
+    reps = 400
+    halves = [(lon[j * k:(j + 1) * k], lat[j * k:(j + 1) * k], h[j * k:(j + 1) * k],
+               (np.empty(k), np.empty(k))) for j in range(2)]
+
+    def repeat(parts):
+        for _ in range(reps):
+            for x, y, z, o in parts:
+                model.project(x, y, z, out=o)
+
+    def two_small():
+        ts = [threading.Thread(target=repeat, args=([part],)) for part in halves]
+        for th in ts:
+            th.start()
+        for th in ts:
+            th.join()
+
+    repeat(halves)
+    two_small()
+    s = []
+    for _ in range(max(pairs, 9)):
+        t1 = timed(lambda: repeat(halves), time.perf_counter)[0]
+        t2 = timed(two_small, time.perf_counter)[0]
+        s.append(t1 / t2)
+    print(f"  in cache: 2 x {k} points, {reps} calls per half (out= arrays), speed-up one / two "
+          f"threads: min {min(s):.3g}x  median {statistics.median(s):.3g}x  max {max(s):.3g}x"
+          f" (wall time)")
+    with open("/proc/loadavg") as f:
+        print(f"  load average after the in-cache line: {f.read().split()[0]}")
+
 if __name__ == "__main__":
     default = f"{__file__.rsplit('/', 2)[0]}/../shared/data/rpc/shareloc/wv3_20.NTF"
     path = sys.argv[1] if len(sys.argv) > 1 else default
