@@ -21,6 +21,7 @@
 #include "gdal/warp_settings.hpp"
 #include "rfm/formats/model_io.hpp"
 #include "rfm/gdal/gdal_rfm_transformer.hpp"
+#include "rfm/gdal/wgs84_wkt.hpp"
 #include "rfm/util/atomic_file.hpp"
 #include "rfm/util/distinct_files.hpp"
 #include "rfm/util/error.hpp"
@@ -148,8 +149,7 @@ void* create_ortho_transformer(const RfmTransformer& transformer, const std::str
   // GDAL's GenImgProjTransformer with an identity source geotransform, then
   // the RFM put in place of it: GDAL's serialized form nests any source
   // transformer as <Src...>, which is also how the warped VRT stores it.
-  const OGRSpatialReference wgs84 = make_srs("EPSG:4326", {});
-  const std::string src_wkt = wkt_of(wgs84);
+  const std::string src_wkt = gdal::wgs84_wkt();
   double identity[6] = {0, 1, 0, 0, 0, 1};
   double gt[6];
   std::copy(geotransform.begin(), geotransform.end(), gt);
@@ -335,6 +335,38 @@ void for_each_border_point(double x0, double y0, double x1, double y1, Visit vis
   }
 }
 
+// Why the line of sight of image point (px, py) meets no DEM height: where it
+// crosses a height inside the DEM's range (the model's height offset when
+// the DEM has no valid height at all), the DEM has no data, or that point is
+// outside it.
+Error dem_miss_error(const RfmTransformer& transformer, const RfmModel& model, double px,
+                     double py) {
+  const Dem& dem = *transformer.dem();
+  const double mid = 0.5 * (dem.min_height() + dem.max_height());
+  RfmTransformerOptions at_height = transformer.options();
+  at_height.heights.dem_path.clear();
+  at_height.heights.constant = std::isfinite(mid) ? mid : model.norm.height_off;
+  const RfmTransformer constant(model, at_height);
+  GroundPoint g;
+  const std::string point = "image point (" + std::to_string(px) + ", " + std::to_string(py) + ")";
+  if (constant.image_to_ground(px, py, 0.0, g)) {
+    const std::string where = CPLSPrintf("lon %.6f, lat %.6f", g.lon, g.lat);
+    if (dem.sample(g.lon, g.lat).status == DemStatus::NoData)
+      return Error(ErrorKind::Numerical, dem.path(),
+                   "the DEM has no data under the image: the line of sight of " + point +
+                       " meets no height of it (at " + where +
+                       " it has no data; give a DEM with heights there, or a fallback height)");
+    return Error(ErrorKind::Numerical, dem.path(),
+                 "the DEM does not cover the image footprint: the line of sight of " + point +
+                     " passes outside it (near " + where +
+                     "; give a DEM that covers the scene, or a fallback height)");
+  }
+  return Error(ErrorKind::Numerical, dem.path(),
+               "the line of sight of " + point +
+                   " meets no height of the DEM (give a DEM that covers the scene, or a "
+                   "fallback height)");
+}
+
 // The image border on the heights (21 points a side), in the output CRS.
 Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer,
                        const RfmModel& model, const TargetCrs& crs, const std::string& target_srs) {
@@ -342,13 +374,7 @@ Extent image_footprint(const SourceImage& src, const RfmTransformer& transformer
   for_each_border_point(0.0, 0.0, 1.0 * src.width, 1.0 * src.height, [&](double px, double py) {
     GroundPoint g;
     if (!transformer.image_to_ground(px, py, 0.0, g)) {
-      if (transformer.dem())
-        throw Error(ErrorKind::Numerical, transformer.dem()->path(),
-                    "the DEM does not cover the image footprint or has no data there: the "
-                    "line of sight of image point (" +
-                        std::to_string(px) + ", " + std::to_string(py) +
-                        ") does not meet it (give a DEM that covers the scene, or a fallback "
-                        "height)");
+      if (transformer.dem()) throw dem_miss_error(transformer, model, px, py);
       throw Error(ErrorKind::Numerical, model.source_path,
                   "the model cannot map image point (" + std::to_string(px) + ", " +
                       std::to_string(py) + ") to the ground");
@@ -888,9 +914,13 @@ OrthoResult orthorectify(const OrthoOptions& opt) {
             : gdal::gdal_rpc_limitation(model, transformer.options().heights);
     if (result.vrt_plugin_reason.empty()) {
       result.vrt_transformer = "RPC";
-      targ =
-          gdal::create_gdal_rpc_ortho_transformer(model, transformer.options().heights, {}, crs.wkt,
-                                                  result.geotransform, opt.max_error, &func);
+      // GDAL's ApproxTransformer interpolates the image position between
+      // checked points, which a DEM's cell edges bend: over a DEM it misses
+      // -et by pixels, so the VRT maps exactly, as gdalwarp's does with
+      // RPC_DEM (at a constant height it holds -et).
+      const double max_error = heights.dem_path.empty() ? opt.max_error : 0.0;
+      targ = gdal::create_gdal_rpc_ortho_transformer(
+          model, transformer.options().heights, {}, crs.wkt, result.geotransform, max_error, &func);
     } else {
       result.vrt_transformer = "RFM";
     }
