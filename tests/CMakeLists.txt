@@ -33,7 +33,7 @@ gtest_discover_tests(rfm_tests DISCOVERY_TIMEOUT 60
 # widest one runs above).
 foreach(level avx2 baseline)
   add_test(NAME InverseBatchAccuracy_${level}
-           COMMAND rfm_tests --gtest_filter=*InverseBatchAccuracy*:*ImageToGround.Batch*)
+           COMMAND rfm_tests --gtest_filter=*InverseBatchAccuracy*:*ImageToGround.Batch*:*GroundToImage.Batch*)
   set_tests_properties(InverseBatchAccuracy_${level} PROPERTIES ENVIRONMENT
                        "RFM_SIMD_LEVEL=${level};GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
 endforeach()

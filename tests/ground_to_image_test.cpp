@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "rfm/formats/rpc_metadata.hpp"
 #include "support/affine_rfm.hpp"
@@ -81,6 +82,44 @@ TEST(GroundToImage, BatchEqualsSinglePointAndGdal) {
     max_diff = std::max({max_diff, std::fabs(col[i] - ref.col), std::fabs(row[i] - ref.row)});
   }
   EXPECT_LE(max_diff, 1e-9);
+}
+
+// The batch kernel nests the cubics in l, p and h: each of the 20 terms, alone
+// in a numerator (over a denominator with a term of its own), must give what
+// the sum of terms of the single-point version gives, on every SIMD level
+// (tests/CMakeLists.txt runs this again with RFM_SIMD_LEVEL).
+TEST(GroundToImage, BatchTermByTermEqualsSinglePoint) {
+  std::vector<double> lon, lat, h;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) {
+        const RfmModel base = affine_rfm();
+        lon.push_back(base.norm.lon_off + base.norm.lon_scale * (-1.1 + 0.53 * i));
+        lat.push_back(base.norm.lat_off + base.norm.lat_scale * (-1.2 + 0.61 * j));
+        h.push_back(base.norm.height_off + base.norm.height_scale * (-1.3 + 0.67 * k));
+      }
+  for (int t = 0; t < kTermCount; ++t) {
+    RfmModel m = affine_rfm();
+    m.samp_num.fill(0.0);
+    m.line_num.fill(0.0);
+    m.samp_den.fill(0.0);
+    m.line_den.fill(0.0);
+    m.samp_num[t] = 1.5;
+    m.line_num[(t + 7) % kTermCount] = -0.75;
+    m.samp_den[0] = 1.0;
+    m.samp_den[(t + 3) % kTermCount] += 0.125;
+    m.line_den[0] = 1.0;
+    m.line_den[(t + 11) % kTermCount] += -0.0625;
+    std::vector<double> col(lon.size()), row(lon.size());
+    ground_to_image(m, lon.size(), lon.data(), lat.data(), h.data(), col.data(), row.data());
+    for (std::size_t i = 0; i < lon.size(); ++i) {
+      const ImagePoint single = ground_to_image(m, {lon[i], lat[i], h[i]});
+      // A few ulps of the normalized values (|u|, |v| < 4) times the scales
+      // (50, 80) are ~1e-13 px; a term on the wrong coefficient is pixels off.
+      EXPECT_NEAR(col[i], single.col, 1e-11) << "term " << t << " point " << i;
+      EXPECT_NEAR(row[i], single.row, 1e-11) << "term " << t << " point " << i;
+    }
+  }
 }
 
 }  // namespace
