@@ -40,7 +40,7 @@ endforeach()
 
 # rfm ortho's nearest kernel on its scalar loop too (AVX2 above, where the
 # CPU has it).
-add_test(NAME OrthoKernel_baseline COMMAND rfm_tests --gtest_filter=OrthoKernel.*)
+add_test(NAME OrthoKernel_baseline COMMAND rfm_tests --gtest_filter=OrthoKernel.*:NearestWarpRule.*)
 set_tests_properties(OrthoKernel_baseline PROPERTIES ENVIRONMENT
                      "RFM_SIMD_LEVEL=baseline;GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")
 
