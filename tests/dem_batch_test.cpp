@@ -89,6 +89,40 @@ TEST(DemBatch, Float64HeightsAreTheSingleSamplersBitForBit) {
   expect_batch_equals_points(write_rough_dem("Float64"), {});
 }
 
+// Points along lines, as a warp row asks for them: runs of four inside one
+// DEM cell (loads instead of gathers) and runs across cell edges, the hole
+// and the border; every height the single sampler's bit for bit.
+void expect_lines_equal_points(const std::string& path) {
+  const Dem dem(path, {});
+  std::vector<double> x, y;
+  // Horizontal rows (fine and coarse steps), a diagonal, a row along a cell
+  // centre line and one on a cell edge.
+  for (const double step : {0.003, 0.02, 0.37})
+    for (const double row : {0.25, 3.5, 10.2, 22.9})
+      for (double c = -0.5; c <= 37.5; c += step) x.push_back(c), y.push_back(row);
+  for (double c = -1.0; c <= 38.0; c += 0.011) x.push_back(c), y.push_back(0.6 * c - 0.4);
+  for (double c = 0.0; c <= 37.0; c += 0.05) x.push_back(c), y.push_back(5.0);
+  std::vector<double> h(x.size());
+  dem.sample_pixels(x.size(), x.data(), y.data(), h.data(), nullptr);
+  int nan = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const DemSample s = dem.sample_pixel(x[i], y[i]);
+    if (!s.ok()) {
+      ++nan;
+      EXPECT_TRUE(std::isnan(h[i])) << i << ": " << x[i] << ", " << y[i];
+    } else {
+      EXPECT_EQ(bits(h[i]), bits(s.height)) << i << ": " << x[i] << ", " << y[i] << " " << h[i];
+    }
+  }
+  EXPECT_GT(nan, 100);  // the hole and beyond the border are on the lines
+  EXPECT_LT(nan, static_cast<int>(x.size()) / 4);
+}
+
+TEST(DemBatch, HeightsAlongLinesAreTheSingleSamplersBitForBit) {
+  expect_lines_equal_points(write_rough_dem("Float32"));
+  expect_lines_equal_points(write_rough_dem("Float64"));
+}
+
 TEST(DemBatch, FallbackHeightFillsOutsideAndNoData) {
   DemOptions o;
   o.fallback_height = 55.0;

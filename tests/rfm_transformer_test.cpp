@@ -185,6 +185,63 @@ TEST(GdalRfmTransformer, TransformerFuncReportsEveryPoint) {
   GDALDestroyTransformer(arg);
 }
 
+// The batch ground -> image of transform() (GDAL's dst -> src) against the
+// single-point ground_to_image: the same success flags and the same pixels,
+// whatever fails (non-finite input, outside the DEM) and whatever is set
+// (DEM or constant height, z offsets, overview ratios, affine correction).
+void expect_batch_is_per_point(const RfmTransformer& t, double lon0, double lat0,
+                               double span) {
+  std::vector<double> x, y, z;
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i < 41; ++i) {
+      x.push_back(lon0 + span * (i - 20) / 20.0);
+      y.push_back(lat0 + span * (j - 4) / 4.0);
+      z.push_back((i % 3) * 7.5);
+    }
+  x[5] = std::nan(""), y[17] = HUGE_VAL, x[30] = -HUGE_VAL, z[40] = std::nan("");
+  x[60] = lon0 + 2.0;  // far outside the DEM
+  std::vector<double> bx = x, by = y;
+  std::vector<int> ok(x.size(), -1);
+  t.transform(true, x.size(), bx.data(), by.data(), z.data(), ok.data());
+  int good = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double p = 0, l = 0;
+    const bool want = t.ground_to_image(x[i], y[i], z[i], p, l);
+    EXPECT_EQ(ok[i], want ? 1 : 0) << i;
+    if (want) {
+      ++good;
+      EXPECT_NEAR(bx[i], p, 1e-9) << i;
+      EXPECT_NEAR(by[i], l, 1e-9) << i;
+    } else {
+      EXPECT_EQ(bx[i], HUGE_VAL) << i;
+      EXPECT_EQ(by[i], HUGE_VAL) << i;
+    }
+  }
+  EXPECT_GT(good, static_cast<int>(x.size()) / 2);
+  EXPECT_LT(good, static_cast<int>(x.size()));
+}
+
+TEST(RfmTransformer, BatchGroundToImageIsThePerPointMapping) {
+  GDALAllRegister();
+  const RfmModel model = read_model(sample("ortho_image.RPB"));
+  GroundPoint c;
+  {
+    const RfmTransformer t(model, with_dem());
+    ASSERT_TRUE(t.image_to_ground(300.0, 200.0, 0.0, c));
+    expect_batch_is_per_point(t, c.lon, c.lat, 0.002);
+    expect_batch_is_per_point(*t.similar(2.0, 3.0), c.lon, c.lat, 0.002);
+  }
+  RfmTransformerOptions o;
+  o.heights.constant = 640.0;
+  expect_batch_is_per_point(RfmTransformer(model, o), c.lon, c.lat, 0.002);
+  RfmModel corrected = model;
+  AffineCorrection a;
+  a.row = {1.0, 0.001, 1.25};
+  a.col = {-0.002, 1.001, -0.5};
+  corrected.affine_correction = a;
+  expect_batch_is_per_point(RfmTransformer(corrected, with_dem()), c.lon, c.lat, 0.002);
+}
+
 TEST(GdalRfmTransformer, ApproximationIsCheckedAndChunkingIndependent) {
   GDALAllRegister();
   // Ground -> image along "rows" of lon: x = column index of a 1e-5 deg grid.
@@ -304,8 +361,11 @@ TEST(RfmTransformer, ModelInAProjectedGroundCrs) {
   EXPECT_GT(d.max_lon, 7.007);
   EXPECT_LT(d.min_lat, 44.997);
   EXPECT_GT(d.max_lat, 45.003);
+  // The batch form (one PROJ call) maps as the single points.
+  expect_batch_is_per_point(t, 7.0, 45.0, 0.003);
   // On the DEM: the line of sight meets the terrain (fixed-point iteration).
   const RfmTransformer td(m, with_dem());
+  expect_batch_is_per_point(td, 7.0, 45.0, 0.003);
   GroundPoint g;
   ASSERT_TRUE(td.image_to_ground(250.0, 150.0, 0.0, g));
   EXPECT_NEAR(g.height, td.dem()->sample(g.lon, g.lat).height, 1e-5);

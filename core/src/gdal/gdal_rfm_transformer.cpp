@@ -313,11 +313,15 @@ bool evaluate_columns(GDALTransformerFunc func, void* arg, int dst_to_src, const
                       const std::vector<long long>& at, double y0, double z0,
                       BisectionScratch& sc) {
   const std::size_t c = at.size();
-  sc.bx.resize(c);
-  sc.by.assign(c, y0);
-  sc.bz.assign(c, z0);
-  sc.bs.assign(c, 0);
-  for (std::size_t q = 0; q < c; ++q) sc.bx[q] = row.x_at(at[q]);
+  if (sc.bx.size() < c)
+    for (auto* v : {&sc.bx, &sc.by, &sc.bz}) v->resize(c);
+  if (sc.bs.size() < c) sc.bs.resize(c);
+  for (std::size_t q = 0; q < c; ++q) {
+    sc.bx[q] = row.x_at(at[q]);
+    sc.by[q] = y0;
+    sc.bz[q] = z0;
+    sc.bs[q] = 0;
+  }
   g_exact += c;
   return func(arg, dst_to_src, static_cast<int>(c), sc.bx.data(), sc.by.data(), sc.bz.data(),
               sc.bs.data()) != 0;
@@ -388,11 +392,16 @@ class TerrainRow {
         dem_(t_.dem()),
         constant_(t_.options().heights.constant),
         sc_(thread_scratch<Scratch>()) {
-    for (auto* v :
-         {&sc_.lon, &sc_.lat, &sc_.dpx, &sc_.dpy, &sc_.hh, &sc_.fx, &sc_.fy, &sc_.fhx, &sc_.fhy})
-      v->resize(row.m);
-    sc_.ok.assign(row.m, 0);
-    sc_.known.assign(row.m, 0);
+    // Grown only: calls of other lengths (GDAL's source window, the last
+    // chunk of a row) would otherwise zero-fill them again and again. Read
+    // only where evaluated.
+    if (sc_.ok.size() < row.m) {
+      for (auto* v :
+           {&sc_.lon, &sc_.lat, &sc_.dpx, &sc_.dpy, &sc_.hh, &sc_.fx, &sc_.fy, &sc_.fhx, &sc_.fhy})
+        v->resize(row.m);
+      sc_.ok.resize(row.m);
+    }
+    sc_.evaluated.clear();
   }
 
   int run(int n, double* x, double* y, int* success) {
@@ -407,7 +416,7 @@ class TerrainRow {
     std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy;
     std::vector<double> qx, qy, qh;  // write(): interpolated DEM positions, heights
     std::vector<int> ok;
-    std::vector<char> known;
+    std::vector<long long> evaluated;  // columns with exact values
     BisectionScratch bisection;
   };
 
@@ -431,7 +440,6 @@ class TerrainRow {
       return false;
     for (std::size_t i = 0; i < c.size(); ++i) {
       const auto o = static_cast<std::size_t>(c[i]);
-      sc_.known[o] = 1;
       sc_.lon[o] = b.bx[i];
       sc_.lat[o] = b.by[i];
       double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
@@ -447,6 +455,7 @@ class TerrainRow {
       sc_.fhx[o] = px1 - px;
       sc_.fhy[o] = py1 - py;
     }
+    sc_.evaluated.insert(sc_.evaluated.end(), c.begin(), c.end());
     return true;
   }
 
@@ -469,45 +478,48 @@ class TerrainRow {
     return !(dx * dx + dy * dy > half2_);
   }
 
-  // Exact columns first, then the inside of every accepted interval.
+  // The inside of every accepted interval, then the exact columns. Inside an
+  // accepted interval only its midpoint is exact (bisect_row() never
+  // evaluates inside an interval it accepts but there), so the loops run over
+  // whole intervals without a per-column test and the exact columns are
+  // written over them at the end.
   void write(int n, double* x, double* y, int* success) const {
-    const long long ka = row_.ka, j0 = row_.j0, j1 = row_.j1;
+    const long long ka = row_.ka, j0 = row_.j0 - ka, j1 = row_.j1 - ka;  // offsets from ka
+    const long long shift = ka - row_.j0;
+    const auto count = static_cast<std::size_t>(n);
+    for (auto* v : {&sc_.qx, &sc_.qy, &sc_.qh})
+      if (v->size() < count) v->resize(count);
+    // Output index = column + shift; every output column is inside an
+    // accepted interval or exact (bisect_row() covers [ka, kb]).
+    double* const qx = sc_.qx.data() + shift;
+    double* const qy = sc_.qy.data() + shift;
+    double* const qh = sc_.qh.data();
     for (int i = 0; i < n; ++i) success[i] = 0;
-    for (std::size_t o = 0; o < row_.m; ++o) {
-      const long long col = ka + static_cast<long long>(o);
-      if (!sc_.known[o] || col < j0 || col > j1) continue;
-      const auto out = static_cast<std::size_t>(col - j0);
-      x[out] = sc_.ok[o] ? sc_.fx[o] : HUGE_VAL;
-      y[out] = sc_.ok[o] ? sc_.fy[o] : HUGE_VAL;
-      success[out] = sc_.ok[o];
-    }
-    // The inside of the accepted intervals: DEM positions interpolated, their
-    // heights in one batch, then F + F_h * dh (approximate(), by columns).
-    auto& qx = sc_.qx;
-    auto& qy = sc_.qy;
-    auto& qh = sc_.qh;
-    qx.clear(), qy.clear();
+    // DEM positions interpolated (exact columns get HUGE_VAL; they are written
+    // over), their heights in one batch, then F + F_h * dh (approximate()).
+    for (const long long c : sc_.evaluated)
+      if (c >= j0 && c <= j1) qx[c] = qy[c] = HUGE_VAL;
     for (const auto& [lo, hi] : sc_.bisection.accepted) {
-      const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
+      const long long from = std::max(lo + 1, j0), to = std::min(hi - 1, j1);
       const auto l = static_cast<std::size_t>(lo), u = static_cast<std::size_t>(hi);
       const double inv = 1.0 / static_cast<double>(hi - lo);
       const double x0 = sc_.dpx[l], dx = sc_.dpx[u] - x0, y0 = sc_.dpy[l], dy = sc_.dpy[u] - y0;
       for (long long c = from; c <= to; ++c) {
-        if (sc_.known[static_cast<std::size_t>(c)]) continue;
         const double s = static_cast<double>(c - lo) * inv;
-        qx.push_back(x0 + s * dx);
-        qy.push_back(y0 + s * dy);
+        qx[c] = x0 + s * dx;
+        qy[c] = y0 + s * dy;
       }
     }
-    qh.resize(qx.size());
     if (dem_)
-      dem_->sample_pixels(qx.size(), qx.data(), qy.data(), qh.data(), nullptr);
+      dem_->sample_pixels(count, sc_.qx.data(), sc_.qy.data(), qh, nullptr);
     else
-      std::fill(qh.begin(), qh.end(), constant_);
-    const double* hk = qh.data();
+      std::fill(qh, qh + count, constant_);
+    double* const xo = x + shift;
+    double* const yo = y + shift;
+    int* const so = success + shift;
+    const double* const ho = qh + shift;
     for (const auto& [lo, hi] : sc_.bisection.accepted) {
-      const long long from = std::max(lo + 1, j0 - ka), to = std::min(hi - 1, j1 - ka);
-      if (from > to) continue;
+      const long long from = std::max(lo + 1, j0), to = std::min(hi - 1, j1);
       const auto l = static_cast<std::size_t>(lo), u = static_cast<std::size_t>(hi);
       const double inv = 1.0 / static_cast<double>(hi - lo);
       // Each value as v[l] + s * (v[u] - v[l]), s = (c - lo) / (hi - lo).
@@ -516,17 +528,21 @@ class TerrainRow {
       const double gx0 = sc_.fhx[l], dgx = sc_.fhx[u] - gx0, gy0 = sc_.fhy[l],
                    dgy = sc_.fhy[u] - gy0;
       for (long long c = from; c <= to; ++c) {
-        const auto o = static_cast<std::size_t>(c);
-        if (sc_.known[o]) continue;
-        const auto out = static_cast<std::size_t>(ka + c - j0);
         const double s = static_cast<double>(c - lo) * inv;
-        const double h = *hk++;
+        const double h = ho[c];
         const bool good = !std::isnan(h);
         const double dh = h - (hh0 + s * dhh);
-        x[out] = good ? (fx0 + s * dfx) + (gx0 + s * dgx) * dh : HUGE_VAL;
-        y[out] = good ? (fy0 + s * dfy) + (gy0 + s * dgy) * dh : HUGE_VAL;
-        success[out] = good;
+        xo[c] = good ? (fx0 + s * dfx) + (gx0 + s * dgx) * dh : HUGE_VAL;
+        yo[c] = good ? (fy0 + s * dfy) + (gy0 + s * dgy) * dh : HUGE_VAL;
+        so[c] = good;
       }
+    }
+    for (const long long c : sc_.evaluated) {
+      if (c < j0 || c > j1) continue;
+      const auto o = static_cast<std::size_t>(c);
+      xo[c] = sc_.ok[o] ? sc_.fx[o] : HUGE_VAL;
+      yo[c] = sc_.ok[o] ? sc_.fy[o] : HUGE_VAL;
+      so[c] = sc_.ok[o];
     }
   }
 
@@ -558,9 +574,11 @@ class LinearRow {
         z0_(z0),
         half2_(half_error_squared(a.options)),
         sc_(thread_scratch<Scratch>()) {
-    sc_.ex.resize(row.m);
-    sc_.ey.resize(row.m);
-    sc_.ok.resize(row.m);  // read only where evaluated
+    if (sc_.ok.size() < row.m) {  // grown only (TerrainRow); read only where evaluated
+      sc_.ex.resize(row.m);
+      sc_.ey.resize(row.m);
+      sc_.ok.resize(row.m);
+    }
     sc_.evaluated.clear();
   }
 

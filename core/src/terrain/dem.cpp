@@ -704,6 +704,15 @@ RFM_AVX2_NO_FMA inline __m128i cell_index(__m256d i, __m256d j, __m256d width) {
   return _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(j, width), i));
 }
 
+// Do the four lanes of each index vector name one cell?
+RFM_AVX2_NO_FMA inline bool same_cells(__m128i a, __m128i b, __m128i c, __m128i d) {
+  const auto lane0 = [](__m128i k, __m128i all) {
+    return _mm_and_si128(all, _mm_cmpeq_epi32(k, _mm_shuffle_epi32(k, 0)));
+  };
+  const __m128i all = lane0(d, lane0(c, lane0(b, lane0(a, _mm_set1_epi32(-1)))));
+  return _mm_movemask_epi8(all) == 0xFFFF;
+}
+
 template <typename T>
 RFM_AVX2_NO_FMA void bilinear_points_avx2(const T* v, int width, int height, std::size_t n,
                                           const double* x, const double* y, double fallback,
@@ -725,10 +734,21 @@ RFM_AVX2_NO_FMA void bilinear_points_avx2(const T* v, int width, int height, std
     __m256d i0, i1, tx, j0, j1, ty;
     bilinear_axis(_mm256_sub_pd(px, half), last_i, i0, i1, tx);
     bilinear_axis(_mm256_sub_pd(py, half), last_j, j0, j1, ty);
-    const __m256d v00 = gather_cells(v, cell_index(i0, j0, w)),
-                  v10 = gather_cells(v, cell_index(i1, j0, w));
-    const __m256d v01 = gather_cells(v, cell_index(i0, j1, w)),
-                  v11 = gather_cells(v, cell_index(i1, j1, w));
+    const __m128i k00 = cell_index(i0, j0, w), k10 = cell_index(i1, j0, w);
+    const __m128i k01 = cell_index(i0, j1, w), k11 = cell_index(i1, j1, w);
+    __m256d v00, v10, v01, v11;
+    if (same_cells(k00, k10, k01, k11)) {
+      // All four points in one DEM cell (along a warp row, the usual case
+      // when output pixels are smaller than DEM cells): four loads instead of
+      // four gathers, the same values.
+      v00 = _mm256_set1_pd(static_cast<double>(v[_mm_cvtsi128_si32(k00)]));
+      v10 = _mm256_set1_pd(static_cast<double>(v[_mm_cvtsi128_si32(k10)]));
+      v01 = _mm256_set1_pd(static_cast<double>(v[_mm_cvtsi128_si32(k01)]));
+      v11 = _mm256_set1_pd(static_cast<double>(v[_mm_cvtsi128_si32(k11)]));
+    } else {
+      v00 = gather_cells(v, k00), v10 = gather_cells(v, k10);
+      v01 = gather_cells(v, k01), v11 = gather_cells(v, k11);
+    }
     const __m256d sx = _mm256_sub_pd(one, tx), sy = _mm256_sub_pd(one, ty);
     const __m256d a = _mm256_add_pd(_mm256_mul_pd(sx, v00), _mm256_mul_pd(tx, v10));
     const __m256d b = _mm256_add_pd(_mm256_mul_pd(sx, v01), _mm256_mul_pd(tx, v11));
@@ -845,7 +865,7 @@ void Dem::sample(std::size_t n, const double* lon, const double* lat, double* he
   const auto lock = guard(state_->mutex, locks_);
   // Chunks on the stack: PROJ transforms each with one proj_trans_generic.
   constexpr std::size_t kChunk = 256;
-  double mx[kChunk], my[kChunk];
+  double mx[kChunk], my[kChunk], px[kChunk], py[kChunk];
   for (std::size_t start = 0; start < n; start += kChunk) {
     const std::size_t m = std::min(kChunk, n - start);
     for (std::size_t k = 0; k < m; ++k) {
@@ -858,9 +878,24 @@ void Dem::sample(std::size_t n, const double* lon, const double* lat, double* he
       proj_trans_generic(state_->horizontal.get(), PJ_FWD, mx, sizeof(double), m, my,
                          sizeof(double), m, nullptr, 0, 0, nullptr, 0, 0);
     if (fast) {
-      for (std::size_t k = 0; k < m; ++k)
-        if (!map_to_pixel(mx[k], my[k], mx[k], my[k])) mx[k] = my[k] = kNaN;
-      batch_bilinear(m, mx, my, height + start, status);
+      // map_to_pixel() without branches; points outside the raster of a
+      // geographic DEM (the longitude wrap) go through it again.
+      const double* ig = raster_->inv_gt;
+      const double width = raster_->width;
+      bool wrap = false;
+      for (std::size_t k = 0; k < m; ++k) {
+        const double a = mx[k], b = my[k];
+        const bool finite = std::isfinite(a) && std::isfinite(b);
+        const double x = ig[0] + a * ig[1] + b * ig[2];
+        const double y = ig[3] + a * ig[4] + b * ig[5];
+        wrap |= finite && !(x >= 0.0 && x <= width);
+        px[k] = finite ? x : kNaN;
+        py[k] = finite ? y : kNaN;
+      }
+      if (wrap && geographic_)
+        for (std::size_t k = 0; k < m; ++k)
+          if (!map_to_pixel(mx[k], my[k], px[k], py[k])) px[k] = py[k] = kNaN;
+      batch_bilinear(m, px, py, height + start, status);
       continue;
     }
     for (std::size_t k = 0; k < m; ++k) {

@@ -269,59 +269,84 @@ bool RfmTransformer::image_to_ground(double pixel, double line, double z, Ground
   return true;
 }
 
+void RfmTransformer::ground_to_image_batch(std::size_t n, double* x, double* y, const double* z,
+                                           int* success) const {
+  // Ground -> image in one vectorized RFM evaluation per call (ground_to_image's
+  // batch form: each point's value does not depend on the others). Failed
+  // points go through the kernel as NaN and are masked at the end, so that the
+  // per-point loops have no branches and no compaction.
+  struct Scratch {
+    std::vector<double> lon, lat, h, col, row, h_in;
+  };
+  // Bound once through a call that is not inlined: a thread_local access is
+  // a call in a shared library, which the compiler would repeat per use.
+  Scratch& sc = thread_scratch<Scratch>();
+  if (sc.h.size() < n)
+    for (auto* v : {&sc.lon, &sc.lat, &sc.h, &sc.col, &sc.row, &sc.h_in}) v->resize(n);
+  double* const lon = sc.lon.data();
+  double* const lat = sc.lat.data();
+  double* const h = sc.h.data();
+  double* const col = sc.col.data();
+  double* const row = sc.row.data();
+  // The DEM's heights in one batch (one lock and one PROJ call per chunk
+  // when the DEM needs them); NaN where it fails.
+  if (dem_)
+    dem_->sample(n, x, y, h, nullptr);
+  else
+    std::fill(h, h + n, options_.heights.constant);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]);
+    const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
+    lon[i] = finite ? x[i] : kNaN;
+    lat[i] = finite ? y[i] : kNaN;
+    h[i] = h[i] + zi;  // NaN stays NaN
+  }
+  if (ground_) {
+    // One lock and one PROJ call for the whole batch; heights PROJ leaves
+    // non-finite pass through (to_model()).
+    double* const h_in = sc.h_in.data();
+    std::copy(h, h + n, h_in);
+    {
+      std::lock_guard<std::mutex> lock(ground_->mutex);
+      proj_trans_generic(ground_->pj, PJ_FWD, lon, sizeof(double), n, lat, sizeof(double), n, h,
+                         sizeof(double), n, nullptr, 0, 0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      // to_model(): a failed point is HUGE_VAL or non-finite.
+      const bool good = std::isfinite(lon[i]) && std::isfinite(lat[i]) && lon[i] != HUGE_VAL;
+      lon[i] = good ? (lon[i] - x_off_) / x_div_ : kNaN;
+      h[i] = std::isfinite(h[i]) ? h[i] : h_in[i];
+    }
+  }
+  rfm::ground_to_image(eval(), n, lon, lat, h, col, row);
+  if (correction_.active()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double pixel = 0, line = 0;
+      const bool good = std::isfinite(h[i]) && std::isfinite(lon[i]) && std::isfinite(lat[i]) &&
+                        std::isfinite(col[i]) && std::isfinite(row[i]) &&
+                        from_rfm_pixel(col[i], row[i], pixel, line);
+      x[i] = good ? pixel : HUGE_VAL;
+      y[i] = good ? line : HUGE_VAL;
+      success[i] = good;
+    }
+    return;
+  }
+  // from_rfm_pixel() without a correction: a division by the ratios.
+  const double rx = options_.ratio_x, ry = options_.ratio_y;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double pixel = col[i] / rx, line = row[i] / ry;
+    const bool good = std::isfinite(h[i]) && std::isfinite(lon[i]) && std::isfinite(lat[i]) &&
+                      std::isfinite(pixel) && std::isfinite(line);
+    x[i] = good ? pixel : HUGE_VAL;
+    y[i] = good ? line : HUGE_VAL;
+    success[i] = good;
+  }
+}
+
 void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double* y, double* z,
                                int* success) const {
   if (dst_to_src) {
-    // Ground -> image in one vectorized RFM evaluation (ground_to_image's
-    // batch form: each point's value does not depend on the others).
-    struct Scratch {
-      std::vector<double> lon, lat, h, col, row, dem_h;
-      std::vector<std::size_t> index;
-    };
-    // Bound once through a call that is not inlined: a thread_local access is
-    // a call in a shared library, which the compiler would repeat per use.
-    Scratch& sc = thread_scratch<Scratch>();
-    auto &lon = sc.lon, &lat = sc.lat, &h = sc.h, &col = sc.col, &row = sc.row;
-    auto& index = sc.index;
-    lon.clear(), lat.clear(), h.clear(), index.clear();
-    // The DEM's heights in one batch (one lock and one PROJ call per chunk
-    // when the DEM needs them); NaN where it fails.
-    if (dem_) {
-      sc.dem_h.resize(n);
-      dem_->sample(n, x, y, sc.dem_h.data(), nullptr);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      success[i] = 0;
-      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
-      double height = options_.heights.constant;
-      if (dem_) {
-        height = sc.dem_h[i];
-        if (std::isnan(height)) continue;
-      }
-      const double zi = z && std::isfinite(z[i]) ? z[i] : 0.0;
-      GroundPoint m;
-      if (!to_model(x[i], y[i], height + zi, m)) continue;
-      lon.push_back(m.lon);
-      lat.push_back(m.lat);
-      h.push_back(m.height);
-      index.push_back(i);
-    }
-    col.resize(index.size());
-    row.resize(index.size());
-    if (!index.empty())
-      rfm::ground_to_image(eval(), index.size(), lon.data(), lat.data(), h.data(), col.data(),
-                           row.data());
-    for (std::size_t i = 0; i < n; ++i) x[i] = y[i] = HUGE_VAL;
-    for (std::size_t k = 0; k < index.size(); ++k) {
-      const std::size_t i = index[k];
-      double pixel = 0, line = 0;
-      if (std::isfinite(col[k]) && std::isfinite(row[k]) &&
-          from_rfm_pixel(col[k], row[k], pixel, line)) {
-        x[i] = pixel;
-        y[i] = line;
-        success[i] = 1;
-      }
-    }
+    ground_to_image_batch(n, x, y, z, success);
     return;
   }
   for (std::size_t i = 0; i < n; ++i) {

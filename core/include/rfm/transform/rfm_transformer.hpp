@@ -102,6 +102,9 @@ class RfmTransformer {
   /// GDAL pixel of this image <-> GDAL pixel of the RFM (correction applied).
   bool to_rfm_pixel(double pixel, double line, double& col, double& row) const;
   bool from_rfm_pixel(double col, double row, double& pixel, double& line) const;
+  /// transform()'s ground -> image direction.
+  void ground_to_image_batch(std::size_t n, double* x, double* y, const double* z,
+                             int* success) const;
 
   struct GroundCrs;
   void set_up_ground_crs();
