@@ -189,8 +189,7 @@ TEST(GdalRfmTransformer, TransformerFuncReportsEveryPoint) {
 // single-point ground_to_image: the same success flags and the same pixels,
 // whatever fails (non-finite input, outside the DEM) and whatever is set
 // (DEM or constant height, z offsets, overview ratios, affine correction).
-void expect_batch_is_per_point(const RfmTransformer& t, double lon0, double lat0,
-                               double span) {
+void expect_batch_is_per_point(const RfmTransformer& t, double lon0, double lat0, double span) {
   std::vector<double> x, y, z;
   for (int j = 0; j < 9; ++j)
     for (int i = 0; i < 41; ++i) {
