@@ -414,7 +414,9 @@ class TerrainRow {
   // Per column (offset from ka): exact lon/lat/h and F, F_h where known.
   struct Scratch {
     std::vector<double> lon, lat, dpx, dpy, hh, fx, fy, fhx, fhy;
-    std::vector<double> qx, qy, qh;  // write(): interpolated DEM positions, heights
+    std::vector<double> qx, qy, qh;                // write(): interpolated DEM positions, heights
+    std::vector<double> glon, glat, gh, gpx, gpy;  // evaluate(): the RFM batch
+    std::vector<int> gs;
     std::vector<int> ok;
     std::vector<long long> evaluated;  // columns with exact values
     BisectionScratch bisection;
@@ -432,28 +434,43 @@ class TerrainRow {
     return d.ok();
   }
 
-  // Exact lon/lat (one ground-transformer call), height, F and F_h.
+  // Exact lon/lat (one ground-transformer call), height, then F and F_h in
+  // one batch of the RFM at h and h + 1.
   bool evaluate(const std::vector<long long>& c) {
     if (c.empty()) return true;
     BisectionScratch& b = sc_.bisection;
     if (!evaluate_columns(GDALGenImgProjTransform, a_.ground_arg, TRUE, row_, c, y0_, 0.0, b))
       return false;
-    for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::size_t k = c.size();
+    for (auto* v : {&sc_.glon, &sc_.glat, &sc_.gh, &sc_.gpx, &sc_.gpy})
+      if (v->size() < 2 * k) v->resize(2 * k);
+    if (sc_.gs.size() < 2 * k) sc_.gs.resize(2 * k);
+    for (std::size_t i = 0; i < k; ++i) {
       const auto o = static_cast<std::size_t>(c[i]);
       sc_.lon[o] = b.bx[i];
       sc_.lat[o] = b.by[i];
-      double h = 0, px = 0, py = 0, px1 = 0, py1 = 0, dx = 0, dy = 0;
+      double h = 0, dx = 0, dy = 0;
       const bool at = !dem_ || dem_->to_pixel(b.bx[i], b.by[i], dx, dy);
       sc_.dpx[o] = dx;
       sc_.dpy[o] = dy;
-      sc_.ok[o] = b.bs[i] && at && height(dx, dy, h) &&
-                  t_.ground_to_image_at(b.bx[i], b.by[i], h, px, py) &&
-                  t_.ground_to_image_at(b.bx[i], b.by[i], h + 1.0, px1, py1);
+      const bool good = b.bs[i] && at && height(dx, dy, h);
+      sc_.ok[o] = good;
       sc_.hh[o] = h;
+      sc_.glon[i] = sc_.glon[k + i] = b.bx[i];
+      sc_.glat[i] = sc_.glat[k + i] = b.by[i];
+      sc_.gh[i] = good ? h : HUGE_VAL;  // a failed point stays failed
+      sc_.gh[k + i] = sc_.gh[i] + 1.0;
+    }
+    t_.ground_to_image_at(2 * k, sc_.glon.data(), sc_.glat.data(), sc_.gh.data(), sc_.gpx.data(),
+                          sc_.gpy.data(), sc_.gs.data());
+    for (std::size_t i = 0; i < k; ++i) {
+      const auto o = static_cast<std::size_t>(c[i]);
+      const double px = sc_.gpx[i], py = sc_.gpy[i];
+      sc_.ok[o] = sc_.ok[o] && sc_.gs[i] && sc_.gs[k + i];
       sc_.fx[o] = px;
       sc_.fy[o] = py;
-      sc_.fhx[o] = px1 - px;
-      sc_.fhy[o] = py1 - py;
+      sc_.fhx[o] = sc_.gpx[k + i] - px;
+      sc_.fhy[o] = sc_.gpy[k + i] - py;
     }
     sc_.evaluated.insert(sc_.evaluated.end(), c.begin(), c.end());
     return true;

@@ -269,8 +269,16 @@ bool RfmTransformer::image_to_ground(double pixel, double line, double z, Ground
   return true;
 }
 
+void RfmTransformer::ground_to_image_at(std::size_t n, const double* lon, const double* lat,
+                                        const double* height, double* pixel, double* line,
+                                        int* success) const {
+  std::copy(lon, lon + n, pixel);
+  std::copy(lat, lat + n, line);
+  ground_to_image_batch(n, pixel, line, nullptr, height, success);
+}
+
 void RfmTransformer::ground_to_image_batch(std::size_t n, double* x, double* y, const double* z,
-                                           int* success) const {
+                                           const double* heights, int* success) const {
   // Ground -> image in one vectorized RFM evaluation per call (ground_to_image's
   // batch form: each point's value does not depend on the others). Failed
   // points go through the kernel as NaN and are masked at the end, so that the
@@ -290,7 +298,9 @@ void RfmTransformer::ground_to_image_batch(std::size_t n, double* x, double* y, 
   double* const row = sc.row.data();
   // The DEM's heights in one batch (one lock and one PROJ call per chunk
   // when the DEM needs them); NaN where it fails.
-  if (dem_)
+  if (heights)
+    std::copy(heights, heights + n, h);
+  else if (dem_)
     dem_->sample(n, x, y, h, nullptr);
   else
     std::fill(h, h + n, options_.heights.constant);
@@ -346,7 +356,7 @@ void RfmTransformer::ground_to_image_batch(std::size_t n, double* x, double* y, 
 void RfmTransformer::transform(bool dst_to_src, std::size_t n, double* x, double* y, double* z,
                                int* success) const {
   if (dst_to_src) {
-    ground_to_image_batch(n, x, y, z, success);
+    ground_to_image_batch(n, x, y, z, nullptr, success);
     return;
   }
   for (std::size_t i = 0; i < n; ++i) {

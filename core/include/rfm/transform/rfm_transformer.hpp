@@ -74,6 +74,11 @@ class RfmTransformer {
   bool ground_to_image(double lon, double lat, double z, double& pixel, double& line) const;
   /// Ground -> image at a given ellipsoidal height (no height source).
   bool ground_to_image_at(double lon, double lat, double height, double& pixel, double& line) const;
+  /// The same for n points in one vectorized pass (the RFM's batch kernel,
+  /// which agrees with the single point to ~1e-12 px); success 0 and
+  /// HUGE_VAL where a point fails.
+  void ground_to_image_at(std::size_t n, const double* lon, const double* lat, const double* height,
+                          double* pixel, double* line, int* success) const;
   /// Image -> ground (lon, lat, ellipsoidal height). False where it fails.
   bool image_to_ground(double pixel, double line, double z, GroundPoint& out) const;
 
@@ -102,9 +107,10 @@ class RfmTransformer {
   /// GDAL pixel of this image <-> GDAL pixel of the RFM (correction applied).
   bool to_rfm_pixel(double pixel, double line, double& col, double& row) const;
   bool from_rfm_pixel(double col, double row, double& pixel, double& line) const;
-  /// transform()'s ground -> image direction.
+  /// transform()'s ground -> image direction; with `heights`, at those
+  /// ellipsoidal heights instead of the height source + z.
   void ground_to_image_batch(std::size_t n, double* x, double* y, const double* z,
-                             int* success) const;
+                             const double* heights, int* success) const;
 
   struct GroundCrs;
   void set_up_ground_crs();
