@@ -187,6 +187,31 @@ TEST(Dem, NoDataAndOutsideFailOrFallBack) {
   EXPECT_NEAR(h[2], plane_ll(147.3, -42.8), 1e-9);
 }
 
+// Dems of one file alive at once share its heights; a file rewritten in
+// between, another nodata value or another band is read again.
+TEST(Dem, OpenDemsOfOneFileShareItsHeightsUntilItChanges) {
+  test::TempDir dir;
+  const std::string path = dir.file("shared.tif");
+  write_dem(path, "EPSG:4326", kGtLL, 150, 150, plane_ll);
+  const Dem first(path);
+  const double h0 = first.sample(147.3, -42.8).height;
+  EXPECT_NEAR(h0, plane_ll(147.3, -42.8), 1e-9);
+  const Dem second(path);
+  EXPECT_EQ(second.sample(147.3, -42.8).height, h0);
+  EXPECT_EQ(second.min_height(), first.min_height());
+  // The nodata value of the plane at that cell: a hole for this Dem only.
+  DemOptions o;
+  o.nodata = 0.0;
+  write_dem(path, "EPSG:4326", kGtLL, 150, 150, [](double, double) { return 0.0; });
+  const Dem rewritten(path);
+  EXPECT_EQ(rewritten.sample(147.3, -42.8).height, 0.0);
+  const Dem holes(path, o);
+  EXPECT_EQ(holes.sample(147.3, -42.8).status, DemStatus::NoData);
+  EXPECT_EQ(rewritten.sample(147.3, -42.8).status, DemStatus::Ok);
+  // The Dems opened before keep what they read.
+  EXPECT_EQ(first.sample(147.3, -42.8).height, h0);
+}
+
 TEST(Dem, Egm96HeightsBecomeEllipsoidal) {
   // Debian's PROJ ships egm96_15.gtx: EGM96 at 10E 45N is +39.049 m (cs2cs).
   test::TempDir dir;

@@ -218,6 +218,21 @@ void expect_batch_is_per_point(const RfmTransformer& t, double lon0, double lat0
   }
   EXPECT_GT(good, static_cast<int>(x.size()) / 2);
   EXPECT_LT(good, static_cast<int>(x.size()));
+  // At given heights (NaN and infinite ones fail).
+  std::vector<double> h(x.size()), px(x.size()), py(x.size());
+  for (std::size_t i = 0; i < h.size(); ++i) h[i] = 600.0 + 3.0 * static_cast<double>(i % 17);
+  h[7] = std::nan(""), h[8] = HUGE_VAL;
+  t.ground_to_image_at(x.size(), x.data(), y.data(), h.data(), px.data(), py.data(), ok.data());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double p = 0, l = 0;
+    const bool want = t.ground_to_image_at(x[i], y[i], h[i], p, l);
+    EXPECT_EQ(ok[i], want ? 1 : 0) << i;
+    if (want) {
+      EXPECT_NEAR(px[i], p, 1e-9) << i;
+      EXPECT_NEAR(py[i], l, 1e-9) << i;
+    }
+  }
+  EXPECT_EQ(ok[7] + ok[8], 0);
 }
 
 TEST(RfmTransformer, BatchGroundToImageIsThePerPointMapping) {

@@ -1,6 +1,7 @@
 #include "rfm/terrain/dem.hpp"
 
 #include <cpl_conv.h>
+#include <cpl_vsi.h>
 #include <gdal.h>
 #include <ogr_srs_api.h>
 #include <proj.h>
@@ -10,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <new>
 #include <set>
@@ -271,8 +273,13 @@ struct TiledCells {
   }
 };
 
-Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
-  static const GdalInit gdal_init;
+namespace {
+
+// Reads the georeferencing and (when it fits) the heights of band
+// options_.band.
+std::shared_ptr<const Dem::Raster> read_raster(const std::string& path,
+                                               const DemOptions& options_) {
+  using Raster = Dem::Raster;
   auto raster = std::make_shared<Raster>();
   const GDALDatasetUniquePtr owned = detail::own_dataset(GDALOpen(path.c_str(), GA_ReadOnly));
   if (!owned)
@@ -385,7 +392,45 @@ Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(st
       raster->valid_max = lo;
     }
   }
-  raster_ = raster;
+  return raster;
+}
+
+// The rasters of the Dems alive, by file and what the raster depends on
+// (band, nodata) and the file's size and time: Dems of one DEM (rfm ortho's,
+// its warp transformer's, the terrain approximation's) read it once.
+std::shared_ptr<const Dem::Raster> shared_raster(const std::string& path,
+                                                 const DemOptions& options) {
+  VSIStatBufL st;
+  if (VSIStatL(path.c_str(), &st) != 0 || !VSI_ISREG(st.st_mode))
+    return read_raster(path, options);  // not a plain file: nothing to tell a change by
+  std::string key = path + '\n' + std::to_string(options.band) + '\n' +
+                    std::to_string(static_cast<long long>(st.st_size)) + '\n' +
+                    std::to_string(static_cast<long long>(st.st_mtime));
+#if defined(__linux__)
+  key += '.' + std::to_string(static_cast<long long>(st.st_mtim.tv_nsec));
+#endif
+  if (options.nodata) key += '\n' + std::to_string(*options.nodata);
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const Dem::Raster>> rasters;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = rasters.find(key);
+    if (it != rasters.end())
+      if (std::shared_ptr<const Dem::Raster> r = it->second.lock()) return r;
+  }
+  std::shared_ptr<const Dem::Raster> r = read_raster(path, options);
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = rasters.begin(); it != rasters.end();)
+    it = it->second.expired() ? rasters.erase(it) : std::next(it);
+  rasters[key] = r;
+  return r;
+}
+
+}  // namespace
+
+Dem::Dem(const std::string& path, DemOptions options) : path_(path), options_(std::move(options)) {
+  static const GdalInit gdal_init;
+  raster_ = shared_raster(path, options_);
   // Reuse the clone path for PROJ and the tile cache: one code path builds them.
   Dem tmp(*this, 0);
   state_ = std::move(tmp.state_);

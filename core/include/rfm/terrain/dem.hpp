@@ -19,7 +19,8 @@
 //   180.02 (GDAL 3.6 fails there).
 //
 // Memory: a DEM of up to 128 MB (heights as float when the band's type fits in
-// one exactly, else double) is read whole once and shared by clones; a larger
+// one exactly, else double) is read whole once and shared by clones and by
+// every Dem of the same unchanged file alive at the same time; a larger
 // one is read in 256 x 256 tiles through a cache of 32 MB per Dem (clone), so
 // a continent-sized VRT works in bounded memory. Its height bounds then come
 // from the band's statistics or GDAL's approximate minimum and maximum,
