@@ -2,7 +2,7 @@
 """rfm's RFM fit against rpcfit (PyPI) and OTB's RPCSolver (Debian libotb-dev)
 on identical terrain-independent points of the SPOT-like sample. Not run by CI.
 
-    bench/fit-vs-peers.py [--build DIR] [--pairs N] [--sizes 500,100k,500k] [--no-otb]
+    bench/fit-vs-peers.py [--build DIR] [--pairs N] [--sizes 500,2k,10k,50k,100k,500k] [--no-otb]
 
 Every tool fits the same control points (order 3, separate denominators, each
 tool's defaults otherwise) and is judged on the same check points. The runs
@@ -34,7 +34,8 @@ OTB_INCLUDE = "/usr/include/OTB-8.1"
 ITK_INCLUDE = "/usr/include/ITK-4.13"
 ONE_THREAD = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 # points -> (control grid, layers, fit repeats inside one run)
-SIZES = {"500": (10, 5, 21), "100k": (100, 10, 3), "500k": (100, 50, 1)}
+SIZES = {"500": (10, 5, 21), "2k": (20, 5, 11), "10k": (50, 4, 5), "50k": (100, 5, 3),
+         "100k": (100, 10, 3), "500k": (100, 50, 1)}
 CHECK_GRID = 40
 HEIGHTS = ("0", "3500")
 
@@ -83,7 +84,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--pairs", type=int, default=5)
-    ap.add_argument("--sizes", default="500,100k,500k")
+    ap.add_argument("--sizes", default=",".join(SIZES))
     ap.add_argument("--no-otb", action="store_true",
                     help="leave OTB out (its RPCSolver takes minutes at 500k points)")
     args = ap.parse_args()
