@@ -74,8 +74,8 @@ double residual(const RationalDesign& d, const double* x, double* atr) {
   RFM_DISPATCH(residual(d, x, atr));
 }
 
-void svd(const double* r, long n, const double* c, double* s, double* utc, double* v) {
-  RFM_DISPATCH(svd(r, n, c, s, utc, v));
+void svd(const double* r, long n, double* s, double* u, double* v) {
+  RFM_DISPATCH(svd(r, n, s, u, v));
 }
 
 const char* variant() {

@@ -60,9 +60,8 @@ void preconditioned_gram(const double* a, long m, long n, const double* p, const
 /// atr = A^T (b - A x); returns ||b - A x||^2.
 double residual(const double* a, long m, long n, const double* b, const double* x, double* atr);
 
-/// SVD r = U diag(s) V^T of the n x n matrix r: singular values s
-/// (decreasing), utc = U^T c (U itself is not formed) and v.
-void svd(const double* r, long n, const double* c, double* s, double* utc, double* v);
+/// SVD of the n x n matrix r: singular values s (decreasing), u and v.
+void svd(const double* r, long n, double* s, double* u, double* v);
 
 /// Name of the variant the dispatch picks ("x86-64-v3" or "baseline").
 const char* variant();

@@ -10,7 +10,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
-#include "fit/golub_kahan_svd_impl.hpp"
 #include "fit/least_squares_kernels.hpp"
 
 namespace rfm::detail::kernels::RFM_KERNEL_VARIANT {
@@ -164,27 +163,14 @@ inline double residual(const RationalDesign& d, const double* x, double* atr) {
   return residual_of(GeneratedRows{d}, x, atr);
 }
 
-// Golub-Kahan bidiagonalization and implicit-shift QR, which applies the
-// left transformations to c instead of forming U: its absolute accuracy (eps
-// times the largest singular value) is that of BDCSVD, far below the
-// smallest singular value of a design that is not rank-deficient, at a third
-// of BDCSVD's time for the 39 x 39 factors of an RFM fit. BDCSVD is kept for
-// the (never observed) case that the QR iteration does not converge.
-inline void svd(const double* r, long n, const double* c, double* s, double* utc, double* v) {
-  Eigen::MatrixXd work = Eigen::Map<const Eigen::MatrixXd>(r, n, n);
-  Eigen::VectorXd w(n), b = Eigen::Map<const Eigen::VectorXd>(c, n);
-  Eigen::MatrixXd vv(n, n);
-  if (golub_kahan::svd(work.data(), n, w.data(), b.data(), vv.data())) {
-    Eigen::Map<Eigen::VectorXd>(s, n) = w;
-    Eigen::Map<Eigen::VectorXd>(utc, n) = b;
-    Eigen::Map<Eigen::MatrixXd>(v, n, n) = vv;
-    return;
-  }
+// Bidiagonalization and divide and conquer: its absolute accuracy (eps times
+// the largest singular value) is far below the smallest singular value of a
+// design that is not rank-deficient, at a tenth of two-sided Jacobi's work.
+inline void svd(const double* r, long n, double* s, double* u, double* v) {
   const Eigen::MatrixXd R = Eigen::Map<const Eigen::MatrixXd>(r, n, n);
   Eigen::BDCSVD<Eigen::MatrixXd> dc(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Map<Eigen::VectorXd>(s, n) = dc.singularValues();
-  Eigen::Map<Eigen::VectorXd>(utc, n) =
-      dc.matrixU().adjoint() * Eigen::Map<const Eigen::VectorXd>(c, n);
+  Eigen::Map<Eigen::MatrixXd>(u, n, n) = dc.matrixU();
   Eigen::Map<Eigen::MatrixXd>(v, n, n) = dc.matrixV();
 }
 

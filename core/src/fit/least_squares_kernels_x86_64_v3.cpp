@@ -36,8 +36,8 @@ double residual(const RationalDesign& d, const double* x, double* atr) {
   return x86_64_v3::residual(d, x, atr);
 }
 
-void svd(const double* r, long n, const double* c, double* s, double* utc, double* v) {
-  x86_64_v3::svd(r, n, c, s, utc, v);
+void svd(const double* r, long n, double* s, double* u, double* v) {
+  x86_64_v3::svd(r, n, s, u, v);
 }
 
 }  // namespace rfm::detail::kernels::x86_64_v3_entry

@@ -22,6 +22,6 @@ void design_rows(const RationalDesign& d, long r0, long k, double* blk, long ld,
 void sampled_r(const RationalDesign& d, const long* rows, long k, double* r);
 void preconditioned_gram(const RationalDesign& d, const double* p, double* g, double* h);
 double residual(const RationalDesign& d, const double* x, double* atr);
-void svd(const double* r, long n, const double* c, double* s, double* utc, double* v);
+void svd(const double* r, long n, double* s, double* u, double* v);
 
 }  // namespace rfm::detail::kernels::x86_64_v3_entry

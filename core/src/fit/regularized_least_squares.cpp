@@ -105,10 +105,11 @@ struct TriangularFactor {
 void factor_spectrum(const TriangularFactor& f, Eigen::Index m, Spectrum& sp, Eigen::MatrixXd& v,
                      double& tol) {
   const Eigen::Index n = f.r.cols();
+  Eigen::MatrixXd u(n, n);
   sp.s.resize(n);
-  sp.beta.resize(n);
   v.resize(n, n);
-  kernels::svd(f.r.data(), n, f.qtb.data(), sp.s.data(), sp.beta.data(), v.data());
+  kernels::svd(f.r.data(), n, sp.s.data(), u.data(), v.data());
+  sp.beta = u.adjoint() * f.qtb;
   sp.outside2 = f.outside2;
   sp.rows = static_cast<double>(m);
   tol = sp.s[0] * static_cast<double>(std::max(m, n)) * std::numeric_limits<double>::epsilon();

@@ -25,7 +25,6 @@ set(RFM_FIT_SOURCES
 )
 # Headers of the library's own use: not installed.
 set(RFM_FIT_PRIVATE_HEADERS
-  src/fit/golub_kahan_svd_impl.hpp
   src/fit/gross_error_screen.hpp
   src/fit/least_squares_kernels.hpp
   src/fit/least_squares_kernels_impl.hpp
