@@ -4,14 +4,14 @@
 # sets (bench/gcp_accuracy_bench.cpp): check RMS and max over the image and
 # height range. Accuracy only, no timings. Not run by CI.
 #   bench/gcp_accuracy.sh [BUILD_DIR] [PYTHON]
-# PYTHON must have rpcfit: python3 -m venv /tmp/venv-rpcfit &&
-#   /tmp/venv-rpcfit/bin/pip install rpcfit
+# PYTHON must have rpcfit; by default the venv bench/fit-vs-peers.py and
+# bench/run-all.sh make (~/.cache/rfm-bench/venv)
 # The OTB peer (bench/otb_gcp_peer.cpp) is compiled here when OTB's headers
 # are installed (apt-get install libotb-dev), else its columns are '-'.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
-python=${2:-/tmp/venv-rpcfit/bin/python}
+python=${2:-${XDG_CACHE_HOME:-$HOME/.cache}/rfm-bench/venv/bin/python}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1

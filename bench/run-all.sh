@@ -5,7 +5,8 @@
 # interleaved (A B A B ..., at least 3 pairs, bench/ab.py), the same thread
 # count on both sides (one), ratio = peer time / rfm time as min/median/max
 # over the pairs, and each side's accuracy. Builds bench/ if needed; puts
-# rpcfit into a venv of its own (/tmp/rfm-bench-venv) and uses OTB when
+# rpcfit into the venv bench/fit-vs-peers.py owns ($XDG_CACHE_HOME/rfm-bench/venv,
+# ~/.cache/rfm-bench/venv) and uses OTB when
 # Debian's otb packages are installed.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -14,7 +15,7 @@ pairs=${2:-3}
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 GDAL_NUM_THREADS=1
 cmake --build "$build" --target rfm ortho_error_bench transform_bench fit_bench >/dev/null
 
-venv=/tmp/rfm-bench-venv
+venv=${XDG_CACHE_HOME:-$HOME/.cache}/rfm-bench/venv
 if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv" && "$venv/bin/pip" install -q rpcfit || echo "(rpcfit not installable)"
 fi
