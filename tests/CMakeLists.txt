@@ -61,3 +61,9 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME LayeringCheck
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+
+# The GCP fits whose reweighting needs a raised lambda to settle, on the
+# scalar kernels: their result must not hang on the kernels' round-off.
+add_test(NAME GcpFit_baseline COMMAND rfm_tests --gtest_filter=GcpFit.*)
+set_tests_properties(GcpFit_baseline PROPERTIES ENVIRONMENT
+                     "RFM_SIMD_LEVEL=baseline;GDAL_DRIVER_PATH=${CMAKE_BINARY_DIR}/gdalplugins")

@@ -349,20 +349,36 @@ RationalFitOutput fit_rational(const RationalFitInput& in, const FitOptions& opt
   // camera is nearly projective) leave a common factor of numerator and
   // denominator undetermined: its zeros put cancelling poles inside the
   // domain. With --regularization auto, lambda is then raised (decades above
-  // the GCV choice) until the denominators keep away from zero.
+  // the GCV choice) until the denominators keep away from zero and the
+  // reweighting settles: an iterate kept from a reweighting that did not
+  // settle follows the points closely but is a matter of round-off between
+  // them (the same points gave a check RMS of 0.3 px or 2.8 px by the SIMD
+  // level of the kernels).
   if (opt.regularization.mode == Regularization::Mode::Auto && out.min_denominator <= 0.0) {
     double start = 0.0;
     for (const FitSystem& s : out.systems) start = std::max(start, s.lambda);
     const double gcv_lambda = start;
     start = std::max(start * 10.0, 1e-14);
+    const auto settled = [](const RationalFitOutput& o) {
+      return std::all_of(o.systems.begin(), o.systems.end(),
+                         [](const FitSystem& s) { return s.converged; });
+    };
+    // Safe denominators first, then a settled reweighting, then the larger
+    // denominator minimum.
+    const auto better = [&](const RationalFitOutput& a, const RationalFitOutput& b) {
+      const bool sa = a.min_denominator >= kNearZero, sb = b.min_denominator >= kNearZero;
+      if (sa != sb) return sa;
+      if (settled(a) != settled(b)) return settled(a);
+      return a.min_denominator > b.min_denominator;
+    };
     RationalFitOutput best = out;
     bool found = false;
     for (double lambda = start; lambda <= 0.1 && !found; lambda *= 10.0) {
       FitOptions o = opt;
       o.regularization = Regularization::fixed(lambda);
       RationalFitOutput trial = fit_with(in, o);
-      if (trial.min_denominator > best.min_denominator) best = trial;
-      found = trial.min_denominator >= kNearZero;
+      found = trial.min_denominator >= kNearZero && settled(trial);
+      if (better(trial, best)) best = std::move(trial);
     }
     out = best;
     double used = 0.0;
