@@ -45,6 +45,12 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(rfm_warnings INTERFACE)
 target_compile_options(rfm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor)
+# GCC notes that the ABI of 64-byte vector arguments changed in GCC 4.6: the
+# SIMD helpers taking them (core/src/model/simd.hpp) are always inlined in
+# their translation unit, so no such argument crosses an ABI boundary.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(rfm_warnings INTERFACE -Wno-psabi)
+endif()
 if(RFM_WERROR)
   target_compile_options(rfm_warnings INTERFACE -Werror)
 endif()
